@@ -1,0 +1,35 @@
+/* err.h — how every shakelab module reports a failure.
+ *
+ * Library code never prints and never exits: a function that can fail returns
+ * a negative value (or NULL) and, when given a non-NULL struct sl_err, leaves a
+ * one-line message there naming what was wrong (file, line, channel, value).
+ * The command line prints it as "shakelab: COMMAND: message".
+ *
+ * It lives in model/ because model/ is the bottom of the dependency order:
+ * every wing may include it, and model/ includes nothing outside itself. */
+#ifndef SL_ERR_H
+#define SL_ERR_H
+
+#include <stdarg.h>
+#include <stdio.h>
+
+struct sl_err {
+    char msg[512];
+};
+
+#if defined(__GNUC__)
+__attribute__((format(printf, 2, 3)))
+#endif
+static inline int
+sl_err_set(struct sl_err *e, const char *fmt, ...)
+{
+    if (e) {
+        va_list ap;
+        va_start(ap, fmt);
+        vsnprintf(e->msg, sizeof e->msg, fmt, ap);
+        va_end(ap);
+    }
+    return -1;
+}
+
+#endif

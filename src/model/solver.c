@@ -1,0 +1,263 @@
+/* solver.c — exact event-driven solution of eq. 2.14 (see solver.h). */
+#include "solver.h"
+
+#include <math.h>
+
+#include "err.h"
+
+/* Breakaway happens where |a| = mu_s (g + k a): on the positive side at
+ * a_pos = mu_s g / (1 - mu_s k) (never, if mu_s k >= 1), on the negative side
+ * at a_neg = -mu_s g / (1 + mu_s k). */
+struct coef {
+    double mu_d, k, g;
+    double a_pos, a_neg;
+};
+
+struct state {
+    double x, v;
+    int sgn;   /* 0 stuck, +1 / -1 sliding in that direction */
+    int fresh; /* just started from rest: velocity is exactly zero */
+    double peak, acc_at_peak, slide_time;
+};
+
+static void coef_init(struct coef *c, const struct sl_slide_params *p)
+{
+    c->mu_d = p->mu_d;
+    c->k = p->k;
+    c->g = p->g;
+    c->a_pos = (p->mu_s * p->k < 1.0) ? p->mu_s * p->g / (1.0 - p->mu_s * p->k) : INFINITY;
+    c->a_neg = -p->mu_s * p->g / (1.0 + p->mu_s * p->k);
+}
+
+int sl_slide_params_check(const struct sl_slide_params *p, struct sl_err *err)
+{
+    if (!(p->mu_d >= 0.0) || !isfinite(p->mu_d))
+        return sl_err_set(err, "mu_d must be >= 0 (got %g)", p->mu_d);
+    if (!(p->mu_s >= p->mu_d) || !isfinite(p->mu_s))
+        return sl_err_set(err, "mu_s must be >= mu_d (got mu_s %g, mu_d %g)", p->mu_s, p->mu_d);
+    if (!(p->k >= 0.0 && p->k < 1.0))
+        return sl_err_set(err, "k must be in [0, 1) (got %g)", p->k);
+    if (!(p->g > 0.0) || !isfinite(p->g))
+        return sl_err_set(err, "g must be > 0 (got %g)", p->g);
+    return 0;
+}
+
+/* Smallest tau in (0, L] where u(tau) = u0 + b tau + q tau^2 reaches zero,
+ * given that it does (u0 >= 0). Closed form, cancellation-free. */
+static double first_root(double u0, double b, double q, double L)
+{
+    double r;
+    if (u0 <= 0.0) {
+        if (b <= 0.0)
+            return 0.0;
+        r = -b / q; /* the other root of tau (b + q tau) */
+    } else if (q == 0.0) {
+        r = -u0 / b;
+    } else {
+        double disc = b * b - 4.0 * q * u0;
+        double sq = disc > 0.0 ? sqrt(disc) : 0.0;
+        double qq = -0.5 * (b + (b >= 0.0 ? sq : -sq));
+        double r1 = qq / q;
+        double r2 = qq != 0.0 ? u0 / qq : INFINITY;
+        if (r1 > 0.0 && r2 > 0.0)
+            r = r1 < r2 ? r1 : r2;
+        else
+            r = r1 > 0.0 ? r1 : r2;
+    }
+    if (!(r > 0.0))
+        r = 0.0;
+    return r < L ? r : L;
+}
+
+static inline void note_peak(struct state *s, const struct coef *c, double a_now)
+{
+    double ax = fabs(s->x);
+    if (ax > s->peak) {
+        s->peak = ax;
+        s->acc_at_peak = c->mu_d * (c->g + c->k * a_now);
+    }
+}
+
+/* Advance the state over one step of length h in which the floor
+ * acceleration goes linearly from a0 to a1. */
+static void step(struct state *s, const struct coef *c, double a0, double a1, double h)
+{
+    double tau = 0.0;
+    double da = a1 - a0;
+    /* Each pass handles one event; a linear input allows only a few per step,
+     * the bound is a guard against a non-terminating floating-point case. */
+    for (int pass = 0; pass < 64 && tau < h; pass++) {
+        double at = a0 + da * (tau / h);
+        if (s->sgn == 0) {
+            double tc;
+            if (at > c->a_pos || at < c->a_neg) {
+                tc = tau;
+                s->sgn = at > c->a_pos ? -1 : 1;
+            } else if (a1 > c->a_pos) {
+                tc = h * ((c->a_pos - a0) / da);
+                s->sgn = -1;
+            } else if (a1 < c->a_neg) {
+                tc = h * ((c->a_neg - a0) / da);
+                s->sgn = 1;
+            } else {
+                return; /* stuck to the end of the step */
+            }
+            tau = tc > tau ? (tc < h ? tc : h) : tau;
+            s->fresh = 1;
+            continue;
+        }
+        double sg = s->sgn;
+        double L = h - tau;
+        double p = 1.0 + sg * c->mu_d * c->k;
+        double c0 = -p * at - sg * c->mu_d * c->g; /* x'' at tau (eq. 2.14) */
+        double c1 = -p * (da / h);                 /* its slope */
+        double u0 = sg * s->v, b = sg * c0, q = 0.5 * sg * c1;
+        if (s->fresh) {
+            u0 = 0.0;
+            if (b < 0.0)
+                b = 0.0;
+            s->fresh = 0;
+        }
+        double uL = u0 + L * (b + q * L);
+        double tr = -1.0;
+        if (uL <= 0.0) {
+            tr = first_root(u0, b, q, L);
+        } else if (q > 0.0 && b < 0.0) {
+            double tv = -b / (2.0 * q);
+            if (tv < L && u0 + tv * (b + q * tv) <= 0.0)
+                tr = first_root(u0, b, q, L);
+        }
+        if (tr < 0.0) {
+            s->x += L * (s->v + L * (0.5 * c0 + c1 * L / 6.0));
+            s->v += L * (c0 + 0.5 * c1 * L);
+            s->slide_time += L;
+            return;
+        }
+        s->x += tr * (s->v + tr * (0.5 * c0 + c1 * tr / 6.0));
+        s->v = 0.0;
+        s->slide_time += tr;
+        tau += tr;
+        double an = a0 + da * (tau / h);
+        note_peak(s, c, an);
+        s->sgn = an > c->a_pos ? -1 : (an < c->a_neg ? 1 : 0);
+        s->fresh = 1;
+    }
+}
+
+static void record_history(struct sl_slide_history *hist, size_t i, const struct state *s,
+                           const struct coef *c, double a)
+{
+    if (!hist)
+        return;
+    if (hist->x_m)
+        hist->x_m[i] = s->x;
+    if (hist->v_ms)
+        hist->v_ms[i] = s->v;
+    if (hist->abs_acc_ms2)
+        hist->abs_acc_ms2[i] = s->sgn ? -s->sgn * c->mu_d * (c->g + c->k * a) : a;
+}
+
+static void finish(struct state *s, const struct coef *c, double a_end, double peak_a, double min_a,
+                   struct sl_slide_result *r)
+{
+    double ax = fabs(s->x);
+    if (ax > s->peak) {
+        s->peak = ax;
+        s->acc_at_peak = c->mu_d * (c->g + c->k * a_end);
+    }
+    r->peak_disp_m = s->peak;
+    r->acc_at_peak_ms2 = s->slide_time > 0.0 ? s->acc_at_peak : peak_a;
+    r->residual_disp_m = s->x;
+    r->slide_time_s = s->slide_time;
+    r->peak_floor_acc_ms2 = peak_a;
+    r->min_normal_ms2 = c->g + c->k * min_a;
+}
+
+int sl_slide(const double *acc, size_t n, double dt, double scale, const struct sl_slide_params *p,
+             struct sl_slide_result *r, struct sl_slide_history *hist, struct sl_err *err)
+{
+    if (sl_slide_params_check(p, err) < 0)
+        return -1;
+    if (n < 2)
+        return sl_err_set(err, "a record needs at least 2 samples (got %zu)", n);
+    if (!(dt > 0.0) || !isfinite(dt))
+        return sl_err_set(err, "dt must be > 0 (got %g)", dt);
+    if (!isfinite(scale))
+        return sl_err_set(err, "scale must be finite");
+    double peak_a = 0.0, min_a = INFINITY;
+    for (size_t i = 0; i < n; i++) {
+        double a = scale * acc[i];
+        if (!isfinite(a))
+            return sl_err_set(err, "sample %zu is not a finite number", i);
+        if (fabs(a) > peak_a)
+            peak_a = fabs(a);
+        if (a < min_a)
+            min_a = a;
+    }
+    struct coef c;
+    coef_init(&c, p);
+    struct state s = {0};
+    double a0 = scale * acc[0];
+    record_history(hist, 0, &s, &c, a0);
+    for (size_t i = 1; i < n; i++) {
+        double a1 = scale * acc[i];
+        if (s.sgn != 0 || a1 > c.a_pos || a1 < c.a_neg)
+            step(&s, &c, a0, a1, dt);
+        record_history(hist, i, &s, &c, a1);
+        a0 = a1;
+    }
+    finish(&s, &c, a0, peak_a, min_a, r);
+    return 0;
+}
+
+int sl_slide_pl(const double *t, const double *a, size_t n, const struct sl_slide_params *p,
+                struct sl_slide_result *r, struct sl_slide_history *hist, struct sl_err *err)
+{
+    if (sl_slide_params_check(p, err) < 0)
+        return -1;
+    if (n < 2)
+        return sl_err_set(err, "a record needs at least 2 samples (got %zu)", n);
+    double peak_a = 0.0, min_a = INFINITY;
+    for (size_t i = 0; i < n; i++) {
+        if (!isfinite(a[i]) || !isfinite(t[i]))
+            return sl_err_set(err, "sample %zu is not a finite number", i);
+        if (i > 0 && t[i] < t[i - 1])
+            return sl_err_set(err, "time goes backwards at sample %zu", i);
+        if (fabs(a[i]) > peak_a)
+            peak_a = fabs(a[i]);
+        if (a[i] < min_a)
+            min_a = a[i];
+    }
+    struct coef c;
+    coef_init(&c, p);
+    struct state s = {0};
+    record_history(hist, 0, &s, &c, a[0]);
+    for (size_t i = 1; i < n; i++) {
+        double h = t[i] - t[i - 1];
+        if (h > 0.0) {
+            step(&s, &c, a[i - 1], a[i], h);
+        } else if (s.sgn == 0 && (a[i] > c.a_pos || a[i] < c.a_neg)) {
+            s.sgn = a[i] > c.a_pos ? -1 : 1; /* a jump in the input breaks the block away */
+            s.fresh = 1;
+        }
+        record_history(hist, i, &s, &c, a[i]);
+    }
+    finish(&s, &c, a[n - 1], peak_a, min_a, r);
+    return 0;
+}
+
+int sl_motion_type(const double *acc, size_t n, double scale, double mu_s, double k, double g,
+                   double b_over_h)
+{
+    int m = 0;
+    for (size_t i = 0; i < n; i++) {
+        double a = scale * acc[i], nf = g + k * a;
+        if (nf < 0.0)
+            m |= SL_MOTION_JUMP;
+        if (fabs(a) > mu_s * nf)
+            m |= SL_MOTION_SLIDE;
+        if (fabs(a) > b_over_h * nf)
+            m |= SL_MOTION_ROCK;
+    }
+    return m;
+}

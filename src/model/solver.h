@@ -1,0 +1,67 @@
+/* solver.h — exact Coulomb sliding of a rigid block on a moving floor.
+ *
+ * Solves eq. 2.14 of Chong & Soong, x'' + xg'' + mu_d (g + yg'') sgn(x') = 0,
+ * with stick-slip: the block sticks while |xg''| <= mu_s (g + yg''), and the
+ * vertical floor acceleration is yg'' = k xg''. The floor acceleration is
+ * taken as linear between samples, so within a step the relative acceleration
+ * is linear in time, velocity quadratic and displacement cubic: every start
+ * and stop instant is found in closed form (a linear or quadratic root), with
+ * no sub-stepping and no velocity threshold. Resampling a piecewise-linear
+ * record to a finer step does not change the answer.
+ *
+ * Pure: no I/O, no allocation, no globals. Thread-safe. */
+#ifndef SL_SOLVER_H
+#define SL_SOLVER_H
+
+#include <stddef.h>
+
+struct sl_err;
+
+struct sl_slide_params {
+    double mu_s; /* static friction, >= mu_d */
+    double mu_d; /* dynamic friction, >= 0 */
+    double k;    /* vertical = k * horizontal, 0 <= k < 1 */
+    double g;    /* gravity, m/s² (SL_G) */
+};
+
+struct sl_slide_result {
+    double peak_disp_m;        /* max |x(t)| over the record */
+    double acc_at_peak_ms2;    /* |block absolute accel| at that instant, sliding side;
+                                  the peak floor acceleration if the block never slides */
+    double residual_disp_m;    /* x at the end of the record */
+    double slide_time_s;       /* time spent sliding */
+    double peak_floor_acc_ms2; /* max |xg''| (after scaling) */
+    double min_normal_ms2;     /* min of g + k xg'' (< 0 means the block would jump) */
+};
+
+/* Optional per-sample history (each array n long, or NULL). */
+struct sl_slide_history {
+    double *x_m;         /* relative displacement */
+    double *v_ms;        /* relative velocity */
+    double *abs_acc_ms2; /* block absolute acceleration (x'' + xg'') */
+};
+
+/* Check the parameters: mu_d >= 0, mu_s >= mu_d, 0 <= k < 1, g > 0. */
+int sl_slide_params_check(const struct sl_slide_params *p, struct sl_err *err);
+
+/* Uniformly sampled floor acceleration acc[0..n-1] (m/s²) times scale, step
+ * dt. The block starts at rest. Returns 0, or -1 on bad input (n < 2,
+ * dt <= 0, non-finite samples, bad parameters) with err set. */
+int sl_slide(const double *acc, size_t n, double dt, double scale, const struct sl_slide_params *p,
+             struct sl_slide_result *r, struct sl_slide_history *hist, struct sl_err *err);
+
+/* Non-uniform piecewise-linear input: times t[] non-decreasing (equal
+ * neighbours express a jump), acceleration a[] in m/s². */
+int sl_slide_pl(const double *t, const double *a, size_t n, const struct sl_slide_params *p,
+                struct sl_slide_result *r, struct sl_slide_history *hist, struct sl_err *err);
+
+/* Table 1.1: which motion a record can initiate. Bits of the result. */
+enum {
+    SL_MOTION_SLIDE = 1, /* |xg''| > mu_s (g + yg'') somewhere */
+    SL_MOTION_ROCK = 2,  /* |xg''| > (b/h)(g + yg'') somewhere: rocking can start */
+    SL_MOTION_JUMP = 4,  /* g + yg'' < 0 somewhere */
+};
+int sl_motion_type(const double *acc, size_t n, double scale, double mu_s, double k, double g,
+                   double b_over_h);
+
+#endif
