@@ -18,6 +18,9 @@ inc = include_directories('src', 'drivers')
 # model/ — pure numerics; includes nothing outside itself
 model_lib = static_library('sl_model',
   'src/model/solver.c',
+  'src/model/spectrum.c',
+  'src/model/nehrp.c',
+  'src/model/simqke.c',
   include_directories: inc,
   dependencies: [m_dep])
 model_dep = declare_dependency(link_with: model_lib, include_directories: inc,

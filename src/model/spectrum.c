@@ -1,0 +1,106 @@
+/* spectrum.c — Nigam-Jennings recurrence and response spectra (see spectrum.h). */
+#include "spectrum.h"
+
+#include <math.h>
+
+#include "err.h"
+#include "units.h"
+
+void sl_nj_init(struct sl_nj *m, double period_s, double zeta, double h)
+{
+    double w = 2.0 * SL_PI / period_s;
+    double dw = zeta * w, w2 = w * w;
+    double wd = w * sqrt(1.0 - zeta * zeta);
+    double e = exp(-dw * h), s = sin(wd * h), c = cos(wd * h);
+    /* homogeneous part */
+    m->a11 = e * (dw * s / wd + c);
+    m->a12 = e * s / wd;
+    m->a21 = -e * w2 * s / wd;
+    m->a22 = e * (c - dw * s / wd);
+    /* particular part for ag linear from g0 to g1 over h (Nigam & Jennings 1969) */
+    double k1 = (2.0 * zeta * zeta - 1.0) / w2, k2 = zeta / w, k3 = 2.0 * k2 / w2, k4 = 1.0 / w2;
+    double p8 = (wd * c - dw * s) * e, p9 = -(wd * s + dw * c) * e;
+    double p10 = p8 / wd, p12 = e * s / wd, p13 = e * c;
+    double p14 = p10 * k1, p15 = p12 * k1, p16 = k3 * p13, p17 = p9 * k3;
+    m->b11 = (-p15 - p16 + k3) / h - p12 * k2 - k4 * p13;
+    m->b12 = (p15 + p16 - k3) / h + k4;
+    m->b21 = (-p14 - p17 - k4) / h - p10 * k2 - p9 * k4;
+    m->b22 = (p14 + p17 + k4) / h;
+}
+
+static int check_args(size_t n, double dt, double period_s, double zeta, struct sl_err *err)
+{
+    if (n < 2)
+        return sl_err_set(err, "a record needs at least 2 samples (got %zu)", n);
+    if (!(dt > 0.0) || !isfinite(dt))
+        return sl_err_set(err, "dt must be > 0 (got %g)", dt);
+    if (!(period_s > 0.0) || !isfinite(period_s))
+        return sl_err_set(err, "period must be > 0 (got %g)", period_s);
+    if (!(zeta >= 0.0 && zeta < 1.0))
+        return sl_err_set(err, "damping must be in [0, 1) (got %g)", zeta);
+    return 0;
+}
+
+int sl_sdof_response(const double *acc, size_t n, double dt, double period_s, double zeta,
+                     double *u, struct sl_err *err)
+{
+    if (check_args(n, dt, period_s, zeta, err) < 0)
+        return -1;
+    struct sl_nj m;
+    sl_nj_init(&m, period_s, zeta, dt);
+    double x = 0.0, v = 0.0;
+    u[0] = 0.0;
+    for (size_t i = 1; i < n; i++) {
+        double g0 = acc[i - 1], g1 = acc[i];
+        double xn = m.a11 * x + m.a12 * v - m.b11 * g0 - m.b12 * g1;
+        v = m.a21 * x + m.a22 * v - m.b21 * g0 - m.b22 * g1;
+        x = xn;
+        u[i] = x;
+    }
+    return 0;
+}
+
+/* max |u| for one oscillator: nsub sub-steps per sample, then a free tail. */
+static double peak_response(const double *acc, size_t n, const struct sl_nj *m, int nsub,
+                            size_t tail_steps)
+{
+    double x = 0.0, v = 0.0, peak = 0.0, inv = 1.0 / nsub;
+    for (size_t i = 1; i < n + tail_steps; i++) {
+        double ga = i - 1 < n ? acc[i - 1] : 0.0;
+        double gb = i < n ? acc[i] : 0.0;
+        double slope = (gb - ga) * inv;
+        for (int j = 0; j < nsub; j++) {
+            double g0 = ga + slope * j, g1 = ga + slope * (j + 1);
+            double xn = m->a11 * x + m->a12 * v - m->b11 * g0 - m->b12 * g1;
+            v = m->a21 * x + m->a22 * v - m->b21 * g0 - m->b22 * g1;
+            x = xn;
+            double ax = fabs(x);
+            peak = ax > peak ? ax : peak;
+        }
+    }
+    return peak;
+}
+
+int sl_response_spectrum(const double *acc, size_t n, double dt, const double *periods, size_t np,
+                         double zeta, double tail_periods, double *psa, double *sd,
+                         struct sl_err *err)
+{
+    for (size_t k = 0; k < np; k++) {
+        double T = periods[k];
+        if (check_args(n, dt, T, zeta, err) < 0)
+            return -1;
+        /* sub-steps so that h / T <= 0.1 */
+        int nsub = (int)ceil(dt / (0.1 * T) - 1e-9);
+        if (nsub < 1)
+            nsub = 1;
+        struct sl_nj m;
+        sl_nj_init(&m, T, zeta, dt / nsub);
+        size_t tail = tail_periods > 0.0 ? (size_t)ceil(tail_periods * T / dt) : 0;
+        double peak = peak_response(acc, n, &m, nsub, tail);
+        double w = 2.0 * SL_PI / T;
+        psa[k] = w * w * peak;
+        if (sd)
+            sd[k] = peak;
+    }
+    return 0;
+}

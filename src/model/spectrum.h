@@ -1,0 +1,33 @@
+/* spectrum.h — linear SDOF response and response spectra (Nigam & Jennings 1969).
+ *
+ * For u'' + 2 zeta w u' + w^2 u = -ag(t) with ag linear between samples, the
+ * state after a step is an exact linear map of the state before and of the two
+ * end accelerations. A step is divided into sub-steps when dt/T > 0.1, as in
+ * SIMQKE's SPECT, so that the monitored maximum is sampled finely enough.
+ * Pure: no I/O, no globals. */
+#ifndef SL_SPECTRUM_H
+#define SL_SPECTRUM_H
+
+#include <stddef.h>
+
+struct sl_err;
+
+/* Exact one-step map for period T (s), damping zeta (0 <= zeta < 1), step h. */
+struct sl_nj {
+    double a11, a12, a21, a22; /* state transition */
+    double b11, b12, b21, b22; /* input at step start and end */
+};
+void sl_nj_init(struct sl_nj *m, double period_s, double zeta, double h);
+
+/* Relative displacement history u[0..n-1] (m) from rest, no sub-steps. */
+int sl_sdof_response(const double *acc, size_t n, double dt, double period_s, double zeta,
+                     double *u, struct sl_err *err);
+
+/* Pseudo-acceleration spectrum w^2 max|u| (m/s²) at each period, with
+ * tail_periods periods of free vibration after the record (SIMQKE uses 2).
+ * sd (optional) receives max|u|. */
+int sl_response_spectrum(const double *acc, size_t n, double dt, const double *periods, size_t np,
+                         double zeta, double tail_periods, double *psa, double *sd,
+                         struct sl_err *err);
+
+#endif

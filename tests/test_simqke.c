@@ -1,0 +1,110 @@
+/* test_simqke.c — SIMQKE motions: matched to the NEHRP target, reproducible,
+ * normalised, baseline-corrected. */
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+#include "model/err.h"
+#include "model/nehrp.h"
+#include "model/simqke.h"
+#include "model/spectrum.h"
+#include "model/units.h"
+
+static double target(double T, const void *ctx)
+{
+    return sl_nehrp_sa_g(ctx, T) * SL_G;
+}
+
+/* SIMQKE's coefficients are the continuous least-squares fit of the
+ * velocity by t, t^2, t^3 (checked with exact fractions), so a quadratic trend
+ * in acceleration is removed up to the error of the rectangle-rule sums, which
+ * must shrink in proportion to dt. */
+static double baseline_residual(double dt)
+{
+    int n = (int)(10.0 / dt + 0.5) + 1;
+    double *a = malloc(n * sizeof *a), v = 0, v0 = 0, vmax = 0, v0max = 0;
+    for (int k = 0; k < n; k++) {
+        double t = k * dt;
+        a[k] = 0.3 - 0.2 * t + 0.05 * t * t;
+    }
+    sl_simqke_baseline(a, n, dt);
+    for (int k = 0; k < n; k++) {
+        double t = k * dt;
+        v += a[k] * dt;
+        v0 += (0.3 - 0.2 * t + 0.05 * t * t) * dt;
+        vmax = fmax(vmax, fabs(v));
+        v0max = fmax(v0max, fabs(v0));
+    }
+    free(a);
+    return vmax / v0max;
+}
+
+static void baseline(void)
+{
+    double r1 = baseline_residual(0.01), r2 = baseline_residual(0.005);
+    CHECK(r1 < 0.01);
+    CHECK_REL(r1 / r2, 2.0, 0.05); /* first order in dt */
+}
+
+int main(void)
+{
+    baseline();
+    struct sl_nehrp d;
+    struct sl_err e;
+    CHECK(sl_nehrp_init(&d, 'D', 3.0, 1.0, &e) == 0);
+    struct sl_simqke_opts o;
+    sl_simqke_defaults(&o);
+    struct sl_simqke_plan *p = sl_simqke_plan_new(&o, target, &d, &e);
+    CHECK(p != NULL);
+    if (!p)
+        return check_done("test_simqke");
+    struct sl_simqke_work *w = sl_simqke_work_new(p);
+    size_t n = sl_simqke_nsamples(p);
+    CHECK(n == 1001);
+    enum { NM = 90, NP = 40 };
+    double per[NP], mean[NP] = {0}, psa[NP];
+    for (int i = 0; i < NP; i++)
+        per[i] = 0.05 * pow(2.5 / 0.05, i / (NP - 1.0));
+    double *acc = malloc(n * sizeof *acc), *again = malloc(n * sizeof *again);
+    for (int m = 0; m < NM; m++) {
+        CHECK(sl_simqke_motion(p, w, 2026, m, acc, &e) == 0);
+        double peak = 0;
+        for (size_t k = 0; k < n; k++)
+            peak = fabs(acc[k]) > peak ? fabs(acc[k]) : peak;
+        CHECK(peak == SL_G); /* divided by its own peak */
+        CHECK(sl_response_spectrum(acc, n, o.dt_s, per, NP, 0.05, 0.0, psa, NULL, &e) == 0);
+        for (int i = 0; i < NP; i++)
+            mean[i] += psa[i] / SL_G / NM;
+    }
+    double worst = 0;
+    for (int i = 0; i < NP; i++) {
+        double r = mean[i] / sl_nehrp_sa_g(&d, per[i]);
+        worst = fabs(r - 1) > worst ? fabs(r - 1) : worst;
+        if (fabs(r - 1) > 0.10)
+            fprintf(stderr, "T = %.3f s: mean/target = %.3f\n", per[i], r);
+    }
+    printf("mean spectrum of %d motions: worst deviation from NEHRP %.1f %% (0.05-2.5 s)\n", NM,
+           100 * worst);
+    CHECK(worst <= 0.10);
+    /* reproducible: same seed and index, same bytes; another index differs */
+    CHECK(sl_simqke_motion(p, w, 2026, 5, acc, &e) == 0);
+    CHECK(sl_simqke_motion(p, w, 2026, 5, again, &e) == 0);
+    CHECK(memcmp(acc, again, n * sizeof *acc) == 0);
+    CHECK(sl_simqke_motion(p, w, 2026, 6, again, &e) == 0);
+    CHECK(memcmp(acc, again, n * sizeof *acc) != 0);
+    CHECK(sl_simqke_motion(p, w, 2027, 5, again, &e) == 0);
+    CHECK(memcmp(acc, again, n * sizeof *acc) != 0);
+    /* bad settings are refused */
+    struct sl_simqke_opts bad = o;
+    bad.dt_s = 0;
+    CHECK(sl_simqke_plan_new(&bad, target, &d, &e) == NULL);
+    bad = o;
+    bad.tl_s = 0.01;
+    CHECK(sl_simqke_plan_new(&bad, target, &d, &e) == NULL && strstr(e.msg, "ts"));
+    free(acc);
+    free(again);
+    sl_simqke_work_free(w);
+    sl_simqke_plan_free(p);
+    return check_done("test_simqke");
+}
