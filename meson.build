@@ -21,10 +21,11 @@ model_lib = static_library('sl_model',
   'src/model/spectrum.c',
   'src/model/nehrp.c',
   'src/model/simqke.c',
+  'src/model/campaign.c',
   include_directories: inc,
-  dependencies: [m_dep])
+  dependencies: [m_dep, thread_dep])
 model_dep = declare_dependency(link_with: model_lib, include_directories: inc,
-  dependencies: [m_dep])
+  dependencies: [m_dep, thread_dep])
 
 subdir('tests')
 

@@ -1,7 +1,7 @@
 test_env = environment()
 test_env.set('SHAKELAB_SHARED', meson.project_source_root() / '..' / 'shared')
 
-foreach t : ['solver', 'spectrum', 'simqke']
+foreach t : ['solver', 'spectrum', 'simqke', 'paper']
   exe = executable('test_' + t, 'test_' + t + '.c', dependencies: [model_dep])
   test(t, exe, env: test_env, suite: 'unit', timeout: 300)
 endforeach

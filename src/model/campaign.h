@@ -1,0 +1,71 @@
+/* campaign.h — Monte-Carlo sliding campaigns: every motion x mu_d x HPGA x k.
+ *
+ * Each motion is scaled so that max |xg''| = HPGA, the vertical is k times the
+ * horizontal (eq. 2.13-2.14), and the exact solver (solver.h) gives one
+ * prediction per combination. Work is shared among threads motion by motion,
+ * and every result has a fixed slot, so results are bit-identical whatever
+ * the thread count. Per-cell statistics (mean peak, mean acceleration at the
+ * peak, exceedance counts) are reduced afterwards in a fixed order.
+ * Pure numerics: no I/O. */
+#ifndef SL_CAMPAIGN_H
+#define SL_CAMPAIGN_H
+
+#include <stddef.h>
+
+struct sl_err;
+
+struct sl_motion_ref {
+    const double *acc; /* m/s² */
+    size_t n;
+    double dt_s;
+};
+
+struct sl_grid {
+    const double *hpga_g;
+    size_t nh;
+    const double *k;
+    size_t nk;
+    const double *mu_d;
+    size_t nmu;
+    double mu_s; /* static friction for every mu_d; <= 0: mu_s = mu_d */
+};
+
+struct sl_prediction {
+    double peak_disp_m;
+    double acc_at_peak_ms2;
+    double residual_disp_m;
+    double slide_time_s;
+};
+
+/* slot of (motion, mu_d, hpga, k) in the results array */
+static inline size_t sl_grid_slot(const struct sl_grid *g, size_t im, size_t iu, size_t ih,
+                                  size_t ik)
+{
+    return ((im * g->nmu + iu) * g->nh + ih) * g->nk + ik;
+}
+
+static inline size_t sl_grid_size(const struct sl_grid *g, size_t nmotions)
+{
+    return nmotions * g->nmu * g->nh * g->nk;
+}
+
+int sl_grid_check(const struct sl_grid *g, struct sl_err *err);
+
+/* Solve the whole grid with `threads` threads (>= 1); out has
+ * sl_grid_size() slots. */
+int sl_campaign_run(const struct sl_motion_ref *m, size_t nm, const struct sl_grid *g, int threads,
+                    struct sl_prediction *out, struct sl_err *err);
+
+struct sl_cell {
+    size_t n;
+    double mean_peak_disp_m;
+    double mean_acc_at_peak_ms2;
+    size_t *n_exceed; /* one count per threshold: peak > threshold */
+};
+
+/* Cells indexed (iu * nh + ih) * nk + ik; each n_exceed array (nthr long)
+ * must be provided by the caller. */
+void sl_campaign_cells(const struct sl_prediction *out, size_t nm, const struct sl_grid *g,
+                       const double *thresholds_m, size_t nthr, struct sl_cell *cells);
+
+#endif
