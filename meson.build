@@ -15,6 +15,11 @@ comedi_dep = dependency('comedilib', required: get_option('comedi'))
 
 inc = include_directories('src', 'drivers')
 
+version_h = configuration_data()
+version_h.set_quoted('SL_VERSION', meson.project_version())
+configure_file(output: 'sl_version.h', configuration: version_h)
+add_project_arguments('-include', meson.current_build_dir() / 'sl_version.h', language: 'c')
+
 # model/ — pure numerics; includes nothing outside itself
 model_lib = static_library('sl_model',
   'src/model/solver.c',
@@ -26,6 +31,25 @@ model_lib = static_library('sl_model',
   dependencies: [m_dep, thread_dep])
 model_dep = declare_dependency(link_with: model_lib, include_directories: inc,
   dependencies: [m_dep, thread_dep])
+
+subdir('schema')
+
+# formats/ — every file format (records; later channel maps and files)
+formats_lib = static_library('sl_formats', 'src/formats/record.c',
+  include_directories: inc, dependencies: [model_dep])
+formats_dep = declare_dependency(link_with: formats_lib, dependencies: [model_dep])
+
+# store/ — SQLite access and the embedded migrations
+store_lib = static_library('sl_store', 'src/store/store.c', migrations_c,
+  include_directories: inc, dependencies: [model_dep, sqlite_dep])
+store_dep = declare_dependency(link_with: store_lib, dependencies: [model_dep, sqlite_dep])
+
+shakelab = executable('shakelab',
+  'src/cli/main.c', 'src/cli/args.c', 'src/cli/cmd_motion.c', 'src/cli/cmd_slide.c',
+  'src/cli/cmd_predict.c', 'src/cli/cmd_demo.c',
+  include_directories: inc,
+  dependencies: [formats_dep, store_dep, sndfile_dep],
+  install: true)
 
 subdir('tests')
 

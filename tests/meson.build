@@ -5,3 +5,9 @@ foreach t : ['solver', 'spectrum', 'simqke', 'paper']
   exe = executable('test_' + t, 'test_' + t + '.c', dependencies: [model_dep])
   test(t, exe, env: test_env, suite: 'unit', timeout: 300)
 endforeach
+
+test('record', executable('test_record', 'test_record.c', dependencies: [formats_dep]),
+  env: test_env, suite: 'unit')
+
+test('cli', find_program('test_cli.sh'), args: [shakelab], env: test_env, suite: 'cli',
+  timeout: 300)

@@ -10,10 +10,22 @@
 #include "solver.h"
 #include "units.h"
 
+static int has_duplicate(const double *v, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = i + 1; j < n; j++)
+            if (v[i] == v[j])
+                return 1;
+    return 0;
+}
+
 int sl_grid_check(const struct sl_grid *g, struct sl_err *err)
 {
     if (g->nh == 0 || g->nk == 0 || g->nmu == 0)
         return sl_err_set(err, "empty grid");
+    if (has_duplicate(g->hpga_g, g->nh) || has_duplicate(g->k, g->nk) ||
+        has_duplicate(g->mu_d, g->nmu))
+        return sl_err_set(err, "a grid value is repeated");
     for (size_t i = 0; i < g->nh; i++)
         if (!(g->hpga_g[i] > 0.0) || !isfinite(g->hpga_g[i]))
             return sl_err_set(err, "HPGA must be > 0 (got %g)", g->hpga_g[i]);

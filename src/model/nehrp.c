@@ -5,6 +5,7 @@
 #include <math.h>
 
 #include "err.h"
+#include "units.h"
 
 /* Table 2.1: Fa at Ss <= 0.25, 0.50, 0.75, 1.00, >= 1.25. NAN = site-specific. */
 static const double fa_tab[5][5] = {
@@ -75,4 +76,9 @@ double sl_nehrp_sa_g(const struct sl_nehrp *d, double T)
     if (T <= d->ts)
         return d->sds;
     return d->sd1 / T; /* eq. 2.20 */
+}
+
+double sl_nehrp_target_ms2(double period_s, const void *ctx)
+{
+    return sl_nehrp_sa_g(ctx, period_s) * SL_G;
 }

@@ -24,4 +24,8 @@ int sl_nehrp_init(struct sl_nehrp *d, char site, double ss, double s1, struct sl
 /* Design spectral acceleration at period T (s), in g. */
 double sl_nehrp_sa_g(const struct sl_nehrp *d, double period_s);
 
+/* The same in m/s², in the form SIMQKE's target callback takes (ctx: a
+ * struct sl_nehrp). */
+double sl_nehrp_target_ms2(double period_s, const void *ctx);
+
 #endif

@@ -2,6 +2,8 @@
 #include "simqke.h"
 
 #include <math.h>
+#include <pthread.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -437,5 +439,68 @@ int sl_simqke_motion(const struct sl_simqke_plan *p, struct sl_simqke_work *w, u
         return sl_err_set(err, "motion %llu has no amplitude", (unsigned long long)index);
     for (size_t k = 0; k < n; k++)
         out[k] = w->acc[k] / peak * SL_G; /* each motion divided by its own peak: 1 g */
+    return 0;
+}
+
+struct gen_job {
+    const struct sl_simqke_plan *p;
+    uint64_t seed, first;
+    size_t count;
+    double *out;
+    atomic_size_t next;
+    atomic_int failed;
+    struct sl_err err;
+};
+
+static void *gen_worker(void *arg)
+{
+    struct gen_job *j = arg;
+    struct sl_simqke_work *w = sl_simqke_work_new(j->p);
+    struct sl_err e;
+    if (!w) {
+        sl_err_set(&e, "out of memory");
+        if (atomic_exchange(&j->failed, 1) == 0)
+            j->err = e;
+        return NULL;
+    }
+    for (;;) {
+        size_t i = atomic_fetch_add(&j->next, 1);
+        if (i >= j->count || atomic_load(&j->failed))
+            break;
+        if (sl_simqke_motion(j->p, w, j->seed, j->first + i, j->out + i * j->p->n, &e) < 0) {
+            if (atomic_exchange(&j->failed, 1) == 0)
+                j->err = e;
+            break;
+        }
+    }
+    sl_simqke_work_free(w);
+    return NULL;
+}
+
+int sl_simqke_generate(const struct sl_simqke_plan *p, uint64_t seed, uint64_t first, size_t count,
+                       int threads, double *out, struct sl_err *err)
+{
+    struct gen_job j = {.p = p, .seed = seed, .first = first, .count = count, .out = out};
+    atomic_init(&j.next, 0);
+    atomic_init(&j.failed, 0);
+    if (threads < 1)
+        threads = 1;
+    if ((size_t)threads > count)
+        threads = count ? (int)count : 1;
+    pthread_t tid[64];
+    int started = 0;
+    for (int t = 1; t < threads && t < 64; t++) {
+        if (pthread_create(&tid[started], NULL, gen_worker, &j) != 0)
+            break;
+        started++;
+    }
+    gen_worker(&j);
+    for (int t = 0; t < started; t++)
+        pthread_join(tid[t], NULL);
+    if (atomic_load(&j.failed)) {
+        if (err)
+            *err = j.err;
+        return -1;
+    }
     return 0;
 }

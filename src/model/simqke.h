@@ -73,6 +73,12 @@ void sl_simqke_work_free(struct sl_simqke_work *w);
 int sl_simqke_motion(const struct sl_simqke_plan *p, struct sl_simqke_work *w, uint64_t seed,
                      uint64_t index, double *acc, struct sl_err *err);
 
+/* Motions first .. first+count-1 of the set with `seed` on `threads`
+ * threads: out holds count x nsamples values (m/s²). Identical whatever the
+ * thread count. */
+int sl_simqke_generate(const struct sl_simqke_plan *p, uint64_t seed, uint64_t first, size_t count,
+                       int threads, double *out, struct sl_err *err);
+
 /* SIMQKE's baseline correction: subtracts the quadratic c1 + c2 t + c3 t^2
  * from the acceleration whose velocity best fits (least squares over the
  * record) the velocity, so the corrected velocity has no trend in t, t^2, t^3. */

@@ -1,0 +1,9 @@
+# The numbered migrations, in order; embed.py checks the numbering and turns
+# them into C strings that the binary applies under PRAGMA user_version.
+migrations = files('001_init.sql')
+
+python = find_program('python3')
+migrations_c = custom_target('migrations',
+  input: ['embed.py'] + migrations,
+  output: 'migrations.c',
+  command: [python, '@INPUT0@', '@OUTPUT@', migrations])

@@ -1,0 +1,189 @@
+/* args.c — shared command-line helpers (see cli.h). */
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "model/err.h"
+#include "store/store.h"
+
+int cli_fail(const char *cmd, const struct sl_err *e)
+{
+    fprintf(stderr, "shakelab: %s: %s\n", cmd, e->msg);
+    return CLI_FAIL;
+}
+
+int cli_usage(const char *cmd, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    fprintf(stderr, "shakelab: %s: ", cmd);
+    vfprintf(stderr, fmt, ap);
+    fprintf(stderr, " (see 'shakelab %s --help')\n", cmd);
+    va_end(ap);
+    return CLI_USAGE;
+}
+
+int cli_error(const char *cmd, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    fprintf(stderr, "shakelab: %s: ", cmd);
+    vfprintf(stderr, fmt, ap);
+    fputc('\n', stderr);
+    va_end(ap);
+    return CLI_FAIL;
+}
+
+int cli_double(const char *s, const char *what, double *out, struct sl_err *e)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (!*s || *end || errno == ERANGE || !isfinite(v))
+        return sl_err_set(e, "%s: '%s' is not a number", what, s);
+    *out = v;
+    return 0;
+}
+
+int cli_int(const char *s, const char *what, long lo, long hi, long *out, struct sl_err *e)
+{
+    char *end;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    if (!*s || *end || errno == ERANGE)
+        return sl_err_set(e, "%s: '%s' is not a whole number", what, s);
+    if (v < lo || v > hi)
+        return sl_err_set(e, "%s: %ld is outside [%ld, %ld]", what, v, lo, hi);
+    *out = v;
+    return 0;
+}
+
+int cli_fraction(const char *s, const char *what, double *out, struct sl_err *e)
+{
+    const char *slash = strchr(s, '/');
+    if (!slash)
+        return cli_double(s, what, out, e);
+    char num[64];
+    size_t len = (size_t)(slash - s);
+    if (len == 0 || len >= sizeof num)
+        return sl_err_set(e, "%s: '%s' is not a number or fraction", what, s);
+    memcpy(num, s, len);
+    num[len] = 0;
+    double p, q;
+    if (cli_double(num, what, &p, e) < 0 || cli_double(slash + 1, what, &q, e) < 0 || q == 0)
+        return sl_err_set(e, "%s: '%s' is not a number or fraction", what, s);
+    *out = p / q;
+    return 0;
+}
+
+int cli_list(const char *s, const char *what, double **out, size_t *n, struct sl_err *e)
+{
+    *out = NULL;
+    *n = 0;
+    char *copy = strdup(s);
+    if (!copy)
+        return sl_err_set(e, "out of memory");
+    int rc = -1;
+    if (strchr(copy, ':')) {
+        char *a = copy, *b = strchr(a, ':'), *c;
+        *b++ = 0;
+        if (!(c = strchr(b, ':'))) {
+            sl_err_set(e, "%s: a range is lo:hi:step (got '%s')", what, s);
+            goto out;
+        }
+        *c++ = 0;
+        double lo, hi, step;
+        if (cli_double(a, what, &lo, e) < 0 || cli_double(b, what, &hi, e) < 0 ||
+            cli_double(c, what, &step, e) < 0)
+            goto out;
+        if (!(step > 0) || hi < lo || (hi - lo) / step > 1e6) {
+            sl_err_set(e, "%s: range '%s' needs lo <= hi and a step > 0", what, s);
+            goto out;
+        }
+        size_t cnt = (size_t)floor((hi - lo) / step + 1e-9) + 1;
+        double *v = malloc(cnt * sizeof *v);
+        if (!v) {
+            sl_err_set(e, "out of memory");
+            goto out;
+        }
+        /* round to the step's decimals so 0.3 + 4 * 0.1 is 0.7 exactly */
+        for (size_t i = 0; i < cnt; i++)
+            v[i] = round((lo + step * (double)i) * 1e9) / 1e9;
+        *out = v;
+        *n = cnt;
+        rc = 0;
+        goto out;
+    }
+    size_t cap = 8;
+    double *v = malloc(cap * sizeof *v);
+    if (!v) {
+        sl_err_set(e, "out of memory");
+        goto out;
+    }
+    char *save = NULL;
+    for (char *tok = strtok_r(copy, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+        if (*n == cap) {
+            double *nv = realloc(v, 2 * cap * sizeof *nv);
+            if (!nv) {
+                free(v);
+                sl_err_set(e, "out of memory");
+                goto out;
+            }
+            v = nv;
+            cap *= 2;
+        }
+        if (cli_fraction(tok, what, &v[*n], e) < 0) {
+            free(v);
+            *n = 0;
+            goto out;
+        }
+        (*n)++;
+    }
+    if (*n == 0) {
+        free(v);
+        sl_err_set(e, "%s: empty list", what);
+        goto out;
+    }
+    *out = v;
+    rc = 0;
+out:
+    free(copy);
+    return rc;
+}
+
+struct sl_store *cli_open_store(const struct cli *c, const char *cmd)
+{
+    struct sl_err e;
+    struct sl_store *st = sl_store_open(c->db_path, &e);
+    if (!st)
+        cli_fail(cmd, &e);
+    return st;
+}
+
+int cli_threads_default(void)
+{
+    long n = sysconf(_SC_NPROCESSORS_ONLN);
+    return n > 0 ? (int)(n > 64 ? 64 : n) : 1;
+}
+
+int cli_is_tty(FILE *f)
+{
+    return isatty(fileno(f));
+}
+
+const char *cli_k_label(double k, char *buf, size_t len)
+{
+    static const struct {
+        double v;
+        const char *s;
+    } frac[] = {{0.0, "0"}, {0.25, "1/4"}, {1.0 / 3.0, "1/3"}, {0.5, "1/2"}};
+    for (size_t i = 0; i < sizeof frac / sizeof frac[0]; i++)
+        if (fabs(k - frac[i].v) < 1e-9)
+            return frac[i].s;
+    snprintf(buf, len, "%.6f", k);
+    return buf;
+}

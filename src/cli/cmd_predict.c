@@ -1,0 +1,311 @@
+/* cmd_predict.c — `shakelab predict`: a Monte-Carlo campaign into the store,
+ * its per-cell tables read back from the store's cell_prediction view. */
+#include <getopt.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "model/campaign.h"
+#include "model/err.h"
+#include "store/store.h"
+
+static const char help[] =
+    "usage: shakelab predict --motions SET --mu-d M[,M...] [--mu-s M]\n"
+    "                        [--hpga 0.3:1.0:0.1] [--k 0,1/4,1/3,1/2]\n"
+    "                        [--thresholds 0.1,0.2,0.5,0.75,1,2,2.5,3] [--name C]\n"
+    "                        [--threads N] [--csv]\n"
+    "\n"
+    "Solves every motion of SET at every HPGA (g; each motion scaled so its peak\n"
+    "is HPGA), every k (vertical = k x horizontal) and every mu_d, stores every\n"
+    "solution and the campaign's parameters in one transaction, and prints per\n"
+    "cell the mean peak displacement, the mean acceleration at the peak and the\n"
+    "probability that the peak exceeds each threshold (in). mu_s defaults to\n"
+    "mu_d. --csv: hpga_g,k,mu_d,n,mean_peak_disp_in,mean_acc_at_peak_g,\n"
+    "threshold_in,p_exceed.\n";
+
+int predict_run(struct sl_store *st, const struct predict_req *r, long long *campaign_id,
+                struct sl_err *e)
+{
+    int64_t set_id, seed;
+    int f = sl_store_set_find(st, r->set_name, &set_id, &seed, e);
+    if (f < 0)
+        return -1;
+    if (f > 0)
+        return sl_err_set(e, "%s: no motion set named '%s'", sl_store_path(st), r->set_name);
+    struct sl_motion_list ml;
+    if (sl_store_motions_load(st, set_id, &ml, e) < 0)
+        return -1;
+    int rc = -1;
+    struct sl_motion_ref *refs = calloc(ml.count ? ml.count : 1, sizeof *refs);
+    int64_t *ids = calloc(ml.count ? ml.count : 1, sizeof *ids);
+    struct sl_prediction *pred = NULL;
+    struct sl_grid g = {r->hpga_g, r->nh, r->k, r->nk, r->mu_d, r->nmu, r->mu_s};
+    if (!refs || !ids) {
+        sl_err_set(e, "out of memory");
+        goto out;
+    }
+    if (ml.count == 0) {
+        sl_err_set(e, "motion set '%s' has no motions", r->set_name);
+        goto out;
+    }
+    for (size_t i = 0; i < ml.count; i++) {
+        refs[i] = (struct sl_motion_ref){ml.m[i].acc_ms2, ml.m[i].n, ml.m[i].dt_s};
+        ids[i] = ml.m[i].motion_id;
+    }
+    if (!(pred = malloc(sl_grid_size(&g, ml.count) * sizeof *pred))) {
+        sl_err_set(e, "out of memory");
+        goto out;
+    }
+    if (sl_campaign_run(refs, ml.count, &g, r->threads, pred, e) < 0)
+        goto out;
+    struct sl_campaign_meta meta = {
+        .name = r->campaign_name,
+        .set_id = set_id,
+        .seed = seed,
+        .mu_s = r->mu_s,
+        .mu_d_source = "value",
+        .version = SL_VERSION,
+    };
+    int64_t id;
+    if (sl_store_campaign_save(st, &meta, &g, ids, ml.count, pred, r->thresholds_in, r->nthr, &id,
+                               e) < 0)
+        goto out;
+    *campaign_id = id;
+    rc = 0;
+out:
+    free(pred);
+    free(refs);
+    free(ids);
+    sl_motion_list_free(&ml);
+    return rc;
+}
+
+/* The tables of one campaign, from the cell_prediction view. */
+int predict_print(struct sl_store *st, long long campaign_id, int csv, FILE *out, struct sl_err *e)
+{
+    sqlite3 *db = sl_store_db(st);
+    sqlite3_stmt *s;
+    const char *sql = "SELECT mu_d, hpga_g, k, threshold_in, n, mean_peak_disp_in, "
+                      "mean_acc_at_peak_g, p_exceed FROM cell_prediction WHERE campaign_id = ? "
+                      "ORDER BY mu_d, hpga_g, k, threshold_in";
+    if (sqlite3_prepare_v2(db, sql, -1, &s, NULL) != SQLITE_OK)
+        return sl_err_set(e, "%s: %s", sl_store_path(st), sqlite3_errmsg(db));
+    sqlite3_bind_int64(s, 1, campaign_id);
+    /* gather the grid (small) to lay the tables out */
+    size_t cap = 1024, n = 0;
+    struct row {
+        double mu, h, k, t, mean, acc, p;
+        int n;
+    } *rows = malloc(cap * sizeof *rows);
+    int rc;
+    while (rows && (rc = sqlite3_step(s)) == SQLITE_ROW) {
+        if (n == cap) {
+            struct row *nr = realloc(rows, 2 * cap * sizeof *nr);
+            if (!nr)
+                break;
+            rows = nr;
+            cap *= 2;
+        }
+        rows[n++] = (struct row){sqlite3_column_double(s, 0), sqlite3_column_double(s, 1),
+                                 sqlite3_column_double(s, 2), sqlite3_column_double(s, 3),
+                                 sqlite3_column_double(s, 5), sqlite3_column_double(s, 6),
+                                 sqlite3_column_double(s, 7), sqlite3_column_int(s, 4)};
+    }
+    sqlite3_finalize(s);
+    if (!rows)
+        return sl_err_set(e, "out of memory");
+    if (csv) {
+        fprintf(out, "hpga_g,k,mu_d,n,mean_peak_disp_in,mean_acc_at_peak_g,threshold_in,"
+                     "p_exceed\n");
+        for (size_t i = 0; i < n; i++)
+            fprintf(out, "%g,%.6f,%g,%d,%.6f,%.6f,%g,%.6f\n", rows[i].h, rows[i].k, rows[i].mu,
+                    rows[i].n, rows[i].mean, rows[i].acc, rows[i].t, rows[i].p);
+        free(rows);
+        return 0;
+    }
+    /* distinct values, in order */
+    double mus[64], hs[256], ks[64], ts[64];
+    size_t nmu = 0, nh = 0, nk = 0, nt = 0;
+#define ADD(arr, cnt, v)                                                                           \
+    do {                                                                                           \
+        size_t j_ = 0;                                                                             \
+        while (j_ < cnt && arr[j_] != (v))                                                         \
+            j_++;                                                                                  \
+        if (j_ == cnt && cnt < sizeof arr / sizeof arr[0])                                         \
+            arr[cnt++] = (v);                                                                      \
+    } while (0)
+    for (size_t i = 0; i < n; i++) {
+        ADD(mus, nmu, rows[i].mu);
+        ADD(hs, nh, rows[i].h);
+        ADD(ks, nk, rows[i].k);
+        ADD(ts, nt, rows[i].t);
+    }
+#undef ADD
+    char kb[32];
+    for (size_t u = 0; u < nmu; u++) {
+        for (int q = 0; q < 2; q++) {
+            fprintf(out, "\nmu_d = %g: %s\n%-6s", mus[u],
+                    q ? "mean acceleration at the peak, g"
+                      : "mean peak displacement, in (rows k, columns HPGA g)",
+                    "k");
+            for (size_t h = 0; h < nh; h++)
+                fprintf(out, " %9g", hs[h]);
+            fputc('\n', out);
+            for (size_t k = 0; k < nk; k++) {
+                fprintf(out, "%-6s", cli_k_label(ks[k], kb, sizeof kb));
+                for (size_t h = 0; h < nh; h++)
+                    for (size_t i = 0; i < n; i++)
+                        if (rows[i].mu == mus[u] && rows[i].h == hs[h] && rows[i].k == ks[k] &&
+                            rows[i].t == ts[0]) {
+                            fprintf(out, " %9.6f", q ? rows[i].acc : rows[i].mean);
+                            break;
+                        }
+                fputc('\n', out);
+            }
+        }
+        for (size_t k = 0; k < nk; k++) {
+            fprintf(out, "\nmu_d = %g, k = %s: P(peak > threshold)\n%-6s", mus[u],
+                    cli_k_label(ks[k], kb, sizeof kb), "HPGA");
+            for (size_t t = 0; t < nt; t++)
+                fprintf(out, " %6g in", ts[t]);
+            fputc('\n', out);
+            for (size_t h = 0; h < nh; h++) {
+                fprintf(out, "%-6g", hs[h]);
+                for (size_t t = 0; t < nt; t++)
+                    for (size_t i = 0; i < n; i++)
+                        if (rows[i].mu == mus[u] && rows[i].h == hs[h] && rows[i].k == ks[k] &&
+                            rows[i].t == ts[t]) {
+                            fprintf(out, " %9.6f", rows[i].p);
+                            break;
+                        }
+                fputc('\n', out);
+            }
+        }
+    }
+    free(rows);
+    return 0;
+}
+
+int cmd_predict(const struct cli *c, int argc, char **argv)
+{
+    static const struct option opts[] = {
+        {"motions", 1, 0, 'm'}, {"mu-d", 1, 0, 'd'},    {"mu-s", 1, 0, 's'},
+        {"hpga", 1, 0, 'H'},    {"k", 1, 0, 'k'},       {"thresholds", 1, 0, 't'},
+        {"name", 1, 0, 'n'},    {"threads", 1, 0, 'j'}, {"csv", 0, 0, 'c'},
+        {"help", 0, 0, 'h'},    {0, 0, 0, 0},
+    };
+    double *hpga = NULL, *k = NULL, *mu = NULL, *thr = NULL, mu_s = 0;
+    size_t nh = 0, nk = 0, nmu = 0, nthr = 0;
+    const char *set = NULL, *name = NULL;
+    long threads = cli_threads_default();
+    int csv = 0, o, rc = CLI_USAGE;
+    struct sl_err e;
+    while ((o = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        int bad = 0;
+        switch (o) {
+        case 'm':
+            set = optarg;
+            break;
+        case 'd':
+            if (!strcmp(optarg, "friction")) {
+                cli_error("predict", "--mu-d friction needs the friction tests of "
+                                     "'shakelab friction', which this build does not have yet; "
+                                     "give mu_d as a number");
+                rc = CLI_FAIL;
+                goto out;
+            }
+            free(mu);
+            bad = cli_list(optarg, "--mu-d", &mu, &nmu, &e);
+            break;
+        case 's':
+            bad = cli_double(optarg, "--mu-s", &mu_s, &e);
+            break;
+        case 'H':
+            free(hpga);
+            bad = cli_list(optarg, "--hpga", &hpga, &nh, &e);
+            break;
+        case 'k':
+            free(k);
+            bad = cli_list(optarg, "--k", &k, &nk, &e);
+            break;
+        case 't':
+            free(thr);
+            bad = cli_list(optarg, "--thresholds", &thr, &nthr, &e);
+            break;
+        case 'n':
+            name = optarg;
+            break;
+        case 'j':
+            bad = cli_int(optarg, "--threads", 1, 64, &threads, &e);
+            break;
+        case 'c':
+            csv = 1;
+            break;
+        case 'h':
+            fputs(help, stdout);
+            rc = CLI_OK;
+            goto out;
+        default:
+            cli_usage("predict", "bad option");
+            goto out;
+        }
+        if (bad) {
+            cli_usage("predict", "%s", e.msg);
+            goto out;
+        }
+    }
+    if (optind != argc) {
+        cli_usage("predict", "unexpected argument '%s'", argv[optind]);
+        goto out;
+    }
+    if (!set) {
+        cli_usage("predict", "--motions SET is required");
+        goto out;
+    }
+    if (!mu) {
+        cli_usage("predict", "--mu-d is required");
+        goto out;
+    }
+    if (!hpga && cli_list("0.3:1.0:0.1", "--hpga", &hpga, &nh, &e) < 0)
+        goto out;
+    if (!k && cli_list("0,1/4,1/3,1/2", "--k", &k, &nk, &e) < 0)
+        goto out;
+    if (!thr && cli_list("0.1,0.2,0.5,0.75,1,2,2.5,3", "--thresholds", &thr, &nthr, &e) < 0)
+        goto out;
+    if (mu_s != 0 && !(mu_s > 0)) {
+        cli_usage("predict", "--mu-s must be > 0 (got %g)", mu_s);
+        goto out;
+    }
+    for (size_t i = 0; i < nthr; i++)
+        if (!(thr[i] > 0)) {
+            cli_usage("predict", "thresholds must be > 0 (got %g)", thr[i]);
+            goto out;
+        }
+    struct sl_grid g = {hpga, nh, k, nk, mu, nmu, mu_s};
+    if (sl_grid_check(&g, &e) < 0) {
+        cli_usage("predict", "%s", e.msg);
+        goto out;
+    }
+    rc = CLI_FAIL;
+    struct sl_store *st = cli_open_store(c, "predict");
+    if (!st)
+        goto out;
+    struct predict_req req = {set,  name, hpga, nh,           k,  nk, mu, nmu,
+                              mu_s, thr,  nthr, (int)threads, csv};
+    long long id;
+    if (predict_run(st, &req, &id, &e) < 0 || predict_print(st, id, csv, stdout, &e) < 0) {
+        cli_fail("predict", &e);
+    } else {
+        if (!csv)
+            printf("\ncampaign %lld stored in %s\n", id, sl_store_path(st));
+        rc = CLI_OK;
+    }
+    sl_store_close(st);
+out:
+    free(hpga);
+    free(k);
+    free(mu);
+    free(thr);
+    return rc;
+}

@@ -1,0 +1,487 @@
+/* store.c — SQLite access and migrations (see store.h). */
+#include "store.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "model/err.h"
+#include "store/migrations.h"
+
+struct sl_store {
+    sqlite3 *db;
+    char *path;
+};
+
+static int db_err(struct sl_store *st, struct sl_err *err, const char *what)
+{
+    return sl_err_set(err, "%s: %s: %s", st->path, what, sqlite3_errmsg(st->db));
+}
+
+int sl_store_schema_version(void)
+{
+    return sl_migrations_count;
+}
+
+sqlite3 *sl_store_db(struct sl_store *st)
+{
+    return st->db;
+}
+
+const char *sl_store_path(const struct sl_store *st)
+{
+    return st->path;
+}
+
+int sl_store_exec(struct sl_store *st, const char *sql, struct sl_err *err)
+{
+    char *msg = NULL;
+    if (sqlite3_exec(st->db, sql, NULL, NULL, &msg) != SQLITE_OK) {
+        sl_err_set(err, "%s: %s", st->path, msg ? msg : sqlite3_errmsg(st->db));
+        sqlite3_free(msg);
+        return -1;
+    }
+    return 0;
+}
+
+int sl_store_begin(struct sl_store *st, struct sl_err *err)
+{
+    return sl_store_exec(st, "BEGIN IMMEDIATE", err);
+}
+
+int sl_store_commit(struct sl_store *st, struct sl_err *err)
+{
+    return sl_store_exec(st, "COMMIT", err);
+}
+
+void sl_store_rollback(struct sl_store *st)
+{
+    if (!sqlite3_get_autocommit(st->db))
+        sqlite3_exec(st->db, "ROLLBACK", NULL, NULL, NULL);
+}
+
+static int user_version(struct sl_store *st, int *v, struct sl_err *err)
+{
+    sqlite3_stmt *s;
+    if (sqlite3_prepare_v2(st->db, "PRAGMA user_version", -1, &s, NULL) != SQLITE_OK)
+        return db_err(st, err, "cannot read the schema version");
+    int rc = sqlite3_step(s);
+    if (rc != SQLITE_ROW) {
+        sqlite3_finalize(s);
+        return db_err(st, err, "cannot read the schema version");
+    }
+    *v = sqlite3_column_int(s, 0);
+    sqlite3_finalize(s);
+    return 0;
+}
+
+static int migrate(struct sl_store *st, int from, struct sl_err *err)
+{
+    for (int v = from; v < sl_migrations_count; v++) {
+        char bump[64];
+        snprintf(bump, sizeof bump, "PRAGMA user_version = %d", v + 1);
+        if (sl_store_begin(st, err) < 0)
+            return -1;
+        if (sl_store_exec(st, sl_migrations[v], err) < 0 || sl_store_exec(st, bump, err) < 0) {
+            sl_store_rollback(st);
+            return sl_err_set(err, "%s: migration %03d failed: %s", st->path, v + 1,
+                              err ? err->msg : "");
+        }
+        if (sl_store_commit(st, err) < 0)
+            return -1;
+    }
+    return 0;
+}
+
+struct sl_store *sl_store_open(const char *path, struct sl_err *err)
+{
+    struct sl_store *st = calloc(1, sizeof *st);
+    if (!st || !(st->path = strdup(path))) {
+        free(st);
+        sl_err_set(err, "out of memory");
+        return NULL;
+    }
+    if (sqlite3_open_v2(path, &st->db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, NULL) !=
+        SQLITE_OK) {
+        sl_err_set(err, "%s: cannot open the store: %s", path,
+                   st->db ? sqlite3_errmsg(st->db) : "out of memory");
+        sl_store_close(st);
+        return NULL;
+    }
+    sqlite3_busy_timeout(st->db, 5000);
+    int v = 0;
+    if (user_version(st, &v, err) < 0) {
+        sl_store_close(st);
+        return NULL;
+    }
+    if (v > sl_migrations_count) {
+        /* nothing has been written yet: the file is left as it was */
+        sl_err_set(err,
+                   "%s was written by a newer shakelab (schema %d; this one knows up to %d); "
+                   "left untouched",
+                   path, v, sl_migrations_count);
+        sl_store_close(st);
+        return NULL;
+    }
+    if (sl_store_exec(st, "PRAGMA foreign_keys = ON", err) < 0 ||
+        sl_store_exec(st, "PRAGMA journal_mode = WAL", err) < 0 ||
+        sl_store_exec(st, "PRAGMA synchronous = NORMAL", err) < 0 || migrate(st, v, err) < 0) {
+        sl_store_close(st);
+        return NULL;
+    }
+    return st;
+}
+
+void sl_store_close(struct sl_store *st)
+{
+    if (!st)
+        return;
+    sqlite3_close(st->db);
+    free(st->path);
+    free(st);
+}
+
+static int prepare(struct sl_store *st, const char *sql, sqlite3_stmt **s, struct sl_err *err)
+{
+    if (sqlite3_prepare_v2(st->db, sql, -1, s, NULL) != SQLITE_OK)
+        return db_err(st, err, "cannot prepare a statement");
+    return 0;
+}
+
+static int step_done(struct sl_store *st, sqlite3_stmt *s, struct sl_err *err, const char *what)
+{
+    int rc = sqlite3_step(s);
+    if (rc != SQLITE_DONE) {
+        db_err(st, err, what);
+        sqlite3_reset(s);
+        return -1;
+    }
+    sqlite3_reset(s);
+    return 0;
+}
+
+int sl_store_set_add(struct sl_store *st, const char *name, const char *kind, int64_t seed,
+                     const char *params_json, int64_t *set_id, struct sl_err *err)
+{
+    sqlite3_stmt *s;
+    if (prepare(st,
+                "INSERT INTO motion_set (name, kind, seed, params, software_version) "
+                "VALUES (?, ?, ?, ?, ?)",
+                &s, err) < 0)
+        return -1;
+    sqlite3_bind_text(s, 1, name, -1, SQLITE_STATIC);
+    sqlite3_bind_text(s, 2, kind, -1, SQLITE_STATIC);
+    if (seed >= 0)
+        sqlite3_bind_int64(s, 3, seed);
+    else
+        sqlite3_bind_null(s, 3);
+    sqlite3_bind_text(s, 4, params_json, -1, SQLITE_STATIC);
+    sqlite3_bind_text(s, 5, SL_VERSION, -1, SQLITE_STATIC);
+    int rc = sqlite3_step(s);
+    sqlite3_finalize(s);
+    if (rc == SQLITE_CONSTRAINT)
+        return sl_err_set(err, "%s: a motion set named '%s' already exists", st->path, name);
+    if (rc != SQLITE_DONE)
+        return db_err(st, err, "cannot add the motion set");
+    *set_id = sqlite3_last_insert_rowid(st->db);
+    return 0;
+}
+
+int sl_store_set_find(struct sl_store *st, const char *name, int64_t *set_id, int64_t *seed,
+                      struct sl_err *err)
+{
+    sqlite3_stmt *s;
+    if (prepare(st, "SELECT set_id, seed FROM motion_set WHERE name = ?", &s, err) < 0)
+        return -1;
+    sqlite3_bind_text(s, 1, name, -1, SQLITE_STATIC);
+    int rc = sqlite3_step(s), found = 1;
+    if (rc == SQLITE_ROW) {
+        *set_id = sqlite3_column_int64(s, 0);
+        if (seed)
+            *seed = sqlite3_column_type(s, 1) == SQLITE_NULL ? -1 : sqlite3_column_int64(s, 1);
+        found = 0;
+    } else if (rc != SQLITE_DONE) {
+        found = -1;
+        db_err(st, err, "cannot look up the motion set");
+    }
+    sqlite3_finalize(s);
+    return found;
+}
+
+/* Sample blobs are float64 little-endian on every machine. */
+static void to_le(const double *src, unsigned char *dst, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        uint64_t u;
+        memcpy(&u, &src[i], 8);
+        for (int b = 0; b < 8; b++)
+            dst[8 * i + b] = (unsigned char)(u >> (8 * b));
+    }
+}
+
+static void from_le(const unsigned char *src, double *dst, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        uint64_t u = 0;
+        for (int b = 0; b < 8; b++)
+            u |= (uint64_t)src[8 * i + b] << (8 * b);
+        memcpy(&dst[i], &u, 8);
+    }
+}
+
+int sl_store_motion_add(struct sl_store *st, int64_t set_id, int idx, const char *name,
+                        const char *source, double dt_s, const double *acc, size_t n,
+                        struct sl_err *err)
+{
+    double peak = 0.0;
+    for (size_t i = 0; i < n; i++)
+        peak = fabs(acc[i]) > peak ? fabs(acc[i]) : peak;
+    unsigned char *blob = malloc(8 * n);
+    if (!blob)
+        return sl_err_set(err, "out of memory");
+    to_le(acc, blob, n);
+    sqlite3_stmt *s;
+    if (prepare(st,
+                "INSERT INTO motion (set_id, idx, name, source, dt_s, n_samples, peak_acc_ms2, "
+                "acc_ms2) VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
+                &s, err) < 0) {
+        free(blob);
+        return -1;
+    }
+    sqlite3_bind_int64(s, 1, set_id);
+    sqlite3_bind_int(s, 2, idx);
+    sqlite3_bind_text(s, 3, name, -1, SQLITE_STATIC);
+    sqlite3_bind_text(s, 4, source, -1, SQLITE_STATIC);
+    sqlite3_bind_double(s, 5, dt_s);
+    sqlite3_bind_int64(s, 6, (sqlite3_int64)n);
+    sqlite3_bind_double(s, 7, peak);
+    sqlite3_bind_blob64(s, 8, blob, 8 * n, free);
+    int rc = step_done(st, s, err, "cannot add a motion");
+    sqlite3_finalize(s);
+    return rc;
+}
+
+int sl_store_motions_load(struct sl_store *st, int64_t set_id, struct sl_motion_list *out,
+                          struct sl_err *err)
+{
+    memset(out, 0, sizeof *out);
+    sqlite3_stmt *s;
+    if (prepare(st,
+                "SELECT motion_id, idx, name, source, dt_s, n_samples, acc_ms2 FROM motion "
+                "WHERE set_id = ? ORDER BY idx",
+                &s, err) < 0)
+        return -1;
+    sqlite3_bind_int64(s, 1, set_id);
+    size_t cap = 0;
+    int rc;
+    while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
+        if (out->count == cap) {
+            cap = cap ? 2 * cap : 64;
+            struct sl_motion *m = realloc(out->m, cap * sizeof *m);
+            if (!m)
+                goto oom;
+            out->m = m;
+        }
+        struct sl_motion *m = &out->m[out->count];
+        memset(m, 0, sizeof *m);
+        out->count++;
+        m->motion_id = sqlite3_column_int64(s, 0);
+        m->idx = sqlite3_column_int(s, 1);
+        m->name = strdup((const char *)sqlite3_column_text(s, 2));
+        m->source = strdup((const char *)sqlite3_column_text(s, 3));
+        m->dt_s = sqlite3_column_double(s, 4);
+        m->n = (size_t)sqlite3_column_int64(s, 5);
+        m->acc_ms2 = malloc(m->n * sizeof(double));
+        if (!m->name || !m->source || !m->acc_ms2)
+            goto oom;
+        if ((size_t)sqlite3_column_bytes(s, 6) != 8 * m->n) {
+            sqlite3_finalize(s);
+            sl_motion_list_free(out);
+            return sl_err_set(err, "%s: motion %lld is damaged (sample count)", st->path,
+                              (long long)m->motion_id);
+        }
+        from_le(sqlite3_column_blob(s, 6), m->acc_ms2, m->n);
+    }
+    sqlite3_finalize(s);
+    if (rc != SQLITE_DONE) {
+        sl_motion_list_free(out);
+        return db_err(st, err, "cannot read motions");
+    }
+    return 0;
+oom:
+    sqlite3_finalize(s);
+    sl_motion_list_free(out);
+    return sl_err_set(err, "out of memory");
+}
+
+void sl_motion_list_free(struct sl_motion_list *l)
+{
+    for (size_t i = 0; i < l->count; i++) {
+        free(l->m[i].name);
+        free(l->m[i].source);
+        free(l->m[i].acc_ms2);
+    }
+    free(l->m);
+    l->m = NULL;
+    l->count = 0;
+}
+
+/* "[a,b,c]" with values printed to round-trip */
+static char *json_array(const double *v, size_t n)
+{
+    size_t cap = 4 + 26 * n, len = 0;
+    char *s = malloc(cap);
+    if (!s)
+        return NULL;
+    s[len++] = '[';
+    for (size_t i = 0; i < n; i++)
+        len += (size_t)snprintf(s + len, cap - len, "%s%.17g", i ? "," : "", v[i]);
+    snprintf(s + len, cap - len, "]");
+    return s;
+}
+
+static int campaign_row(struct sl_store *st, const struct sl_campaign_meta *meta,
+                        const struct sl_grid *g, int64_t *id, struct sl_err *err)
+{
+    char *hj = json_array(g->hpga_g, g->nh), *kj = json_array(g->k, g->nk);
+    char *mj = json_array(g->mu_d, g->nmu);
+    sqlite3_stmt *s = NULL;
+    int rc = -1;
+    if (!hj || !kj || !mj) {
+        sl_err_set(err, "out of memory");
+        goto out;
+    }
+    if (prepare(st,
+                "INSERT INTO campaign (name, set_id, seed, mu_s, mu_d_source, "
+                "friction_surface_id, friction_estimate, hpga_grid_g, k_grid, mu_d_grid, "
+                "software_version) VALUES (coalesce(?, 'campaign-' || (SELECT coalesce(max("
+                "campaign_id), 0) + 1 FROM campaign)), ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                &s, err) < 0)
+        goto out;
+    if (meta->name)
+        sqlite3_bind_text(s, 1, meta->name, -1, SQLITE_STATIC);
+    sqlite3_bind_int64(s, 2, meta->set_id);
+    if (meta->seed >= 0)
+        sqlite3_bind_int64(s, 3, meta->seed);
+    if (meta->mu_s > 0)
+        sqlite3_bind_double(s, 4, meta->mu_s);
+    sqlite3_bind_text(s, 5, meta->mu_d_source, -1, SQLITE_STATIC);
+    if (meta->friction_surface_id > 0)
+        sqlite3_bind_int64(s, 6, meta->friction_surface_id);
+    if (meta->friction_estimate)
+        sqlite3_bind_text(s, 7, meta->friction_estimate, -1, SQLITE_STATIC);
+    sqlite3_bind_text(s, 8, hj, -1, SQLITE_STATIC);
+    sqlite3_bind_text(s, 9, kj, -1, SQLITE_STATIC);
+    sqlite3_bind_text(s, 10, mj, -1, SQLITE_STATIC);
+    sqlite3_bind_text(s, 11, meta->version, -1, SQLITE_STATIC);
+    int r = sqlite3_step(s);
+    if (r == SQLITE_CONSTRAINT)
+        sl_err_set(err, "%s: a campaign named '%s' already exists", st->path,
+                   meta->name ? meta->name : "?");
+    else if (r != SQLITE_DONE)
+        db_err(st, err, "cannot add the campaign");
+    else {
+        *id = sqlite3_last_insert_rowid(st->db);
+        rc = 0;
+    }
+out:
+    sqlite3_finalize(s);
+    free(hj);
+    free(kj);
+    free(mj);
+    return rc;
+}
+
+int sl_store_campaign_save(struct sl_store *st, const struct sl_campaign_meta *meta,
+                           const struct sl_grid *g, const int64_t *motion_ids, size_t nm,
+                           const struct sl_prediction *pred, const double *thresholds_in,
+                           size_t nthr, int64_t *campaign_id, struct sl_err *err)
+{
+    size_t ncell = g->nmu * g->nh * g->nk;
+    struct sl_cell *cells = calloc(ncell, sizeof *cells);
+    size_t *counts = calloc(ncell * (nthr ? nthr : 1), sizeof *counts);
+    double *thr_m = calloc(nthr ? nthr : 1, sizeof *thr_m);
+    sqlite3_stmt *sp = NULL, *sc = NULL, *se = NULL, *st_thr = NULL;
+    int rc = -1;
+    if (!cells || !counts || !thr_m) {
+        sl_err_set(err, "out of memory");
+        goto out;
+    }
+    for (size_t t = 0; t < nthr; t++)
+        thr_m[t] = thresholds_in[t] * 0.0254;
+    for (size_t c = 0; c < ncell; c++)
+        cells[c].n_exceed = counts + c * nthr;
+    sl_campaign_cells(pred, nm, g, thr_m, nthr, cells);
+
+    if (sl_store_begin(st, err) < 0)
+        goto out;
+    int64_t id;
+    if (campaign_row(st, meta, g, &id, err) < 0)
+        goto fail;
+    if (prepare(st, "INSERT INTO campaign_threshold VALUES (?, ?)", &st_thr, err) < 0 ||
+        prepare(st, "INSERT INTO prediction VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)", &sp, err) < 0 ||
+        prepare(st, "INSERT INTO prediction_cell VALUES (?, ?, ?, ?, ?, ?, ?)", &sc, err) < 0 ||
+        prepare(st, "INSERT INTO prediction_exceed VALUES (?, ?, ?, ?, ?, ?)", &se, err) < 0)
+        goto fail;
+    for (size_t t = 0; t < nthr; t++) {
+        sqlite3_bind_int64(st_thr, 1, id);
+        sqlite3_bind_double(st_thr, 2, thresholds_in[t]);
+        if (step_done(st, st_thr, err, "cannot add a threshold") < 0)
+            goto fail;
+    }
+    for (size_t iu = 0; iu < g->nmu; iu++)
+        for (size_t ih = 0; ih < g->nh; ih++)
+            for (size_t ik = 0; ik < g->nk; ik++) {
+                for (size_t im = 0; im < nm; im++) {
+                    const struct sl_prediction *p = &pred[sl_grid_slot(g, im, iu, ih, ik)];
+                    sqlite3_bind_int64(sp, 1, id);
+                    sqlite3_bind_double(sp, 2, g->mu_d[iu]);
+                    sqlite3_bind_double(sp, 3, g->hpga_g[ih]);
+                    sqlite3_bind_double(sp, 4, g->k[ik]);
+                    sqlite3_bind_int64(sp, 5, motion_ids[im]);
+                    sqlite3_bind_double(sp, 6, p->peak_disp_m);
+                    sqlite3_bind_double(sp, 7, p->acc_at_peak_ms2);
+                    sqlite3_bind_double(sp, 8, p->residual_disp_m);
+                    sqlite3_bind_double(sp, 9, p->slide_time_s);
+                    if (step_done(st, sp, err, "cannot add a prediction") < 0)
+                        goto fail;
+                }
+                const struct sl_cell *c = &cells[(iu * g->nh + ih) * g->nk + ik];
+                sqlite3_bind_int64(sc, 1, id);
+                sqlite3_bind_double(sc, 2, g->mu_d[iu]);
+                sqlite3_bind_double(sc, 3, g->hpga_g[ih]);
+                sqlite3_bind_double(sc, 4, g->k[ik]);
+                sqlite3_bind_int64(sc, 5, (sqlite3_int64)c->n);
+                sqlite3_bind_double(sc, 6, c->mean_peak_disp_m);
+                sqlite3_bind_double(sc, 7, c->mean_acc_at_peak_ms2);
+                if (step_done(st, sc, err, "cannot add a cell") < 0)
+                    goto fail;
+                for (size_t t = 0; t < nthr; t++) {
+                    sqlite3_bind_int64(se, 1, id);
+                    sqlite3_bind_double(se, 2, g->mu_d[iu]);
+                    sqlite3_bind_double(se, 3, g->hpga_g[ih]);
+                    sqlite3_bind_double(se, 4, g->k[ik]);
+                    sqlite3_bind_double(se, 5, thresholds_in[t]);
+                    sqlite3_bind_int64(se, 6, (sqlite3_int64)c->n_exceed[t]);
+                    if (step_done(st, se, err, "cannot add an exceedance count") < 0)
+                        goto fail;
+                }
+            }
+    if (sl_store_commit(st, err) < 0)
+        goto fail;
+    *campaign_id = id;
+    rc = 0;
+    goto out;
+fail:
+    sl_store_rollback(st);
+out:
+    sqlite3_finalize(sp);
+    sqlite3_finalize(sc);
+    sqlite3_finalize(se);
+    sqlite3_finalize(st_thr);
+    free(cells);
+    free(counts);
+    free(thr_m);
+    return rc;
+}

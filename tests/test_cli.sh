@@ -1,0 +1,137 @@
+#!/usr/bin/env bash
+# test_cli.sh — the command line and the store end to end, checked with an
+# independent tool: the sqlite3 shell recomputes what shakelab stored.
+# usage: test_cli.sh SHAKELAB
+set -u
+SL=$(realpath "$1")
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+cd "$T"
+fails=0 checks=0
+ok() { checks=$((checks + 1)); }
+no() { checks=$((checks + 1)); fails=$((fails + 1)); echo "FAIL: $*" >&2; }
+check() { if eval "$1"; then ok; else no "$1"; fi; }
+q() { sqlite3 -batch -noheader "$DB" "$1"; }
+# expect CODE SUBSTRING CMD...: exit code and a message on stderr
+expect() {
+    local code=$1 msg=$2; shift 2
+    "$@" >out.txt 2>err.txt; local rc=$?
+    if [ "$rc" -ne "$code" ]; then no "exit $rc (want $code): $*"; cat err.txt >&2; return; fi
+    if ! grep -qF -- "$msg" err.txt; then no "stderr lacks '$msg': $*"; cat err.txt >&2; return; fi
+    ok
+}
+counts() { q "SELECT (SELECT count(*) FROM motion_set), (SELECT count(*) FROM motion),
+                     (SELECT count(*) FROM campaign), (SELECT count(*) FROM prediction)"; }
+DB=$T/a.db
+
+# --- the basics
+check '$SL --version | grep -q "^shakelab [0-9]"'
+check '$SL --help | grep -q "usage: shakelab"'
+expect 2 "unknown command" $SL frobnicate
+expect 2 "unknown option" $SL --nope motion list
+for c in motion slide predict demo; do check "$SL $c --help | grep -q usage"; done
+
+# --- the store is made as promised
+$SL --db "$DB" motion generate --name s6 --count 6 --seed 42 >/dev/null || no "generate"
+check '[ "$(q "PRAGMA user_version")" = 1 ]'
+check '[ "$(q "PRAGMA journal_mode")" = wal ]'
+check '[ "$(q "SELECT count(*) FROM pragma_table_list WHERE schema = '\''main'\'' AND type = '\''table'\'' AND name NOT LIKE '\''sqlite_%'\'' AND strict = 0")" = 0 ]'
+check '[ "$(q "SELECT count(*) FROM motion WHERE set_id = (SELECT set_id FROM motion_set WHERE name = '\''s6'\'')")" = 6 ]'
+check '[ "$(q "SELECT seed FROM motion_set WHERE name = '\''s6'\''")" = 42 ]'
+check '[ "$(q "SELECT json_extract(params, '\''$.cycles'\'') FROM motion_set WHERE name = '\''s6'\''")" = 6 ]'
+# reproducible: the same seed gives byte-identical motions, with another thread count too
+$SL --db "$DB" motion generate --name s6b --count 6 --seed 42 --threads 1 >/dev/null
+check '[ "$(q "SELECT count(*) FROM motion a JOIN motion b USING (idx) WHERE a.set_id = 1 AND b.set_id = 2 AND a.acc_ms2 = b.acc_ms2")" = 6 ]'
+# every stored motion peaks at 1 g exactly
+check '[ "$(q "SELECT count(*) FROM motion WHERE peak_acc_ms2 = 9.80665")" = 12 ]'
+check '$SL --db "$DB" motion list --csv | head -1 | grep -qx "set_id,name,kind,motions,dt_s,duration_s,seed,created_at"'
+check '$SL --db "$DB" motion list --csv | grep -q "^1,s6,simqke,6,0.01,10,42,"'
+# SHAKELAB_DB is honoured
+check 'SHAKELAB_DB="$DB" $SL motion list --csv | grep -q "^2,s6b,"'
+
+# --- predict: CSV contract, and the store's aggregates against sqlite3's own
+$SL --db "$DB" predict --motions s6 --mu-d 0.2,0.3 --hpga 0.3:0.5:0.1 --k 0,1/3 --threads 2 \
+    --name two --csv >p2.csv || no "predict"
+check '[ "$(head -1 p2.csv)" = "hpga_g,k,mu_d,n,mean_peak_disp_in,mean_acc_at_peak_g,threshold_in,p_exceed" ]'
+check '[ "$(tail -n +2 p2.csv | wc -l)" = 96 ]'
+check 'grep -q "^0.4,0.333333,0.2,6," p2.csv'
+check '[ "$(q "SELECT count(*) FROM prediction WHERE campaign_id = 1")" = 72 ]'
+check '[ "$(q "SELECT count(*) FROM prediction_cell c WHERE abs(c.mean_peak_disp_m - (SELECT avg(peak_disp_m) FROM prediction p WHERE p.campaign_id = c.campaign_id AND p.mu_d = c.mu_d AND p.hpga_g = c.hpga_g AND p.k = c.k)) > 1e-15")" = 0 ]'
+check '[ "$(q "SELECT count(*) FROM prediction_exceed e WHERE e.n_exceed != (SELECT count(*) FROM prediction p WHERE p.campaign_id = e.campaign_id AND p.mu_d = e.mu_d AND p.hpga_g = e.hpga_g AND p.k = e.k AND p.peak_disp_m > e.threshold_in * 0.0254)")" = 0 ]'
+# the CSV is the view: recompute one row's mean in inches with sqlite3
+want=$(q "SELECT printf('%.6f', avg(peak_disp_m) / 0.0254) FROM prediction WHERE campaign_id = 1 AND mu_d = 0.2 AND hpga_g = 0.5 AND k = 0")
+check 'grep -q "^0.5,0.000000,0.2,6,$want," p2.csv'
+check '[ "$(q "SELECT mu_d_grid, seed, software_version = '\''$($SL --version | cut -d" " -f2)'\'' FROM campaign WHERE campaign_id = 1")" = "[0.20000000000000001,0.29999999999999999]|42|1" ]'
+# the same campaign on one thread: identical solutions
+$SL --db "$DB" predict --motions s6 --mu-d 0.2,0.3 --hpga 0.3:0.5:0.1 --k 0,1/3 --threads 1 \
+    --name one --csv >/dev/null || no "predict 1 thread"
+check '[ "$(q "SELECT count(*) FROM prediction a JOIN prediction b USING (mu_d, hpga_g, k, motion_id) WHERE a.campaign_id = 1 AND b.campaign_id = 2 AND a.peak_disp_m = b.peak_disp_m AND a.acc_at_peak_ms2 = b.acc_at_peak_ms2 AND a.residual_disp_m = b.residual_disp_m AND a.slide_time_s = b.slide_time_s")" = 72 ]'
+# nothing slides where HPGA <= mu_d at k = 0
+check '[ "$(q "SELECT max(peak_disp_m) FROM prediction WHERE campaign_id = 1 AND k = 0 AND hpga_g <= mu_d")" = 0.0 ]'
+# terminal tables
+$SL --db "$DB" predict --motions s6 --mu-d 0.21 --hpga 0.4,0.7 --k 0,1/2 >tab.txt || no "predict table"
+check 'grep -q "mean peak displacement, in" tab.txt && grep -q "^1/2 " tab.txt && grep -q "P(peak > threshold)" tab.txt'
+
+# --- export and import round trip
+$SL --db "$DB" motion export s6 exp >/dev/null || no "export"
+check '[ "$(ls exp | wc -l)" = 6 ]'
+$SL --db "$DB" motion import --name back exp/*.txt >/dev/null || no "import"
+check '[ "$(q "SELECT count(*) FROM motion a JOIN motion b USING (idx) WHERE a.set_id = 1 AND b.set_id = (SELECT set_id FROM motion_set WHERE name = '\''back'\'') AND abs(a.peak_acc_ms2 - b.peak_acc_ms2) < 1e-12 AND a.n_samples = b.n_samples AND a.dt_s = b.dt_s")" = 6 ]'
+
+# --- slide
+printf 'T\nE\nACCELERATION TIME SERIES IN UNITS OF G\nNPTS=    6, DT=   .0100 SEC\n0 0.3 0.5 0.4 0.1\n0\n' >p.at2
+check '[ "$($SL slide p.at2 --mu-d 0.2 --csv | head -1)" = "peak_disp_in,acc_at_peak_g,residual_disp_in,slide_time_s" ]'
+check '[ "$($SL slide p.at2 --mu-d 0.2 --csv | wc -l)" = 2 ]'
+check '[ "$($SL slide p.at2 --mu-d 0.6 --csv | tail -1)" = "0.000000,0.500000,0.000000,0.0000" ]'
+check '[ "$($SL slide p.at2 --mu-d 0.6 --hpga 0.25 --csv | tail -1)" = "0.000000,0.250000,0.000000,0.0000" ]'
+check '$SL slide p.at2 --mu-d 0.2 --b-over-h 0.3 --csv 2>&1 >/dev/null | grep -q "rocking can start"'
+$SL slide p.at2 --mu-d 0.1 --history h.csv >/dev/null
+check '[ "$(wc -l <h.csv)" = 7 ] && head -1 h.csv | grep -q "^time_s,floor_acc_ms2"'
+R=${SHAKELAB_SHARED:-}/records/Cape_Mendocino_1992__PET-000.txt
+if [ -r "$R" ]; then
+    cm=$($SL slide "$R" --dt 0.02 --mu-d 0.1 --csv | tail -1 | cut -d, -f1)
+    check 'awk -v x="$cm" "BEGIN { exit !(x * 2.54 > 14.78 && x * 2.54 < 14.795) }"'
+fi
+
+# --- bad input: a clear message, a non-zero exit, nothing written
+before=$(counts)
+hdr='T\nE\nACCELERATION TIME SERIES IN UNITS OF G\n'
+printf "${hdr}NPTS=  abc, DT= .01 SEC\n1 2\n" >badnpts.at2
+printf "${hdr}NPTS=  9, DT= .01 SEC\n1 2 3\n" >trunc.at2
+printf "${hdr}NPTS=  3, DT= .01 SEC\n1 x 3\n" >word.at2
+: >empty.txt
+expect 1 "badnpts.at2:4: AT2 header: NPTS" $SL --db "$DB" motion import --name x badnpts.at2
+expect 1 "trunc.at2" $SL --db "$DB" motion import --name x p.at2 trunc.at2
+expect 1 "word.at2:5: 'x' is not a number" $SL --db "$DB" motion import --name x word.at2
+expect 1 "empty.txt: no samples" $SL --db "$DB" motion import --name x --dt 0.01 empty.txt
+expect 2 "--dt must be > 0" $SL --db "$DB" motion import --name x --dt 0 p.at2
+expect 2 "--dt must be > 0" $SL slide p.at2 --mu-d 0.2 --dt -0.01
+expect 2 "mu_d must be >= 0" $SL slide p.at2 --mu-d -0.1
+expect 2 "mu_s must be >= mu_d" $SL slide p.at2 --mu-d 0.2 --mu-s 0.1
+expect 2 "--hpga must be > 0" $SL slide p.at2 --mu-d 0.2 --hpga 0
+expect 2 "k must be in [0, 1)" $SL slide p.at2 --mu-d 0.2 --k 1
+expect 2 "mu_d must be >= 0" $SL --db "$DB" predict --motions s6 --mu-d -0.1
+expect 2 "mu_s must be >= mu_d" $SL --db "$DB" predict --motions s6 --mu-d 0.2 --mu-s 0.1
+expect 2 "HPGA must be > 0" $SL --db "$DB" predict --motions s6 --mu-d 0.2 --hpga 0,0.3
+expect 2 "k must be in [0, 1)" $SL --db "$DB" predict --motions s6 --mu-d 0.2 --k 0,1
+expect 2 "k must be in [0, 1)" $SL --db "$DB" predict --motions s6 --mu-d 0.2 --k -0.1
+expect 2 "is not a number" $SL --db "$DB" predict --motions s6 --mu-d 0.2x
+expect 2 "repeated" $SL --db "$DB" predict --motions s6 --mu-d 0.2 --hpga 0.3,0.3
+expect 1 "no motion set named 'nope'" $SL --db "$DB" predict --motions nope --mu-d 0.2
+expect 1 "already exists" $SL --db "$DB" motion generate --name s6 --count 2 --seed 1
+expect 1 "already exists" $SL --db "$DB" predict --motions s6 --mu-d 0.2 --name two
+expect 2 "site class F needs a site-specific" $SL --db "$DB" motion generate --name f --site F
+expect 2 "--count" $SL --db "$DB" motion generate --name c0 --count 0
+check '[ "$(counts)" = "$before" ]'
+
+# --- a store from a newer shakelab is refused and left untouched
+cp "$DB" new.db
+sqlite3 new.db "PRAGMA wal_checkpoint(TRUNCATE); PRAGMA journal_mode = DELETE; PRAGMA user_version = 99" >/dev/null
+sum=$(sha256sum new.db)
+expect 1 "written by a newer shakelab (schema 99" $SL --db new.db motion list
+check '[ "$(sha256sum new.db)" = "$sum" ] && [ ! -e new.db-wal ]'
+echo "not a database" >junk.db
+expect 1 "junk.db" $SL --db junk.db motion list
+
+echo "test_cli: $checks checks, $fails failed"
+[ "$fails" -eq 0 ] && [ "$checks" -gt 0 ]
