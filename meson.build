@@ -28,6 +28,9 @@ model_lib = static_library('sl_model',
   'src/model/simqke.c',
   'src/model/campaign.c',
   include_directories: inc,
+  # GCC's -O2 'very cheap' model leaves the synthesis and oscillator lanes
+  # scalar; these loops are element-wise, so vectorising changes no value
+  c_args: cc.get_supported_arguments('-fvect-cost-model=dynamic'),
   dependencies: [m_dep, thread_dep])
 model_dep = declare_dependency(link_with: model_lib, include_directories: inc,
   dependencies: [m_dep, thread_dep])
@@ -52,6 +55,7 @@ shakelab = executable('shakelab',
   install: true)
 
 subdir('tests')
+subdir('bench')
 
 summary({
   'sqlite3': sqlite_dep.version(),

@@ -137,23 +137,10 @@ CREATE TABLE campaign_threshold (
     PRIMARY KEY (campaign_id, threshold_in)
 ) STRICT, WITHOUT ROWID;
 
--- Every solution of a campaign.
-CREATE TABLE prediction (
-    campaign_id     INTEGER NOT NULL REFERENCES campaign(campaign_id) ON DELETE CASCADE,
-    mu_d            REAL NOT NULL,
-    hpga_g          REAL NOT NULL,
-    k               REAL NOT NULL,
-    motion_id       INTEGER NOT NULL REFERENCES motion(motion_id),
-    peak_disp_m     REAL NOT NULL,
-    acc_at_peak_ms2 REAL NOT NULL,
-    residual_disp_m REAL NOT NULL,
-    slide_time_s    REAL NOT NULL,
-    PRIMARY KEY (campaign_id, mu_d, hpga_g, k, motion_id)
-) STRICT, WITHOUT ROWID;
-
--- Per-cell aggregates of the predictions, written with them in the same
--- transaction (the views and compare read these, not a million rows).
+-- Per-cell aggregates of a campaign's solutions, written with them in one
+-- transaction (views and compare read these, not millions of rows).
 CREATE TABLE prediction_cell (
+    cell_id              INTEGER PRIMARY KEY,
     campaign_id          INTEGER NOT NULL REFERENCES campaign(campaign_id) ON DELETE CASCADE,
     mu_d                 REAL NOT NULL,
     hpga_g               REAL NOT NULL,
@@ -161,20 +148,32 @@ CREATE TABLE prediction_cell (
     n                    INTEGER NOT NULL CHECK (n > 0),
     mean_peak_disp_m     REAL NOT NULL,
     mean_acc_at_peak_ms2 REAL NOT NULL,
-    PRIMARY KEY (campaign_id, mu_d, hpga_g, k)
-) STRICT, WITHOUT ROWID;
+    UNIQUE (campaign_id, mu_d, hpga_g, k)
+) STRICT;
 
 CREATE TABLE prediction_exceed (
-    campaign_id  INTEGER NOT NULL,
-    mu_d         REAL NOT NULL,
-    hpga_g       REAL NOT NULL,
-    k            REAL NOT NULL,
+    cell_id      INTEGER NOT NULL REFERENCES prediction_cell(cell_id) ON DELETE CASCADE,
     threshold_in REAL NOT NULL,
     n_exceed     INTEGER NOT NULL CHECK (n_exceed >= 0),
-    PRIMARY KEY (campaign_id, mu_d, hpga_g, k, threshold_in),
-    FOREIGN KEY (campaign_id, mu_d, hpga_g, k)
-        REFERENCES prediction_cell(campaign_id, mu_d, hpga_g, k) ON DELETE CASCADE
+    PRIMARY KEY (cell_id, threshold_in)
 ) STRICT, WITHOUT ROWID;
+
+-- Every solution of a campaign, one row per cell and motion.
+CREATE TABLE prediction (
+    cell_id         INTEGER NOT NULL REFERENCES prediction_cell(cell_id) ON DELETE CASCADE,
+    motion_id       INTEGER NOT NULL REFERENCES motion(motion_id),
+    peak_disp_m     REAL NOT NULL,
+    acc_at_peak_ms2 REAL NOT NULL,
+    residual_disp_m REAL NOT NULL,
+    slide_time_s    REAL NOT NULL,
+    PRIMARY KEY (cell_id, motion_id)
+) STRICT, WITHOUT ROWID;
+
+-- Every solution with its campaign and cell spelled out.
+CREATE VIEW prediction_full AS
+SELECT c.campaign_id, c.mu_d, c.hpga_g, c.k, p.motion_id,
+       p.peak_disp_m, p.acc_at_peak_ms2, p.residual_disp_m, p.slide_time_s
+FROM prediction p JOIN prediction_cell c USING (cell_id);
 
 -- The model per campaign x mu_d x HPGA x k x threshold, in report units.
 CREATE VIEW cell_prediction AS
@@ -188,4 +187,4 @@ SELECT c.campaign_id,
        c.mean_acc_at_peak_ms2 / 9.80665  AS mean_acc_at_peak_g,
        CAST(e.n_exceed AS REAL) / c.n    AS p_exceed
 FROM prediction_cell c
-JOIN prediction_exceed e USING (campaign_id, mu_d, hpga_g, k);
+JOIN prediction_exceed e USING (cell_id);

@@ -1,5 +1,6 @@
 test_env = environment()
 test_env.set('SHAKELAB_SHARED', meson.project_source_root() / '..' / 'shared')
+test_env.set('SHAKELAB_SOURCE', meson.project_source_root())
 
 foreach t : ['solver', 'spectrum', 'simqke', 'paper']
   exe = executable('test_' + t, 'test_' + t + '.c', dependencies: [model_dep])
@@ -11,3 +12,7 @@ test('record', executable('test_record', 'test_record.c', dependencies: [formats
 
 test('cli', find_program('test_cli.sh'), args: [shakelab], env: test_env, suite: 'cli',
   timeout: 300)
+
+test('headers', find_program('headers.sh'),
+  args: [cc.cmd_array()[0], meson.project_source_root(), meson.project_build_root()],
+  suite: 'unit')

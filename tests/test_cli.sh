@@ -55,19 +55,19 @@ $SL --db "$DB" predict --motions s6 --mu-d 0.2,0.3 --hpga 0.3:0.5:0.1 --k 0,1/3 
 check '[ "$(head -1 p2.csv)" = "hpga_g,k,mu_d,n,mean_peak_disp_in,mean_acc_at_peak_g,threshold_in,p_exceed" ]'
 check '[ "$(tail -n +2 p2.csv | wc -l)" = 96 ]'
 check 'grep -q "^0.4,0.333333,0.2,6," p2.csv'
-check '[ "$(q "SELECT count(*) FROM prediction WHERE campaign_id = 1")" = 72 ]'
-check '[ "$(q "SELECT count(*) FROM prediction_cell c WHERE abs(c.mean_peak_disp_m - (SELECT avg(peak_disp_m) FROM prediction p WHERE p.campaign_id = c.campaign_id AND p.mu_d = c.mu_d AND p.hpga_g = c.hpga_g AND p.k = c.k)) > 1e-15")" = 0 ]'
-check '[ "$(q "SELECT count(*) FROM prediction_exceed e WHERE e.n_exceed != (SELECT count(*) FROM prediction p WHERE p.campaign_id = e.campaign_id AND p.mu_d = e.mu_d AND p.hpga_g = e.hpga_g AND p.k = e.k AND p.peak_disp_m > e.threshold_in * 0.0254)")" = 0 ]'
+check '[ "$(q "SELECT count(*) FROM prediction_full WHERE campaign_id = 1")" = 72 ]'
+check '[ "$(q "SELECT count(*) FROM prediction_cell c WHERE abs(c.mean_peak_disp_m - (SELECT avg(peak_disp_m) FROM prediction_full p WHERE p.campaign_id = c.campaign_id AND p.mu_d = c.mu_d AND p.hpga_g = c.hpga_g AND p.k = c.k)) > 1e-15")" = 0 ]'
+check '[ "$(q "SELECT count(*) FROM prediction_exceed e JOIN prediction_cell c USING (cell_id) WHERE e.n_exceed != (SELECT count(*) FROM prediction_full p WHERE p.campaign_id = c.campaign_id AND p.mu_d = c.mu_d AND p.hpga_g = c.hpga_g AND p.k = c.k AND p.peak_disp_m > e.threshold_in * 0.0254)")" = 0 ]'
 # the CSV is the view: recompute one row's mean in inches with sqlite3
-want=$(q "SELECT printf('%.6f', avg(peak_disp_m) / 0.0254) FROM prediction WHERE campaign_id = 1 AND mu_d = 0.2 AND hpga_g = 0.5 AND k = 0")
+want=$(q "SELECT printf('%.6f', avg(peak_disp_m) / 0.0254) FROM prediction_full WHERE campaign_id = 1 AND mu_d = 0.2 AND hpga_g = 0.5 AND k = 0")
 check 'grep -q "^0.5,0.000000,0.2,6,$want," p2.csv'
 check '[ "$(q "SELECT mu_d_grid, seed, software_version = '\''$($SL --version | cut -d" " -f2)'\'' FROM campaign WHERE campaign_id = 1")" = "[0.20000000000000001,0.29999999999999999]|42|1" ]'
 # the same campaign on one thread: identical solutions
 $SL --db "$DB" predict --motions s6 --mu-d 0.2,0.3 --hpga 0.3:0.5:0.1 --k 0,1/3 --threads 1 \
     --name one --csv >/dev/null || no "predict 1 thread"
-check '[ "$(q "SELECT count(*) FROM prediction a JOIN prediction b USING (mu_d, hpga_g, k, motion_id) WHERE a.campaign_id = 1 AND b.campaign_id = 2 AND a.peak_disp_m = b.peak_disp_m AND a.acc_at_peak_ms2 = b.acc_at_peak_ms2 AND a.residual_disp_m = b.residual_disp_m AND a.slide_time_s = b.slide_time_s")" = 72 ]'
+check '[ "$(q "SELECT count(*) FROM prediction_full a JOIN prediction_full b USING (mu_d, hpga_g, k, motion_id) WHERE a.campaign_id = 1 AND b.campaign_id = 2 AND a.peak_disp_m = b.peak_disp_m AND a.acc_at_peak_ms2 = b.acc_at_peak_ms2 AND a.residual_disp_m = b.residual_disp_m AND a.slide_time_s = b.slide_time_s")" = 72 ]'
 # nothing slides where HPGA <= mu_d at k = 0
-check '[ "$(q "SELECT max(peak_disp_m) FROM prediction WHERE campaign_id = 1 AND k = 0 AND hpga_g <= mu_d")" = 0.0 ]'
+check '[ "$(q "SELECT max(peak_disp_m) FROM prediction_full WHERE campaign_id = 1 AND k = 0 AND hpga_g <= mu_d")" = 0.0 ]'
 # terminal tables
 $SL --db "$DB" predict --motions s6 --mu-d 0.21 --hpga 0.4,0.7 --k 0,1/2 >tab.txt || no "predict table"
 check 'grep -q "mean peak displacement, in" tab.txt && grep -q "^1/2 " tab.txt && grep -q "P(peak > threshold)" tab.txt'
@@ -77,6 +77,15 @@ $SL --db "$DB" motion export s6 exp >/dev/null || no "export"
 check '[ "$(ls exp | wc -l)" = 6 ]'
 $SL --db "$DB" motion import --name back exp/*.txt >/dev/null || no "import"
 check '[ "$(q "SELECT count(*) FROM motion a JOIN motion b USING (idx) WHERE a.set_id = 1 AND b.set_id = (SELECT set_id FROM motion_set WHERE name = '\''back'\'') AND abs(a.peak_acc_ms2 - b.peak_acc_ms2) < 1e-12 AND a.n_samples = b.n_samples AND a.dt_s = b.dt_s")" = 6 ]'
+
+# --- the bundled AT2 fixture
+FX=${SHAKELAB_SOURCE:-}/fixtures/halfsine-0.5g-0.5s.at2
+if [ -r "$FX" ]; then
+    check '$SL --db "$DB" motion import --name fx "$FX" | grep -q "at2, 201 samples at dt 0.01 s"'
+    check '[ "$(q "SELECT n_samples, dt_s, printf('\''%.7f'\'', peak_acc_ms2 / 9.80665) FROM motion WHERE name = '\''halfsine-0.5g-0.5s.at2'\''")" = "201|0.01|0.5000000" ]'
+else
+    no "fixture $FX missing"
+fi
 
 # --- slide
 printf 'T\nE\nACCELERATION TIME SERIES IN UNITS OF G\nNPTS=    6, DT=   .0100 SEC\n0 0.3 0.5 0.4 0.1\n0\n' >p.at2

@@ -10,6 +10,7 @@
 #include "model/err.h"
 #include "model/solver.h"
 #include "model/units.h"
+#include "oracles.h"
 
 static char dir[] = "/tmp/sl_record_XXXXXX";
 
@@ -162,8 +163,32 @@ static void cape_mendocino(void)
     sl_record_free(&r);
 }
 
+/* The fixture half-sine through the AT2 reader and the solver: the closed
+ * form, to the piecewise-linear interpolation error of a 0.5 s sine at
+ * dt 0.01 s (about (pi dt / t0)^2 / 8 = 4e-4) and the file's 7 digits. */
+static void fixture(void)
+{
+    const char *src = getenv("SHAKELAB_SOURCE");
+    char path[4096];
+    snprintf(path, sizeof path, "%s/fixtures/halfsine-0.5g-0.5s.at2", src ? src : "..");
+    struct sl_record r;
+    struct sl_err e;
+    CHECK(sl_record_read(path, -1, "g", &r, &e) == 0);
+    if (r.n == 0)
+        return;
+    CHECK(r.n == 201 && !strcmp(r.format, "at2"));
+    struct sl_slide_params p = {.mu_s = 0.2, .mu_d = 0.2, .k = 0.0, .g = SL_G};
+    struct sl_slide_result res;
+    CHECK(sl_slide(r.acc_ms2, r.n, r.dt_s, 1.0, &p, &res, NULL, &e) == 0);
+    double want = half_sine_peak(0.5 * SL_G, 0.5, 0.2);
+    CHECK_REL(res.peak_disp_m, want, 1e-3);
+    CHECK(fabs(res.peak_disp_m - want) > 1e-7 * want); /* it is the sampled record */
+    sl_record_free(&r);
+}
+
 int main(void)
 {
+    fixture();
     if (!mkdtemp(dir))
         return 99;
     good();

@@ -11,6 +11,7 @@
 #include "model/err.h"
 #include "model/solver.h"
 #include "model/units.h"
+#include "oracles.h"
 
 static struct sl_slide_params par(double mu_s, double mu_d, double k)
 {
@@ -37,39 +38,6 @@ static void rect_pulse(double A, double t0, double mu, double k)
     CHECK_REL(r.acc_at_peak_ms2, f2, 1e-12); /* the peak is reached after the pulse */
 }
 
-/* Half-sine pulse A sin(pi t / t0): closed-form velocity, one root-find for
- * the stop if it comes inside the pulse. */
-static double half_sine_exact(double A, double t0, double mu)
-{
-    double w = SL_PI / t0, f = mu * SL_G;
-    double t1 = asin(f / A) / w; /* breakaway */
-    /* v(t) for t1 <= t <= t0 (block slides negative) */
-#define HS_V(t) (-(A / w * (cos(w * t1) - cos(w * (t))) - f * ((t)-t1)))
-#define HS_X(t)                                                                                    \
-    (-(A / w * cos(w * t1) * ((t)-t1) - A / (w * w) * (sin(w * (t)) - sin(w * t1)) -               \
-       0.5 * f * ((t)-t1) * ((t)-t1)))
-    double v0 = HS_V(t0);
-    if (v0 < 0.0) { /* still sliding when the pulse ends: decelerates at f */
-        double x0 = HS_X(t0), ts = -v0 / f;
-        return fabs(x0 + v0 * ts + 0.5 * f * ts * ts);
-    }
-    /* stop inside the pulse: bisection on the closed-form velocity */
-    double lo = asin(f / A) / w + 1e-9, hi = t0;
-    /* v < 0 just after breakaway, >= 0 at t0: the first sign change */
-    double tm = 0.5 * (SL_PI / w); /* v decreases until a = f again at pi/w - t1 */
-    lo = SL_PI / w - t1 > lo ? SL_PI / w - t1 : tm;
-    for (int i = 0; i < 200; i++) {
-        double m = 0.5 * (lo + hi);
-        if (HS_V(m) < 0.0)
-            lo = m;
-        else
-            hi = m;
-    }
-    return fabs(HS_X(0.5 * (lo + hi)));
-#undef HS_V
-#undef HS_X
-}
-
 static double run_sampled(double (*fn)(double, const double *), const double *arg, double T,
                           size_t n, double tail, const struct sl_slide_params *p,
                           struct sl_slide_result *r)
@@ -94,7 +62,7 @@ static void half_sine_pulse(double A, double t0, double mu)
     double arg[] = {A, t0};
     struct sl_slide_params p = par(mu, mu, 0.0);
     struct sl_slide_result r;
-    double want = half_sine_exact(A, t0, mu);
+    double want = half_sine_peak(A, t0, mu);
     /* The solver is exact for the piecewise-linear interpolant; the sine's
      * interpolation error is O(dt^2), removed by one Richardson step. */
     double c = run_sampled(half_sine, arg, t0, 20001, 3.0, &p, &r);

@@ -73,7 +73,7 @@ int cli_fraction(const char *s, const char *what, double *out, struct sl_err *e)
         return sl_err_set(e, "%s: '%s' is not a number or fraction", what, s);
     memcpy(num, s, len);
     num[len] = 0;
-    double p, q;
+    double p = 0, q = 1;
     if (cli_double(num, what, &p, e) < 0 || cli_double(slash + 1, what, &q, e) < 0 || q == 0)
         return sl_err_set(e, "%s: '%s' is not a number or fraction", what, s);
     *out = p / q;
@@ -96,7 +96,7 @@ int cli_list(const char *s, const char *what, double **out, size_t *n, struct sl
             goto out;
         }
         *c++ = 0;
-        double lo, hi, step;
+        double lo = 0, hi = 0, step = 0;
         if (cli_double(a, what, &lo, e) < 0 || cli_double(b, what, &hi, e) < 0 ||
             cli_double(c, what, &step, e) < 0)
             goto out;

@@ -56,9 +56,11 @@ static int solve_motion(struct job *j, size_t im, struct sl_err *err)
 {
     const struct sl_motion_ref *m = &j->m[im];
     const struct sl_grid *g = j->g;
-    double peak = 0.0;
-    for (size_t i = 0; i < m->n; i++)
-        peak = fabs(m->acc[i]) > peak ? fabs(m->acc[i]) : peak;
+    struct sl_record_stats st;
+    struct sl_err why;
+    if (sl_record_check(m->acc, m->n, m->dt_s, &st, &why) < 0)
+        return sl_err_set(err, "motion %zu: %s", im, why.msg);
+    double peak = st.peak_abs;
     if (!(peak > 0.0))
         return sl_err_set(err, "motion %zu has no amplitude", im);
     for (size_t iu = 0; iu < g->nmu; iu++)
@@ -72,8 +74,7 @@ static int solve_motion(struct job *j, size_t im, struct sl_err *err)
                     .g = SL_G,
                 };
                 struct sl_slide_result r;
-                if (sl_slide(m->acc, m->n, m->dt_s, scale, &p, &r, NULL, err) < 0)
-                    return -1;
+                sl_slide_fast(m->acc, m->n, m->dt_s, scale, &st, &p, &r); /* grid checked */
                 struct sl_prediction *o = &j->out[sl_grid_slot(g, im, iu, ih, ik)];
                 o->peak_disp_m = r.peak_disp_m;
                 o->acc_at_peak_ms2 = r.acc_at_peak_ms2;

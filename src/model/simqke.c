@@ -13,22 +13,24 @@
 #include "units.h"
 
 #define BETAS 0.005 /* geometric frequency spacing */
+#define BLK 8       /* samples synthesised per rotation */
 #define BETAL 0.2
 
 struct sl_simqke_plan {
     struct sl_simqke_opts o;
-    size_t n;     /* samples, NACCG */
-    int nkk;      /* control periods */
-    double *tq;   /* periods, ascending */
-    double *wb;   /* circular frequencies, ascending (wb[j] = 2 pi / tq[nkk-1-j]) */
-    double *sa;   /* target pseudo-acceleration at tq, m/s² */
-    double *gwk0; /* initial PSD at wb (SVGW) */
-    size_t nf;    /* sinusoids */
-    double *fq;   /* their frequencies */
-    double *amp1; /* first-cycle amplitude (linear PSD interpolation, DUMMY) */
-    double *cbas; /* sqrt(2 dw): amplitude per unit PSD in later cycles */
-    int *band;    /* control index of each sinusoid in later cycles (DUMMX) */
-    double *env;  /* intensity envelope at each sample */
+    size_t n;      /* samples, NACCG */
+    size_t stride; /* padded row length of the synthesis buffers */
+    int nkk;       /* control periods */
+    double *tq;    /* periods, ascending */
+    double *wb;    /* circular frequencies, ascending (wb[j] = 2 pi / tq[nkk-1-j]) */
+    double *sa;    /* target pseudo-acceleration at tq, m/s² */
+    double *gwk0;  /* initial PSD at wb (SVGW) */
+    size_t nf;     /* sinusoids */
+    double *fq;    /* their frequencies */
+    double *amp1;  /* first-cycle amplitude (linear PSD interpolation, DUMMY) */
+    double *cbas;  /* sqrt(2 dw): amplitude per unit PSD in later cycles */
+    int *band;     /* control index of each sinusoid in later cycles (DUMMX) */
+    double *env;   /* intensity envelope at each sample */
 };
 
 struct sl_simqke_work {
@@ -199,6 +201,7 @@ struct sl_simqke_plan *sl_simqke_plan_new(const struct sl_simqke_opts *o, sl_tar
     }
     p->o = *o;
     p->n = (size_t)(o->duration_s / o->dt_s + 1.000001);
+    p->stride = 1 + (p->n - 1 + BLK - 1) / BLK * BLK;
     int nkk = p->nkk = o->nkk;
     p->tq = malloc(nkk * sizeof(double));
     p->wb = malloc(nkk * sizeof(double));
@@ -274,8 +277,8 @@ struct sl_simqke_work *sl_simqke_work_new(const struct sl_simqke_plan *p)
     struct sl_simqke_work *w = calloc(1, sizeof *w);
     if (!w)
         return NULL;
-    w->basis = malloc((size_t)p->nkk * p->n * sizeof(double));
-    w->acc = malloc(p->n * sizeof(double));
+    w->basis = malloc((size_t)p->nkk * p->stride * sizeof(double));
+    w->acc = malloc(p->stride * sizeof(double));
     w->gwk = malloc(p->nkk * sizeof(double));
     w->psa = malloc(p->nkk * sizeof(double));
     w->phase = malloc(p->nf * sizeof(double));
@@ -298,8 +301,6 @@ void sl_simqke_work_free(struct sl_simqke_work *w)
     free(w);
 }
 
-#define BLK 8
-
 /* Sum of sinusoids for samples 1..n-1 (sample 0 is zero, as in SIMQKE):
  * acc1 gets the first-cycle motion, basis row j the unit-PSD signal of band
  * j. Each sinusoid is advanced BLK samples at a time by exact rotation, and
@@ -307,11 +308,9 @@ void sl_simqke_work_free(struct sl_simqke_work *w)
  * inner loops vectorise. */
 static void synthesise(const struct sl_simqke_plan *p, struct sl_simqke_work *w)
 {
-    size_t n = p->n, nblk = (n - 1 + BLK - 1) / BLK, padded = nblk * BLK;
-    double *acc1 = w->acc;
-    memset(acc1, 0, n * sizeof(double));
-    memset(w->basis, 0, (size_t)p->nkk * n * sizeof(double));
-    double tmp[BLK];
+    size_t stride = p->stride, nblk = (stride - 1) / BLK;
+    memset(w->acc, 0, stride * sizeof(double));
+    memset(w->basis, 0, (size_t)p->nkk * stride * sizeof(double));
     for (size_t f = 0; f < p->nf; f++) {
         double alfa = p->fq[f] * p->o.dt_s;
         double cm[BLK], sm[BLK];
@@ -323,18 +322,21 @@ static void synthesise(const struct sl_simqke_plan *p, struct sl_simqke_work *w)
         /* phase at sample 1 */
         double s0 = sin(w->phase[f] + alfa), c0 = cos(w->phase[f] + alfa);
         double a1 = p->amp1[f], cbas = p->cbas[f];
-        double *row = w->basis + (size_t)p->band[f] * n;
-        for (size_t blk = 0; blk < padded; blk += BLK) {
-            for (int m = 0; m < BLK; m++)
-                tmp[m] = s0 * cm[m] + c0 * sm[m];
-            size_t k0 = 1 + blk, cnt = n - k0 < BLK ? n - k0 : BLK;
-            for (size_t m = 0; m < cnt; m++) {
-                acc1[k0 + m] += a1 * tmp[m];
-                row[k0 + m] += cbas * tmp[m];
+        double *restrict out = w->acc + 1;
+        double *restrict row = w->basis + (size_t)p->band[f] * stride + 1;
+        for (size_t blk = 0; blk < nblk; blk++) {
+            double *restrict o = out + blk * BLK, *restrict r = row + blk * BLK;
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC unroll 1 /* a loop for the vectoriser, not eight statements */
+#endif
+            for (int m = 0; m < BLK; m++) {
+                double t = s0 * cm[m] + c0 * sm[m];
+                o[m] += a1 * t;
+                r[m] += cbas * t;
             }
             /* every 1000 samples SIMQKE re-evaluates the phase exactly; so do we */
-            if ((blk / BLK) % 128 == 127) {
-                double ph = w->phase[f] + alfa * (double)(k0 + BLK);
+            if (blk % 128 == 127) {
+                double ph = w->phase[f] + alfa * (double)(1 + (blk + 1) * BLK);
                 s0 = sin(ph);
                 c0 = cos(ph);
             } else {
@@ -412,7 +414,7 @@ int sl_simqke_motion(const struct sl_simqke_plan *p, struct sl_simqke_work *w, u
             memset(w->acc, 0, n * sizeof(double));
             for (int j = 0; j < nkk; j++) {
                 double a = sqrt(w->gwk[j]);
-                const double *row = w->basis + (size_t)j * n;
+                const double *row = w->basis + (size_t)j * p->stride;
                 for (size_t k = 0; k < n; k++)
                     w->acc[k] += a * row[k];
             }

@@ -11,6 +11,7 @@
 struct coef {
     double mu_d, k, g;
     double a_pos, a_neg;
+    double p[3], f[3]; /* by sgn + 1: 1 + sgn mu_d k and sgn mu_d g (eq. 2.14) */
 };
 
 struct state {
@@ -27,6 +28,10 @@ static void coef_init(struct coef *c, const struct sl_slide_params *p)
     c->g = p->g;
     c->a_pos = (p->mu_s * p->k < 1.0) ? p->mu_s * p->g / (1.0 - p->mu_s * p->k) : INFINITY;
     c->a_neg = -p->mu_s * p->g / (1.0 + p->mu_s * p->k);
+    for (int sg = -1; sg <= 1; sg++) {
+        c->p[sg + 1] = 1.0 + sg * p->mu_d * p->k;
+        c->f[sg + 1] = sg * p->mu_d * p->g;
+    }
 }
 
 int sl_slide_params_check(const struct sl_slide_params *p, struct sl_err *err)
@@ -173,27 +178,143 @@ static void finish(struct state *s, const struct coef *c, double a_end, double p
     r->min_normal_ms2 = c->g + c->k * min_a;
 }
 
+int sl_record_check(const double *acc, size_t n, double dt, struct sl_record_stats *st,
+                    struct sl_err *err)
+{
+    if (n < 2)
+        return sl_err_set(err, "a record needs at least 2 samples (got %zu)", n);
+    if (!(dt > 0.0) || !isfinite(dt))
+        return sl_err_set(err, "dt must be > 0 (got %g)", dt);
+    double lo = INFINITY, hi = -INFINITY;
+    for (size_t i = 0; i < n; i++) {
+        if (!isfinite(acc[i]))
+            return sl_err_set(err, "sample %zu is not a finite number", i);
+        lo = acc[i] < lo ? acc[i] : lo;
+        hi = acc[i] > hi ? acc[i] : hi;
+    }
+    st->min = lo;
+    st->max = hi;
+    st->peak_abs = fabs(lo) > fabs(hi) ? fabs(lo) : fabs(hi);
+    return 0;
+}
+
+void sl_slide_fast(const double *acc, size_t n, double dt, double scale,
+                   const struct sl_record_stats *st, const struct sl_slide_params *p,
+                   struct sl_slide_result *r)
+{
+    struct coef c;
+    coef_init(&c, p);
+    struct state s = {0};
+    /* While stuck, scan raw samples against thresholds divided by the scale. */
+    double hi = INFINITY, lo = -INFINITY;
+    if (scale > 0.0) {
+        hi = c.a_pos / scale;
+        lo = c.a_neg / scale;
+    } else if (scale < 0.0) {
+        hi = c.a_neg / scale;
+        lo = c.a_pos / scale;
+    }
+    double h = dt;
+    size_t i = 1;
+    while (i < n) {
+        if (s.sgn == 0) {
+            while (i < n && acc[i] <= hi && acc[i] >= lo)
+                i++;
+            if (i == n)
+                break;
+            double a0 = scale * acc[i - 1], a1 = scale * acc[i];
+            if (a0 <= c.a_pos && a0 >= c.a_neg) {
+                /* Breakaway inside the step where a crosses a threshold; the
+                 * input keeps moving away from it, so the block cannot stop
+                 * again before the step ends (u = b tau + q tau^2, b, q >= 0). */
+                int sg = a1 > c.a_pos ? -1 : 1, j = sg + 1;
+                double thr = sg < 0 ? c.a_pos : c.a_neg, da = a1 - a0;
+                double tc = h * ((thr - a0) / da), L = h - tc;
+                if (L > 0.0) {
+                    double pp = c.p[j], c0 = -pp * thr - c.f[j], c1 = -pp * da / h;
+                    if (sg * c0 < 0.0)
+                        c0 = 0.0; /* mu_s = mu_d: the block starts from rest exactly */
+                    s.x += L * L * (0.5 * c0 + c1 * L / 6.0);
+                    s.v = L * (c0 + 0.5 * c1 * L);
+                    s.slide_time += L;
+                    s.sgn = sg;
+                    s.fresh = 0;
+                    i++;
+                    continue;
+                }
+            }
+            step(&s, &c, a0, a1, h);
+            i++;
+            continue;
+        }
+        if (s.fresh) {
+            step(&s, &c, scale * acc[i - 1], scale * acc[i], h);
+            i++;
+            continue;
+        }
+        /* A sliding episode in direction sg, step by step in closed form, in
+         * the frame where the motion is positive: u = sg v, xi = sg x,
+         * u' = b + (rate) tau with b = -P a0 - mu_d g and P = sg (1 + sg mu_d k)
+         * times the scale, applied to raw samples. */
+        double sg = s.sgn, P = sg * c.p[s.sgn + 1] * scale, mug = c.mu_d * c.g;
+        double u = sg * s.v, xi = sg * s.x, r0 = acc[i - 1];
+        size_t first = i;
+        for (; i < n; i++) {
+            double r1 = acc[i];
+            double t = P * (r1 - r0), b = -P * r0 - mug;
+            double u1 = u + h * (b - 0.5 * t);
+            /* u ends positive; it dips through zero inside the step only if its
+             * minimum lies inside (-b < D = -t) and is not positive
+             * (2 D u <= h b^2) */
+            if (!(u1 > 0.0) || (b < 0.0 && -b < -t && -2.0 * t * u <= h * b * b))
+                break;
+            xi += h * (u + h * (0.5 * b - t * (1.0 / 6.0)));
+            u = u1;
+            r0 = r1;
+        }
+        s.slide_time += h * (double)(i - first);
+        if (i == n) {
+            s.x = sg * xi;
+            s.v = sg * u;
+            break;
+        }
+        /* The block stops inside step i: locate the stop, then hand the rest
+         * of the step (still linear) to the general step. */
+        double r1 = acc[i], t = P * (r1 - r0), b = -P * r0 - mug;
+        double tr = first_root(u, b, -0.5 * t / h, h);
+        xi += tr * (u + tr * (0.5 * b - t * tr / (6.0 * h)));
+        s.x = sg * xi;
+        s.v = 0.0;
+        s.slide_time += tr;
+        double ar = scale * (r0 + (r1 - r0) * (tr / h)), a1 = scale * r1;
+        note_peak(&s, &c, ar);
+        s.sgn = ar > c.a_pos ? -1 : (ar < c.a_neg ? 1 : 0);
+        s.fresh = 1;
+        if (h - tr > 0.0)
+            step(&s, &c, ar, a1, h - tr);
+        i++;
+    }
+    double a_end = scale * acc[n - 1];
+    double pk = fabs(scale) * st->peak_abs;
+    double amin = scale >= 0.0 ? scale * st->min : scale * st->max;
+    finish(&s, &c, a_end, pk, amin, r);
+}
+
 int sl_slide(const double *acc, size_t n, double dt, double scale, const struct sl_slide_params *p,
              struct sl_slide_result *r, struct sl_slide_history *hist, struct sl_err *err)
 {
     if (sl_slide_params_check(p, err) < 0)
         return -1;
-    if (n < 2)
-        return sl_err_set(err, "a record needs at least 2 samples (got %zu)", n);
-    if (!(dt > 0.0) || !isfinite(dt))
-        return sl_err_set(err, "dt must be > 0 (got %g)", dt);
-    if (!isfinite(scale))
+    struct sl_record_stats st;
+    if (sl_record_check(acc, n, dt, &st, err) < 0)
+        return -1;
+    if (!isfinite(scale) || !isfinite(scale * st.peak_abs))
         return sl_err_set(err, "scale must be finite");
-    double peak_a = 0.0, min_a = INFINITY;
-    for (size_t i = 0; i < n; i++) {
-        double a = scale * acc[i];
-        if (!isfinite(a))
-            return sl_err_set(err, "sample %zu is not a finite number", i);
-        if (fabs(a) > peak_a)
-            peak_a = fabs(a);
-        if (a < min_a)
-            min_a = a;
+    if (!hist) {
+        sl_slide_fast(acc, n, dt, scale, &st, p, r);
+        return 0;
     }
+    /* with a history: every sample through the general step */
     struct coef c;
     coef_init(&c, p);
     struct state s = {0};
@@ -206,7 +327,8 @@ int sl_slide(const double *acc, size_t n, double dt, double scale, const struct 
         record_history(hist, i, &s, &c, a1);
         a0 = a1;
     }
-    finish(&s, &c, a0, peak_a, min_a, r);
+    double amin = scale >= 0.0 ? scale * st.min : scale * st.max;
+    finish(&s, &c, a0, fabs(scale) * st.peak_abs, amin, r);
     return 0;
 }
 

@@ -50,6 +50,23 @@ int sl_slide_params_check(const struct sl_slide_params *p, struct sl_err *err);
 int sl_slide(const double *acc, size_t n, double dt, double scale, const struct sl_slide_params *p,
              struct sl_slide_result *r, struct sl_slide_history *hist, struct sl_err *err);
 
+/* What the hot path needs to know about a record, found once per record. */
+struct sl_record_stats {
+    double peak_abs; /* max |acc| */
+    double min, max;
+};
+
+/* Check a record (n >= 2, dt > 0, every sample finite) and summarise it. */
+int sl_record_check(const double *acc, size_t n, double dt, struct sl_record_stats *st,
+                    struct sl_err *err);
+
+/* The hot path of a campaign: sl_slide without history, for a record that
+ * sl_record_check accepted, parameters that sl_slide_params_check accepted
+ * and a finite scale. Same results as sl_slide to rounding. */
+void sl_slide_fast(const double *acc, size_t n, double dt, double scale,
+                   const struct sl_record_stats *st, const struct sl_slide_params *p,
+                   struct sl_slide_result *r);
+
 /* Non-uniform piecewise-linear input: times t[] non-decreasing (equal
  * neighbours express a jump), acceleration a[] in m/s². */
 int sl_slide_pl(const double *t, const double *a, size_t n, const struct sl_slide_params *p,

@@ -60,47 +60,78 @@ int sl_sdof_response(const double *acc, size_t n, double dt, double period_s, do
     return 0;
 }
 
-/* max |u| for one oscillator: nsub sub-steps per sample, then a free tail. */
-static double peak_response(const double *acc, size_t n, const struct sl_nj *m, int nsub,
-                            size_t tail_steps)
+#define LANES 4
+
+/* max |u| for up to LANES oscillators driven by the same record, each with
+ * nsub sub-steps per sample, then tail_steps samples of free vibration. The
+ * lanes share the input, so the inner loop runs across them. A lane whose own
+ * tail is shorter runs on harmlessly: damped free-vibration peaks only
+ * decrease. */
+static void peak_response(const double *acc, size_t n, const struct sl_nj *m, int lanes, int nsub,
+                          size_t tail_steps, double *peak)
 {
-    double x = 0.0, v = 0.0, peak = 0.0, inv = 1.0 / nsub;
+    double a11[LANES], a12[LANES], a21[LANES], a22[LANES];
+    double b11[LANES], b12[LANES], b21[LANES], b22[LANES];
+    double x[LANES] = {0}, v[LANES] = {0}, pk[LANES] = {0};
+    for (int l = 0; l < LANES; l++) {
+        const struct sl_nj *q = &m[l < lanes ? l : 0];
+        a11[l] = q->a11, a12[l] = q->a12, a21[l] = q->a21, a22[l] = q->a22;
+        b11[l] = q->b11, b12[l] = q->b12, b21[l] = q->b21, b22[l] = q->b22;
+    }
+    double inv = 1.0 / nsub;
     for (size_t i = 1; i < n + tail_steps; i++) {
         double ga = i - 1 < n ? acc[i - 1] : 0.0;
         double gb = i < n ? acc[i] : 0.0;
         double slope = (gb - ga) * inv;
         for (int j = 0; j < nsub; j++) {
             double g0 = ga + slope * j, g1 = ga + slope * (j + 1);
-            double xn = m->a11 * x + m->a12 * v - m->b11 * g0 - m->b12 * g1;
-            v = m->a21 * x + m->a22 * v - m->b21 * g0 - m->b22 * g1;
-            x = xn;
-            double ax = fabs(x);
-            peak = ax > peak ? ax : peak;
+            for (int l = 0; l < LANES; l++) {
+                double xn = a11[l] * x[l] + a12[l] * v[l] - b11[l] * g0 - b12[l] * g1;
+                v[l] = a21[l] * x[l] + a22[l] * v[l] - b21[l] * g0 - b22[l] * g1;
+                x[l] = xn;
+                double ax = fabs(xn);
+                pk[l] = ax > pk[l] ? ax : pk[l];
+            }
         }
     }
-    return peak;
+    for (int l = 0; l < lanes; l++)
+        peak[l] = pk[l];
+}
+
+static int substeps(double dt, double T)
+{
+    int nsub = (int)ceil(dt / (0.1 * T) - 1e-9); /* h / T <= 0.1 */
+    return nsub < 1 ? 1 : nsub;
 }
 
 int sl_response_spectrum(const double *acc, size_t n, double dt, const double *periods, size_t np,
                          double zeta, double tail_periods, double *psa, double *sd,
                          struct sl_err *err)
 {
-    for (size_t k = 0; k < np; k++) {
-        double T = periods[k];
-        if (check_args(n, dt, T, zeta, err) < 0)
+    for (size_t k = 0; k < np; k++)
+        if (check_args(n, dt, periods[k], zeta, err) < 0)
             return -1;
-        /* sub-steps so that h / T <= 0.1 */
-        int nsub = (int)ceil(dt / (0.1 * T) - 1e-9);
-        if (nsub < 1)
-            nsub = 1;
-        struct sl_nj m;
-        sl_nj_init(&m, T, zeta, dt / nsub);
-        size_t tail = tail_periods > 0.0 ? (size_t)ceil(tail_periods * T / dt) : 0;
-        double peak = peak_response(acc, n, &m, nsub, tail);
-        double w = 2.0 * SL_PI / T;
-        psa[k] = w * w * peak;
-        if (sd)
-            sd[k] = peak;
+    /* consecutive periods with the same sub-step count go through together */
+    for (size_t k = 0; k < np;) {
+        int nsub = substeps(dt, periods[k]), lanes = 0;
+        struct sl_nj m[LANES];
+        size_t tail = 0;
+        while (k + lanes < np && lanes < LANES && substeps(dt, periods[k + lanes]) == nsub) {
+            double T = periods[k + lanes];
+            sl_nj_init(&m[lanes], T, zeta, dt / nsub);
+            size_t tl = tail_periods > 0.0 ? (size_t)ceil(tail_periods * T / dt) : 0;
+            tail = tl > tail ? tl : tail;
+            lanes++;
+        }
+        double peak[LANES];
+        peak_response(acc, n, m, lanes, nsub, tail, peak);
+        for (int l = 0; l < lanes; l++) {
+            double w = 2.0 * SL_PI / periods[k + l];
+            psa[k + l] = w * w * peak[l];
+            if (sd)
+                sd[k + l] = peak[l];
+        }
+        k += lanes;
     }
     return 0;
 }

@@ -102,8 +102,9 @@ struct sl_store *sl_store_open(const char *path, struct sl_err *err)
         sl_err_set(err, "out of memory");
         return NULL;
     }
-    if (sqlite3_open_v2(path, &st->db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, NULL) !=
-        SQLITE_OK) {
+    if (sqlite3_open_v2(path, &st->db,
+                        SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX,
+                        NULL) != SQLITE_OK) {
         sl_err_set(err, "%s: cannot open the store: %s", path,
                    st->db ? sqlite3_errmsg(st->db) : "out of memory");
         sl_store_close(st);
@@ -126,7 +127,8 @@ struct sl_store *sl_store_open(const char *path, struct sl_err *err)
     }
     if (sl_store_exec(st, "PRAGMA foreign_keys = ON", err) < 0 ||
         sl_store_exec(st, "PRAGMA journal_mode = WAL", err) < 0 ||
-        sl_store_exec(st, "PRAGMA synchronous = NORMAL", err) < 0 || migrate(st, v, err) < 0) {
+        sl_store_exec(st, "PRAGMA synchronous = NORMAL", err) < 0 ||
+        sl_store_exec(st, "PRAGMA cache_size = -131072", err) < 0 || migrate(st, v, err) < 0) {
         sl_store_close(st);
         return NULL;
     }
@@ -393,6 +395,19 @@ out:
     return rc;
 }
 
+#define PRED_ROWS 100
+
+static void bind_pred(sqlite3_stmt *s, int base, sqlite3_int64 cell, int64_t motion,
+                      const struct sl_prediction *p)
+{
+    sqlite3_bind_int64(s, base + 1, cell);
+    sqlite3_bind_int64(s, base + 2, motion);
+    sqlite3_bind_double(s, base + 3, p->peak_disp_m);
+    sqlite3_bind_double(s, base + 4, p->acc_at_peak_ms2);
+    sqlite3_bind_double(s, base + 5, p->residual_disp_m);
+    sqlite3_bind_double(s, base + 6, p->slide_time_s);
+}
+
 int sl_store_campaign_save(struct sl_store *st, const struct sl_campaign_meta *meta,
                            const struct sl_grid *g, const int64_t *motion_ids, size_t nm,
                            const struct sl_prediction *pred, const double *thresholds_in,
@@ -402,8 +417,15 @@ int sl_store_campaign_save(struct sl_store *st, const struct sl_campaign_meta *m
     struct sl_cell *cells = calloc(ncell, sizeof *cells);
     size_t *counts = calloc(ncell * (nthr ? nthr : 1), sizeof *counts);
     double *thr_m = calloc(nthr ? nthr : 1, sizeof *thr_m);
-    sqlite3_stmt *sp = NULL, *sc = NULL, *se = NULL, *st_thr = NULL;
+    sqlite3_stmt *sp = NULL, *sp1 = NULL, *sc = NULL, *se = NULL, *st_thr = NULL;
     int rc = -1;
+    /* predictions go in PRED_ROWS at a time: SQLite's cost is mostly per
+     * statement (cursors, halting, constraint bookkeeping) */
+    static const char one_sql[] = "INSERT INTO prediction VALUES (?, ?, ?, ?, ?, ?)";
+    char pred_sql[sizeof one_sql + PRED_ROWS * 22];
+    int len = snprintf(pred_sql, sizeof pred_sql, "%s", one_sql);
+    for (int r = 1; r < PRED_ROWS; r++)
+        len += snprintf(pred_sql + len, sizeof pred_sql - len, ", (?, ?, ?, ?, ?, ?)");
     if (!cells || !counts || !thr_m) {
         sl_err_set(err, "out of memory");
         goto out;
@@ -420,9 +442,12 @@ int sl_store_campaign_save(struct sl_store *st, const struct sl_campaign_meta *m
     if (campaign_row(st, meta, g, &id, err) < 0)
         goto fail;
     if (prepare(st, "INSERT INTO campaign_threshold VALUES (?, ?)", &st_thr, err) < 0 ||
-        prepare(st, "INSERT INTO prediction VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)", &sp, err) < 0 ||
-        prepare(st, "INSERT INTO prediction_cell VALUES (?, ?, ?, ?, ?, ?, ?)", &sc, err) < 0 ||
-        prepare(st, "INSERT INTO prediction_exceed VALUES (?, ?, ?, ?, ?, ?)", &se, err) < 0)
+        prepare(st, pred_sql, &sp, err) < 0 || prepare(st, one_sql, &sp1, err) < 0 ||
+        prepare(st,
+                "INSERT INTO prediction_cell (campaign_id, mu_d, hpga_g, k, n, "
+                "mean_peak_disp_m, mean_acc_at_peak_ms2) VALUES (?, ?, ?, ?, ?, ?, ?)",
+                &sc, err) < 0 ||
+        prepare(st, "INSERT INTO prediction_exceed VALUES (?, ?, ?)", &se, err) < 0)
         goto fail;
     for (size_t t = 0; t < nthr; t++) {
         sqlite3_bind_int64(st_thr, 1, id);
@@ -433,20 +458,6 @@ int sl_store_campaign_save(struct sl_store *st, const struct sl_campaign_meta *m
     for (size_t iu = 0; iu < g->nmu; iu++)
         for (size_t ih = 0; ih < g->nh; ih++)
             for (size_t ik = 0; ik < g->nk; ik++) {
-                for (size_t im = 0; im < nm; im++) {
-                    const struct sl_prediction *p = &pred[sl_grid_slot(g, im, iu, ih, ik)];
-                    sqlite3_bind_int64(sp, 1, id);
-                    sqlite3_bind_double(sp, 2, g->mu_d[iu]);
-                    sqlite3_bind_double(sp, 3, g->hpga_g[ih]);
-                    sqlite3_bind_double(sp, 4, g->k[ik]);
-                    sqlite3_bind_int64(sp, 5, motion_ids[im]);
-                    sqlite3_bind_double(sp, 6, p->peak_disp_m);
-                    sqlite3_bind_double(sp, 7, p->acc_at_peak_ms2);
-                    sqlite3_bind_double(sp, 8, p->residual_disp_m);
-                    sqlite3_bind_double(sp, 9, p->slide_time_s);
-                    if (step_done(st, sp, err, "cannot add a prediction") < 0)
-                        goto fail;
-                }
                 const struct sl_cell *c = &cells[(iu * g->nh + ih) * g->nk + ik];
                 sqlite3_bind_int64(sc, 1, id);
                 sqlite3_bind_double(sc, 2, g->mu_d[iu]);
@@ -457,14 +468,25 @@ int sl_store_campaign_save(struct sl_store *st, const struct sl_campaign_meta *m
                 sqlite3_bind_double(sc, 7, c->mean_acc_at_peak_ms2);
                 if (step_done(st, sc, err, "cannot add a cell") < 0)
                     goto fail;
+                sqlite3_int64 cell = sqlite3_last_insert_rowid(st->db);
                 for (size_t t = 0; t < nthr; t++) {
-                    sqlite3_bind_int64(se, 1, id);
-                    sqlite3_bind_double(se, 2, g->mu_d[iu]);
-                    sqlite3_bind_double(se, 3, g->hpga_g[ih]);
-                    sqlite3_bind_double(se, 4, g->k[ik]);
-                    sqlite3_bind_double(se, 5, thresholds_in[t]);
-                    sqlite3_bind_int64(se, 6, (sqlite3_int64)c->n_exceed[t]);
+                    sqlite3_bind_int64(se, 1, cell);
+                    sqlite3_bind_double(se, 2, thresholds_in[t]);
+                    sqlite3_bind_int64(se, 3, (sqlite3_int64)c->n_exceed[t]);
                     if (step_done(st, se, err, "cannot add an exceedance count") < 0)
+                        goto fail;
+                }
+                size_t im = 0;
+                for (; im + PRED_ROWS <= nm; im += PRED_ROWS) {
+                    for (int r = 0; r < PRED_ROWS; r++)
+                        bind_pred(sp, 6 * r, cell, motion_ids[im + r],
+                                  &pred[sl_grid_slot(g, im + r, iu, ih, ik)]);
+                    if (step_done(st, sp, err, "cannot add predictions") < 0)
+                        goto fail;
+                }
+                for (; im < nm; im++) {
+                    bind_pred(sp1, 0, cell, motion_ids[im], &pred[sl_grid_slot(g, im, iu, ih, ik)]);
+                    if (step_done(st, sp1, err, "cannot add a prediction") < 0)
                         goto fail;
                 }
             }
@@ -477,6 +499,7 @@ fail:
     sl_store_rollback(st);
 out:
     sqlite3_finalize(sp);
+    sqlite3_finalize(sp1);
     sqlite3_finalize(sc);
     sqlite3_finalize(se);
     sqlite3_finalize(st_thr);

@@ -1,0 +1,1 @@
+bench_model = executable('bench_model', 'bench_model.c', dependencies: [model_dep])
