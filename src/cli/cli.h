@@ -8,6 +8,8 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "model/campaign.h"
+
 struct sl_err;
 struct sl_store;
 
@@ -59,18 +61,11 @@ int motion_generate_set(struct sl_store *st, const char *name, unsigned long lon
  * its tables (csv: the contract's CSV). */
 struct predict_req {
     const char *set_name;
-    const char *campaign_name;
-    const double *hpga_g;
-    size_t nh;
-    const double *k;
-    size_t nk;
-    const double *mu_d;
-    size_t nmu;
-    double mu_s;
+    const char *campaign_name; /* NULL: automatic */
+    struct sl_grid grid;       /* HPGA, k, mu_d, mu_s */
     const double *thresholds_in;
     size_t nthr;
     int threads;
-    int csv;
 };
 int predict_run(struct sl_store *st, const struct predict_req *r, long long *campaign_id,
                 struct sl_err *e);

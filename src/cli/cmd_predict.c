@@ -40,7 +40,7 @@ int predict_run(struct sl_store *st, const struct predict_req *r, long long *cam
     struct sl_motion_ref *refs = calloc(ml.count ? ml.count : 1, sizeof *refs);
     int64_t *ids = calloc(ml.count ? ml.count : 1, sizeof *ids);
     struct sl_prediction *pred = NULL;
-    struct sl_grid g = {r->hpga_g, r->nh, r->k, r->nk, r->mu_d, r->nmu, r->mu_s};
+    const struct sl_grid g = r->grid;
     if (!refs || !ids) {
         sl_err_set(e, "out of memory");
         goto out;
@@ -63,7 +63,7 @@ int predict_run(struct sl_store *st, const struct predict_req *r, long long *cam
         .name = r->campaign_name,
         .set_id = set_id,
         .seed = seed,
-        .mu_s = r->mu_s,
+        .mu_s = g.mu_s,
         .mu_d_source = "value",
         .version = SL_VERSION,
     };
@@ -291,8 +291,7 @@ int cmd_predict(const struct cli *c, int argc, char **argv)
     struct sl_store *st = cli_open_store(c, "predict");
     if (!st)
         goto out;
-    struct predict_req req = {set,  name, hpga, nh,           k,  nk, mu, nmu,
-                              mu_s, thr,  nthr, (int)threads, csv};
+    struct predict_req req = {set, name, g, thr, nthr, (int)threads};
     long long id;
     if (predict_run(st, &req, &id, &e) < 0 || predict_print(st, id, csv, stdout, &e) < 0) {
         cli_fail("predict", &e);
