@@ -12,6 +12,8 @@ thread_dep = dependency('threads')
 sqlite_dep = dependency('sqlite3')
 sndfile_dep = dependency('sndfile')
 comedi_dep = dependency('comedilib', required: get_option('comedi'))
+inih_dep = dependency('inih')
+crypto_dep = dependency('libcrypto')
 
 inc = include_directories('src', 'drivers')
 
@@ -38,20 +40,40 @@ model_dep = declare_dependency(link_with: model_lib, include_directories: inc,
 subdir('schema')
 
 # formats/ — every file format (records; later channel maps and files)
-formats_lib = static_library('sl_formats', 'src/formats/record.c',
-  include_directories: inc, dependencies: [model_dep])
-formats_dep = declare_dependency(link_with: formats_lib, dependencies: [model_dep])
+formats_lib = static_library('sl_formats',
+  'src/formats/record.c', 'src/formats/chanmap.c', 'src/formats/chanfile.c',
+  'src/formats/hash.c',
+  include_directories: inc, dependencies: [model_dep, inih_dep, sndfile_dep, crypto_dep])
+formats_dep = declare_dependency(link_with: formats_lib,
+  dependencies: [model_dep, inih_dep, sndfile_dep, crypto_dep])
+
+# drivers/ — one file per driver and the static table; comedi when found
+driver_src = ['drivers/drivers.c', 'drivers/sim.c', 'drivers/replay.c']
+driver_args = []
+if comedi_dep.found()
+  driver_src += 'drivers/comedi.c'
+  driver_args += '-DSL_HAVE_COMEDI'
+endif
+drivers_lib = static_library('sl_drivers', driver_src, include_directories: inc,
+  c_args: driver_args, dependencies: [formats_dep, comedi_dep])
+drivers_dep = declare_dependency(link_with: drivers_lib, compile_args: driver_args,
+  dependencies: [formats_dep, comedi_dep])
+
+# acq/ — the acquisition loop
+acq_lib = static_library('sl_acq', 'src/acq/acq.c', include_directories: inc,
+  dependencies: [drivers_dep])
+acq_dep = declare_dependency(link_with: acq_lib, dependencies: [drivers_dep])
 
 # store/ — SQLite access and the embedded migrations
 store_lib = static_library('sl_store', 'src/store/store.c', migrations_c,
-  include_directories: inc, dependencies: [model_dep, sqlite_dep])
-store_dep = declare_dependency(link_with: store_lib, dependencies: [model_dep, sqlite_dep])
+  include_directories: inc, dependencies: [formats_dep, sqlite_dep])
+store_dep = declare_dependency(link_with: store_lib, dependencies: [formats_dep, sqlite_dep])
 
 shakelab = executable('shakelab',
   'src/cli/main.c', 'src/cli/args.c', 'src/cli/cmd_motion.c', 'src/cli/cmd_slide.c',
-  'src/cli/cmd_predict.c', 'src/cli/cmd_demo.c',
+  'src/cli/cmd_predict.c', 'src/cli/cmd_demo.c', 'src/cli/cmd_record.c', 'src/cli/cmd_runs.c',
   include_directories: inc,
-  dependencies: [formats_dep, store_dep, sndfile_dep],
+  dependencies: [acq_dep, store_dep],
   install: true)
 
 subdir('tests')

@@ -16,19 +16,14 @@
 #include <stdint.h>
 
 struct sl_err;
+struct sl_channel;
 
 #define SL_DRIVER_VERSION 1
+#define SL_DRIVER_MAX_CHANNELS 64
 
 enum sl_raw_kind {
     SL_RAW_INT32 = 1, /* frames are int32_t */
     SL_RAW_DOUBLE = 2 /* frames are double */
-};
-
-/* What the channel map asks of one driver channel. */
-struct sl_chan_req {
-    int input; /* driver channel, from 0 */
-    int range; /* comedi range index, -1 if not given */
-    int aref;  /* comedi analog reference (AREF_*), -1 if not given */
 };
 
 /* What the driver delivers, filled in by open. */
@@ -39,15 +34,39 @@ struct sl_stream_info {
     int bits;              /* significant bits of an integer sample (PCM width) */
     uint64_t frames;       /* frames the source holds, 0 if unbounded */
     int realtime;          /* 1 if the source paces itself (hardware) */
+    int32_t count_offset;  /* stored = count - count_offset (unsigned ADC counts) */
+    /* per channel, stored sample -> physical value (V for comedi; identity
+     * for replay and sim): sum of phys[c][k] (x - phys_origin[c])^k */
+    double phys[SL_DRIVER_MAX_CHANNELS][4];
+    double phys_origin[SL_DRIVER_MAX_CHANNELS];
+    char calibration[512]; /* INI lines the driver adds about its conversion */
 };
+
+/* The physical value of a stored sample of channel c. */
+static inline double sl_stream_phys(const struct sl_stream_info *si, size_t c, double x)
+{
+    double u = x - si->phys_origin[c];
+    return si->phys[c][0] + u * (si->phys[c][1] + u * (si->phys[c][2] + u * si->phys[c][3]));
+}
+
+/* Identity conversions for nchan channels (replay, sim). */
+static inline void sl_stream_phys_identity(struct sl_stream_info *si)
+{
+    for (size_t c = 0; c < SL_DRIVER_MAX_CHANNELS; c++) {
+        si->phys[c][0] = si->phys[c][2] = si->phys[c][3] = 0.0;
+        si->phys[c][1] = 1.0;
+        si->phys_origin[c] = 0.0;
+    }
+}
 
 struct sl_driver {
     int version;             /* SL_DRIVER_VERSION */
     const char *prefix;      /* the URI prefix before ':' */
     const char *description; /* one line for `record --driver list` */
-    /* options: the URI after "prefix:". Returns a context or NULL. */
-    void *(*open)(const char *options, const struct sl_chan_req *chans, size_t nchan,
-                  double rate_hz, struct sl_stream_info *info, struct sl_err *err);
+    /* options: the URI after "prefix:"; chans: the channel map's channels
+     * (input, comedi range and aref, calibration). Returns a context or NULL. */
+    void *(*open)(const char *options, const struct sl_channel *chans, size_t nchan, double rate_hz,
+                  struct sl_stream_info *info, struct sl_err *err);
     int (*start)(void *ctx, struct sl_err *err);
     /* Up to max_frames frames into buf (int32_t or double, nchan interleaved).
      * Returns the frames read, 0 at the end of the source, -1 on error. */
@@ -56,4 +75,8 @@ struct sl_driver {
     void (*close)(void *ctx);
 };
 
+/* The drivers this build has, NULL-terminated; comedi only when built. */
+const struct sl_driver *const *sl_drivers(void);
+/* The driver for a URI "prefix:options" (options set past the colon), or NULL. */
+const struct sl_driver *sl_driver_find(const char *uri, const char **options);
 #endif

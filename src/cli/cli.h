@@ -5,6 +5,7 @@
 #ifndef SL_CLI_H
 #define SL_CLI_H
 
+#include <signal.h>
 #include <stddef.h>
 #include <stdio.h>
 
@@ -14,7 +15,8 @@ struct sl_err;
 struct sl_store;
 
 struct cli {
-    const char *db_path; /* --db, SHAKELAB_DB, or ./shakelab.db */
+    const char *db_path;         /* --db, SHAKELAB_DB, or ./shakelab.db */
+    volatile sig_atomic_t *stop; /* set by SIGINT/SIGTERM (main.c) */
 };
 
 enum { CLI_OK = 0, CLI_FAIL = 1, CLI_USAGE = 2 };
@@ -48,6 +50,9 @@ int cmd_motion(const struct cli *c, int argc, char **argv);
 int cmd_slide(const struct cli *c, int argc, char **argv);
 int cmd_predict(const struct cli *c, int argc, char **argv);
 int cmd_demo(const struct cli *c, int argc, char **argv);
+int cmd_record(const struct cli *c, int argc, char **argv);
+int cmd_runs(const struct cli *c, int argc, char **argv);
+int cmd_recover(const struct cli *c, int argc, char **argv);
 
 /* motion generate's engine, shared with demo: a SIMQKE set into the store,
  * all or nothing. */

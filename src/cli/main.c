@@ -1,5 +1,6 @@
 /* main.c — shakelab's entry point: global options, then one command, git-style. */
 #include <getopt.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -17,6 +18,8 @@ static const char usage[] =
     "  motion    generate (SIMQKE), import, list and export input motions\n"
     "  slide     solve one record with the exact sliding solver\n"
     "  predict   Monte-Carlo campaign: every motion x HPGA x k x mu_d, into the store\n"
+    "  record    a shaking-table run from a driver (comedi, replay, sim)\n"
+    "  runs      the run log; recover RUN finalises a run whose recorder died\n"
     "  demo      the report's analytical campaign into a store, with its tables\n"
     "\n"
     "options:\n"
@@ -24,9 +27,24 @@ static const char usage[] =
     "  --help        this text; 'shakelab COMMAND --help' for a command\n"
     "  --version     the version\n";
 
+/* The one mutable global: what the signal handler may touch. */
+static volatile sig_atomic_t stop_requested;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    stop_requested = 1;
+}
+
 int main(int argc, char **argv)
 {
-    struct cli c = {.db_path = getenv("SHAKELAB_DB")};
+    struct cli c = {.db_path = getenv("SHAKELAB_DB"), .stop = &stop_requested};
+    /* SIGINT and SIGTERM end a recording cleanly; no SA_RESTART, so a
+     * blocking read returns */
+    struct sigaction sa = {.sa_handler = on_signal};
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
     if (!c.db_path || !*c.db_path)
         c.db_path = "shakelab.db";
     int i = 1;
@@ -59,10 +77,8 @@ int main(int argc, char **argv)
         const char *name;
         int (*fn)(const struct cli *, int, char **);
     } cmds[] = {
-        {"motion", cmd_motion},
-        {"slide", cmd_slide},
-        {"predict", cmd_predict},
-        {"demo", cmd_demo},
+        {"motion", cmd_motion}, {"slide", cmd_slide}, {"predict", cmd_predict}, {"demo", cmd_demo},
+        {"record", cmd_record}, {"runs", cmd_runs},   {"recover", cmd_recover},
     };
     for (size_t k = 0; k < sizeof cmds / sizeof cmds[0]; k++)
         if (!strcmp(argv[i], cmds[k].name)) {

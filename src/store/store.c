@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "model/err.h"
+#include "formats/chanmap.h"
 #include "store/migrations.h"
 
 struct sl_store {
@@ -506,5 +507,142 @@ out:
     free(cells);
     free(counts);
     free(thr_m);
+    return rc;
+}
+
+static void bind_opt_double(sqlite3_stmt *s, int i, double v)
+{
+    if (isnan(v))
+        sqlite3_bind_null(s, i);
+    else
+        sqlite3_bind_double(s, i, v);
+}
+
+static void bind_opt_text(sqlite3_stmt *s, int i, const char *v)
+{
+    if (v)
+        sqlite3_bind_text(s, i, v, -1, SQLITE_STATIC);
+    else
+        sqlite3_bind_null(s, i);
+}
+
+int sl_store_run_begin(struct sl_store *st, const struct sl_run_new *r,
+                       const struct sl_chanmap *map, int64_t *run_id, char **path,
+                       struct sl_err *err)
+{
+    sqlite3_stmt *s = NULL, *c = NULL, *u = NULL;
+    char *file = NULL;
+    if (sl_store_begin(st, err) < 0)
+        return -1;
+    if (prepare(st,
+                "INSERT INTO run (label, record_name, target_hpga_g, target_k, rep, "
+                "driver_uri, rate_hz, channel_map, started_at, status) VALUES (?, ?, ?, ?, ?, "
+                "?, ?, ?, strftime('%Y-%m-%dT%H:%M:%fZ', 'now'), 'recording')",
+                &s, err) < 0)
+        goto fail;
+    bind_opt_text(s, 1, r->label);
+    bind_opt_text(s, 2, r->record_name);
+    bind_opt_double(s, 3, r->target_hpga_g);
+    bind_opt_double(s, 4, r->target_k);
+    if (r->rep >= 0)
+        sqlite3_bind_int64(s, 5, r->rep);
+    sqlite3_bind_text(s, 6, r->driver_uri, -1, SQLITE_STATIC);
+    sqlite3_bind_double(s, 7, r->rate_hz);
+    bind_opt_text(s, 8, r->channel_map);
+    if (sqlite3_step(s) != SQLITE_DONE) {
+        db_err(st, err, "cannot add the run");
+        goto fail;
+    }
+    int64_t id = sqlite3_last_insert_rowid(st->db);
+    size_t len = strlen(r->out_dir) + 32;
+    if (!(file = malloc(len))) {
+        sl_err_set(err, "out of memory");
+        goto fail;
+    }
+    snprintf(file, len, "%s/run-%06lld.wav", r->out_dir, (long long)id);
+    if (prepare(st, "UPDATE run SET file_path = ? WHERE run_id = ?", &u, err) < 0)
+        goto fail;
+    sqlite3_bind_text(u, 1, file, -1, SQLITE_STATIC);
+    sqlite3_bind_int64(u, 2, id);
+    if (step_done(st, u, err, "cannot set the run's file") < 0)
+        goto fail;
+    if (prepare(st,
+                "INSERT INTO channel (run_id, idx, name, input, role, unit, scale, offset, "
+                "poly, full_scale, range_index, aref) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
+                "?)",
+                &c, err) < 0)
+        goto fail;
+    for (size_t i = 0; i < map->n; i++) {
+        const struct sl_channel *ch = &map->ch[i];
+        char poly[256] = "";
+        size_t at = 0;
+        for (int k = 0; k < ch->npoly; k++)
+            at +=
+                (size_t)snprintf(poly + at, sizeof poly - at, "%s%.17g", k ? "," : "", ch->poly[k]);
+        sqlite3_bind_int64(c, 1, id);
+        sqlite3_bind_int(c, 2, (int)i);
+        sqlite3_bind_text(c, 3, ch->name, -1, SQLITE_STATIC);
+        sqlite3_bind_int(c, 4, ch->input);
+        sqlite3_bind_text(c, 5, sl_role_name(ch->role), -1, SQLITE_STATIC);
+        sqlite3_bind_text(c, 6, sl_unit_name(ch->unit), -1, SQLITE_STATIC);
+        if (ch->npoly) {
+            sqlite3_bind_null(c, 7);
+            sqlite3_bind_null(c, 8);
+            sqlite3_bind_text(c, 9, poly, -1, SQLITE_TRANSIENT);
+        } else {
+            sqlite3_bind_double(c, 7, ch->scale);
+            sqlite3_bind_double(c, 8, ch->offset);
+            sqlite3_bind_null(c, 9);
+        }
+        if (ch->full_scale > 0)
+            sqlite3_bind_double(c, 10, ch->full_scale);
+        else
+            sqlite3_bind_null(c, 10);
+        if (ch->range >= 0)
+            sqlite3_bind_int(c, 11, ch->range);
+        else
+            sqlite3_bind_null(c, 11);
+        bind_opt_text(c, 12, ch->aref >= 0 ? sl_aref_name(ch->aref) : NULL);
+        if (step_done(st, c, err, "cannot add a channel") < 0)
+            goto fail;
+        sqlite3_clear_bindings(c);
+    }
+    sqlite3_finalize(s);
+    sqlite3_finalize(u);
+    sqlite3_finalize(c);
+    if (sl_store_commit(st, err) < 0) {
+        free(file);
+        sl_store_rollback(st);
+        return -1;
+    }
+    *run_id = id;
+    *path = file;
+    return 0;
+fail:
+    sqlite3_finalize(s);
+    sqlite3_finalize(u);
+    sqlite3_finalize(c);
+    free(file);
+    sl_store_rollback(st);
+    return -1;
+}
+
+int sl_store_run_end(struct sl_store *st, int64_t run_id, const char *status,
+                     unsigned long long frames, const char *sha256, const char *message,
+                     struct sl_err *err)
+{
+    sqlite3_stmt *s;
+    if (prepare(st,
+                "UPDATE run SET status = ?, frames = ?, sha256 = ?, message = ?, ended_at = "
+                "coalesce(ended_at, strftime('%Y-%m-%dT%H:%M:%fZ', 'now')) WHERE run_id = ?",
+                &s, err) < 0)
+        return -1;
+    sqlite3_bind_text(s, 1, status, -1, SQLITE_STATIC);
+    sqlite3_bind_int64(s, 2, (sqlite3_int64)frames);
+    bind_opt_text(s, 3, sha256);
+    bind_opt_text(s, 4, message);
+    sqlite3_bind_int64(s, 5, run_id);
+    int rc = step_done(st, s, err, "cannot update the run");
+    sqlite3_finalize(s);
     return rc;
 }

@@ -77,4 +77,26 @@ int sl_store_campaign_save(struct sl_store *st, const struct sl_campaign_meta *m
                            const struct sl_prediction *pred, const double *thresholds_in,
                            size_t nthr, int64_t *campaign_id, struct sl_err *err);
 
+/* Runs. */
+struct sl_chanmap;
+struct sl_run_new {
+    const char *label, *record_name;
+    double target_hpga_g, target_k; /* NAN: not given */
+    long rep;                       /* < 0: not given */
+    const char *driver_uri;
+    double rate_hz;
+    const char *channel_map; /* INI text */
+    const char *out_dir;     /* the file is OUT_DIR/run-NNNNNN.wav */
+};
+
+/* The run (status "recording") and its channels in one transaction; the
+ * file's path (malloc'd) in *path. */
+int sl_store_run_begin(struct sl_store *st, const struct sl_run_new *r,
+                       const struct sl_chanmap *map, int64_t *run_id, char **path,
+                       struct sl_err *err);
+/* status: complete | interrupted | aborted | failed */
+int sl_store_run_end(struct sl_store *st, int64_t run_id, const char *status,
+                     unsigned long long frames, const char *sha256, const char *message,
+                     struct sl_err *err);
+
 #endif

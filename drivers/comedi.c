@@ -1,0 +1,279 @@
+/* comedi.c — `comedi:/dev/comediN`: a streaming acquisition command.
+ *
+ * scan_begin TRIG_TIMER at the rate, convert TRIG_TIMER at the shortest the
+ * board allows (so the channels of a scan are sampled together, not spread
+ * over the scan period as comedi_get_cmd_generic_timed would), one
+ * CR_PACK(chan, range, aref) per channel, comedi_command_test until it
+ * settles, stop TRIG_NONE and comedi_cancel. Samples are sampl_t or lsampl_t
+ * (SDF_LSAMPL); a read may end mid-sample or mid-scan and the rest is carried
+ * over. The descriptor is non-blocking and polled. A buffer overrun (EPIPE)
+ * fails the run with a clear message after every sample before it.
+ *
+ * Raw counts are delivered (less count_offset for 16-bit boards, so they fit
+ * signed 16-bit PCM). Their physical conversion comes from the board's soft
+ * calibration (SDF_SOFT_CALIBRATED: comedi_get_softcal_converter) or from the
+ * range (comedi_to_phys's linear map), and is written into the file. */
+#include <comedilib.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <poll.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "driver.h"
+#include "formats/chanmap.h"
+#include "model/err.h"
+
+struct cdev {
+    comedi_t *dev;
+    int subdev, fd, lsampl;
+    size_t nchan, sample_size;
+    unsigned char carry[64 * 4 * 2]; /* a partial scan left from the last read */
+    size_t ncarry;
+    int32_t offset;
+    comedi_cmd cmd;
+    unsigned chanlist[SL_MAX_CHANNELS];
+    int running;
+    char path[256];
+};
+
+static const char *cerr(void)
+{
+    return comedi_strerror(comedi_errno());
+}
+
+static void cdev_close(void *ctx)
+{
+    struct cdev *d = ctx;
+    if (!d)
+        return;
+    if (d->running)
+        comedi_cancel(d->dev, (unsigned)d->subdev);
+    comedi_close(d->dev);
+    free(d);
+}
+
+static void *cdev_open(const char *path, const struct sl_channel *ch, size_t nchan, double rate,
+                       struct sl_stream_info *info, struct sl_err *err)
+{
+    if (!*path)
+        return sl_err_set(err, "comedi: give a device (comedi:/dev/comedi0)"), NULL;
+    if (nchan > SL_MAX_CHANNELS)
+        return sl_err_set(err, "comedi: at most %d channels", SL_MAX_CHANNELS), NULL;
+    if (access(path, F_OK) != 0)
+        return sl_err_set(err, "comedi: %s: no such device", path), NULL;
+    struct cdev *d = calloc(1, sizeof *d);
+    if (!d)
+        return sl_err_set(err, "out of memory"), NULL;
+    snprintf(d->path, sizeof d->path, "%s", path);
+    if (!(d->dev = comedi_open(path))) {
+        sl_err_set(err, "comedi: %s: not a comedi device: %s", path, cerr());
+        free(d);
+        return NULL;
+    }
+    d->subdev = comedi_get_read_subdevice(d->dev);
+    if (d->subdev < 0)
+        d->subdev = comedi_find_subdevice_by_type(d->dev, COMEDI_SUBD_AI, 0);
+    if (d->subdev < 0) {
+        sl_err_set(err, "comedi: %s (%s) has no analog input that streams", path,
+                   comedi_get_board_name(d->dev));
+        goto fail;
+    }
+    unsigned sd = (unsigned)d->subdev;
+    int flags = comedi_get_subdevice_flags(d->dev, sd);
+    d->lsampl = (flags & SDF_LSAMPL) != 0;
+    d->sample_size = d->lsampl ? sizeof(lsampl_t) : sizeof(sampl_t);
+    int nboard = comedi_get_n_channels(d->dev, sd);
+    comedi_set_global_oor_behavior(COMEDI_OOR_NUMBER);
+    comedi_calibration_t *cal = NULL;
+    if (flags & SDF_SOFT_CALIBRATED) {
+        char *cp = comedi_get_default_calibration_path(d->dev);
+        if (cp) {
+            cal = comedi_parse_calibration_file(cp);
+            free(cp);
+        }
+    }
+    lsampl_t maxdata = 0;
+    size_t at = 0;
+    memset(info, 0, sizeof *info);
+    for (size_t c = 0; c < nchan; c++) {
+        int in = ch[c].input, range = ch[c].range >= 0 ? ch[c].range : 0;
+        if (in >= nboard) {
+            sl_err_set(err, "comedi: %s has %d channels; channel '%s' asks for input %d", path,
+                       nboard, ch[c].name, in);
+            goto fail_cal;
+        }
+        if (range >= comedi_get_n_ranges(d->dev, sd, (unsigned)in)) {
+            sl_err_set(err, "comedi: channel '%s': range %d does not exist (the board has %d)",
+                       ch[c].name, range, comedi_get_n_ranges(d->dev, sd, (unsigned)in));
+            goto fail_cal;
+        }
+        static const int arefs[] = {AREF_GROUND, AREF_COMMON, AREF_DIFF, AREF_OTHER};
+        int aref = ch[c].aref >= 0 ? arefs[ch[c].aref] : AREF_GROUND;
+        d->chanlist[c] = CR_PACK((unsigned)in, (unsigned)range, (unsigned)aref);
+        maxdata = comedi_get_maxdata(d->dev, sd, (unsigned)in);
+        comedi_polynomial_t poly;
+        if (cal && comedi_get_softcal_converter(sd, (unsigned)in, (unsigned)range,
+                                                COMEDI_TO_PHYSICAL, cal, &poly) == 0) {
+            for (unsigned k = 0; k <= poly.order && k < 4; k++)
+                info->phys[c][k] = poly.coefficients[k];
+            info->phys_origin[c] = poly.expansion_origin;
+        } else {
+            comedi_range *r = comedi_get_range(d->dev, sd, (unsigned)in, (unsigned)range);
+            if (!r) {
+                sl_err_set(err, "comedi: channel '%s': no range %d: %s", ch[c].name, range, cerr());
+                goto fail_cal;
+            }
+            /* comedi_to_phys: min + (max - min) * count / maxdata */
+            info->phys[c][0] = r->min;
+            info->phys[c][1] = (r->max - r->min) / maxdata;
+        }
+        at += (size_t)snprintf(info->calibration + at, sizeof info->calibration - at,
+                               "comedi_range%d = %d\n", in, range);
+        if (at >= sizeof info->calibration)
+            at = sizeof info->calibration - 1;
+    }
+    if (cal)
+        comedi_cleanup_calibration(cal);
+    /* 16-bit boards: counts 0..65535 stored as signed 16-bit */
+    d->offset = !d->lsampl && maxdata == 65535 ? 32768 : 0;
+    for (size_t c = 0; c < nchan; c++) /* the conversion applies to the stored value */
+        info->phys_origin[c] -= d->offset;
+    d->nchan = nchan;
+    comedi_cmd *cmd = &d->cmd;
+    memset(cmd, 0, sizeof *cmd);
+    cmd->subdev = sd;
+    cmd->flags = TRIG_WAKE_EOS;
+    cmd->start_src = TRIG_NOW;
+    cmd->scan_begin_src = TRIG_TIMER;
+    cmd->scan_begin_arg = (unsigned)llround(1e9 / rate);
+    cmd->convert_src = TRIG_TIMER;
+    cmd->convert_arg = 1; /* the shortest the board allows: command_test raises it */
+    cmd->scan_end_src = TRIG_COUNT;
+    cmd->scan_end_arg = (unsigned)nchan;
+    cmd->stop_src = TRIG_NONE;
+    cmd->chanlist = d->chanlist;
+    cmd->chanlist_len = (unsigned)nchan;
+    int rc = 0;
+    for (int pass = 0; pass < 5; pass++) {
+        rc = comedi_command_test(d->dev, cmd);
+        if (rc <= 0 || rc > 3)
+            break;
+    }
+    if (rc < 0) {
+        sl_err_set(err, "comedi: %s: the command is refused: %s", path, cerr());
+        goto fail;
+    }
+    if (rc != 0) {
+        sl_err_set(err, "comedi: %s cannot stream these channels this way (command test %d)", path,
+                   rc);
+        goto fail;
+    }
+    if (cmd->scan_begin_arg != (unsigned)llround(1e9 / rate)) {
+        sl_err_set(err, "comedi: %s cannot sample at %g samples/s; it grants %.6g samples/s", path,
+                   rate, 1e9 / cmd->scan_begin_arg);
+        goto fail;
+    }
+    d->fd = comedi_fileno(d->dev);
+    fcntl(d->fd, F_SETFL, fcntl(d->fd, F_GETFL) | O_NONBLOCK);
+    info->rate_hz = rate;
+    info->nchan = nchan;
+    info->kind = SL_RAW_INT32;
+    info->bits = maxdata <= 65535 ? 16 : 32;
+    info->realtime = 1;
+    info->count_offset = d->offset;
+    at = strlen(info->calibration);
+    snprintf(info->calibration + at, sizeof info->calibration - at,
+             "comedi_board = %s\ncomedi_driver = %s\ncomedi_maxdata = %u\n"
+             "comedi_convert_ns = %u\n",
+             comedi_get_board_name(d->dev), comedi_get_driver_name(d->dev), (unsigned)maxdata,
+             cmd->convert_arg);
+    return d;
+fail_cal:
+    if (cal)
+        comedi_cleanup_calibration(cal);
+fail:
+    cdev_close(d);
+    return NULL;
+}
+
+static int cdev_start(void *ctx, struct sl_err *err)
+{
+    struct cdev *d = ctx;
+    if (comedi_command(d->dev, &d->cmd) < 0)
+        return sl_err_set(err, "comedi: %s: cannot start: %s", d->path, cerr());
+    d->running = 1;
+    return 0;
+}
+
+static long cdev_read(void *ctx, void *out, size_t max, struct sl_err *err)
+{
+    struct cdev *d = ctx;
+    size_t scan = d->nchan * d->sample_size;
+    struct pollfd p = {.fd = d->fd, .events = POLLIN};
+    int pr = poll(&p, 1, 200);
+    if (pr < 0)
+        return errno == EINTR ? 0 : sl_err_set(err, "comedi: poll: %s", strerror(errno));
+    if (pr == 0)
+        return 0;
+    unsigned char buf[65536];
+    size_t want = max * scan;
+    if (want > sizeof buf - d->ncarry)
+        want = (sizeof buf - d->ncarry) / scan * scan;
+    memcpy(buf, d->carry, d->ncarry);
+    ssize_t got = read(d->fd, buf + d->ncarry, want - d->ncarry);
+    if (got < 0) {
+        if (errno == EAGAIN || errno == EINTR)
+            return 0;
+        if (errno == EPIPE)
+            return sl_err_set(err,
+                              "comedi: %s: buffer overrun: the samples were not read "
+                              "fast enough (the kernel buffer filled); every sample "
+                              "before it is kept",
+                              d->path);
+        return sl_err_set(err, "comedi: %s: read: %s", d->path, strerror(errno));
+    }
+    if (got == 0)
+        return sl_err_set(err, "comedi: %s: the acquisition stopped", d->path);
+    size_t have = d->ncarry + (size_t)got, nscan = have / scan;
+    int32_t *o = out;
+    for (size_t i = 0; i < nscan * d->nchan; i++) {
+        lsampl_t v;
+        if (d->lsampl) {
+            lsampl_t x;
+            memcpy(&x, buf + i * 4, 4);
+            v = x;
+        } else {
+            sampl_t x;
+            memcpy(&x, buf + i * 2, 2);
+            v = x;
+        }
+        o[i] = (int32_t)v - d->offset;
+    }
+    d->ncarry = have - nscan * scan; /* mid-sample or mid-scan: kept for the next read */
+    memmove(d->carry, buf + nscan * scan, d->ncarry);
+    return (long)nscan;
+}
+
+static int cdev_stop(void *ctx, struct sl_err *err)
+{
+    struct cdev *d = ctx;
+    if (d->running && comedi_cancel(d->dev, (unsigned)d->subdev) < 0)
+        return sl_err_set(err, "comedi: %s: cancel: %s", d->path, cerr());
+    d->running = 0;
+    return 0;
+}
+
+const struct sl_driver sl_driver_comedi = {
+    .version = SL_DRIVER_VERSION,
+    .prefix = "comedi",
+    .description = "a comedi board (libcomedi): streaming analog input",
+    .open = cdev_open,
+    .start = cdev_start,
+    .read = cdev_read,
+    .stop = cdev_stop,
+    .close = cdev_close,
+};

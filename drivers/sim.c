@@ -1,0 +1,276 @@
+/* sim.c — the simulated rig: `sim:motion=FILE,dt=S,hpga=G,k=K,mu_s=M,mu_d=M
+ * [,noise=G][,seed=N][,adc_bits=16,adc_volts=10][,pre=1][,post=2][,unit=g]`.
+ *
+ * The table follows the motion (resampled to the rate, linearly) scaled so
+ * its peak is HPGA, the vertical k times the horizontal; the block follows
+ * the exact solver. Each mapped channel gets the raw value that the map's
+ * calibration turns into its role's quantity: table, floor and block
+ * accelerations in the channel's unit, the LVDT's relative displacement,
+ * clipped at its full scale. Accelerometers get seeded Gaussian noise (noise
+ * in g); with adc_bits the raw values are integer counts of that width, V
+ * channels clipped at +-adc_volts. pre and post seconds of rest frame the
+ * motion. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "driver.h"
+#include "formats/chanmap.h"
+#include "formats/record.h"
+#include "model/err.h"
+#include "model/prng.h"
+#include "model/solver.h"
+#include "model/units.h"
+
+struct sim {
+    size_t nchan, frames, pos;
+    int is_int;
+    void *data; /* frames x nchan, int32_t or double */
+};
+
+struct sim_opts {
+    char motion[1024];
+    char unit[16];
+    double dt, hpga, k, mu_s, mu_d, noise, adc_volts, pre, post;
+    long seed, adc_bits;
+};
+
+static int parse_opts(const char *s, struct sim_opts *o, struct sl_err *err)
+{
+    *o = (struct sim_opts){.dt = -1,
+                           .hpga = NAN,
+                           .k = 0,
+                           .mu_s = NAN,
+                           .mu_d = NAN,
+                           .noise = 0,
+                           .adc_volts = 10,
+                           .pre = 1,
+                           .post = 2,
+                           .seed = 1};
+    snprintf(o->unit, sizeof o->unit, "g");
+    char buf[2048];
+    snprintf(buf, sizeof buf, "%s", s);
+    char *save = NULL;
+    for (char *kv = strtok_r(buf, ",", &save); kv; kv = strtok_r(NULL, ",", &save)) {
+        char *eq = strchr(kv, '=');
+        if (!eq)
+            return sl_err_set(err, "sim: option '%s' is not key=value", kv);
+        *eq = 0;
+        const char *k = kv, *v = eq + 1;
+        if (!strcmp(k, "motion")) {
+            snprintf(o->motion, sizeof o->motion, "%s", v);
+            continue;
+        }
+        if (!strcmp(k, "unit")) {
+            snprintf(o->unit, sizeof o->unit, "%s", v);
+            continue;
+        }
+        char *end;
+        double x = strtod(v, &end);
+        if (!*v || *end || !isfinite(x))
+            return sl_err_set(err, "sim: %s: '%s' is not a number", k, v);
+        if (!strcmp(k, "dt"))
+            o->dt = x;
+        else if (!strcmp(k, "hpga"))
+            o->hpga = x;
+        else if (!strcmp(k, "k"))
+            o->k = x;
+        else if (!strcmp(k, "mu_s"))
+            o->mu_s = x;
+        else if (!strcmp(k, "mu_d"))
+            o->mu_d = x;
+        else if (!strcmp(k, "noise"))
+            o->noise = x;
+        else if (!strcmp(k, "seed"))
+            o->seed = (long)x;
+        else if (!strcmp(k, "adc_bits"))
+            o->adc_bits = (long)x;
+        else if (!strcmp(k, "adc_volts"))
+            o->adc_volts = x;
+        else if (!strcmp(k, "pre"))
+            o->pre = x;
+        else if (!strcmp(k, "post"))
+            o->post = x;
+        else
+            return sl_err_set(err, "sim: unknown option '%s'", k);
+    }
+    if (!*o->motion)
+        return sl_err_set(err, "sim: motion=FILE is required");
+    if (!(o->hpga > 0))
+        return sl_err_set(err, "sim: hpga=G (> 0) is required");
+    if (isnan(o->mu_d))
+        return sl_err_set(err, "sim: mu_d=M is required");
+    if (isnan(o->mu_s))
+        o->mu_s = o->mu_d;
+    if (!(o->noise >= 0) || !(o->pre >= 0) || !(o->post >= 0))
+        return sl_err_set(err, "sim: noise, pre and post must be >= 0");
+    if (o->adc_bits && (o->adc_bits < 8 || o->adc_bits > 24))
+        return sl_err_set(err, "sim: adc_bits must be 8-24 (got %ld)", o->adc_bits);
+    if (!(o->adc_volts > 0))
+        return sl_err_set(err, "sim: adc_volts must be > 0");
+    return 0;
+}
+
+static double gauss(struct sl_prng *r)
+{
+    double u1 = sl_prng_uniform(r), u2 = sl_prng_uniform(r);
+    return sqrt(-2.0 * log(1.0 - u1)) * cos(2.0 * SL_PI * u2);
+}
+
+static void *sim_open(const char *options, const struct sl_channel *ch, size_t nchan, double rate,
+                      struct sl_stream_info *info, struct sl_err *err)
+{
+    struct sim_opts o;
+    if (parse_opts(options, &o, err) < 0)
+        return NULL;
+    struct sl_slide_params sp = {.mu_s = o.mu_s, .mu_d = o.mu_d, .k = o.k, .g = SL_G};
+    if (sl_slide_params_check(&sp, err) < 0)
+        return NULL;
+    for (size_t c = 0; c < nchan; c++)
+        if (ch[c].npoly > 2 || (ch[c].npoly == 2 ? ch[c].poly[1] : ch[c].scale) == 0)
+            return sl_err_set(err,
+                              "sim: channel '%s': the rig needs a linear, invertible "
+                              "calibration",
+                              ch[c].name),
+                   NULL;
+    struct sl_record rec;
+    if (sl_record_read(o.motion, o.dt, o.unit, &rec, err) < 0)
+        return NULL;
+    double peak = 0;
+    for (size_t i = 0; i < rec.n; i++)
+        peak = fabs(rec.acc_ms2[i]) > peak ? fabs(rec.acc_ms2[i]) : peak;
+    struct sim *s = calloc(1, sizeof *s);
+    double h = 1.0 / rate, dur = (rec.n - 1) * rec.dt_s;
+    size_t npre = (size_t)llround(o.pre * rate), nmot = (size_t)floor(dur * rate + 1e-9) + 1;
+    size_t n = npre + nmot + (size_t)llround(o.post * rate);
+    double *ag = malloc(n * sizeof *ag), *xb = malloc(n * sizeof *xb);
+    double *ab = malloc(n * sizeof *ab);
+    if (!s || !ag || !xb || !ab || !(peak > 0)) {
+        if (!(peak > 0))
+            sl_err_set(err, "sim: %s is all zero", o.motion);
+        else
+            sl_err_set(err, "out of memory");
+        goto fail;
+    }
+    /* the table: the record resampled to the rate, scaled to HPGA */
+    double scale = o.hpga * SL_G / peak;
+    for (size_t i = 0; i < n; i++) {
+        double t = ((double)i - (double)npre) * h, a = 0.0;
+        if (i >= npre && t <= dur + 1e-12) {
+            double u = t / rec.dt_s;
+            size_t j = (size_t)floor(u);
+            double f = u - j;
+            a = j + 1 < rec.n ? rec.acc_ms2[j] + f * (rec.acc_ms2[j + 1] - rec.acc_ms2[j])
+                              : rec.acc_ms2[rec.n - 1];
+        }
+        ag[i] = scale * a;
+    }
+    /* the block: the exact solver on that table motion */
+    struct sl_slide_history hist = {.x_m = xb, .abs_acc_ms2 = ab};
+    struct sl_slide_result res;
+    if (sl_slide(ag, n, h, 1.0, &sp, &res, &hist, err) < 0)
+        goto fail;
+    s->nchan = nchan;
+    s->frames = n;
+    s->is_int = o.adc_bits > 0;
+    s->data = malloc(n * nchan * (s->is_int ? sizeof(int32_t) : sizeof(double)));
+    if (!s->data) {
+        sl_err_set(err, "out of memory");
+        goto fail;
+    }
+    struct sl_prng r;
+    sl_prng_seed(&r, (uint64_t)o.seed, 0x51a1);
+    double cmax = o.adc_bits ? ldexp(1.0, (int)o.adc_bits - 1) : 0;
+    for (size_t i = 0; i < n; i++)
+        for (size_t c = 0; c < nchan; c++) {
+            const struct sl_channel *q = &ch[c];
+            double si;
+            switch (q->role) {
+            case SL_ROLE_TABLE_H:
+            case SL_ROLE_FLOOR_H:
+                si = ag[i];
+                break;
+            case SL_ROLE_TABLE_V:
+            case SL_ROLE_FLOOR_V:
+            case SL_ROLE_BLOCK_V:
+                si = o.k * ag[i];
+                break;
+            case SL_ROLE_BLOCK_H:
+                si = ab[i];
+                break;
+            case SL_ROLE_LVDT:
+                si = xb[i];
+                break;
+            default:
+                si = 0.0;
+                break;
+            }
+            if (sl_role_is_accel(q->role) && o.noise > 0)
+                si += o.noise * SL_G * gauss(&r);
+            double u = sl_unit_from_si(q->unit, si);
+            if (q->role == SL_ROLE_LVDT && q->full_scale > 0)
+                u = fmax(-q->full_scale, fmin(q->full_scale, u)); /* the stroke */
+            if (q->unit == SL_UNIT_V)
+                u = fmax(-o.adc_volts, fmin(o.adc_volts, u));
+            double c0 = q->npoly ? q->poly[0] : q->offset;
+            double c1 = q->npoly == 2 ? q->poly[1] : q->scale;
+            double raw = (u - c0) / c1;
+            if (s->is_int) {
+                raw = fmax(-cmax, fmin(cmax - 1, round(raw)));
+                ((int32_t *)s->data)[i * nchan + c] = (int32_t)raw;
+            } else {
+                ((double *)s->data)[i * nchan + c] = raw;
+            }
+        }
+    free(ag);
+    free(xb);
+    free(ab);
+    sl_record_free(&rec);
+    *info = (struct sl_stream_info){.rate_hz = rate,
+                                    .nchan = nchan,
+                                    .kind = s->is_int ? SL_RAW_INT32 : SL_RAW_DOUBLE,
+                                    .bits = s->is_int ? (int)o.adc_bits : 0,
+                                    .frames = n};
+    sl_stream_phys_identity(info);
+    snprintf(info->calibration, sizeof info->calibration,
+             "sim_peak_disp_m = %.17g\nsim_residual_disp_m = %.17g\nsim_slide_time_s = %.17g\n",
+             res.peak_disp_m, res.residual_disp_m, res.slide_time_s);
+    return s;
+fail:
+    free(ag);
+    free(xb);
+    free(ab);
+    if (s)
+        free(s->data);
+    free(s);
+    sl_record_free(&rec);
+    return NULL;
+}
+
+static long sim_read(void *ctx, void *buf, size_t max, struct sl_err *err)
+{
+    (void)err;
+    struct sim *s = ctx;
+    size_t n = s->frames - s->pos < max ? s->frames - s->pos : max;
+    size_t sz = s->is_int ? sizeof(int32_t) : sizeof(double);
+    memcpy(buf, (char *)s->data + s->pos * s->nchan * sz, n * s->nchan * sz);
+    s->pos += n;
+    return (long)n;
+}
+
+static void sim_close(void *ctx)
+{
+    struct sim *s = ctx;
+    if (s)
+        free(s->data);
+    free(s);
+}
+
+const struct sl_driver sl_driver_sim = {
+    .version = SL_DRIVER_VERSION,
+    .prefix = "sim",
+    .description = "simulated rig: a record on the table, the block by the exact solver",
+    .open = sim_open,
+    .read = sim_read,
+    .close = sim_close,
+};

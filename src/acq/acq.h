@@ -1,0 +1,49 @@
+/* acq.h — the acquisition loop: a driver's blocks into a channel file.
+ *
+ * One loop for every source (hardware, replay, simulation). It streams raw
+ * frames into the channel file, syncs data and header at least once a
+ * second, paces max|realtime|factor, shows live status on a terminal, stops
+ * cleanly when *stop becomes nonzero (SIGINT, SIGTERM) and holds an
+ * exclusive lock on the file while it writes: a file whose lock is free but
+ * whose run still says "recording" was left by a recorder that died. */
+#ifndef SL_ACQ_H
+#define SL_ACQ_H
+
+#include <signal.h>
+#include <stdint.h>
+
+#include "formats/chanmap.h"
+
+struct sl_err;
+
+struct sl_acq_opts {
+    const char *uri;
+    const struct sl_chanmap *map;
+    double rate_hz;
+    double duration_s;           /* 0: until the source ends or a stop */
+    double speed;                /* 0: as fast as possible; 1: real time; else factor */
+    const char *path;            /* the channel file to create */
+    const char *run_ini;         /* the run's metadata for the file */
+    volatile sig_atomic_t *stop; /* set by a signal handler */
+    int live;                    /* live status on stderr */
+};
+
+struct sl_acq_result {
+    uint64_t frames;
+    double seconds; /* wall time */
+    uint64_t overruns;
+    int stopped;          /* ended by *stop */
+    int failed;           /* ended by an error (message in err) */
+    char driver_cal[512]; /* the driver's own calibration lines */
+};
+
+/* Opens the driver first (bad devices, rates and files fail here, before
+ * any file exists: returns -1). Once the file exists, returns 0 and reports
+ * a later failure in res->failed with err set; the file keeps every frame
+ * that reached the loop. */
+int sl_acq_run(const struct sl_acq_opts *o, struct sl_acq_result *res, struct sl_err *err);
+
+/* 1: the recorder holding path is gone (lock free), 0: still held, -1 error */
+int sl_acq_lock_free(const char *path);
+
+#endif

@@ -1,0 +1,181 @@
+/* cmd_runs.c — `shakelab runs` (the run log) and `shakelab recover RUN`. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "acq/acq.h"
+#include "cli.h"
+#include "formats/chanfile.h"
+#include "formats/hash.h"
+#include "model/err.h"
+#include "store/store.h"
+
+static const char runs_help[] =
+    "usage: shakelab runs [--csv]\n"
+    "\n"
+    "The runs in the store. A run still marked recording whose recorder is gone\n"
+    "is shown, and stored, as interrupted; 'shakelab recover RUN' finalises it.\n"
+    "--csv: run_id,label,record_name,target_hpga_g,target_k,rep,status,frames,file\n";
+
+static const char recover_help[] =
+    "usage: shakelab recover RUN\n"
+    "\n"
+    "Finalises an interrupted run: counts the frames its file holds, hashes it,\n"
+    "and marks it aborted.\n";
+
+/* Runs left "recording" by a recorder that died become "interrupted". */
+static int mark_interrupted(struct sl_store *st, struct sl_err *e)
+{
+    sqlite3 *db = sl_store_db(st);
+    sqlite3_stmt *s;
+    if (sqlite3_prepare_v2(db, "SELECT run_id, file_path FROM run WHERE status = 'recording'", -1,
+                           &s, NULL) != SQLITE_OK)
+        return sl_err_set(e, "%s: %s", sl_store_path(st), sqlite3_errmsg(db));
+    long long ids[256];
+    int n = 0;
+    while (sqlite3_step(s) == SQLITE_ROW && n < 256) {
+        const char *path = (const char *)sqlite3_column_text(s, 1);
+        if (!path || sl_acq_lock_free(path) != 0)
+            ids[n++] = sqlite3_column_int64(s, 0);
+    }
+    sqlite3_finalize(s);
+    for (int i = 0; i < n; i++) {
+        char sql[128];
+        snprintf(sql, sizeof sql,
+                 "UPDATE run SET status = 'interrupted' WHERE run_id = %lld AND status = "
+                 "'recording'",
+                 ids[i]);
+        if (sl_store_exec(st, sql, e) < 0)
+            return -1;
+    }
+    return 0;
+}
+
+static void opt_num(char *buf, size_t len, sqlite3_stmt *s, int col, const char *fmt)
+{
+    if (sqlite3_column_type(s, col) == SQLITE_NULL)
+        buf[0] = 0;
+    else
+        snprintf(buf, len, fmt, sqlite3_column_double(s, col));
+}
+
+int cmd_runs(const struct cli *c, int argc, char **argv)
+{
+    int csv = 0;
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--csv"))
+            csv = 1;
+        else if (!strcmp(argv[i], "--help")) {
+            fputs(runs_help, stdout);
+            return CLI_OK;
+        } else
+            return cli_usage("runs", "unexpected argument '%s'", argv[i]);
+    }
+    struct sl_store *st = cli_open_store(c, "runs");
+    if (!st)
+        return CLI_FAIL;
+    struct sl_err e;
+    if (mark_interrupted(st, &e) < 0) {
+        sl_store_close(st);
+        return cli_fail("runs", &e);
+    }
+    sqlite3_stmt *s;
+    sqlite3 *db = sl_store_db(st);
+    if (sqlite3_prepare_v2(db,
+                           "SELECT run_id, coalesce(label, ''), coalesce(record_name, ''), "
+                           "target_hpga_g, target_k, rep, status, coalesce(frames, 0), "
+                           "coalesce(file_path, '') FROM run ORDER BY run_id",
+                           -1, &s, NULL) != SQLITE_OK) {
+        cli_error("runs", "%s: %s", sl_store_path(st), sqlite3_errmsg(db));
+        sl_store_close(st);
+        return CLI_FAIL;
+    }
+    if (csv)
+        printf("run_id,label,record_name,target_hpga_g,target_k,rep,status,frames,file\n");
+    else
+        printf("%-6s %-16s %-14s %6s %8s %4s %-11s %9s  %s\n", "run", "label", "record", "hpga_g",
+               "k", "rep", "status", "frames", "file");
+    while (sqlite3_step(s) == SQLITE_ROW) {
+        char h[32], k[32], rep[32];
+        opt_num(h, sizeof h, s, 3, "%g");
+        opt_num(k, sizeof k, s, 4, "%.6f");
+        opt_num(rep, sizeof rep, s, 5, "%.0f");
+        printf(csv ? "%lld,%s,%s,%s,%s,%s,%s,%lld,%s\n"
+                   : "%-6lld %-16s %-14s %6s %8s %4s %-11s %9lld  %s\n",
+               (long long)sqlite3_column_int64(s, 0), sqlite3_column_text(s, 1),
+               sqlite3_column_text(s, 2), h, k, rep, sqlite3_column_text(s, 6),
+               (long long)sqlite3_column_int64(s, 7), sqlite3_column_text(s, 8));
+    }
+    sqlite3_finalize(s);
+    sl_store_close(st);
+    return CLI_OK;
+}
+
+int cmd_recover(const struct cli *c, int argc, char **argv)
+{
+    if (argc == 2 && !strcmp(argv[1], "--help")) {
+        fputs(recover_help, stdout);
+        return CLI_OK;
+    }
+    if (argc != 2)
+        return cli_usage("recover", "give one RUN id");
+    struct sl_err e;
+    long id;
+    if (cli_int(argv[1], "RUN", 1, 1L << 53, &id, &e) < 0)
+        return cli_usage("recover", "%s", e.msg);
+    struct sl_store *st = cli_open_store(c, "recover");
+    if (!st)
+        return CLI_FAIL;
+    int rc = CLI_FAIL;
+    if (mark_interrupted(st, &e) < 0) {
+        cli_fail("recover", &e);
+        goto out;
+    }
+    sqlite3_stmt *s;
+    sqlite3 *db = sl_store_db(st);
+    if (sqlite3_prepare_v2(db, "SELECT status, file_path FROM run WHERE run_id = ?", -1, &s,
+                           NULL) != SQLITE_OK) {
+        cli_error("recover", "%s: %s", sl_store_path(st), sqlite3_errmsg(db));
+        goto out;
+    }
+    sqlite3_bind_int64(s, 1, id);
+    if (sqlite3_step(s) != SQLITE_ROW) {
+        sqlite3_finalize(s);
+        cli_error("recover", "%s: no run %ld", sl_store_path(st), id);
+        goto out;
+    }
+    char status[32], path[4096];
+    snprintf(status, sizeof status, "%s", sqlite3_column_text(s, 0));
+    snprintf(path, sizeof path, "%s",
+             sqlite3_column_text(s, 1) ? (const char *)sqlite3_column_text(s, 1) : "");
+    sqlite3_finalize(s);
+    if (!strcmp(status, "recording")) {
+        cli_error("recover", "run %ld is still being recorded (its file is locked)", id);
+        goto out;
+    }
+    if (strcmp(status, "interrupted")) {
+        cli_error("recover", "run %ld is %s, not interrupted: nothing to recover", id, status);
+        goto out;
+    }
+    struct sl_chanfile_info info;
+    struct sl_chanfile *f = sl_chanfile_open(path, &info, &e);
+    if (!f) {
+        cli_fail("recover", &e);
+        goto out;
+    }
+    unsigned long long frames = info.frames;
+    sl_chanfile_close(f, NULL);
+    sl_chanfile_info_free(&info);
+    char hex[65];
+    if (sl_sha256_file(path, hex, &e) < 0 ||
+        sl_store_run_end(st, id, "aborted", frames, hex, "recovered after the recorder died", &e) <
+            0) {
+        cli_fail("recover", &e);
+        goto out;
+    }
+    printf("run %ld aborted: %llu frames in %s, sha256 %s\n", id, frames, path, hex);
+    rc = CLI_OK;
+out:
+    sl_store_close(st);
+    return rc;
+}

@@ -1,0 +1,392 @@
+/* chanmap.c — channel maps (see chanmap.h). */
+#include "chanmap.h"
+
+#include <errno.h>
+#include <stdarg.h>
+#include <ini.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "model/err.h"
+#include "model/units.h"
+
+static const char *const role_names[] = {"table_h", "table_v", "block_h", "block_v",
+                                         "floor_h", "floor_v", "lvdt",    "other"};
+static const char *const unit_names[] = {"g", "m/s2", "in", "mm", "m", "V"};
+static const char *const aref_names[] = {"ground", "common", "diff", "other"};
+
+const char *sl_role_name(enum sl_role r)
+{
+    return r >= 0 && r < SL_ROLE_COUNT ? role_names[r] : "?";
+}
+
+const char *sl_unit_name(enum sl_unit u)
+{
+    return u >= 0 && u < SL_UNIT_COUNT ? unit_names[u] : "?";
+}
+
+const char *sl_aref_name(int a)
+{
+    return a >= 0 && a < 4 ? aref_names[a] : "";
+}
+
+int sl_role_is_accel(enum sl_role r)
+{
+    return r != SL_ROLE_LVDT && r != SL_ROLE_OTHER;
+}
+
+double sl_chan_value(const struct sl_channel *c, double raw)
+{
+    if (!c->npoly)
+        return c->offset + c->scale * raw;
+    double v = 0.0;
+    for (int i = c->npoly - 1; i >= 0; i--)
+        v = v * raw + c->poly[i];
+    return v;
+}
+
+double sl_unit_to_si(enum sl_unit u, double v)
+{
+    switch (u) {
+    case SL_UNIT_G:
+        return v * SL_G;
+    case SL_UNIT_IN:
+        return v * SL_M_PER_IN;
+    case SL_UNIT_MM:
+        return v * 1e-3;
+    default:
+        return v;
+    }
+}
+
+double sl_unit_from_si(enum sl_unit u, double si)
+{
+    switch (u) {
+    case SL_UNIT_G:
+        return si / SL_G;
+    case SL_UNIT_IN:
+        return si / SL_M_PER_IN;
+    case SL_UNIT_MM:
+        return si * 1e3;
+    default:
+        return si;
+    }
+}
+
+struct parse {
+    const char *name; /* file name for messages */
+    const char *text; /* remaining input */
+    int line;         /* the line inih is on */
+    struct sl_chanmap *m;
+    struct sl_channel *cur;
+    char cur_section[128];
+    unsigned seen[SL_MAX_CHANNELS]; /* which keys each channel had */
+    int acq_seen;
+    struct sl_err *err;
+    int failed;
+};
+
+enum {
+    K_INPUT = 1,
+    K_ROLE = 2,
+    K_UNIT = 4,
+    K_SCALE = 8,
+    K_OFFSET = 16,
+    K_POLY = 32,
+    K_FULL = 64,
+    K_RANGE = 128,
+    K_AREF = 256
+};
+
+/* inih reads through this, so the handler knows the line */
+static char *reader(char *str, int num, void *stream)
+{
+    struct parse *p = stream;
+    if (!*p->text)
+        return NULL;
+    int i = 0;
+    while (i < num - 1 && p->text[i] && p->text[i] != '\n')
+        i++;
+    if (p->text[i] == '\n' && i < num - 1)
+        i++;
+    memcpy(str, p->text, (size_t)i);
+    str[i] = 0;
+    p->text += i;
+    p->line++;
+    return str;
+}
+
+static int fail(struct parse *p, const char *fmt, const char *a, const char *b)
+{
+    if (!p->failed) {
+        char msg[256];
+        snprintf(msg, sizeof msg, fmt, a, b);
+        sl_err_set(p->err, "%s:%d: %s", p->name, p->line, msg);
+        p->failed = 1;
+    }
+    return 0;
+}
+
+static int number(struct parse *p, const char *key, const char *v, double *out)
+{
+    char *end;
+    errno = 0;
+    double x = strtod(v, &end);
+    while (*end == ' ' || *end == '\t')
+        end++;
+    if (!*v || *end || errno == ERANGE || !isfinite(x))
+        return fail(p, "key '%s': '%s' is not a number", key, v);
+    *out = x;
+    return 1;
+}
+
+static int integer(struct parse *p, const char *key, const char *v, int *out)
+{
+    double x;
+    if (!number(p, key, v, &x))
+        return 0;
+    if (x != floor(x) || x < 0 || x > 1e6)
+        return fail(p, "key '%s': '%s' is not a whole number >= 0", key, v);
+    *out = (int)x;
+    return 1;
+}
+
+static int handler(void *user, const char *section, const char *key, const char *value)
+{
+    struct parse *p = user;
+    if (p->failed)
+        return 1;
+    if (!strcmp(section, "acquisition")) {
+        if (strcmp(p->cur_section, section)) {
+            if (p->acq_seen)
+                return fail(p, "section [%s] given twice%s", section, "");
+            p->acq_seen = 1;
+            snprintf(p->cur_section, sizeof p->cur_section, "%s", section);
+        }
+        if (!strcmp(key, "rate")) {
+            if (!number(p, key, value, &p->m->rate_hz))
+                return 0;
+            if (!(p->m->rate_hz > 0))
+                return fail(p, "key '%s': the rate must be > 0 (got %s)", key, value);
+            return 1;
+        }
+        return fail(p, "unknown key '%s' in [%s]", key, section);
+    }
+    if (strncmp(section, "channel ", 8) || !section[8])
+        return fail(p, "unknown section [%s] (expected [acquisition] or [channel NAME])%s", section,
+                    "");
+    const char *cname = section + 8;
+    if (strcmp(p->cur_section, section)) {
+        /* a new section: its name must be new too */
+        for (size_t i = 0; i < p->m->n; i++)
+            if (!strcmp(p->m->ch[i].name, cname))
+                return fail(p, "duplicate channel '%s'%s", cname, "");
+        if (p->m->n == SL_MAX_CHANNELS)
+            return fail(p, "too many channels (at most 64)%s%s", "", "");
+        if (strlen(cname) >= sizeof p->m->ch[0].name)
+            return fail(p, "channel name '%s' is too long%s", cname, "");
+        struct sl_channel *c = &p->m->ch[p->m->n];
+        memset(c, 0, sizeof *c);
+        snprintf(c->name, sizeof c->name, "%s", cname);
+        c->scale = 1.0;
+        c->range = -1;
+        c->aref = SL_AREF_NONE;
+        c->line = p->line;
+        p->seen[p->m->n] = 0;
+        p->cur = c;
+        p->m->n++;
+        snprintf(p->cur_section, sizeof p->cur_section, "%s", section);
+    }
+    struct sl_channel *c = p->cur;
+    unsigned *seen = &p->seen[c - p->m->ch];
+    static const struct {
+        const char *k;
+        unsigned bit;
+    } keys[] = {{"input", K_INPUT},     {"role", K_ROLE},     {"unit", K_UNIT},
+                {"scale", K_SCALE},     {"offset", K_OFFSET}, {"poly", K_POLY},
+                {"full_scale", K_FULL}, {"range", K_RANGE},   {"aref", K_AREF}};
+    unsigned bit = 0;
+    for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++)
+        if (!strcmp(key, keys[i].k))
+            bit = keys[i].bit;
+    if (!bit)
+        return fail(p, "unknown key '%s' in [%s]", key, section);
+    if (*seen & bit)
+        return fail(p, "key '%s' given twice in [%s]", key, section);
+    *seen |= bit;
+    switch (bit) {
+    case K_INPUT:
+        if (!integer(p, key, value, &c->input))
+            return 0;
+        for (size_t i = 0; i + 1 < p->m->n; i++)
+            if (p->m->ch[i].input == c->input && (p->seen[i] & K_INPUT))
+                return fail(p, "key 'input': input %s is already channel '%s'", value,
+                            p->m->ch[i].name);
+        return 1;
+    case K_ROLE:
+        for (int r = 0; r < SL_ROLE_COUNT; r++)
+            if (!strcmp(value, role_names[r])) {
+                c->role = (enum sl_role)r;
+                return 1;
+            }
+        return fail(p,
+                    "key 'role': unknown role '%s' (table_h, table_v, block_h, block_v, "
+                    "floor_h, floor_v, lvdt, other)%s",
+                    value, "");
+    case K_UNIT:
+        for (int u = 0; u < SL_UNIT_COUNT; u++)
+            if (!strcmp(value, unit_names[u])) {
+                c->unit = (enum sl_unit)u;
+                return 1;
+            }
+        return fail(p, "key 'unit': unknown unit '%s' (g, m/s2, in, mm, m, V)%s", value, "");
+    case K_SCALE:
+        return number(p, key, value, &c->scale);
+    case K_OFFSET:
+        return number(p, key, value, &c->offset);
+    case K_FULL:
+        if (!number(p, key, value, &c->full_scale))
+            return 0;
+        if (!(c->full_scale > 0))
+            return fail(p, "key 'full_scale': must be > 0 (got %s)%s", value, "");
+        return 1;
+    case K_RANGE:
+        return integer(p, key, value, &c->range);
+    case K_AREF:
+        for (int a = 0; a < 4; a++)
+            if (!strcmp(value, aref_names[a])) {
+                c->aref = a;
+                return 1;
+            }
+        return fail(p, "key 'aref': unknown reference '%s' (ground, common, diff, other)%s", value,
+                    "");
+    case K_POLY: {
+        char buf[256];
+        snprintf(buf, sizeof buf, "%s", value);
+        char *save = NULL;
+        c->npoly = 0;
+        for (char *t = strtok_r(buf, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
+            while (*t == ' ')
+                t++;
+            if (c->npoly == SL_MAX_POLY)
+                return fail(p, "key 'poly': at most 8 coefficients%s%s", "", "");
+            if (!number(p, key, t, &c->poly[c->npoly]))
+                return 0;
+            c->npoly++;
+        }
+        if (!c->npoly)
+            return fail(p, "key 'poly': no coefficients%s%s", "", "");
+        return 1;
+    }
+    }
+    return 1;
+}
+
+int sl_chanmap_parse(const char *text, const char *name, struct sl_chanmap *m, struct sl_err *err)
+{
+    memset(m, 0, sizeof *m);
+    struct parse p = {.name = name, .text = text, .m = m, .err = err};
+    int rc = ini_parse_stream(reader, &p, handler, &p);
+    if (p.failed)
+        return -1;
+    if (rc > 0)
+        return sl_err_set(err, "%s:%d: not a valid INI line", name, rc);
+    if (rc < 0)
+        return sl_err_set(err, "%s: cannot read", name);
+    if (m->n == 0)
+        return sl_err_set(err, "%s: no [channel NAME] sections", name);
+    for (size_t i = 0; i < m->n; i++) {
+        const struct sl_channel *c = &m->ch[i];
+        const char *miss = !(p.seen[i] & K_INPUT)  ? "input"
+                           : !(p.seen[i] & K_ROLE) ? "role"
+                           : !(p.seen[i] & K_UNIT) ? "unit"
+                                                   : NULL;
+        if (miss)
+            return sl_err_set(err, "%s:%d: [channel %s] lacks the required key '%s'", name, c->line,
+                              c->name, miss);
+        if (c->npoly && (p.seen[i] & (K_SCALE | K_OFFSET)))
+            return sl_err_set(err,
+                              "%s:%d: [channel %s]: 'poly' replaces 'scale' and 'offset'; "
+                              "give one or the other",
+                              name, c->line, c->name);
+    }
+    return 0;
+}
+
+int sl_chanmap_load(const char *path, struct sl_chanmap *m, struct sl_err *err)
+{
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return sl_err_set(err, "%s: cannot open: %s", path, strerror(errno));
+    char *text = NULL;
+    size_t cap = 0, len = 0;
+    for (;;) {
+        if (len + 4096 + 1 > cap) {
+            cap = cap ? 2 * cap : 8192;
+            char *t = realloc(text, cap);
+            if (!t) {
+                free(text);
+                fclose(f);
+                return sl_err_set(err, "%s: out of memory", path);
+            }
+            text = t;
+        }
+        size_t r = fread(text + len, 1, 4096, f);
+        len += r;
+        if (r < 4096)
+            break;
+    }
+    int bad = ferror(f);
+    fclose(f);
+    if (bad) {
+        free(text);
+        return sl_err_set(err, "%s: read error", path);
+    }
+    text[len] = 0;
+    int rc = sl_chanmap_parse(text, path, m, err);
+    free(text);
+    return rc;
+}
+
+static int put(char *buf, size_t len, size_t *at, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+static int put(char *buf, size_t len, size_t *at, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    int n = vsnprintf(buf + *at, *at < len ? len - *at : 0, fmt, ap);
+    va_end(ap);
+    if (n < 0)
+        return -1;
+    *at += (size_t)n;
+    return 0;
+}
+
+int sl_chanmap_format(const struct sl_chanmap *m, char *buf, size_t len)
+{
+    size_t at = 0;
+    if (m->rate_hz > 0)
+        put(buf, len, &at, "[acquisition]\nrate = %.17g\n", m->rate_hz);
+    for (size_t i = 0; i < m->n; i++) {
+        const struct sl_channel *c = &m->ch[i];
+        put(buf, len, &at, "\n[channel %s]\ninput = %d\nrole = %s\nunit = %s\n", c->name, c->input,
+            sl_role_name(c->role), sl_unit_name(c->unit));
+        if (c->npoly) {
+            put(buf, len, &at, "poly = ");
+            for (int k = 0; k < c->npoly; k++)
+                put(buf, len, &at, "%s%.17g", k ? "," : "", c->poly[k]);
+            put(buf, len, &at, "\n");
+        } else {
+            put(buf, len, &at, "scale = %.17g\noffset = %.17g\n", c->scale, c->offset);
+        }
+        if (c->full_scale > 0)
+            put(buf, len, &at, "full_scale = %.17g\n", c->full_scale);
+        if (c->range >= 0)
+            put(buf, len, &at, "range = %d\n", c->range);
+        if (c->aref >= 0)
+            put(buf, len, &at, "aref = %s\n", sl_aref_name(c->aref));
+    }
+    return at < len ? (int)at : -1;
+}

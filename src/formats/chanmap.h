@@ -1,0 +1,90 @@
+/* chanmap.h — the channel map: which driver channel is which sensor, and how
+ * its raw value becomes a quantity (INI, parsed with Debian's libinih).
+ *
+ *   [acquisition]
+ *   rate = 100              ; samples/s per channel
+ *   [channel table_h]       ; the section name is the channel's name
+ *   input = 0               ; driver channel (file channel for replay), from 0
+ *   role = table_h          ; table_h|table_v|block_h|block_v|floor_h|floor_v|lvdt|other
+ *   unit = g                ; g | m/s2 | in | mm | m | V
+ *   scale = 1.0             ; value in unit = offset + scale * raw
+ *   offset = 0.0
+ *   full_scale = 2.0        ; optional, in unit: for clipping flags
+ *   range = 0               ; optional, comedi range index
+ *   aref = diff             ; optional, comedi: ground | common | diff | other
+ *   poly = 0.0,1.0,0.0      ; optional: raw-to-unit polynomial, replaces scale/offset
+ *
+ * Required per channel: input, role, unit. Any error names the file, the line
+ * and the key: unknown section, key or role, duplicate channel or input,
+ * missing required key, a number that does not parse. */
+#ifndef SL_CHANMAP_H
+#define SL_CHANMAP_H
+
+#include <stddef.h>
+
+struct sl_err;
+
+enum sl_role {
+    SL_ROLE_TABLE_H,
+    SL_ROLE_TABLE_V,
+    SL_ROLE_BLOCK_H,
+    SL_ROLE_BLOCK_V,
+    SL_ROLE_FLOOR_H,
+    SL_ROLE_FLOOR_V,
+    SL_ROLE_LVDT,
+    SL_ROLE_OTHER,
+    SL_ROLE_COUNT
+};
+enum sl_unit {
+    SL_UNIT_G,
+    SL_UNIT_MS2,
+    SL_UNIT_IN,
+    SL_UNIT_MM,
+    SL_UNIT_M,
+    SL_UNIT_V,
+    SL_UNIT_COUNT
+};
+enum sl_aref { SL_AREF_NONE = -1, SL_AREF_GROUND, SL_AREF_COMMON, SL_AREF_DIFF, SL_AREF_OTHER };
+
+#define SL_MAX_CHANNELS 64
+#define SL_MAX_POLY 8
+
+struct sl_channel {
+    char name[64];
+    int input;
+    enum sl_role role;
+    enum sl_unit unit;
+    double scale, offset;
+    int npoly;                /* 0: scale and offset */
+    double poly[SL_MAX_POLY]; /* c0 + c1 raw + c2 raw^2 ... */
+    double full_scale;        /* in unit; 0 if not given */
+    int range;                /* -1 if not given */
+    int aref;                 /* enum sl_aref */
+    int line;                 /* where the section starts */
+};
+
+struct sl_chanmap {
+    double rate_hz; /* 0 if not given */
+    size_t n;
+    struct sl_channel ch[SL_MAX_CHANNELS];
+};
+
+int sl_chanmap_load(const char *path, struct sl_chanmap *m, struct sl_err *err);
+/* The same from text (a map stored in a channel file); name for messages. */
+int sl_chanmap_parse(const char *text, const char *name, struct sl_chanmap *m, struct sl_err *err);
+
+const char *sl_role_name(enum sl_role r);
+const char *sl_unit_name(enum sl_unit u);
+const char *sl_aref_name(int a);
+int sl_role_is_accel(enum sl_role r);
+
+/* raw -> value in the channel's unit (calibration) */
+double sl_chan_value(const struct sl_channel *c, double raw);
+/* value in unit -> SI (m/s² for accelerations, m for lengths, V) and back */
+double sl_unit_to_si(enum sl_unit u, double v);
+double sl_unit_from_si(enum sl_unit u, double si);
+
+/* The map as INI text again (what the store and channel files keep). */
+int sl_chanmap_format(const struct sl_chanmap *m, char *buf, size_t len);
+
+#endif
