@@ -2,9 +2,11 @@
  *
  * Any file libsndfile reads; raw integers for integer PCM, values as stored
  * for float files; the channel map's inputs pick the file's channels. */
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "driver.h"
 #include "formats/chanfile.h"
@@ -36,6 +38,8 @@ static void *replay_open(const char *path, const struct sl_channel *ch, size_t n
 {
     if (!*path)
         return sl_err_set(err, "replay: give a file (replay:FILE)"), NULL;
+    if (access(path, R_OK) != 0)
+        return sl_err_set(err, "replay: %s: cannot open: %s", path, strerror(errno)), NULL;
     struct replay *r = calloc(1, sizeof *r);
     if (!r)
         return sl_err_set(err, "out of memory"), NULL;

@@ -16,3 +16,9 @@ test('cli', find_program('test_cli.sh'), args: [shakelab], env: test_env, suite:
 test('headers', find_program('headers.sh'),
   args: [cc.cmd_array()[0], meson.project_source_root(), meson.project_build_root()],
   suite: 'unit')
+
+test('chanmap', executable('test_chanmap', 'test_chanmap.c', dependencies: [formats_dep]),
+  suite: 'unit')
+
+test('daq', find_program('test_daq.sh'), args: [shakelab], env: test_env, suite: 'daq',
+  timeout: 300)

@@ -66,8 +66,10 @@ int sl_acq_run(const struct sl_acq_opts *o, struct sl_acq_result *res, struct sl
     if (!ctx)
         return -1;
     snprintf(res->driver_cal, sizeof res->driver_cal, "%s", si.calibration);
+    /* integer counts keep their width, so other readers see the same values */
     enum sl_cf_kind kind = si.kind == SL_RAW_DOUBLE   ? SL_CF_DOUBLE
                            : si.bits && si.bits <= 16 ? SL_CF_INT16
+                           : si.bits && si.bits <= 24 ? SL_CF_INT24
                                                       : SL_CF_INT32;
     /* the run's metadata, with the driver's conversion of each channel, so a
      * replay converts exactly as this run did */
@@ -144,7 +146,9 @@ int sl_acq_run(const struct sl_acq_opts *o, struct sl_acq_result *res, struct sl
                 continue;
             break;
         }
-        if (sl_chanfile_write(f, buf, (size_t)got, err) < 0) {
+        size_t written = 0;
+        if (sl_chanfile_write(f, buf, (size_t)got, &written, err) < 0) {
+            res->frames += written; /* what did reach the file is kept and counted */
             res->failed = 1;
             break;
         }

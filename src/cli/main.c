@@ -45,6 +45,8 @@ int main(int argc, char **argv)
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
+    /* a file-size limit (or a full disk) must fail the write, not kill us */
+    signal(SIGXFSZ, SIG_IGN);
     if (!c.db_path || !*c.db_path)
         c.db_path = "shakelab.db";
     int i = 1;

@@ -19,6 +19,8 @@ struct sl_chanfile {
     int shift;   /* reading integers: sf_readf_int is left-justified */
     short *sbuf; /* PCM_16 conversion buffer */
     size_t sbuf_cap;
+    int *ibuf; /* PCM_24 conversion buffer */
+    size_t ibuf_cap;
 };
 
 static struct sl_chanfile *cf_new(const char *path)
@@ -34,6 +36,7 @@ static struct sl_chanfile *cf_new(const char *path)
 static void cf_free(struct sl_chanfile *f)
 {
     free(f->sbuf);
+    free(f->ibuf);
     free(f->path);
     free(f);
 }
@@ -53,9 +56,9 @@ struct sl_chanfile *sl_chanfile_create(const char *path, int nchan, double rate_
                                        enum sl_cf_kind kind, const char *run_ini,
                                        const char *map_ini, struct sl_err *err)
 {
-    static const int sub[] = {0, SF_FORMAT_PCM_16, SF_FORMAT_PCM_32, SF_FORMAT_FLOAT,
-                              SF_FORMAT_DOUBLE};
-    if (kind < SL_CF_INT16 || kind > SL_CF_DOUBLE || nchan < 1 || nchan > 1024) {
+    static const int sub[] = {
+        0, SF_FORMAT_PCM_16, SF_FORMAT_PCM_32, SF_FORMAT_FLOAT, SF_FORMAT_DOUBLE, SF_FORMAT_PCM_24};
+    if (kind < SL_CF_INT16 || kind > SL_CF_INT24 || nchan < 1 || nchan > 1024) {
         sl_err_set(err, "%s: bad channel file layout (%d channels)", path, nchan);
         return NULL;
     }
@@ -95,9 +98,12 @@ struct sl_chanfile *sl_chanfile_create(const char *path, int nchan, double rate_
     return f;
 }
 
-int sl_chanfile_write(struct sl_chanfile *f, const void *frames, size_t n, struct sl_err *err)
+int sl_chanfile_write(struct sl_chanfile *f, const void *frames, size_t n, size_t *written,
+                      struct sl_err *err)
 {
     sf_count_t done;
+    if (written)
+        *written = 0;
     size_t ns = n * (size_t)f->nchan;
     switch (f->kind) {
     case SL_CF_INT16: {
@@ -120,10 +126,30 @@ int sl_chanfile_write(struct sl_chanfile *f, const void *frames, size_t n, struc
     case SL_CF_INT32:
         done = sf_writef_int(f->sf, frames, (sf_count_t)n);
         break;
+    case SL_CF_INT24: {
+        /* libsndfile takes 24-bit data left-justified in an int */
+        if (ns > f->ibuf_cap) {
+            int *b = realloc(f->ibuf, ns * sizeof *b);
+            if (!b)
+                return sl_err_set(err, "out of memory");
+            f->ibuf = b;
+            f->ibuf_cap = ns;
+        }
+        const int32_t *in = frames;
+        for (size_t i = 0; i < ns; i++) {
+            if (in[i] < -8388608 || in[i] > 8388607)
+                return sl_err_set(err, "%s: count %d does not fit 24 bits", f->path, (int)in[i]);
+            f->ibuf[i] = (int)((uint32_t)in[i] << 8);
+        }
+        done = sf_writef_int(f->sf, f->ibuf, (sf_count_t)n);
+        break;
+    }
     default:
         done = sf_writef_double(f->sf, frames, (sf_count_t)n);
         break;
     }
+    if (written)
+        *written = done > 0 ? (size_t)done : 0;
     if (done != (sf_count_t)n)
         return sl_err_set(err, "%s: write failed after %lld of %zu frames: %s", f->path,
                           (long long)done, n, sf_strerror(f->sf));
@@ -190,8 +216,10 @@ struct sl_chanfile *sl_chanfile_open(const char *path, struct sl_chanfile_info *
     info->frames = si.frames > 0 ? (uint64_t)si.frames : 0;
     info->is_int = bits > 0;
     info->bits = bits;
-    info->kind = bits == 0 ? (sub == SF_FORMAT_DOUBLE ? SL_CF_DOUBLE : SL_CF_FLOAT)
-                           : (bits <= 16 ? SL_CF_INT16 : SL_CF_INT32);
+    info->kind = bits == 0    ? (sub == SF_FORMAT_DOUBLE ? SL_CF_DOUBLE : SL_CF_FLOAT)
+                 : bits <= 16 ? SL_CF_INT16
+                 : bits <= 24 ? SL_CF_INT24
+                              : SL_CF_INT32;
     f->kind = info->kind;
     f->shift = bits ? 32 - bits : 0;
     SF_FORMAT_INFO fi = {.format = si.format & SF_FORMAT_TYPEMASK};
@@ -212,7 +240,7 @@ struct sl_chanfile *sl_chanfile_open(const char *path, struct sl_chanfile_info *
 long sl_chanfile_read(struct sl_chanfile *f, void *frames, size_t max, struct sl_err *err)
 {
     sf_count_t got;
-    if (f->kind == SL_CF_INT16 || f->kind == SL_CF_INT32) {
+    if (f->kind == SL_CF_INT16 || f->kind == SL_CF_INT24 || f->kind == SL_CF_INT32) {
         int32_t *out = frames;
         got = sf_readf_int(f->sf, out, (sf_count_t)max);
         if (got > 0 && f->shift)

@@ -20,10 +20,11 @@
 struct sl_err;
 
 enum sl_cf_kind {
-    SL_CF_INT16 = 1, /* PCM_16; frames given as int32_t in [-32768, 32767] */
-    SL_CF_INT32 = 2, /* PCM_32; frames given as int32_t */
-    SL_CF_FLOAT = 3, /* FLOAT; frames given as double */
-    SL_CF_DOUBLE = 4 /* DOUBLE; frames given as double */
+    SL_CF_INT16 = 1,  /* PCM_16; frames given as int32_t in [-32768, 32767] */
+    SL_CF_INT32 = 2,  /* PCM_32; frames given as int32_t */
+    SL_CF_FLOAT = 3,  /* FLOAT; frames given as double */
+    SL_CF_DOUBLE = 4, /* DOUBLE; frames given as double */
+    SL_CF_INT24 = 5   /* PCM_24; frames given as int32_t in [-2^23, 2^23) */
 };
 
 struct sl_chanfile;
@@ -31,8 +32,10 @@ struct sl_chanfile;
 struct sl_chanfile *sl_chanfile_create(const char *path, int nchan, double rate_hz,
                                        enum sl_cf_kind kind, const char *run_ini,
                                        const char *map_ini, struct sl_err *err);
-/* frames: int32_t for the integer kinds, double for the float kinds */
-int sl_chanfile_write(struct sl_chanfile *f, const void *frames, size_t n, struct sl_err *err);
+/* frames: int32_t for the integer kinds, double for the float kinds; on a
+ * failure *written (if not NULL) says how many frames did reach the file */
+int sl_chanfile_write(struct sl_chanfile *f, const void *frames, size_t n, size_t *written,
+                      struct sl_err *err);
 /* data and header to the disk now */
 int sl_chanfile_sync(struct sl_chanfile *f, struct sl_err *err);
 

@@ -79,6 +79,9 @@ struct parse {
     const char *name; /* file name for messages */
     const char *text; /* remaining input */
     int line;         /* the line inih is on */
+    int headers;      /* section headers read so far */
+    int header_line;  /* the line of the latest one */
+    int cur_header;   /* the header the current channel came from */
     struct sl_chanmap *m;
     struct sl_channel *cur;
     char cur_section[128];
@@ -115,6 +118,17 @@ static char *reader(char *str, int num, void *stream)
     str[i] = 0;
     p->text += i;
     p->line++;
+    const char *t = str;
+    while (*t == ' ' || *t == '\t')
+        t++;
+    if (*t == '[') {
+        p->headers++;
+        p->header_line = p->line;
+        if (!strchr(t, ']') && !p->failed) {
+            sl_err_set(p->err, "%s:%d: not a valid section header", p->name, p->line);
+            p->failed = 1;
+        }
+    }
     return str;
 }
 
@@ -159,7 +173,8 @@ static int handler(void *user, const char *section, const char *key, const char 
     if (p->failed)
         return 1;
     if (!strcmp(section, "acquisition")) {
-        if (strcmp(p->cur_section, section)) {
+        if (strcmp(p->cur_section, section) || p->cur_header != p->headers) {
+            p->cur_header = p->headers;
             if (p->acq_seen)
                 return fail(p, "section [%s] given twice%s", section, "");
             p->acq_seen = 1;
@@ -178,11 +193,13 @@ static int handler(void *user, const char *section, const char *key, const char 
         return fail(p, "unknown section [%s] (expected [acquisition] or [channel NAME])%s", section,
                     "");
     const char *cname = section + 8;
-    if (strcmp(p->cur_section, section)) {
+    if (strcmp(p->cur_section, section) || p->cur_header != p->headers) {
         /* a new section: its name must be new too */
         for (size_t i = 0; i < p->m->n; i++)
-            if (!strcmp(p->m->ch[i].name, cname))
+            if (!strcmp(p->m->ch[i].name, cname)) {
+                p->line = p->header_line;
                 return fail(p, "duplicate channel '%s'%s", cname, "");
+            }
         if (p->m->n == SL_MAX_CHANNELS)
             return fail(p, "too many channels (at most 64)%s%s", "", "");
         if (strlen(cname) >= sizeof p->m->ch[0].name)
@@ -193,9 +210,10 @@ static int handler(void *user, const char *section, const char *key, const char 
         c->scale = 1.0;
         c->range = -1;
         c->aref = SL_AREF_NONE;
-        c->line = p->line;
+        c->line = p->header_line;
         p->seen[p->m->n] = 0;
         p->cur = c;
+        p->cur_header = p->headers;
         p->m->n++;
         snprintf(p->cur_section, sizeof p->cur_section, "%s", section);
     }

@@ -1,0 +1,182 @@
+#!/usr/bin/env bash
+# test_daq.sh — recording end to end, checked by independent tools: sox reads
+# what shakelab writes and writes what shakelab replays; sha256sum checks the
+# stored hashes; the sqlite3 shell reads the run log.
+# usage: test_daq.sh SHAKELAB   (env SHAKELAB_SOURCE, SHAKELAB_SHARED)
+set -u
+SL=$(realpath "$1")
+SRC=${SHAKELAB_SOURCE:?}
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+cd "$T"
+fails=0 checks=0
+ok() { checks=$((checks + 1)); }
+no() { checks=$((checks + 1)); fails=$((fails + 1)); echo "FAIL: $*" >&2; }
+check() { if eval "$1"; then ok; else no "$1"; fi; }
+DB=$T/d.db
+q() { sqlite3 -batch -noheader "$DB" "$1"; }
+expect() {
+    local code=$1 msg=$2; shift 2
+    "$@" >out.txt 2>err.txt; local rc=$?
+    if [ "$rc" -ne "$code" ]; then no "exit $rc (want $code): $*"; cat err.txt >&2; return; fi
+    if ! grep -qF -- "$msg" err.txt; then no "stderr lacks '$msg': $*"; cat err.txt >&2; return; fi
+    ok
+}
+frames() { sox --i -s "$1"; }
+rawsum() { sox "$1" -t raw - | sha256sum | cut -d' ' -f1; }
+
+cat >map.ini <<'M'
+[acquisition]
+rate = 100
+
+[channel table_h]
+input = 0
+role = table_h
+unit = g
+scale = 0.0001
+full_scale = 2.0
+
+[channel table_v]
+input = 1
+role = table_v
+unit = g
+scale = 0.0001
+
+[channel block_h]
+input = 2
+role = block_h
+unit = g
+scale = 0.0001
+
+[channel lvdt]
+input = 3
+role = lvdt
+unit = in
+scale = 0.001
+full_scale = 10
+M
+MOT=$SRC/fixtures/halfsine-0.5g-0.5s.at2
+SIM="sim:motion=$MOT,hpga=0.5,k=0.25,mu_s=0.3,mu_d=0.21,noise=0.002,seed=3,adc_bits=16"
+
+# --- the driver table
+check '$SL record --driver list | grep -q "^sim "'
+check '$SL record --driver list | grep -q "^replay "'
+
+# --- a run from the simulated rig; sox reads it
+$SL --db "$DB" record --driver "$SIM" --channels map.ini --record-name hs --hpga 0.5 --k 1/4 \
+    --rep 1 --quiet || no "sim record"
+F1=runs/run-000001.wav
+check '[ -r $F1 ]'
+n1=$(frames $F1)
+check '[ "$n1" = 501 ]'                              # 1 s pre + 2 s motion + 2 s post, 100 S/s
+check '[ "$(sox --i -c $F1)" = 4 ] && [ "$(sox --i -r $F1)" = 100 ] && [ "$(sox --i -b $F1)" = 16 ]'
+check '[ "$(q "SELECT status, frames, rate_hz FROM run WHERE run_id = 1")" = "complete|501|100.0" ]'
+check '[ "$(q "SELECT sha256 FROM run WHERE run_id = 1")" = "$(sha256sum $F1 | cut -d" " -f1)" ]'
+check '[ "$(q "SELECT count(*) FROM channel WHERE run_id = 1")" = 4 ]'
+roles=$(q "SELECT group_concat(role || ':' || unit, ',') FROM (SELECT * FROM channel WHERE run_id = 1 ORDER BY idx)")
+check '[ "$roles" = "table_h:g,table_v:g,block_h:g,lvdt:in" ]'
+# the table peak is HPGA (0.5 g = 5000 counts at 1e-4 g/count) to the noise
+peak=$(sox $F1 -n remix 1 stat 2>&1 | awk '/Maximum amplitude/ { print $3 }')
+check 'awk -v p="$peak" "BEGIN { c = p * 32768; exit !(c > 4950 && c < 5100) }"'
+check '$SL --db "$DB" runs --csv | head -1 | grep -qx "run_id,label,record_name,target_hpga_g,target_k,rep,status,frames,file"'
+check '$SL --db "$DB" runs --csv | grep -q "^1,,hs,0.5,0.250000,1,complete,501,runs/run-000001.wav$"'
+
+# --- round trip: replay the run and record it again
+$SL --db "$DB" record --driver replay:$F1 --channels map.ini --record-name hs --hpga 0.5 --k 1/4 \
+    --rep 1 --quiet || no "replay"
+F2=runs/run-000002.wav
+check '[ "$(frames $F2)" = 501 ] && [ "$(rawsum $F1)" = "$(rawsum $F2)" ]'
+# same metadata apart from ids, times and the driver: the stored maps are equal
+chunk() { python3 - "$1" "$2" <<'P'
+import struct, sys
+d = open(sys.argv[1], 'rb').read(); i = 12
+while i + 8 <= len(d):
+    cid, n = d[i:i+4], struct.unpack('<I', d[i+4:i+8])[0]
+    if cid == sys.argv[2].encode(): sys.stdout.write(d[i+8:i+8+n].decode().rstrip('\0')); break
+    i += 8 + n + (n & 1)
+P
+}
+check '[ -n "$(chunk $F1 slmp)" ] && [ "$(chunk $F1 slmp)" = "$(chunk $F2 slmp)" ]'
+# (the sim driver's own provenance, like its URI, is the source's, not the run's)
+check '[ "$(chunk $F1 slrn | grep -vE "^(run_id|driver|sim_[a-z_]*) =")" = "$(chunk $F2 slrn | grep -vE "^(run_id|driver) =")" ]'
+
+# --- sox writes, shakelab replays: integer PCM, 24-bit PCM, float, FLAC
+sox -n -r 100 -c 4 -b 16 s16.wav synth 3 sine 1 sine 2 sine 3 sine 4 vol 0.5
+sox -n -r 100 -c 4 -b 24 s24.wav synth 3 sine 1 sine 2 sine 3 sine 4 vol 0.5
+sox -n -r 100 -c 4 -e floating-point -b 32 f32.wav synth 3 sine 1 sine 2 sine 3 sine 4 vol 0.5
+sox s16.wav s16.flac
+for f in s16.wav s24.wav f32.wav s16.flac; do
+    $SL --db "$DB" record --driver replay:$f --channels map.ini --quiet || no "replay $f"
+    last=$(q "SELECT file_path FROM run ORDER BY run_id DESC LIMIT 1")
+    check '[ "$(frames $last)" = 300 ]'
+    # the same values, read back by sox in one common encoding
+    check '[ "$(sox $f -e floating-point -b 64 -t raw - | sha256sum)" = "$(sox $last -e floating-point -b 64 -t raw - | sha256sum)" ]'
+done
+
+# --- SIGINT ends a run cleanly
+$SL --db "$DB" record --driver "sim:motion=$MOT,hpga=0.5,mu_d=0.2,post=30" --channels map.ini \
+    --speed realtime --quiet & pid=$!
+sleep 1.2; kill -INT $pid; wait $pid; rc=$?
+check '[ $rc = 0 ]'
+id=$(q "SELECT max(run_id) FROM run")
+check '[ "$(q "SELECT status, message FROM run WHERE run_id = $id")" = "complete|stopped by a signal" ]'
+nf=$(frames $(q "SELECT file_path FROM run WHERE run_id = $id"))
+check '[ "$nf" -gt 80 ] && [ "$nf" -lt 200 ] && [ "$(q "SELECT frames FROM run WHERE run_id = $id")" = "$nf" ]'
+
+# --- SIGKILL at random instants: nothing that reached the file is lost
+FULLSIM="sim:motion=$MOT,hpga=0.5,k=0.25,mu_d=0.2,post=30,noise=0.001,seed=9,adc_bits=16"
+$SL --db "$DB" record --driver "$FULLSIM" --channels map.ini --quiet --out full || no "full"
+full=full/$(ls full)
+for i in 1 2 3 4; do
+    $SL --db "$DB" record --driver "$FULLSIM" --channels map.ini --speed 4 --quiet --out kill & pid=$!
+    sleep "$(awk -v s=$RANDOM 'BEGIN { printf "%.2f", 0.4 + (s % 1800) / 1000 }')"
+    kill -KILL $pid; wait $pid 2>/dev/null
+    id=$(q "SELECT max(run_id) FROM run")
+    f=$(q "SELECT file_path FROM run WHERE run_id = $id")
+    check '[ "$(q "SELECT status FROM run WHERE run_id = $id")" = recording ]'
+    check '$SL --db "$DB" runs --csv | grep -q "^$id,.*,interrupted,"'
+    n=$(frames $f)
+    check '[ "$n" -gt 0 ]'
+    # the killed file's samples are exactly the first n frames of the full run
+    bytes=$((n * 4 * 2))
+    check '[ "$(sox $f -t raw - | sha256sum)" = "$(sox $full -t raw - | head -c $bytes | sha256sum)" ]'
+    $SL --db "$DB" recover $id >/dev/null || no "recover $id"
+    check '[ "$(q "SELECT status, frames, sha256 FROM run WHERE run_id = $id")" = "aborted|$n|$(sha256sum $f | cut -d" " -f1)" ]'
+done
+expect 1 "nothing to recover" $SL --db "$DB" recover 1
+
+# --- bad input: a clear message, exit 1
+printf 'not audio\n' >text.wav
+cat >map6.ini <<'M'
+[channel x]
+input = 5
+role = other
+unit = V
+M
+expect 1 "unknown driver 'nope'" $SL --db "$DB" record --driver nope:x --channels map.ini
+expect 1 "cannot open" $SL --db "$DB" record --driver replay:missing.wav --channels map.ini
+expect 1 "text.wav: not a readable sound file" $SL --db "$DB" record --driver replay:text.wav --channels map.ini
+expect 1 "has 4 channels; channel 'x' needs input 5" $SL --db "$DB" record --driver replay:s16.wav --channels map6.ini
+expect 1 "is at 100 samples/s, not 200 (--rate)" $SL --db "$DB" record --driver replay:s16.wav --channels map.ini --rate 200
+touch afile
+expect 1 "afile/out: cannot write there" $SL --db "$DB" record --driver replay:s16.wav --channels map.ini --out afile/out
+expect 1 "missing.ini: cannot open" $SL --db "$DB" record --driver replay:s16.wav --channels missing.ini
+expect 1 "comedi: /dev/nonexistent0: no such device" $SL --db "$DB" record --driver comedi:/dev/nonexistent0 --channels map.ini
+expect 1 "comedi: /dev/null: not a comedi device" $SL --db "$DB" record --driver comedi:/dev/null --channels map.ini
+expect 1 "sim: hpga=G (> 0) is required" $SL --db "$DB" record --driver "sim:motion=$MOT,mu_d=0.2" --channels map.ini
+expect 2 "--k must be in [0, 1)" $SL --db "$DB" record --driver replay:s16.wav --channels map.ini --k 1
+# a full disk: the file-size limit stops the writes; the run fails, the file reads
+# (a fresh store, far below the 2 MB limit; the run would be 19 MB)
+big="sim:motion=$MOT,hpga=0.5,mu_d=0.2,post=6000"
+DB=$T/small.db
+( ulimit -f 2048; $SL --db "$DB" record --driver "$big" --channels map.ini --quiet --out full2 ) \
+    >out.txt 2>err.txt; rc=$?
+check '[ $rc = 1 ] && grep -q "write failed" err.txt'
+id=$(q "SELECT max(run_id) FROM run")
+check '[ "$(q "SELECT status FROM run WHERE run_id = $id")" = failed ]'
+f=$(q "SELECT file_path FROM run WHERE run_id = $id")
+n=$(frames $f)
+check '[ "$n" -gt 1000 ] && [ "$(q "SELECT frames FROM run WHERE run_id = $id")" = "$n" ]'
+
+echo "test_daq: $checks checks, $fails failed"
+[ "$fails" -eq 0 ] && [ "$checks" -gt 0 ]
