@@ -157,10 +157,11 @@ static void *cdev_open(const char *path, const struct sl_channel *ch, size_t nch
     cmd->stop_src = TRIG_NONE;
     cmd->chanlist = d->chanlist;
     cmd->chanlist_len = (unsigned)nchan;
+    /* 1-4: sources or arguments were adjusted; test again until it settles */
     int rc = 0;
-    for (int pass = 0; pass < 5; pass++) {
+    for (int pass = 0; pass < 8; pass++) {
         rc = comedi_command_test(d->dev, cmd);
-        if (rc <= 0 || rc > 3)
+        if (rc <= 0 || rc > 4)
             break;
     }
     if (rc < 0) {
@@ -173,7 +174,7 @@ static void *cdev_open(const char *path, const struct sl_channel *ch, size_t nch
         goto fail;
     }
     if (cmd->scan_begin_arg != (unsigned)llround(1e9 / rate)) {
-        sl_err_set(err, "comedi: %s cannot sample at %g samples/s; it grants %.6g samples/s", path,
+        sl_err_set(err, "comedi: %s cannot sample at %g samples/s; it grants %.9g samples/s", path,
                    rate, 1e9 / cmd->scan_begin_arg);
         goto fail;
     }

@@ -22,3 +22,6 @@ test('chanmap', executable('test_chanmap', 'test_chanmap.c', dependencies: [form
 
 test('daq', find_program('test_daq.sh'), args: [shakelab], env: test_env, suite: 'daq',
   timeout: 300)
+
+test('comedi-vm', find_program('comedi_vm.sh'),
+  args: [shakelab, meson.project_build_root() / 'vm-cache'], suite: 'vm', timeout: 900)

@@ -155,6 +155,7 @@ unit = V
 M
 expect 1 "unknown driver 'nope'" $SL --db "$DB" record --driver nope:x --channels map.ini
 expect 1 "cannot open" $SL --db "$DB" record --driver replay:missing.wav --channels map.ini
+check '[ "$(q "SELECT status, frames, file_path IS NULL FROM run ORDER BY run_id DESC LIMIT 1")" = "failed|0|1" ]'
 expect 1 "text.wav: not a readable sound file" $SL --db "$DB" record --driver replay:text.wav --channels map.ini
 expect 1 "has 4 channels; channel 'x' needs input 5" $SL --db "$DB" record --driver replay:s16.wav --channels map6.ini
 expect 1 "is at 100 samples/s, not 200 (--rate)" $SL --db "$DB" record --driver replay:s16.wav --channels map.ini --rate 200

@@ -198,8 +198,12 @@ int cmd_record(const struct cli *c, int argc, char **argv)
     struct sl_acq_result res;
     int rc = CLI_OK;
     if (sl_acq_run(&ao, &res, &e) < 0) {
-        /* the source could not be opened: nothing was recorded */
+        /* the source could not be opened: nothing was recorded, no file made */
         sl_store_run_end(st, run_id, "failed", 0, NULL, e.msg, NULL);
+        char sql[96];
+        snprintf(sql, sizeof sql, "UPDATE run SET file_path = NULL WHERE run_id = %lld",
+                 (long long)run_id);
+        sl_store_exec(st, sql, NULL);
         cli_fail("record", &e);
         rc = CLI_FAIL;
     } else {

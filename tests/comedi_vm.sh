@@ -1,0 +1,151 @@
+#!/usr/bin/env bash
+# comedi_vm.sh — the real comedi stack without hardware: Debian 12's kernel
+# (the package linux-image-amd64 depends on, fetched with apt-get download)
+# booted under qemu (TCG) with a busybox initramfs that carries the real
+# shakelab binary. Inside: insmod comedi.ko (a 4 KiB buffer) and comedi_test.ko
+# (a sawtooth on channel 0, a square wave on 1), then
+#   1. shakelab record --driver comedi:/dev/comedi0, 2 channels, 100 S/s, 4 s;
+#   2. an overrun provoked by pausing the recorder at 1,000 S/s x 8 channels;
+#   3. a rate the board cannot do.
+# Outside: the files come back over a second serial port; sox decodes them;
+# the sawtooth's amplitude and period and the scan rate must be within 1 %.
+# Exits 77 only when qemu, busybox or the kernel package cannot be had.
+# usage: comedi_vm.sh SHAKELAB [CACHE_DIR]
+set -u
+SL=$(realpath "$1")
+CACHE=${2:-${TMPDIR:-/tmp}/shakelab-vm-cache}
+HERE=$(cd "$(dirname "$0")" && pwd)
+skip() { echo "comedi-vm: skipped: $*"; exit 77; }
+command -v qemu-system-x86_64 >/dev/null || skip "qemu-system-x86_64 is not installed"
+BB=$(command -v busybox) || skip "busybox is not installed"
+file -L "$BB" 2>/dev/null | grep -q "statically linked" || [ -x /bin/busybox ] || skip "no static busybox"
+mkdir -p "$CACHE" && CACHE=$(cd "$CACHE" && pwd)
+KVER=$(cd "$CACHE" && ls -d k/boot 2>/dev/null >/dev/null && ls k/boot | sed -n 's/^vmlinuz-//p' | head -1)
+if [ -z "$KVER" ]; then
+    pkg=$(apt-cache depends linux-image-amd64 2>/dev/null | awk '/Depends: linux-image-[0-9]/ { print $2; exit }')
+    [ -n "$pkg" ] || skip "apt-cache knows no linux-image-amd64 (run apt-get update)"
+    (cd "$CACHE" && apt-get download "$pkg" >/dev/null 2>&1) || skip "cannot download $pkg"
+    (cd "$CACHE" && dpkg-deb -x "$pkg"_*.deb k) || skip "cannot unpack $pkg"
+    KVER=$(ls "$CACHE/k/boot" | sed -n 's/^vmlinuz-//p' | head -1)
+fi
+K=$CACHE/k
+MOD=$K/lib/modules/$KVER/kernel/drivers/comedi
+[ -r "$MOD/comedi.ko" ] && [ -r "$MOD/drivers/comedi_test.ko" ] || skip "no comedi modules in $KVER"
+
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+cd "$T"
+fails=0 checks=0
+ok() { checks=$((checks + 1)); }
+no() { checks=$((checks + 1)); fails=$((fails + 1)); echo "FAIL: $*" >&2; }
+check() { if eval "$1"; then ok; else no "$1"; fi; }
+
+AMP_UV=2000000 PERIOD_US=500000
+cat >map2.ini <<'M'
+[acquisition]
+rate = 100
+
+[channel saw]
+input = 0
+role = other
+unit = V
+range = 0
+aref = ground
+
+[channel square]
+input = 1
+role = other
+unit = V
+range = 0
+aref = ground
+M
+{ printf '[acquisition]\nrate = 1000\n'; for c in 0 1 2 3 4 5 6 7; do
+    printf '\n[channel c%d]\ninput = %d\nrole = other\nunit = V\nrange = 0\n' $c $c; done; } >map8.ini
+cat >init <<EOF2
+#!/bin/busybox sh
+/bin/busybox --install -s /bin
+export PATH=/bin
+mount -t proc proc /proc; mount -t sysfs sys /sys; mount -t devtmpfs dev /dev
+insmod /lib/modules/comedi.ko comedi_default_buf_size_kb=4
+insmod /lib/modules/comedi_test.ko amplitude=$AMP_UV period=$PERIOD_US
+for i in 1 2 3 4 5 6 7 8 9 10; do [ -e /dev/comedi0 ] && break; sleep 0.2; done
+cd /work
+out() { echo "\$@" >/dev/ttyS1; }
+shakelab --db vm.db record --driver comedi:/dev/comedi0 --channels /map2.ini --duration 4 \
+    --out runs >rec.out 2>rec.err
+out "REC_RC \$?"
+shakelab --db vm.db record --driver comedi:/dev/comedi0 --channels /map8.ini --out ovr \
+    >ovr.out 2>ovr.err & pid=\$!
+sleep 1; kill -STOP \$pid; sleep 2; kill -CONT \$pid; wait \$pid
+out "OVR_RC \$?"
+shakelab --db vm.db record --driver comedi:/dev/comedi0 --channels /map2.ini --rate 3 \
+    --duration 1 --out bad >bad.out 2>bad.err
+out "BAD_RC \$?"
+shakelab --db vm.db runs --csv >runs.csv
+for f in rec.err ovr.err bad.err runs.csv runs/run-000001.wav ovr/run-000002.wav; do
+    out "BEGIN \$f"; base64 \$f >/dev/ttyS1; out "END \$f"
+done
+out "DONE"
+poweroff -f
+EOF2
+chmod +x init
+python3 "$HERE/vm_initramfs.py" initrd.gz "$SL" "$BB" init "$MOD/comedi.ko" \
+    "$MOD/drivers/comedi_test.ko" -- "$T/map2.ini=/map2.ini" "$T/map8.ini=/map8.ini" ||
+    { echo "FAIL: cannot build the initramfs"; exit 1; }
+start=$(date +%s)
+timeout 600 qemu-system-x86_64 -accel tcg -m 512 -smp 1 -nodefaults -display none -no-reboot \
+    -kernel "$K/boot/vmlinuz-$KVER" -initrd initrd.gz \
+    -append "console=ttyS0 rdinit=/init panic=-1 quiet" \
+    -serial file:console.txt -serial file:data.raw
+echo "comedi-vm: kernel $KVER booted and ran in $(( $(date +%s) - start )) s"
+tr -d '\r' <data.raw >data.txt   # the serial line ends in CRLF
+grep -q DONE data.txt || { echo "FAIL: the VM did not finish"; tail -30 console.txt; exit 1; }
+extract() { awk -v f="$1" '$0 == "BEGIN " f { on = 1; next } $0 == "END " f { on = 0 } on' data.txt | base64 -d; }
+for f in rec.err ovr.err bad.err runs.csv; do extract $f >$f; done
+extract runs/run-000001.wav >rec.wav
+extract ovr/run-000002.wav >ovr.wav
+
+# 1. the recording: two channels at 100 S/s for 4 s, read back by sox
+check 'grep -q "^REC_RC 0$" data.txt'
+check '[ "$(sox --i -c rec.wav)" = 2 ] && [ "$(sox --i -r rec.wav)" = 100 ] && [ "$(sox --i -b rec.wav)" = 16 ]'
+check '[ "$(sox --i -s rec.wav)" = 400 ]'
+sox rec.wav -t raw -e signed -b 16 rec.raw
+python3 - rec.raw "$AMP_UV" "$PERIOD_US" >saw.txt <<'P' || no "sawtooth analysis"
+import struct, sys
+raw = open(sys.argv[1], 'rb').read()
+x = struct.unpack('<%dh' % (len(raw) // 2), raw)
+saw = [v + 32768 for v in x[0::2]]           # stored = count - 32768
+volts = [-10 + 20 * c / 65535 for c in saw]  # range 0: +-10 V, 16 bits
+amp, per = int(sys.argv[2]) * 1e-6, int(sys.argv[3]) * 1e-6
+drops = [i for i in range(1, len(volts)) if volts[i] - volts[i - 1] < -amp]
+n_per = (drops[-1] - drops[0]) / (len(drops) - 1)   # samples per period
+slopes = []                                         # volts per sample on each ramp
+for a, b in zip(drops, drops[1:]):
+    seg = volts[a + 1:b - 1]
+    n = len(seg); mx = (n - 1) / 2; my = sum(seg) / n
+    slopes.append(sum((i - mx) * (v - my) for i, v in enumerate(seg)) / sum((i - mx) ** 2 for i in range(n)))
+slope = sum(slopes) / len(slopes)
+rate = n_per / per                                   # the scan rate the board really ran
+amp_meas = slope * n_per / 2                         # ramp of 2A over one period
+print("%.6f %.6f %.6f %d" % (amp_meas, n_per * 0.01, rate, len(drops)))
+P
+read amp_m per_m rate_m ndrops <saw.txt
+echo "comedi-vm: sawtooth amplitude $amp_m V (set $((AMP_UV / 1000)) mV), period $per_m s at the file's 100 S/s, scan rate $rate_m S/s, $ndrops resets"
+check 'awk -v a="$amp_m" -v s="$AMP_UV" "BEGIN { exit !(a > 0.99 * s / 1e6 && a < 1.01 * s / 1e6) }"'
+check 'awk -v p="$per_m" -v s="$PERIOD_US" "BEGIN { exit !(p > 0.99 * s / 1e6 && p < 1.01 * s / 1e6) }"'
+check 'awk -v r="$rate_m" "BEGIN { exit !(r > 99 && r < 101) }"'
+check 'grep -q "^1,,,,,,complete,400,runs/run-000001.wav$" runs.csv'
+
+# 2. the overrun: reported, the run failed, the file readable
+check 'grep -q "^OVR_RC 1$" data.txt'
+check 'grep -q "buffer overrun" ovr.err'
+check 'grep -q "^2,.*,failed," runs.csv'
+n=$(sox --i -s ovr.wav 2>/dev/null)
+check '[ "${n:-0}" -gt 500 ] && grep -q "^2,.*,failed,$n,ovr/run-000002.wav$" runs.csv'
+
+# 3. a rate the board cannot do: what it grants is said
+check 'grep -q "^BAD_RC 1$" data.txt && grep -q "cannot sample at 3 samples/s; it grants 3.0000" bad.err'
+check 'grep -q "^3,,,,,,failed,0,$" runs.csv'   # no source, no file
+
+echo "comedi-vm: $checks checks, $fails failed"
+[ "$fails" -eq 0 ] && [ "$checks" -gt 0 ]
