@@ -113,6 +113,13 @@ for f in s16.wav s24.wav f32.wav s16.flac; do
     check '[ "$(sox $f -e floating-point -b 64 -t raw - | sha256sum)" = "$(sox $last -e floating-point -b 64 -t raw - | sha256sum)" ]'
 done
 
+# --- live status: on a terminal only (script(1) gives the recorder one)
+script -qec "$SL --db $DB record --driver '$SIM' --channels map.ini --speed 20 --out live" \
+    /dev/null >tty.txt 2>&1
+check 'grep -q "frames | table_h" tty.txt && grep -q "(peak " tty.txt && grep -q "overruns 0" tty.txt'
+$SL --db "$DB" record --driver "$SIM" --channels map.ini --speed 20 --out live >/dev/null 2>notty.txt
+check '[ ! -s notty.txt ]'
+
 # --- SIGINT ends a run cleanly
 $SL --db "$DB" record --driver "sim:motion=$MOT,hpga=0.5,mu_d=0.2,post=30" --channels map.ini \
     --speed realtime --quiet & pid=$!
