@@ -64,14 +64,21 @@ acq_lib = static_library('sl_acq', 'src/acq/acq.c', include_directories: inc,
   dependencies: [drivers_dep])
 acq_dep = declare_dependency(link_with: acq_lib, dependencies: [drivers_dep])
 
+# reduce/ — signal processing and per-run reduction (pure)
+reduce_lib = static_library('sl_reduce', 'src/reduce/signal.c', 'src/reduce/reduce.c',
+  include_directories: inc, dependencies: [formats_dep])
+reduce_dep = declare_dependency(link_with: reduce_lib, dependencies: [formats_dep])
+
 # store/ — SQLite access and the embedded migrations
 store_lib = static_library('sl_store', 'src/store/store.c', migrations_c,
-  include_directories: inc, dependencies: [formats_dep, sqlite_dep])
-store_dep = declare_dependency(link_with: store_lib, dependencies: [formats_dep, sqlite_dep])
+  include_directories: inc, dependencies: [formats_dep, reduce_dep, sqlite_dep])
+store_dep = declare_dependency(link_with: store_lib,
+  dependencies: [formats_dep, reduce_dep, sqlite_dep])
 
 shakelab = executable('shakelab',
   'src/cli/main.c', 'src/cli/args.c', 'src/cli/cmd_motion.c', 'src/cli/cmd_slide.c',
   'src/cli/cmd_predict.c', 'src/cli/cmd_demo.c', 'src/cli/cmd_record.c', 'src/cli/cmd_runs.c',
+  'src/cli/cmd_reduce.c', 'src/cli/cmd_friction.c',
   include_directories: inc,
   dependencies: [acq_dep, store_dep],
   install: true)

@@ -78,8 +78,8 @@ check '[ "$roles" = "table_h:g,table_v:g,block_h:g,lvdt:in" ]'
 # the table peak is HPGA (0.5 g = 5000 counts at 1e-4 g/count) to the noise
 peak=$(sox $F1 -n remix 1 stat 2>&1 | awk '/Maximum amplitude/ { print $3 }')
 check 'awk -v p="$peak" "BEGIN { c = p * 32768; exit !(c > 4950 && c < 5100) }"'
-check '$SL --db "$DB" runs --csv | head -1 | grep -qx "run_id,label,record_name,target_hpga_g,target_k,rep,status,frames,file"'
-check '$SL --db "$DB" runs --csv | grep -q "^1,,hs,0.5,0.250000,1,complete,501,runs/run-000001.wav$"'
+check '$SL --db "$DB" runs --csv | head -1 | grep -qx "run_id,label,record_name,target_hpga_g,target_k,rep,status,frames,file,hpga_g,vpga_g,k,peak_disp_in,acc_at_peak_g,residual_disp_in,mu_d_identified,flags"'
+check '$SL --db "$DB" runs --csv | grep -q "^1,,hs,0.5,0.250000,1,complete,501,runs/run-000001.wav,"'
 
 # --- round trip: replay the run and record it again
 $SL --db "$DB" record --driver replay:$F1 --channels map.ini --record-name hs --hpga 0.5 --k 1/4 \

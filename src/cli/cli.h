@@ -53,6 +53,25 @@ int cmd_demo(const struct cli *c, int argc, char **argv);
 int cmd_record(const struct cli *c, int argc, char **argv);
 int cmd_runs(const struct cli *c, int argc, char **argv);
 int cmd_recover(const struct cli *c, int argc, char **argv);
+int cmd_reduce(const struct cli *c, int argc, char **argv);
+int cmd_friction(const struct cli *c, int argc, char **argv);
+
+/* The friction estimate of a surface: method means, mu_s (their mean),
+ * mu_d = scale x mu_s, and the whole of it as JSON for the campaign. */
+struct friction_est {
+    long long surface_id;
+    int n[2]; /* pull, tilt */
+    double mu_s[2];
+    double mu_s_all, scale, mu_d;
+    char json[1536];
+};
+int friction_estimate(struct sl_store *st, const char *surface, double scale,
+                      struct friction_est *fe, struct sl_err *e);
+
+/* reduce one run from its file into the store (record calls it at the end) */
+struct sl_reduce_opts;
+int reduce_run(struct sl_store *st, long long run_id, const struct sl_reduce_opts *o,
+               struct sl_err *e);
 
 /* motion generate's engine, shared with demo: a SIMQKE set into the store,
  * all or nothing. */
@@ -71,6 +90,9 @@ struct predict_req {
     const double *thresholds_in;
     size_t nthr;
     int threads;
+    const char *mu_d_source;       /* "value" or "friction" */
+    long long friction_surface_id; /* when from friction */
+    const char *friction_json;     /* the estimate used */
 };
 int predict_run(struct sl_store *st, const struct predict_req *r, long long *campaign_id,
                 struct sl_err *e);

@@ -86,7 +86,8 @@ int cmd_demo(const struct cli *c, int argc, char **argv)
     static const double k[] = {0.0, 0.25, 1.0 / 3.0, 0.5};
     static const double mu[] = {0.1, 0.2, 0.21, 0.3, 0.4};
     static const double thr[] = {0.1, 0.2, 0.5, 0.75, 1.0, 2.0, 2.5, 3.0};
-    struct predict_req req = {set, NULL, {hpga, 8, k, 4, mu, 5, 0.0}, thr, 8, (int)threads};
+    struct predict_req req = {set, NULL, {hpga, 8, k, 4, mu, 5, 0.0}, thr, 8, (int)threads, "value",
+                              0,   NULL};
     double t1 = seconds();
     long long cid;
     if (predict_run(st, &req, &cid, &e) < 0)

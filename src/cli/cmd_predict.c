@@ -11,7 +11,8 @@
 #include "store/store.h"
 
 static const char help[] =
-    "usage: shakelab predict --motions SET --mu-d M[,M...] [--mu-s M]\n"
+    "usage: shakelab predict --motions SET --mu-d M[,M...]|friction [--surface S]\n"
+    "                        [--mu-s M]\n"
     "                        [--hpga 0.3:1.0:0.1] [--k 0,1/4,1/3,1/2]\n"
     "                        [--thresholds 0.1,0.2,0.5,0.75,1,2,2.5,3] [--name C]\n"
     "                        [--threads N] [--csv]\n"
@@ -21,7 +22,9 @@ static const char help[] =
     "solution and the campaign's parameters in one transaction, and prints per\n"
     "cell the mean peak displacement, the mean acceleration at the peak and the\n"
     "probability that the peak exceeds each threshold (in). mu_s defaults to\n"
-    "mu_d. --csv: hpga_g,k,mu_d,n,mean_peak_disp_in,mean_acc_at_peak_g,\n"
+    "mu_d. --mu-d friction: mu_d from the surface's friction tests (shakelab friction\n"
+    "summary), stored with the campaign. --csv: hpga_g,k,mu_d,n,mean_peak_disp_in,\n"
+    "mean_acc_at_peak_g,\n"
     "threshold_in,p_exceed.\n";
 
 int predict_run(struct sl_store *st, const struct predict_req *r, long long *campaign_id,
@@ -64,7 +67,9 @@ int predict_run(struct sl_store *st, const struct predict_req *r, long long *cam
         .set_id = set_id,
         .seed = seed,
         .mu_s = g.mu_s,
-        .mu_d_source = "value",
+        .mu_d_source = r->mu_d_source ? r->mu_d_source : "value",
+        .friction_surface_id = r->friction_surface_id,
+        .friction_estimate = r->friction_json,
         .version = SL_VERSION,
     };
     int64_t id;
@@ -197,7 +202,9 @@ int cmd_predict(const struct cli *c, int argc, char **argv)
     };
     double *hpga = NULL, *k = NULL, *mu = NULL, *thr = NULL, mu_s = 0;
     size_t nh = 0, nk = 0, nmu = 0, nthr = 0;
-    const char *set = NULL, *name = NULL;
+    const char *set = NULL, *name = NULL, *surface = "default";
+    int from_friction = 0;
+    struct friction_est fe;
     long threads = cli_threads_default();
     int csv = 0, o, rc = CLI_USAGE;
     struct sl_err e;
@@ -208,15 +215,14 @@ int cmd_predict(const struct cli *c, int argc, char **argv)
             set = optarg;
             break;
         case 'd':
-            if (!strcmp(optarg, "friction")) {
-                cli_error("predict", "--mu-d friction needs the friction tests of "
-                                     "'shakelab friction', which this build does not have yet; "
-                                     "give mu_d as a number");
-                rc = CLI_FAIL;
-                goto out;
-            }
             free(mu);
-            bad = cli_list(optarg, "--mu-d", &mu, &nmu, &e);
+            mu = NULL;
+            from_friction = !strcmp(optarg, "friction");
+            if (!from_friction)
+                bad = cli_list(optarg, "--mu-d", &mu, &nmu, &e);
+            break;
+        case 'S':
+            surface = optarg;
             break;
         case 's':
             bad = cli_double(optarg, "--mu-s", &mu_s, &e);
@@ -263,9 +269,28 @@ int cmd_predict(const struct cli *c, int argc, char **argv)
         cli_usage("predict", "--motions SET is required");
         goto out;
     }
-    if (!mu) {
+    if (!mu && !from_friction) {
         cli_usage("predict", "--mu-d is required");
         goto out;
+    }
+    struct sl_store *st = NULL;
+    if (from_friction) {
+        /* the store is needed now to know mu_d */
+        rc = CLI_FAIL;
+        if (!(st = cli_open_store(c, "predict")))
+            goto out;
+        if (friction_estimate(st, surface, 0.7, &fe, &e) < 0) {
+            cli_fail("predict", &e);
+            sl_store_close(st);
+            goto out;
+        }
+        if (!(mu = malloc(sizeof *mu))) {
+            sl_store_close(st);
+            goto out;
+        }
+        mu[0] = fe.mu_d;
+        nmu = 1;
+        rc = CLI_USAGE;
     }
     if (!hpga && cli_list("0.3:1.0:0.1", "--hpga", &hpga, &nh, &e) < 0)
         goto out;
@@ -285,19 +310,28 @@ int cmd_predict(const struct cli *c, int argc, char **argv)
     struct sl_grid g = {hpga, nh, k, nk, mu, nmu, mu_s};
     if (sl_grid_check(&g, &e) < 0) {
         cli_usage("predict", "%s", e.msg);
+        sl_store_close(st);
         goto out;
     }
     rc = CLI_FAIL;
-    struct sl_store *st = cli_open_store(c, "predict");
-    if (!st)
+    if (!st && !(st = cli_open_store(c, "predict")))
         goto out;
-    struct predict_req req = {set, name, g, thr, nthr, (int)threads};
+    struct predict_req req = {set,
+                              name,
+                              g,
+                              thr,
+                              nthr,
+                              (int)threads,
+                              from_friction ? "friction" : "value",
+                              from_friction ? fe.surface_id : 0,
+                              from_friction ? fe.json : NULL};
     long long id;
     if (predict_run(st, &req, &id, &e) < 0 || predict_print(st, id, csv, stdout, &e) < 0) {
         cli_fail("predict", &e);
     } else {
         if (!csv)
-            printf("\ncampaign %lld stored in %s\n", id, sl_store_path(st));
+            printf("\ncampaign %lld stored in %s%s\n", id, sl_store_path(st),
+                   from_friction ? " (mu_d from the friction tests)" : "");
         rc = CLI_OK;
     }
     sl_store_close(st);

@@ -15,6 +15,7 @@
 #include "formats/chanmap.h"
 #include "formats/hash.h"
 #include "model/err.h"
+#include "reduce/reduce.h"
 #include "store/store.h"
 
 static const char help[] =
@@ -218,6 +219,13 @@ int cmd_record(const struct cli *c, int argc, char **argv)
             cli_fail("record", &se);
             rc = CLI_FAIL;
         }
+        /* reduce what was recorded, the moment the run ends */
+        struct sl_reduce_opts ro;
+        sl_reduce_defaults(&ro);
+        struct sl_err re;
+        if (res.frames >= 3 && reduce_run(st, run_id, &ro, &re) < 0)
+            fprintf(stderr, "shakelab: record: run %lld was recorded but not reduced: %s\n",
+                    (long long)run_id, re.msg);
         if (res.failed) {
             cli_error("record", "run %lld failed after %llu frames: %s (%s keeps them)",
                       (long long)run_id, (unsigned long long)res.frames, e.msg, path);

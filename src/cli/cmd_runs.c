@@ -8,14 +8,21 @@
 #include "formats/chanfile.h"
 #include "formats/hash.h"
 #include "model/err.h"
+#include "model/units.h"
+#include "reduce/reduce.h"
 #include "store/store.h"
 
 static const char runs_help[] =
     "usage: shakelab runs [--csv]\n"
+    "       shakelab runs set RUN [--marker-left-in X] [--marker-right-in Y]\n"
     "\n"
     "The runs in the store. A run still marked recording whose recorder is gone\n"
     "is shown, and stored, as interrupted; 'shakelab recover RUN' finalises it.\n"
-    "--csv: run_id,label,record_name,target_hpga_g,target_k,rep,status,frames,file\n";
+    "--csv: run_id,label,record_name,target_hpga_g,target_k,rep,status,frames,file,\n"
+    "hpga_g,vpga_g,k,peak_disp_in,acc_at_peak_g,residual_disp_in,mu_d_identified,flags\n"
+    "(the reduction; empty until a run is reduced). 'runs set' stores the permanent\n"
+    "markers' readings and reduces the run again, flagging markers_disagree when\n"
+    "they and the LVDT differ by more than 10 %%.\n";
 
 static const char recover_help[] =
     "usage: shakelab recover RUN\n"
@@ -59,8 +66,67 @@ static void opt_num(char *buf, size_t len, sqlite3_stmt *s, int col, const char 
         snprintf(buf, len, fmt, sqlite3_column_double(s, col));
 }
 
+static int set(const struct cli *c, int argc, char **argv)
+{
+    if (argc < 2)
+        return cli_usage("runs set", "give a RUN id");
+    struct sl_err e;
+    long id;
+    if (cli_int(argv[1], "RUN", 1, 1L << 53, &id, &e) < 0)
+        return cli_usage("runs set", "%s", e.msg);
+    double ml = NAN, mr = NAN;
+    for (int i = 2; i < argc; i++) {
+        double *dst = !strcmp(argv[i], "--marker-left-in")    ? &ml
+                      : !strcmp(argv[i], "--marker-right-in") ? &mr
+                                                              : NULL;
+        if (!dst || i + 1 >= argc)
+            return cli_usage("runs set", "expected --marker-left-in X or --marker-right-in Y");
+        const char *what = argv[i++];
+        if (cli_double(argv[i], what, dst, &e) < 0)
+            return cli_usage("runs set", "%s", e.msg);
+    }
+    if (isnan(ml) && isnan(mr))
+        return cli_usage("runs set", "nothing to set");
+    struct sl_store *st = cli_open_store(c, "runs set");
+    if (!st)
+        return CLI_FAIL;
+    int rc = CLI_FAIL;
+    sqlite3_stmt *s;
+    if (sqlite3_prepare_v2(sl_store_db(st),
+                           "UPDATE run SET marker_left_m = coalesce(?, marker_left_m), "
+                           "marker_right_m = coalesce(?, marker_right_m) WHERE run_id = ?",
+                           -1, &s, NULL) != SQLITE_OK) {
+        cli_error("runs set", "%s: %s", sl_store_path(st), sqlite3_errmsg(sl_store_db(st)));
+        goto out;
+    }
+    if (!isnan(ml))
+        sqlite3_bind_double(s, 1, ml * SL_M_PER_IN);
+    if (!isnan(mr))
+        sqlite3_bind_double(s, 2, mr * SL_M_PER_IN);
+    sqlite3_bind_int64(s, 3, id);
+    int ok = sqlite3_step(s) == SQLITE_DONE;
+    sqlite3_finalize(s);
+    if (!ok || sqlite3_changes(sl_store_db(st)) == 0) {
+        cli_error("runs set", "%s: no run %ld", sl_store_path(st), id);
+        goto out;
+    }
+    struct sl_reduce_opts ro;
+    sl_reduce_defaults(&ro);
+    if (reduce_run(st, id, &ro, &e) < 0) {
+        cli_fail("runs set", &e);
+        goto out;
+    }
+    printf("run %ld: markers stored, reduced again\n", id);
+    rc = CLI_OK;
+out:
+    sl_store_close(st);
+    return rc;
+}
+
 int cmd_runs(const struct cli *c, int argc, char **argv)
 {
+    if (argc > 1 && !strcmp(argv[1], "set"))
+        return set(c, argc - 1, argv + 1);
     int csv = 0;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--csv"))
@@ -84,27 +150,44 @@ int cmd_runs(const struct cli *c, int argc, char **argv)
     if (sqlite3_prepare_v2(db,
                            "SELECT run_id, coalesce(label, ''), coalesce(record_name, ''), "
                            "target_hpga_g, target_k, rep, status, coalesce(frames, 0), "
-                           "coalesce(file_path, '') FROM run ORDER BY run_id",
+                           "coalesce(file_path, ''), r.hpga_ms2 / 9.80665, r.vpga_ms2 / "
+                           "9.80665, r.k, r.peak_disp_m / 0.0254, r.acc_at_peak_ms2 / 9.80665, "
+                           "r.residual_disp_m / 0.0254, r.mu_d_identified, coalesce(r.flags, "
+                           "'') FROM run LEFT JOIN reduction r USING (run_id) ORDER BY run_id",
                            -1, &s, NULL) != SQLITE_OK) {
         cli_error("runs", "%s: %s", sl_store_path(st), sqlite3_errmsg(db));
         sl_store_close(st);
         return CLI_FAIL;
     }
     if (csv)
-        printf("run_id,label,record_name,target_hpga_g,target_k,rep,status,frames,file\n");
+        printf("run_id,label,record_name,target_hpga_g,target_k,rep,status,frames,file,hpga_g,"
+               "vpga_g,k,peak_disp_in,acc_at_peak_g,residual_disp_in,mu_d_identified,flags\n");
     else
-        printf("%-6s %-16s %-14s %6s %8s %4s %-11s %9s  %s\n", "run", "label", "record", "hpga_g",
-               "k", "rep", "status", "frames", "file");
+        printf("%-5s %-12s %-10s %6s %8s %3s %-11s %7s %7s %7s %8s %8s %8s  %s  %s\n", "run",
+               "label", "record", "hpga_g", "k", "rep", "status", "frames", "hpga", "k_got",
+               "peak_in", "acc_pk_g", "mu_d_id", "file", "flags");
     while (sqlite3_step(s) == SQLITE_ROW) {
-        char h[32], k[32], rep[32];
+        char h[32], k[32], rep[32], red[7][32];
         opt_num(h, sizeof h, s, 3, "%g");
         opt_num(k, sizeof k, s, 4, "%.6f");
         opt_num(rep, sizeof rep, s, 5, "%.0f");
-        printf(csv ? "%lld,%s,%s,%s,%s,%s,%s,%lld,%s\n"
-                   : "%-6lld %-16s %-14s %6s %8s %4s %-11s %9lld  %s\n",
-               (long long)sqlite3_column_int64(s, 0), sqlite3_column_text(s, 1),
-               sqlite3_column_text(s, 2), h, k, rep, sqlite3_column_text(s, 6),
-               (long long)sqlite3_column_int64(s, 7), sqlite3_column_text(s, 8));
+        for (int i = 0; i < 7; i++)
+            opt_num(red[i], sizeof red[i], s, 9 + i, "%.6f");
+        const char *flags = (const char *)sqlite3_column_text(s, 16);
+        if (csv)
+            printf("%lld,%s,%s,%s,%s,%s,%s,%lld,%s,%s,%s,%s,%s,%s,%s,%s,%s%s%s\n",
+                   (long long)sqlite3_column_int64(s, 0), sqlite3_column_text(s, 1),
+                   sqlite3_column_text(s, 2), h, k, rep, sqlite3_column_text(s, 6),
+                   (long long)sqlite3_column_int64(s, 7), sqlite3_column_text(s, 8), red[0], red[1],
+                   red[2], red[3], red[4], red[5], red[6], strchr(flags, ',') ? "\"" : "", flags,
+                   strchr(flags, ',') ? "\"" : "");
+        else
+            printf("%-5lld %-12.12s %-10.10s %6s %8.8s %3s %-11s %7lld %7.7s %7.7s %8.8s %8.8s "
+                   "%8.8s  %s  %s\n",
+                   (long long)sqlite3_column_int64(s, 0), sqlite3_column_text(s, 1),
+                   sqlite3_column_text(s, 2), h, k, rep, sqlite3_column_text(s, 6),
+                   (long long)sqlite3_column_int64(s, 7), red[0], red[2], red[3], red[4], red[6],
+                   sqlite3_column_text(s, 8), flags);
     }
     sqlite3_finalize(s);
     sl_store_close(st);

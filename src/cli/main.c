@@ -19,7 +19,10 @@ static const char usage[] =
     "  slide     solve one record with the exact sliding solver\n"
     "  predict   Monte-Carlo campaign: every motion x HPGA x k x mu_d, into the store\n"
     "  record    a shaking-table run from a driver (comedi, replay, sim)\n"
-    "  runs      the run log; recover RUN finalises a run whose recorder died\n"
+    "  runs      the run log and reductions; runs set RUN --marker-left-in X ...\n"
+    "  recover   finalise a run whose recorder died\n"
+    "  reduce    reduce runs again (record reduces each run as it ends)\n"
+    "  friction  pulling and tilting tests: mu_s, and mu_d for predict\n"
     "  demo      the report's analytical campaign into a store, with its tables\n"
     "\n"
     "options:\n"
@@ -79,8 +82,9 @@ int main(int argc, char **argv)
         const char *name;
         int (*fn)(const struct cli *, int, char **);
     } cmds[] = {
-        {"motion", cmd_motion}, {"slide", cmd_slide}, {"predict", cmd_predict}, {"demo", cmd_demo},
-        {"record", cmd_record}, {"runs", cmd_runs},   {"recover", cmd_recover},
+        {"motion", cmd_motion},   {"slide", cmd_slide},   {"predict", cmd_predict},
+        {"demo", cmd_demo},       {"record", cmd_record}, {"runs", cmd_runs},
+        {"recover", cmd_recover}, {"reduce", cmd_reduce}, {"friction", cmd_friction},
     };
     for (size_t k = 0; k < sizeof cmds / sizeof cmds[0]; k++)
         if (!strcmp(argv[i], cmds[k].name)) {

@@ -8,6 +8,7 @@
 
 #include "model/err.h"
 #include "formats/chanmap.h"
+#include "reduce/reduce.h"
 #include "store/migrations.h"
 
 struct sl_store {
@@ -643,6 +644,42 @@ int sl_store_run_end(struct sl_store *st, int64_t run_id, const char *status,
     bind_opt_text(s, 4, message);
     sqlite3_bind_int64(s, 5, run_id);
     int rc = step_done(st, s, err, "cannot update the run");
+    sqlite3_finalize(s);
+    return rc;
+}
+
+int sl_store_reduction_save(struct sl_store *st, int64_t run_id, const struct sl_reduction *r,
+                            const char *processing_json, struct sl_err *err)
+{
+    sqlite3_stmt *s;
+    if (prepare(st,
+                "INSERT OR REPLACE INTO reduction (run_id, processing_version, processing, "
+                "hpga_ms2, hpga_time_s, vpga_ms2, vpga_time_s, k, peak_disp_m, "
+                "peak_disp_time_s, acc_at_peak_ms2, peak_block_acc_ms2, residual_disp_m, "
+                "slide_time_s, mu_d_identified, mu_d_scatter, flags) VALUES (?, ?, ?, ?, ?, ?, "
+                "?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                &s, err) < 0)
+        return -1;
+    sqlite3_bind_int64(s, 1, run_id);
+    sqlite3_bind_int(s, 2, SL_REDUCE_VERSION);
+    sqlite3_bind_text(s, 3, processing_json, -1, SQLITE_STATIC);
+    const double v[] = {r->hpga_ms2,
+                        r->hpga_time_s,
+                        r->vpga_ms2,
+                        r->vpga_time_s,
+                        r->k,
+                        r->peak_disp_m,
+                        r->peak_disp_time_s,
+                        r->acc_at_peak_ms2,
+                        r->peak_block_acc_ms2,
+                        r->residual_disp_m,
+                        r->slide_time_s,
+                        r->mu_d,
+                        r->mu_d_scatter};
+    for (int i = 0; i < 13; i++)
+        bind_opt_double(s, 4 + i, v[i]);
+    sqlite3_bind_text(s, 17, r->flags, -1, SQLITE_STATIC);
+    int rc = step_done(st, s, err, "cannot store the reduction");
     sqlite3_finalize(s);
     return rc;
 }

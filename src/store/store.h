@@ -99,4 +99,9 @@ int sl_store_run_end(struct sl_store *st, int64_t run_id, const char *status,
                      unsigned long long frames, const char *sha256, const char *message,
                      struct sl_err *err);
 
+/* Reductions: one row per run, replaced when the run is reduced again. */
+struct sl_reduction;
+int sl_store_reduction_save(struct sl_store *st, int64_t run_id, const struct sl_reduction *r,
+                            const char *processing_json, struct sl_err *err);
+
 #endif

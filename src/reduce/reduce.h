@@ -1,0 +1,79 @@
+/* reduce.h — a recorded run reduced to the numbers of the report's Table 3.2
+ * and more (issue 4). Pure: calibrated SI series in, numbers and flags out.
+ *
+ *  - a pre-event window: the first pre_event_s, cut where motion starts (the
+ *    table leaves its starting level by onset_g); accelerometer offsets and
+ *    the LVDT's zero come from it; nothing is high-passed;
+ *  - HPGA and VPGA from the table accelerometers with their times, k, and the
+ *    deviation from the targets;
+ *  - peak relative displacement (LVDT), the block's absolute horizontal
+ *    acceleration at that instant on the sliding side (the last sliding
+ *    sample before the peak, as the model's), the peak block acceleration, the residual
+ *    (mean of the last 0.5 s) and the time spent sliding (LVDT velocity above
+ *    a noise-aware threshold);
+ *  - mu_d identified (the report's §4.2.3): while the block slides its
+ *    absolute acceleration is mu_d (g + yg), so mu_d = |a_block| / (g + yg)
+ *    per sliding sample, summarised by the median with 1.4826 MAD as scatter;
+ *  - quality flags, comma-separated: clipped:CH, flat:CH, spike:CH,
+ *    nonfinite:CH, lvdt_stroke, noisy_pre:CH, hpga_off_target,
+ *    markers_disagree, no_table_h, no_table_v, no_lvdt, no_block_h,
+ *    mu_d_unidentified. */
+#ifndef SL_REDUCE_H
+#define SL_REDUCE_H
+
+#include <stddef.h>
+
+#include "formats/chanmap.h"
+
+struct sl_err;
+
+#define SL_REDUCE_VERSION 1
+
+struct sl_reduce_opts {
+    double pre_event_s;      /* 1.0 */
+    double onset_g;          /* 0.02 */
+    double lowpass_hz;       /* 0: off; else a zero-phase Butterworth on accelerometers */
+    int lowpass_order;       /* 4 */
+    double spike_fraction;   /* 0.25 of the channel's range */
+    double clip_fraction;    /* 0.005 of full scale */
+    double pre_noise_g;      /* 0.01 g rms in the pre-event window */
+    double pre_noise_lvdt_m; /* 0.0005 m rms */
+    double hpga_tolerance;   /* 0.10 */
+    double marker_tolerance; /* 0.10 */
+    double slide_speed_ms;   /* 0.005 m/s at least */
+};
+void sl_reduce_defaults(struct sl_reduce_opts *o);
+/* the options as JSON, with the processing version */
+int sl_reduce_processing_json(const struct sl_reduce_opts *o, char *buf, size_t len);
+
+struct sl_reduce_channel {
+    const char *name;
+    enum sl_role role;
+    double full_scale_si; /* 0: not given */
+    const double *x;      /* SI: m/s² for accelerometers, m for the LVDT */
+};
+
+struct sl_reduce_input {
+    double rate_hz;
+    size_t n;
+    const struct sl_reduce_channel *ch;
+    size_t nchan;
+    double target_hpga_g, target_k;       /* NAN: not given */
+    double marker_left_m, marker_right_m; /* NAN: not given */
+};
+
+struct sl_reduction {
+    double hpga_ms2, hpga_time_s, vpga_ms2, vpga_time_s, k;
+    double hpga_deviation, k_deviation; /* (HPGA - target) / target, k - target */
+    double peak_disp_m, peak_disp_time_s, acc_at_peak_ms2, peak_block_acc_ms2;
+    double residual_disp_m, slide_time_s;
+    double mu_d, mu_d_scatter;
+    size_t mu_d_samples;
+    double pre_event_used_s;
+    char flags[1024];
+};
+
+int sl_reduce(const struct sl_reduce_input *in, const struct sl_reduce_opts *o,
+              struct sl_reduction *r, struct sl_err *err);
+
+#endif
