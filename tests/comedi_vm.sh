@@ -134,18 +134,18 @@ echo "comedi-vm: sawtooth amplitude $amp_m V (set $((AMP_UV / 1000)) mV), period
 check 'awk -v a="$amp_m" -v s="$AMP_UV" "BEGIN { exit !(a > 0.99 * s / 1e6 && a < 1.01 * s / 1e6) }"'
 check 'awk -v p="$per_m" -v s="$PERIOD_US" "BEGIN { exit !(p > 0.99 * s / 1e6 && p < 1.01 * s / 1e6) }"'
 check 'awk -v r="$rate_m" "BEGIN { exit !(r > 99 && r < 101) }"'
-check 'grep -q "^1,,,,,,complete,400,runs/run-000001.wav$" runs.csv'
+check 'grep -q "^1,,,,,,complete,400,runs/run-000001.wav," runs.csv'
 
 # 2. the overrun: reported, the run failed, the file readable
 check 'grep -q "^OVR_RC 1$" data.txt'
 check 'grep -q "buffer overrun" ovr.err'
 check 'grep -q "^2,.*,failed," runs.csv'
 n=$(sox --i -s ovr.wav 2>/dev/null)
-check '[ "${n:-0}" -gt 500 ] && grep -q "^2,.*,failed,$n,ovr/run-000002.wav$" runs.csv'
+check '[ "${n:-0}" -gt 500 ] && grep -q "^2,.*,failed,$n,ovr/run-000002.wav," runs.csv'
 
 # 3. a rate the board cannot do: what it grants is said
 check 'grep -q "^BAD_RC 1$" data.txt && grep -q "cannot sample at 3 samples/s; it grants 3.0000" bad.err'
-check 'grep -q "^3,,,,,,failed,0,$" runs.csv'   # no source, no file
+check 'grep -q "^3,,,,,,failed,0,," runs.csv'   # no source, no file
 
 echo "comedi-vm: $checks checks, $fails failed"
 [ "$fails" -eq 0 ] && [ "$checks" -gt 0 ]

@@ -25,3 +25,9 @@ test('daq', find_program('test_daq.sh'), args: [shakelab], env: test_env, suite:
 
 test('comedi-vm', find_program('comedi_vm.sh'),
   args: [shakelab, meson.project_build_root() / 'vm-cache'], suite: 'vm', timeout: 900)
+
+test('reduce', find_program('test_reduce.sh'), args: [shakelab], env: test_env, suite: 'daq',
+  timeout: 300)
+
+test('signal', executable('test_signal', 'test_signal.c', dependencies: [reduce_dep]),
+  suite: 'unit')

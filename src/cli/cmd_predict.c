@@ -198,7 +198,7 @@ int cmd_predict(const struct cli *c, int argc, char **argv)
         {"motions", 1, 0, 'm'}, {"mu-d", 1, 0, 'd'},    {"mu-s", 1, 0, 's'},
         {"hpga", 1, 0, 'H'},    {"k", 1, 0, 'k'},       {"thresholds", 1, 0, 't'},
         {"name", 1, 0, 'n'},    {"threads", 1, 0, 'j'}, {"csv", 0, 0, 'c'},
-        {"help", 0, 0, 'h'},    {0, 0, 0, 0},
+        {"surface", 1, 0, 'S'}, {"help", 0, 0, 'h'},    {0, 0, 0, 0},
     };
     double *hpga = NULL, *k = NULL, *mu = NULL, *thr = NULL, mu_s = 0;
     size_t nh = 0, nk = 0, nmu = 0, nthr = 0;

@@ -290,7 +290,7 @@ int sl_reduce(const struct sl_reduce_input *in, const struct sl_reduce_opts *o,
      * model's: the peak is where the block stops, so take the last sliding
      * sample before it (within 0.1 s), else the sample itself */
     if (ab) {
-        size_t back = (size_t)ceil(0.1 * in->rate_hz), j = ip;
+        size_t back = (size_t)ceil(0.1 * in->rate_hz), j = ip > 0 ? ip - 1 : 0;
         while (j > 0 && ip - j < back && !(fabs(v[j]) > vthr))
             j--;
         r->acc_at_peak_ms2 = fabs(ab[fabs(v[j]) > vthr ? j : ip]);

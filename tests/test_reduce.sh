@@ -1,0 +1,204 @@
+#!/usr/bin/env bash
+# test_reduce.sh — reduction and friction end to end, against independent
+# answers: the exact solver run by `shakelab slide` on the same input, files
+# made with sox whose peaks are known, and the report's friction numbers.
+# usage: test_reduce.sh SHAKELAB   (env SHAKELAB_SOURCE, SHAKELAB_SHARED)
+set -u
+SL=$(realpath "$1")
+SRC=${SHAKELAB_SOURCE:?}
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+cd "$T"
+fails=0 checks=0
+ok() { checks=$((checks + 1)); }
+no() { checks=$((checks + 1)); fails=$((fails + 1)); echo "FAIL: $*" >&2; }
+check() { if eval "$1"; then ok; else no "$1"; fi; }
+DB=$T/r.db
+q() { sqlite3 -batch -noheader "$DB" "$1"; }
+expect() {
+    local code=$1 msg=$2; shift 2
+    "$@" >out.txt 2>err.txt; local rc=$?
+    if [ "$rc" -ne "$code" ]; then no "exit $rc (want $code): $*"; cat err.txt >&2; return; fi
+    if ! grep -qF -- "$msg" err.txt; then no "stderr lacks '$msg': $*"; cat err.txt >&2; return; fi
+    ok
+}
+within() { awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { exit !(a != "" && b != 0 && (a - b) / b <= t && (b - a) / b <= t) }'; }
+last() { q "SELECT max(run_id) FROM run"; }
+red() { q "SELECT $1 FROM reduction WHERE run_id = ${2:-$(last)}"; }
+flags() { red flags "${1:-}"; }
+
+cat >map.ini <<'M'
+[acquisition]
+rate = 100
+[channel table_h]
+input = 0
+role = table_h
+unit = g
+scale = 0.0001
+full_scale = 2.0
+[channel table_v]
+input = 1
+role = table_v
+unit = g
+scale = 0.0001
+full_scale = 2.0
+[channel block_h]
+input = 2
+role = block_h
+unit = g
+scale = 0.0001
+full_scale = 2.0
+[channel lvdt]
+input = 3
+role = lvdt
+unit = in
+scale = 0.001
+full_scale = 20
+M
+
+# --- 1. a run from a real record reduces to the solver's own answer
+R=${SHAKELAB_SHARED:-}/records/Kobe_Japan_1995__KJM-000.txt
+if [ -r "$R" ]; then
+    $SL --db "$DB" record --quiet --record-name kobe --hpga 0.5 --k 1/3 --rep 1 --channels map.ini \
+        --driver "sim:motion=$R,dt=0.02,hpga=0.5,k=0.333333333,mu_s=0.3,mu_d=0.21,noise=0.002,seed=4,adc_bits=16" ||
+        no "sim record"
+    want=$($SL slide "$R" --dt 0.02 --hpga 0.5 --k 1/3 --mu-s 0.3 --mu-d 0.21 --csv | tail -1 | cut -d, -f1)
+    got_h=$(red "hpga_ms2 / 9.80665"); got_k=$(red k); got_p=$(red "peak_disp_m / 0.0254"); got_m=$(red mu_d_identified)
+    echo "test_reduce: Kobe sim run: HPGA $got_h g, k $got_k, peak $got_p in (solver $want), mu_d $got_m"
+    check 'within "$got_h" 0.5 0.02'
+    check 'within "$got_k" 0.333333333 0.03'
+    check 'within "$got_p" "$want" 0.05'
+    check 'within "$got_m" 0.21 0.05'
+    check '[ -z "$(flags)" ]'
+    check 'within "$(red "acc_at_peak_ms2 / 9.80665")" 0.21 0.10'
+    check '[ "$(red "json_extract(processing, '"'"'$.version'"'"')")" = 1 ]'
+else
+    echo "test_reduce: $R absent, the real-record check is skipped"
+fi
+
+# --- 2. files made with sox: known peaks, and each flag from a file made to raise it
+# four channels at 100 S/s, 16-bit: counts = 32768 x sox amplitude; the map's
+# 1e-4 g/count makes full scale 3.2767 g > 2 g full_scale, so clipping is
+# what reaches 2 g
+mk() { sox -n -r 100 -b 16 -D "$@"; }   # -D: no dither, so silence is silent
+# table_h: 1 s rest, then a 1 Hz sine of 0.4 g (0.4 / 3.2768 = 0.12207 of full scale)
+mk th.wav synth 1 sine 0 synth 0 sine 0 : synth 4 sine 1 vol 0.1220703125
+mk tv.wav synth 1 sine 0 : synth 4 sine 1 vol 0.03662109375      # 0.12 g: k = 0.3
+mk bh.wav synth 1 sine 0 : synth 4 square 1 vol 0.06408691406    # +-0.21 g
+mk lv.wav synth 1 sine 0 : synth 4 sine 0.25 vol 0.0762939453    # 2.5 in at 0.001 in/count
+sox -M th.wav tv.wav bh.wav lv.wav clean.wav
+rec() { $SL --db "$DB" record --quiet --channels map.ini --driver "replay:$1" "${@:2}"; }
+rec clean.wav --hpga 0.4 --k 0.3 || no "record clean"
+check 'within "$(red "hpga_ms2 / 9.80665")" 0.4 0.001'
+check 'within "$(red k)" 0.3 0.002'
+check 'within "$(red "peak_disp_m / 0.0254")" 2.5 0.002'
+check '[ -z "$(flags)" ]'
+# clipping: table_h driven past its 2 g full scale, held there
+mk thc.wav synth 1 sine 0 : synth 4 square 1 vol 0.7
+sox -M thc.wav tv.wav bh.wav lv.wav clip.wav; rec clip.wav
+check 'flags | grep -q "clipped:table_h"'
+# a flat channel: table_v silent
+mk z.wav synth 5 sine 0 vol 0
+sox -M th.wav z.wav bh.wav lv.wav flat.wav; rec flat.wav
+check 'flags | grep -q "flat:table_v"'
+# a spike: one sample of 1.5 g in table_h (made with python, written by sox)
+python3 - <<'P'
+import struct, math
+s = []
+for i in range(500):
+    t = i / 100
+    th = 0 if t < 1 else 0.4 * math.sin(2 * math.pi * (t - 1))
+    if i == 300: th = 1.9
+    s += [round(th / 1e-4), 0, 0, round(2.5 * math.sin(2 * math.pi * 0.25 * max(0, t - 1)) / 0.001)]
+open('spike.raw', 'wb').write(struct.pack('<%dh' % len(s), *s))
+P
+sox -t raw -r 100 -e signed -b 16 -c 4 spike.raw spike.wav; rec spike.wav
+check 'flags | grep -q "spike:table_h"'
+# non-finite samples: a NaN in a float WAV (sox clips NaN to -1, so this one is
+# written directly: a 44-byte IEEE-float header and the samples)
+python3 - <<'P'
+import struct, math
+s = []
+for i in range(500):
+    t = i / 100
+    s += [0.04 * math.sin(2 * math.pi * t) if i != 250 else float('nan'), 0.0, 0.0, 0.0]
+data = struct.pack('<%df' % len(s), *s)
+hdr = b'RIFF' + struct.pack('<I', 36 + len(data)) + b'WAVEfmt ' + struct.pack('<IHHIIHH', 16, 3, 4, 100, 1600, 16, 32) + b'data' + struct.pack('<I', len(data))
+open('nan.wav', 'wb').write(hdr + data)
+P
+check '[ "$(sox --i -s nan.wav)" = 500 ]'
+rec nan.wav
+check 'flags | grep -q "nonfinite:table_h"'
+# the LVDT at its stroke: 20 in full scale reached and held
+mk lvs.wav synth 1 sine 0 : synth 4 square 0.25 vol 0.62
+sox -M th.wav tv.wav bh.wav lvs.wav stroke.wav; rec stroke.wav
+check 'flags | grep -q "lvdt_stroke"'
+# pre-event noise: the table shakes before the motion (white noise, 0.05 g rms)
+mk thn.wav synth 5 whitenoise vol 1        # about 0.09 g rms
+sox -m thn.wav th.wav thn2.wav; sox -M thn2.wav tv.wav bh.wav lv.wav noisy.wav; rec noisy.wav
+check 'flags | grep -q "noisy_pre:table_h"'
+# achieved HPGA more than 10 % off the target
+rec clean.wav --hpga 0.5
+check 'flags | grep -q "hpga_off_target"'
+rec clean.wav --hpga 0.42
+check '! flags | grep -q "hpga_off_target"'
+# a map without some roles: the values it can, a flag for the rest
+printf '[channel table_h]\ninput = 0\nrole = table_h\nunit = g\nscale = 0.0001\n' >only_h.ini
+$SL --db "$DB" record --quiet --channels only_h.ini --driver replay:clean.wav || no "partial map"
+check 'within "$(red "hpga_ms2 / 9.80665")" 0.4 0.001'
+check 'flags | grep -q "no_table_v" && flags | grep -q "no_lvdt" && flags | grep -q "no_block_h"'
+check '[ "$(red "peak_disp_m IS NULL")" = 1 ]'
+# the CSV of runs carries the reduction
+check '$SL --db "$DB" runs --csv | grep "^$(last)," | grep -q ",0.400[0-9]*,,,,,,,\"no_table_v,no_block_h,no_lvdt\"$"'
+
+# --- 3. permanent markers against the LVDT (residual 2.5 sin(pi/2 x 4)... the clean run)
+id=$(q "SELECT min(run_id) FROM run WHERE file_path LIKE '%' AND run_id IN (SELECT run_id FROM reduction WHERE flags = '' AND abs(peak_disp_m / 0.0254 - 2.5) < 0.01)")
+res=$(red "abs(residual_disp_m) / 0.0254" "$id")
+$SL --db "$DB" runs set "$id" --marker-left-in "$res" --marker-right-in "$res" >/dev/null || no "runs set"
+check '! flags "$id" | grep -q markers_disagree'
+$SL --db "$DB" runs set "$id" --marker-left-in 3 --marker-right-in 3 >/dev/null
+check 'flags "$id" | grep -q markers_disagree'
+check 'within "$(q "SELECT marker_left_m / 0.0254 FROM run WHERE run_id = $id")" 3 1e-12'
+expect 1 "no run 999" $SL --db "$DB" runs set 999 --marker-left-in 1
+
+# --- 4. reduce --all after a change of processing = each run alone
+$SL --db "$DB" reduce --all --lowpass 20 >/dev/null || no "reduce --all"
+q "SELECT run_id, hpga_ms2, k, peak_disp_m, mu_d_identified, flags, processing FROM reduction ORDER BY run_id" >all.txt
+for id in $(q "SELECT run_id FROM reduction ORDER BY run_id"); do
+    $SL --db "$DB" reduce "$id" --lowpass 20 >/dev/null || no "reduce $id"
+done
+q "SELECT run_id, hpga_ms2, k, peak_disp_m, mu_d_identified, flags, processing FROM reduction ORDER BY run_id" >one.txt
+check '[ -s all.txt ] && cmp -s all.txt one.txt'
+check '[ "$(q "SELECT count(*) FROM reduction WHERE json_extract(processing, '"'"'$.lowpass.cutoff_hz'"'"') = 20")" = "$(q "SELECT count(*) FROM reduction")" ]'
+expect 2 "give RUN ids or --all" $SL --db "$DB" reduce
+expect 2 "bad processing option" $SL --db "$DB" reduce --all --lowpass -1
+
+# --- 5. friction: the report's numbers, and bad values refused
+FDB=$T/f.db
+for f in 14.0 14.5 14.2 14.6 14.2; do $SL --db "$FDB" friction add pull --force $f --normal 100 >/dev/null; done
+# tan 24.40 deg = 0.45357, tan 24.54 deg = 0.45648: mean 0.45503
+for a in 24.40 24.54; do $SL --db "$FDB" friction add tilt --angle $a >/dev/null; done
+$SL --db "$FDB" friction summary --csv >fr.csv
+check '[ "$(head -1 fr.csv)" = "method,n,mu_s,scale,mu_d" ]'
+check 'grep -q "^pull,5,0.143000,0.7,0.100100$" fr.csv'
+mu_t=$(python3 -c "import math; print('%.6f' % ((math.tan(math.radians(24.40)) + math.tan(math.radians(24.54))) / 2))")
+check 'grep -q "^tilt,2,$mu_t,0.7," fr.csv'
+check 'awk -F, "/^all,/ { exit !(\$2 == 7 && sprintf(\"%.3f\", \$3) == \"0.299\" && sprintf(\"%.3f\", \$5) == \"0.209\") }" fr.csv'
+check '$SL --db "$FDB" friction summary --scale 0.8 --csv | grep -q "^all,7,0.2[0-9]*,0.8,"'
+expect 2 "the normal force must be > 0" $SL --db "$FDB" friction add pull --force 1 --normal 0
+expect 2 "the pulling force must be >= 0" $SL --db "$FDB" friction add pull --force -1 --normal 10
+expect 2 "the angle must be in [0, 90)" $SL --db "$FDB" friction add tilt --angle 90
+expect 2 "the angle must be in [0, 90)" $SL --db "$FDB" friction add tilt --angle -1
+expect 2 "pull or tilt" $SL --db "$FDB" friction add slide --angle 3
+expect 1 "no friction tests for surface 'raised-floor'" $SL --db "$FDB" friction summary --surface raised-floor
+check '[ "$(sqlite3 "$FDB" "SELECT count(*) FROM friction_test")" = 7 ]'
+# predict at mu_d from friction, and the campaign says which estimate it used
+$SL --db "$FDB" motion generate --name m --count 4 --seed 3 >/dev/null
+$SL --db "$FDB" predict --motions m --mu-d friction --hpga 0.5 --k 0 --csv >pf.csv || no "predict friction"
+mud=$(sqlite3 "$FDB" "SELECT mu_d_grid, mu_d_source, json_extract(friction_estimate, '\$.mu_d'), json_extract(friction_estimate, '\$.scale_source') FROM campaign")
+check 'echo "$mud" | grep -q "|friction|0.209[0-9]*|Table C1"'
+check 'awk -F, "NR == 2 { exit !(sprintf(\"%.4f\", \$3) == \"0.2093\") }" pf.csv'
+expect 1 "no friction tests for surface 'other'" $SL --db "$FDB" predict --motions m --mu-d friction --surface other
+
+echo "test_reduce: $checks checks, $fails failed"
+[ "$fails" -eq 0 ] && [ "$checks" -gt 0 ]
