@@ -33,7 +33,7 @@ for c in motion slide predict demo; do check "$SL $c --help | grep -q usage"; do
 
 # --- the store is made as promised
 $SL --db "$DB" motion generate --name s6 --count 6 --seed 42 >/dev/null || no "generate"
-check '[ "$(q "PRAGMA user_version")" = 1 ]'
+check '[ "$(q "PRAGMA user_version")" = 2 ]'
 check '[ "$(q "PRAGMA journal_mode")" = wal ]'
 check '[ "$(q "SELECT count(*) FROM pragma_table_list WHERE schema = '\''main'\'' AND type = '\''table'\'' AND name NOT LIKE '\''sqlite_%'\'' AND strict = 0")" = 0 ]'
 check '[ "$(q "SELECT count(*) FROM motion WHERE set_id = (SELECT set_id FROM motion_set WHERE name = '\''s6'\'')")" = 6 ]'
@@ -132,6 +132,16 @@ expect 1 "already exists" $SL --db "$DB" predict --motions s6 --mu-d 0.2 --name 
 expect 2 "site class F needs a site-specific" $SL --db "$DB" motion generate --name f --site F
 expect 2 "--count" $SL --db "$DB" motion generate --name c0 --count 0
 check '[ "$(counts)" = "$before" ]'
+
+# --- a store made by the first schema is brought up to date, its data kept
+{ cat "${SHAKELAB_SOURCE:-/nonexistent}/schema/001_init.sql" &&
+    echo "PRAGMA user_version = 1; INSERT INTO surface (name) VALUES ('kept');"; } 2>/dev/null |
+    sqlite3 old.db
+if [ "$(sqlite3 old.db "PRAGMA user_version")" = 1 ]; then
+    $SL --db old.db motion list >/dev/null || no "migrate from 1"
+    check '[ "$(sqlite3 old.db "PRAGMA user_version")" = 2 ] && [ "$(sqlite3 old.db "SELECT name FROM surface")" = kept ]'
+    check 'sqlite3 old.db "SELECT hpga_deviation, k_deviation, mu_d_samples, pre_event_s FROM reduction" >/dev/null'
+fi
 
 # --- a store from a newer shakelab is refused and left untouched
 cp "$DB" new.db

@@ -91,6 +91,8 @@ rec() { $SL --db "$DB" record --quiet --channels map.ini --driver "replay:$1" "$
 rec clean.wav --hpga 0.4 --k 0.3 || no "record clean"
 check 'within "$(red "hpga_ms2 / 9.80665")" 0.4 0.001'
 check 'within "$(red k)" 0.3 0.002'
+check 'awk -v d="$(red hpga_deviation)" -v k="$(red k_deviation)" "BEGIN { exit !(d * d < 1e-6 && k * k < 4e-6) }"'
+check '[ "$(red "round(pre_event_s, 2)")" = 1.0 ]'
 check 'within "$(red "peak_disp_m / 0.0254")" 2.5 0.002'
 check '[ -z "$(flags)" ]'
 # clipping: table_h driven past its 2 g full scale, held there

@@ -70,6 +70,7 @@ static void reduction(void)
     CHECK_ABS(r.slide_time_s, 1.0, 0.015); /* central differences blur each end by a sample */
     CHECK_REL(r.mu_d, mu, 1e-12);
     CHECK_ABS(r.mu_d_scatter, 0.0, 1e-12);
+    CHECK(r.mu_d_samples > 90);
     CHECK_REL(r.acc_at_peak_ms2, mu * SL_G, 0.2); /* the last sliding sample: mu (g + k a) */
     CHECK(r.flags[0] == 0);
     /* without an LVDT: what can be had, and a flag */
@@ -83,8 +84,49 @@ static void reduction(void)
     CHECK_REL(r.hpga_deviation, -0.2, 1e-12);
 }
 
+/* mu_d's median and scatter against a sort (an even and an odd count) */
+static void robust_stats(void)
+{
+    enum { N = 20001 };
+    static double th[N], bh[N], lv[N];
+    unsigned u = 7;
+    double mu[N];
+    size_t m = 0;
+    for (int i = 0; i < N; i++) {
+        double t = i / 100.0;
+        th[i] = 0;
+        lv[i] = t < 1 ? 0 : 0.1 * (t - 1); /* slides from 1 s on */
+        u = u * 1103515245u + 12345u;
+        double mi = 0.2 + 0.01 * ((double)(u >> 8) / (1u << 24) - 0.5) * 2;
+        bh[i] = t < 1 ? 0.0 : mi * SL_G; /* at rest before the motion */
+        if (i >= 101 && i + 2 < N)       /* it and both neighbours slide */
+            mu[m++] = mi;
+    }
+    struct sl_reduce_channel ch[] = {{"th", SL_ROLE_TABLE_H, 0, th},
+                                     {"bh", SL_ROLE_BLOCK_H, 0, bh},
+                                     {"lv", SL_ROLE_LVDT, 0, lv}};
+    struct sl_reduce_input in = {100, N, ch, 3, NAN, NAN, NAN, NAN};
+    struct sl_reduce_opts o;
+    sl_reduce_defaults(&o);
+    struct sl_reduction r;
+    struct sl_err e;
+    CHECK(sl_reduce(&in, &o, &r, &e) == 0);
+    /* the oracle: a full sort */
+    for (size_t i = 1; i < m; i++)
+        for (size_t j = i; j > 0 && mu[j - 1] > mu[j]; j--) {
+            double t = mu[j];
+            mu[j] = mu[j - 1];
+            mu[j - 1] = t;
+        }
+    CHECK(r.mu_d_samples == m);
+    double med = m % 2 ? mu[m / 2] : 0.5 * (mu[m / 2 - 1] + mu[m / 2]);
+    CHECK_REL(r.mu_d, med, 1e-15);
+    CHECK_ABS(r.mu_d_scatter, 1.4826 * 0.005, 2e-4); /* uniform +-0.01: MAD 0.005 */
+}
+
 int main(void)
 {
+    robust_stats();
     for (int order = 2; order <= 8; order += 2) {
         butterworth(order, 10.0); /* exactly 1/2 at the cutoff */
         butterworth(order, 2.0);

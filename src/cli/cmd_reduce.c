@@ -58,11 +58,11 @@ int reduce_run(struct sl_store *st, long long run_id, const struct sl_reduce_opt
         return -1;
     int rc = -1;
     struct sl_chanmap *map = malloc(sizeof *map);
-    size_t n = (size_t)info.frames, nc = (size_t)info.channels;
-    void *raw = malloc((n ? n : 1) * nc * (info.is_int ? sizeof(int32_t) : sizeof(double)));
-    double *si = malloc((n ? n : 1) * nc * sizeof(double));
+    size_t n = (size_t)info.frames, nc = (size_t)info.channels, chunk = 8192;
+    void *raw = malloc(chunk * nc * (info.is_int ? sizeof(int32_t) : sizeof(double)));
+    double *si = NULL;
     struct sl_reduce_channel ch[SL_MAX_CHANNELS];
-    if (!map || !raw || !si) {
+    if (!map || !raw) {
         sl_err_set(e, "out of memory");
         goto out;
     }
@@ -71,31 +71,69 @@ int reduce_run(struct sl_store *st, long long run_id, const struct sl_reduce_opt
             sl_err_set(e, "%s: no channel map inside (not recorded by shakelab)", path);
         goto out;
     }
-    long got = n ? sl_chanfile_read(f, raw, n, e) : 0;
-    if (got < 0)
+    if (!(si = malloc((n ? n : 1) * map->n * sizeof(double)))) {
+        sl_err_set(e, "out of memory");
         goto out;
-    n = (size_t)got;
-    for (size_t c = 0; c < map->n && c < SL_MAX_CHANNELS; c++) {
+    }
+    /* per channel: stored sample -> physical (physN) -> unit -> SI; folded into
+     * one linear map when every step is linear */
+    double conv[SL_MAX_CHANNELS][6]; /* phys c0..c3, origin, then a flag */
+    for (size_t c = 0; c < map->n; c++) {
         const struct sl_channel *q = &map->ch[c];
         if (q->input >= (int)nc) {
             sl_err_set(e, "%s: channel '%s' is input %d of %zu", path, q->name, q->input, nc);
             goto out;
         }
-        double p[4] = {0, 1, 0, 0}, origin = 0;
+        double *p = conv[c];
+        p[0] = 0, p[1] = 1, p[2] = 0, p[3] = 0, p[4] = 0;
         char key[32], v[256];
         snprintf(key, sizeof key, "phys%d", q->input);
         if (sl_ini_get(info.run_ini, "run", key, v, sizeof v) == 0)
-            sscanf(v, "%lf %lf %lf %lf @ %lf", &p[0], &p[1], &p[2], &p[3], &origin);
-        double *out = si + c * n;
-        for (size_t i = 0; i < n; i++) {
-            double x = info.is_int ? (double)((int32_t *)raw)[i * nc + (size_t)q->input]
-                                   : ((double *)raw)[i * nc + (size_t)q->input];
-            double u = x - origin, phys = p[0] + u * (p[1] + u * (p[2] + u * p[3]));
-            out[i] = sl_unit_to_si(q->unit, sl_chan_value(q, phys));
-        }
+            sscanf(v, "%lf %lf %lf %lf @ %lf", &p[0], &p[1], &p[2], &p[3], &p[4]);
+        p[5] = p[2] == 0 && p[3] == 0 && q->npoly <= 2;
         ch[c] = (struct sl_reduce_channel){
-            q->name, q->role, q->full_scale > 0 ? sl_unit_to_si(q->unit, q->full_scale) : 0.0, out};
+            q->name, q->role, q->full_scale > 0 ? sl_unit_to_si(q->unit, q->full_scale) : 0.0,
+            si + c * n};
     }
+    size_t done = 0;
+    while (done < n) {
+        long got = sl_chanfile_read(f, raw, n - done < chunk ? n - done : chunk, e);
+        if (got < 0)
+            goto out;
+        if (got == 0)
+            break;
+        for (size_t c = 0; c < map->n; c++) {
+            const struct sl_channel *q = &map->ch[c];
+            const double *p = conv[c];
+            double *out = ch[c].x + done;
+            size_t in = (size_t)q->input;
+            if (p[5]) {
+                /* linear all the way: si = A + B x */
+                double c0 = q->npoly ? q->poly[0] : q->offset;
+                double c1 = q->npoly == 2 ? q->poly[1] : (q->npoly ? 0.0 : q->scale);
+                double s1 = sl_unit_to_si(q->unit, 1.0);
+                double B = s1 * c1 * p[1], A = s1 * (c0 + c1 * (p[0] - p[1] * p[4]));
+                if (info.is_int)
+                    for (long i = 0; i < got; i++)
+                        out[i] = A + B * ((int32_t *)raw)[(size_t)i * nc + in];
+                else
+                    for (long i = 0; i < got; i++)
+                        out[i] = A + B * ((double *)raw)[(size_t)i * nc + in];
+                continue;
+            }
+            for (long i = 0; i < got; i++) {
+                double x = info.is_int ? (double)((int32_t *)raw)[(size_t)i * nc + in]
+                                       : ((double *)raw)[(size_t)i * nc + in];
+                double u = x - p[4], phys = p[0] + u * (p[1] + u * (p[2] + u * p[3]));
+                out[i] = sl_unit_to_si(q->unit, sl_chan_value(q, phys));
+            }
+        }
+        done += (size_t)got;
+    }
+    n = done;
+    for (size_t c = 0; c < map->n; c++) /* channels laid out n apart, as read */
+        if (n != (size_t)info.frames && c > 0)
+            memmove(si + c * n, ch[c].x, n * sizeof(double)), ch[c].x = si + c * n;
     struct sl_reduce_input in = {info.rate_hz, n, ch, map->n, col[0], col[1], col[2], col[3]};
     struct sl_reduction red;
     char proc[1024];

@@ -59,16 +59,47 @@ static void flag(struct sl_reduction *r, const char *what, const char *chan)
     snprintf(r->flags + at, sizeof r->flags - at, "%s%s", at ? "," : "", tok);
 }
 
-static int cmp_d(const void *a, const void *b)
+/* the k-th smallest of v[0..n-1] (Hoare's selection, v is reordered) */
+static double select_kth(double *v, size_t n, size_t k)
 {
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
+    size_t lo = 0, hi = n - 1;
+    while (lo < hi) {
+        double pivot = v[lo + (hi - lo) / 2];
+        size_t i = lo, j = hi;
+        while (i <= j) {
+            while (v[i] < pivot)
+                i++;
+            while (v[j] > pivot)
+                j--;
+            if (i <= j) {
+                double t = v[i];
+                v[i] = v[j];
+                v[j] = t;
+                i++;
+                if (j == 0)
+                    break;
+                j--;
+            }
+        }
+        if (k <= j)
+            hi = j;
+        else if (k >= i)
+            lo = i;
+        else
+            return v[k];
+    }
+    return v[k];
 }
 
 static double median(double *v, size_t n)
 {
-    qsort(v, n, sizeof *v, cmp_d);
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+    double hi = select_kth(v, n, n / 2);
+    if (n % 2)
+        return hi;
+    double lo = v[0]; /* the largest of the lower half, left below n / 2 */
+    for (size_t i = 1; i < n / 2; i++)
+        lo = v[i] > lo ? v[i] : lo;
+    return 0.5 * (lo + hi);
 }
 
 static double mean_of(const double *x, size_t a, size_t b)
@@ -184,21 +215,18 @@ int sl_reduce(const struct sl_reduce_input *in, const struct sl_reduce_opts *o,
     for (size_t c = 0; c < in->nchan; c++)
         check_channel(&in->ch[c], n, npre, o, r);
 
-    /* working copies: offsets (accelerometers) and zero (LVDT) from the
-     * pre-event window, the optional low-pass; never a high-pass */
+    /* in place: offsets (accelerometers) and zero (LVDT) from the pre-event
+     * window, the optional low-pass; never a high-pass */
     double *w[SL_ROLE_COUNT] = {0};
     int rc = -1;
     for (int k = 0; k < SL_ROLE_COUNT; k++) {
         if (idx[k] < 0 || k == SL_ROLE_OTHER)
             continue;
         const struct sl_reduce_channel *c = &in->ch[idx[k]];
-        if (!(w[k] = malloc(n * sizeof(double)))) {
-            sl_err_set(err, "out of memory");
-            goto out;
-        }
+        w[k] = c->x;
         double mu = mean_of(c->x, 0, npre);
         for (size_t i = 0; i < n; i++)
-            w[k][i] = isfinite(c->x[i]) ? c->x[i] - mu : 0.0;
+            w[k][i] = isfinite(w[k][i]) ? w[k][i] - mu : 0.0;
         if (o->lowpass_hz > 0 && sl_role_is_accel((enum sl_role)k) &&
             sl_lowpass_zero_phase(w[k], n, in->rate_hz, o->lowpass_hz, o->lowpass_order, err) < 0)
             goto out;
@@ -317,7 +345,5 @@ int sl_reduce(const struct sl_reduce_input *in, const struct sl_reduce_opts *o,
     }
     rc = 0;
 out:
-    for (int k = 0; k < SL_ROLE_COUNT; k++)
-        free(w[k]);
     return rc;
 }

@@ -50,7 +50,8 @@ struct sl_reduce_channel {
     const char *name;
     enum sl_role role;
     double full_scale_si; /* 0: not given */
-    const double *x;      /* SI: m/s² for accelerometers, m for the LVDT */
+    double *x;            /* SI: m/s² for accelerometers, m for the LVDT; the
+                             reduction works in place (offsets, zero, filter) */
 };
 
 struct sl_reduce_input {

@@ -656,7 +656,8 @@ int sl_store_reduction_save(struct sl_store *st, int64_t run_id, const struct sl
                 "INSERT OR REPLACE INTO reduction (run_id, processing_version, processing, "
                 "hpga_ms2, hpga_time_s, vpga_ms2, vpga_time_s, k, peak_disp_m, "
                 "peak_disp_time_s, acc_at_peak_ms2, peak_block_acc_ms2, residual_disp_m, "
-                "slide_time_s, mu_d_identified, mu_d_scatter, flags) VALUES (?, ?, ?, ?, ?, ?, "
+                "slide_time_s, mu_d_identified, mu_d_scatter, flags, hpga_deviation, "
+                "k_deviation, mu_d_samples, pre_event_s) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
                 "?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
                 &s, err) < 0)
         return -1;
@@ -679,6 +680,10 @@ int sl_store_reduction_save(struct sl_store *st, int64_t run_id, const struct sl
     for (int i = 0; i < 13; i++)
         bind_opt_double(s, 4 + i, v[i]);
     sqlite3_bind_text(s, 17, r->flags, -1, SQLITE_STATIC);
+    bind_opt_double(s, 18, r->hpga_deviation);
+    bind_opt_double(s, 19, r->k_deviation);
+    sqlite3_bind_int64(s, 20, (sqlite3_int64)r->mu_d_samples);
+    sqlite3_bind_double(s, 21, r->pre_event_used_s);
     int rc = step_done(st, s, err, "cannot store the reduction");
     sqlite3_finalize(s);
     return rc;
