@@ -29,6 +29,7 @@ model_lib = static_library('sl_model',
   'src/model/nehrp.c',
   'src/model/simqke.c',
   'src/model/campaign.c',
+  'src/model/fragility.c',
   include_directories: inc,
   # GCC's -O2 'very cheap' model leaves the synthesis and oscillator lanes
   # scalar; these loops are element-wise, so vectorising changes no value

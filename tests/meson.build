@@ -2,7 +2,7 @@ test_env = environment()
 test_env.set('SHAKELAB_SHARED', meson.project_source_root() / '..' / 'shared')
 test_env.set('SHAKELAB_SOURCE', meson.project_source_root())
 
-foreach t : ['solver', 'spectrum', 'simqke', 'paper']
+foreach t : ['solver', 'spectrum', 'simqke', 'paper', 'fragility']
   exe = executable('test_' + t, 'test_' + t + '.c', dependencies: [model_dep])
   test(t, exe, env: test_env, suite: 'unit', timeout: 300)
 endforeach

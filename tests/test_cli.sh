@@ -33,7 +33,7 @@ for c in motion slide predict demo; do check "$SL $c --help | grep -q usage"; do
 
 # --- the store is made as promised
 $SL --db "$DB" motion generate --name s6 --count 6 --seed 42 >/dev/null || no "generate"
-check '[ "$(q "PRAGMA user_version")" = 2 ]'
+check '[ "$(q "PRAGMA user_version")" = 3 ]'
 check '[ "$(q "PRAGMA journal_mode")" = wal ]'
 check '[ "$(q "SELECT count(*) FROM pragma_table_list WHERE schema = '\''main'\'' AND type = '\''table'\'' AND name NOT LIKE '\''sqlite_%'\'' AND strict = 0")" = 0 ]'
 check '[ "$(q "SELECT count(*) FROM motion WHERE set_id = (SELECT set_id FROM motion_set WHERE name = '\''s6'\'')")" = 6 ]'
@@ -139,7 +139,7 @@ check '[ "$(counts)" = "$before" ]'
     sqlite3 old.db
 if [ "$(sqlite3 old.db "PRAGMA user_version")" = 1 ]; then
     $SL --db old.db motion list >/dev/null || no "migrate from 1"
-    check '[ "$(sqlite3 old.db "PRAGMA user_version")" = 2 ] && [ "$(sqlite3 old.db "SELECT name FROM surface")" = kept ]'
+    check '[ "$(sqlite3 old.db "PRAGMA user_version")" = 3 ] && [ "$(sqlite3 old.db "SELECT name FROM surface")" = kept ]'
     check 'sqlite3 old.db "SELECT hpga_deviation, k_deviation, mu_d_samples, pre_event_s FROM reduction" >/dev/null'
 fi
 

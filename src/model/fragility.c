@@ -1,0 +1,179 @@
+/* fragility.c — lognormal fragility fits (see fragility.h). */
+#include "fragility.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "err.h"
+#include "prng.h"
+
+static double Phi(double t)
+{
+    return 0.5 * erfc(-t / sqrt(2.0));
+}
+
+static double phi(double t)
+{
+    return exp(-0.5 * t * t) / sqrt(2.0 * 3.14159265358979323846);
+}
+
+/* -ln L for P = Phi(a + b u) */
+static double nll(const double *u, const int *n, const int *z, size_t m, double a, double b)
+{
+    double s = 0;
+    for (size_t j = 0; j < m; j++) {
+        double eta = a + b * u[j];
+        /* log Phi and log(1 - Phi) without cancellation */
+        double lp = log(fmax(Phi(eta), 1e-300)), lq = log(fmax(Phi(-eta), 1e-300));
+        s -= lgamma(n[j] + 1.0) - lgamma(z[j] + 1.0) - lgamma(n[j] - z[j] + 1.0) + z[j] * lp +
+             (n[j] - z[j]) * lq;
+    }
+    return s;
+}
+
+int sl_fragility_fit(const double *x, const int *n, const int *z, size_t m, struct sl_fragility *f,
+                     struct sl_err *err)
+{
+    f->status = SL_FIT_OK;
+    f->theta = f->beta = f->nll = NAN;
+    f->theta_lo = f->theta_hi = f->beta_lo = f->beta_hi = NAN;
+    if (m == 0 || m > 4096)
+        return sl_err_set(err, "fragility: 1 to 4096 intensity levels (got %zu)", m);
+    double u[4096];
+    int tot = 0, exc = 0;
+    for (size_t j = 0; j < m; j++) {
+        if (!(x[j] > 0) || n[j] < 0 || z[j] < 0 || z[j] > n[j])
+            return sl_err_set(err, "fragility: level %zu: need x > 0 and 0 <= z <= n", j);
+        u[j] = log(x[j]);
+        tot += n[j];
+        exc += z[j];
+    }
+    if (tot == 0)
+        return sl_err_set(err, "fragility: no trials");
+    if (exc == 0) {
+        f->status = SL_FIT_NONE_EXCEED;
+        return 0;
+    }
+    if (exc == tot) {
+        f->status = SL_FIT_ALL_EXCEED;
+        return 0;
+    }
+    /* separation: every level with a zero below every level with a one */
+    double max0 = -INFINITY, min1 = INFINITY;
+    for (size_t j = 0; j < m; j++) {
+        if (z[j] < n[j])
+            max0 = fmax(max0, u[j]);
+        if (z[j] > 0)
+            min1 = fmin(min1, u[j]);
+    }
+    if (max0 < min1) {
+        f->status = SL_FIT_SEPARATED;
+        f->theta = exp(0.5 * (max0 + min1)); /* somewhere in the gap */
+        return 0;
+    }
+    /* start: theta at the mean ln x, beta 0.5 */
+    double su = 0;
+    for (size_t j = 0; j < m; j++)
+        su += n[j] * u[j];
+    double b = 2.0, a = -b * su / tot, L = nll(u, n, z, m, a, b);
+    for (int it = 0; it < 200; it++) {
+        /* Fisher scoring for the probit: information and score */
+        double I00 = 0, I01 = 0, I11 = 0, g0 = 0, g1 = 0;
+        for (size_t j = 0; j < m; j++) {
+            if (!n[j])
+                continue;
+            double eta = a + b * u[j], P = Phi(eta), Q = Phi(-eta), d = phi(eta);
+            P = fmax(P, 1e-300);
+            Q = fmax(Q, 1e-300);
+            double w = n[j] * d * d / (P * Q), r = (z[j] - n[j] * P) * d / (P * Q);
+            I00 += w;
+            I01 += w * u[j];
+            I11 += w * u[j] * u[j];
+            g0 += r;
+            g1 += r * u[j];
+        }
+        double det = I00 * I11 - I01 * I01;
+        if (!(det > 0))
+            break;
+        double da = (I11 * g0 - I01 * g1) / det, db = (I00 * g1 - I01 * g0) / det;
+        double step = 1.0, Ln;
+        do { /* step-halving keeps the likelihood rising */
+            Ln = nll(u, n, z, m, a + step * da, b + step * db);
+            step *= 0.5;
+        } while ((!(Ln <= L) || !(b + 2 * step * db > 0)) && step > 1e-12);
+        a += 2 * step * da;
+        b += 2 * step * db;
+        double dL = L - Ln;
+        L = Ln;
+        if (fabs(da) + fabs(db) < 1e-13 * (1 + fabs(a) + fabs(b)) || dL < 1e-15 * (1 + L))
+            if (fabs(da) + fabs(db) < 1e-9)
+                break;
+    }
+    if (!(b > 0) || !isfinite(a))
+        return sl_err_set(err, "fragility: the fit did not converge");
+    f->beta = 1.0 / b;
+    f->theta = exp(-a / b);
+    f->nll = L;
+    return 0;
+}
+
+static int cmp_d(const void *p, const void *q)
+{
+    double x = *(const double *)p, y = *(const double *)q;
+    return (x > y) - (x < y);
+}
+
+static double quantile(double *v, int n, double q)
+{
+    qsort(v, (size_t)n, sizeof *v, cmp_d);
+    double pos = q * (n - 1);
+    int i = (int)floor(pos);
+    double fr = pos - i;
+    return i + 1 < n ? v[i] + fr * (v[i + 1] - v[i]) : v[i];
+}
+
+int sl_fragility_fit_boot(const double *x, const int *n, const int *z, size_t m, int B,
+                          uint64_t seed, struct sl_fragility *f, struct sl_err *err)
+{
+    if (sl_fragility_fit(x, n, z, m, f, err) < 0)
+        return -1;
+    if (f->status != SL_FIT_OK || B < 10)
+        return 0;
+    double *th = malloc((size_t)B * sizeof *th), *be = malloc((size_t)B * sizeof *be);
+    int *zb = malloc(m * sizeof *zb);
+    if (!th || !be || !zb) {
+        free(th);
+        free(be);
+        free(zb);
+        return sl_err_set(err, "out of memory");
+    }
+    struct sl_prng r;
+    sl_prng_seed(&r, seed, 0xF4A6);
+    int got = 0;
+    for (int b = 0; b < B; b++) {
+        for (size_t j = 0; j < m; j++) { /* each stripe resampled binomially */
+            double p = n[j] ? (double)z[j] / n[j] : 0;
+            int c = 0;
+            for (int t = 0; t < n[j]; t++)
+                c += sl_prng_uniform(&r) < p;
+            zb[j] = c;
+        }
+        struct sl_fragility fb;
+        if (sl_fragility_fit(x, n, zb, m, &fb, NULL) == 0 && fb.status == SL_FIT_OK) {
+            th[got] = fb.theta;
+            be[got] = fb.beta;
+            got++;
+        }
+    }
+    if (got >= 10) {
+        f->theta_lo = quantile(th, got, 0.05);
+        f->theta_hi = quantile(th, got, 0.95);
+        f->beta_lo = quantile(be, got, 0.05);
+        f->beta_hi = quantile(be, got, 0.95);
+    }
+    free(th);
+    free(be);
+    free(zb);
+    return 0;
+}

@@ -1,0 +1,40 @@
+/* fragility.h — lognormal fragility curves fitted by maximum likelihood
+ * (Baker 2015, "Efficient analytical fragility function fitting using
+ * dynamic structural analysis", Earthquake Spectra 31(1)).
+ *
+ * At intensity levels x_j (here HPGA) with n_j trials and z_j exceedances,
+ * P(exceed | x) = Phi(ln(x / theta) / beta) and the likelihood is binomial.
+ * That is a probit model in ln x, fitted by Fisher scoring with
+ * step-halving. Stripes that are all 0 or all 1 are data like any other;
+ * data with no transition at all (every trial below, or every trial above,
+ * or a clean separation) has no finite maximum and is reported as such.
+ * Intervals: a seeded bootstrap, resampling each stripe binomially. Pure. */
+#ifndef SL_FRAGILITY_H
+#define SL_FRAGILITY_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+struct sl_err;
+
+enum sl_fit_status {
+    SL_FIT_OK = 0,
+    SL_FIT_NONE_EXCEED = 1, /* no exceedance anywhere: theta above the data */
+    SL_FIT_ALL_EXCEED = 2,  /* every trial exceeds: theta below the data */
+    SL_FIT_SEPARATED = 3,   /* zeros then ones with nothing between: beta -> 0 */
+};
+
+struct sl_fragility {
+    enum sl_fit_status status;
+    double theta, beta;                          /* NAN unless SL_FIT_OK */
+    double nll;                                  /* -ln L with the binomial coefficients */
+    double theta_lo, theta_hi, beta_lo, beta_hi; /* 90 % bootstrap, NAN if not run */
+};
+
+int sl_fragility_fit(const double *x, const int *n, const int *z, size_t m, struct sl_fragility *f,
+                     struct sl_err *err);
+/* fit, then B bootstrap fits with the seed; 5th and 95th percentiles */
+int sl_fragility_fit_boot(const double *x, const int *n, const int *z, size_t m, int B,
+                          uint64_t seed, struct sl_fragility *f, struct sl_err *err);
+
+#endif
