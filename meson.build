@@ -79,7 +79,7 @@ store_dep = declare_dependency(link_with: store_lib,
 shakelab = executable('shakelab',
   'src/cli/main.c', 'src/cli/args.c', 'src/cli/cmd_motion.c', 'src/cli/cmd_slide.c',
   'src/cli/cmd_predict.c', 'src/cli/cmd_demo.c', 'src/cli/cmd_record.c', 'src/cli/cmd_runs.c',
-  'src/cli/cmd_reduce.c', 'src/cli/cmd_friction.c',
+  'src/cli/cmd_reduce.c', 'src/cli/cmd_friction.c', 'src/cli/cmd_compare.c',
   include_directories: inc,
   dependencies: [acq_dep, store_dep],
   install: true)

@@ -31,3 +31,6 @@ test('reduce', find_program('test_reduce.sh'), args: [shakelab], env: test_env, 
 
 test('signal', executable('test_signal', 'test_signal.c', dependencies: [reduce_dep]),
   suite: 'unit')
+
+test('compare', find_program('test_compare.sh'), args: [shakelab], env: test_env,
+  suite: 'cli', timeout: 300)

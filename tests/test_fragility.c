@@ -25,8 +25,8 @@ int main(void)
     struct sl_fragility f2;
     CHECK(sl_fragility_fit_boot(x, n, z, 8, 500, 42, &f2, &e) == 0);
     CHECK(f2.theta_lo == f.theta_lo && f2.beta_hi == f.beta_hi); /* seeded */
-    /* stripes all 0 or all 1 mixed with partial ones: a finite fit */
-    int z2[] = {0, 0, 0, 20, 40, 40, 40, 40};
+    /* stripes all 0 or all 1 beside overlapping partial ones: a finite fit */
+    int z2[] = {0, 0, 5, 20, 30, 40, 40, 40};
     CHECK(sl_fragility_fit(x, n, z2, 8, &f, &e) == 0 && f.status == SL_FIT_OK);
     CHECK(f.theta > 0.4 && f.theta < 0.7 && f.beta > 0 && f.beta < 0.5);
     /* no transition: reported, not iterated to divergence */
@@ -36,6 +36,10 @@ int main(void)
     CHECK(sl_fragility_fit(x, n, z1, 8, &f, &e) == 0 && f.status == SL_FIT_ALL_EXCEED);
     CHECK(sl_fragility_fit(x, n, zs, 8, &f, &e) == 0 && f.status == SL_FIT_SEPARATED);
     CHECK(f.theta > 0.4 && f.theta < 0.6);
+    /* quasi-separation: zeros below, ones above, mixed at one level only */
+    int zq[] = {0, 0, 0, 0, 10, 40, 40, 40};
+    CHECK(sl_fragility_fit(x, n, zq, 8, &f, &e) == 0 && f.status == SL_FIT_SEPARATED);
+    CHECK_REL(f.theta, 0.7, 1e-12);
     int bad[] = {0, 0, 0, 50, 0, 0, 0, 0};
     CHECK(sl_fragility_fit(x, n, bad, 8, &f, &e) < 0);
     return check_done("test_fragility");

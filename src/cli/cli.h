@@ -55,6 +55,11 @@ int cmd_runs(const struct cli *c, int argc, char **argv);
 int cmd_recover(const struct cli *c, int argc, char **argv);
 int cmd_reduce(const struct cli *c, int argc, char **argv);
 int cmd_friction(const struct cli *c, int argc, char **argv);
+int cmd_compare(const struct cli *c, int argc, char **argv);
+/* compare's tables (or fits) for one campaign; mu_d NULL: its only value */
+int compare_print(struct sl_store *st, long long campaign_id, const char *mu_d,
+                  const double *thresholds, size_t nthr, int fits, int boot, int csv, FILE *out,
+                  struct sl_err *e);
 
 /* The friction estimate of a surface: method means, mu_s (their mean),
  * mu_d = scale x mu_s, and the whole of it as JSON for the campaign. */

@@ -7,21 +7,127 @@
 #include <string.h>
 #include <time.h>
 
+#include <errno.h>
+#include <math.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "acq/acq.h"
 #include "cli.h"
+#include "formats/chanmap.h"
+#include "formats/hash.h"
+#include "reduce/reduce.h"
 #include "model/err.h"
 #include "model/nehrp.h"
 #include "model/simqke.h"
 #include "store/store.h"
 
 static const char help[] =
-    "usage: shakelab demo [--seed S] [--threads N]\n"
+    "usage: shakelab demo [--seed S] [--threads N] [--out DIR] [--records DIR]\n"
     "\n"
-    "Generates the report's 90 SIMQKE motions (set 'demo-nehrp97-seed-S', kept\n"
-    "and reused if already in the store), runs the report's analytical campaign\n"
-    "(HPGA 0.3-1.0 g, k = 0, 1/4, 1/3, 1/2, mu_d = 0.1, 0.2, 0.21, 0.3, 0.4) into\n"
-    "the store (--db, default ./shakelab.db) and prints the report's tables:\n"
-    "mean peak displacement, mean acceleration at the peak, and the probability\n"
-    "of sliding beyond 0.1 ... 3 in.\n";
+    "The whole pipeline from nothing, into the store (--db, default ./shakelab.db):\n"
+    " 1. the report's 90 SIMQKE motions (set 'demo-nehrp97-seed-S', reused if there)\n"
+    "    and its analytical campaign: HPGA 0.3-1.0 g x k = 0, 1/4, 1/3, 1/2 x\n"
+    "    mu_d = 0.1, 0.2, 0.21, 0.3, 0.4 (Tables 2.4-2.11, 3.3, 3.5), printed;\n"
+    " 2. the report's friction tests (pull 0.143, tilt 0.455 -> mu_d 0.209);\n"
+    " 3. the report's experimental design (Table 3.1: five records, HPGA 0.3-0.7,\n"
+    "    four k, 10/10/13/13/11 runs per HPGA) through the simulated rig (true\n"
+    "    mu_s 0.3, mu_d 0.21, 0.002 g noise, 16-bit ADC), each run reduced; the\n"
+    "    records are El Centro, Taft, Pacoima, Kobe and Northridge from --records\n"
+    "    (default ../shared/records) when there, else five generated motions;\n"
+    " 4. a campaign at mu_d from the friction tests, and the comparison.\n"
+    "Run files go to --out (default shakelab-demo/).\n";
+
+struct demo_record {
+    const char *file;
+    double dt;
+};
+
+/* the report's five, as SLAMMER's library names them */
+static const struct demo_record records[5] = {
+    {"Imperial_Valley_1940__ELC-180.txt", 0.01}, {"Kern_County_1952__TAF-021.txt", 0.01},
+    {"San_Fernando_1971__PUL-164.txt", 0.01},    {"Kobe_Japan_1995__KJM-000.txt", 0.02},
+    {"Northridge_1994__SYL-360.txt", 0.02},
+};
+
+static const char demo_map[] = "[acquisition]\nrate = 100\n\n"
+                               "[channel table_h]\ninput = 0\nrole = table_h\nunit = g\n"
+                               "scale = 0.0001\nfull_scale = 3.0\n\n"
+                               "[channel table_v]\ninput = 1\nrole = table_v\nunit = g\n"
+                               "scale = 0.0001\nfull_scale = 3.0\n\n"
+                               "[channel block_h]\ninput = 2\nrole = block_h\nunit = g\n"
+                               "scale = 0.0001\nfull_scale = 3.0\n\n"
+                               "[channel lvdt]\ninput = 3\nrole = lvdt\nunit = in\n"
+                               "scale = 0.001\nfull_scale = 30\n";
+
+/* Table 3.1 through the simulated rig, each run recorded and reduced like
+ * 'shakelab record' does it. */
+static int experiments(const struct cli *c, struct sl_store *st, const char *out,
+                       char motion[5][4096], const double *mdt, const char *names[5], int *nruns,
+                       struct sl_err *e)
+{
+    static const double hpga[5] = {0.3, 0.4, 0.5, 0.6, 0.7};
+    static const int count[5] = {10, 10, 13, 13, 11};
+    static const double kv[4] = {0.0, 0.25, 1.0 / 3.0, 0.5};
+    static const char *const kl[4] = {"0", "1/4", "1/3", "1/2"};
+    struct sl_chanmap map;
+    if (sl_chanmap_parse(demo_map, "demo map", &map, e) < 0)
+        return -1;
+    char map_text[4096];
+    sl_chanmap_format(&map, map_text, sizeof map_text);
+    struct sl_reduce_opts ro;
+    sl_reduce_defaults(&ro);
+    int total = 0, tty = cli_is_tty(stderr);
+    for (int ik = 0; ik < 4; ik++)
+        for (int ih = 0; ih < 5; ih++)
+            for (int r = 0; r < count[ih]; r++) {
+                int rec = r % 5;
+                char uri[8192], label[64];
+                snprintf(uri, sizeof uri,
+                         "sim:motion=%s,dt=%g,hpga=%g,k=%.17g,mu_s=0.3,mu_d=0.21,noise=0.002,"
+                         "seed=%d,adc_bits=16,post=5",
+                         motion[rec], mdt[rec], hpga[ih], kv[ik], 1000 + total);
+                snprintf(label, sizeof label, "demo k=%s", kl[ik]);
+                struct sl_run_new rn = {label, names[rec], hpga[ih], kv[ik], r / 5 + 1,
+                                        uri,   100.0,      map_text, out};
+                int64_t id;
+                char *path = NULL;
+                if (sl_store_run_begin(st, &rn, &map, &id, &path, e) < 0)
+                    return -1;
+                char run_ini[1024];
+                snprintf(run_ini, sizeof run_ini,
+                         "[run]\nrun_id = %lld\nshakelab = %s\ndriver = demo\nrate = 100\n"
+                         "record_name = %s\ntarget_hpga_g = %g\ntarget_k = %.17g\nrep = %d\n",
+                         (long long)id, SL_VERSION, names[rec], hpga[ih], kv[ik], r / 5 + 1);
+                struct sl_acq_opts ao = {uri, &map, 100.0, 0, 0, path, run_ini, c->stop, 0};
+                struct sl_acq_result res;
+                char hex[65] = "";
+                if (sl_acq_run(&ao, &res, e) < 0 || res.failed ||
+                    sl_sha256_file(path, hex, e) < 0 ||
+                    sl_store_run_end(st, id, "complete", res.frames, hex, NULL, e) < 0 ||
+                    reduce_run(st, id, &ro, e) < 0) {
+                    free(path);
+                    return -1;
+                }
+                free(path);
+                total++;
+                if (tty)
+                    fprintf(stderr, "\r  recording the experiments: run %d of 228 ", total);
+                if (c->stop && *c->stop)
+                    return sl_err_set(e, "stopped by a signal after %d runs", total);
+            }
+    if (tty)
+        fputc('\n', stderr);
+    *nruns = total;
+    return 0;
+}
+
+static int64_t set_id_of(struct sl_store *st, const char *name, struct sl_err *e)
+{
+    int64_t id = -1;
+    sl_store_set_find(st, name, &id, NULL, e);
+    return id;
+}
 
 static double seconds(void)
 {
@@ -32,8 +138,10 @@ static double seconds(void)
 
 int cmd_demo(const struct cli *c, int argc, char **argv)
 {
-    static const struct option opts[] = {
-        {"seed", 1, 0, 's'}, {"threads", 1, 0, 'j'}, {"help", 0, 0, 'h'}, {0, 0, 0, 0}};
+    static const struct option opts[] = {{"seed", 1, 0, 's'}, {"threads", 1, 0, 'j'},
+                                         {"out", 1, 0, 'o'},  {"records", 1, 0, 'r'},
+                                         {"help", 0, 0, 'h'}, {0, 0, 0, 0}};
+    const char *out = "shakelab-demo", *recdir = NULL;
     long seed = 1997, threads = cli_threads_default();
     struct sl_err e;
     int o;
@@ -45,6 +153,12 @@ int cmd_demo(const struct cli *c, int argc, char **argv)
             break;
         case 'j':
             bad = cli_int(optarg, "--threads", 1, 64, &threads, &e);
+            break;
+        case 'o':
+            out = optarg;
+            break;
+        case 'r':
+            recdir = optarg;
             break;
         case 'h':
             fputs(help, stdout);
@@ -97,9 +211,123 @@ int cmd_demo(const struct cli *c, int argc, char **argv)
            cid, seconds() - t1);
     if (predict_print(st, cid, 0, stdout, &e) < 0)
         goto fail;
-    printf("\nthe store: %s (campaign %lld; query it with the sqlite3 shell, e.g.\n"
-           "  sqlite3 %s \"SELECT * FROM cell_prediction WHERE campaign_id = %lld\")\n",
-           sl_store_path(st), cid, sl_store_path(st), cid);
+    /* 2. the report's friction tests, once */
+    struct friction_est fe;
+    if (friction_estimate(st, "demo-raised-floor", 0.7, &fe, &e) < 0) {
+        static const char *const sql[] = {
+            "INSERT OR IGNORE INTO surface (name, description) VALUES ('demo-raised-floor', "
+            "'the report''s raised floor and block (demo)')",
+            "INSERT INTO friction_test (surface_id, method, force_n, normal_n, mu_s, note) "
+            "SELECT surface_id, 'pull', f, 100.0, f / 100.0, 'demo: the report''s pulling "
+            "tests, mean 0.143' FROM surface, (SELECT 14.0 AS f UNION ALL SELECT 14.5 UNION ALL "
+            "SELECT 14.2 UNION ALL SELECT 14.6 UNION ALL SELECT 14.2) WHERE name = "
+            "'demo-raised-floor'",
+            NULL};
+        for (int i = 0; sql[i]; i++)
+            if (sl_store_exec(st, sql[i], &e) < 0)
+                goto fail;
+        /* tilting: tan 24.40 and 24.54 degrees, mean 0.455 */
+        for (int i = 0; i < 2; i++) {
+            double a = i ? 24.54 : 24.40;
+            char q[512];
+            snprintf(q, sizeof q,
+                     "INSERT INTO friction_test (surface_id, method, angle_deg, mu_s, note) "
+                     "SELECT surface_id, 'tilt', %.17g, %.17g, 'demo: the report''s tilting "
+                     "tests, mean 0.455' FROM surface WHERE name = 'demo-raised-floor'",
+                     a, tan(a * 3.14159265358979323846 / 180.0));
+            if (sl_store_exec(st, q, &e) < 0)
+                goto fail;
+        }
+        if (friction_estimate(st, "demo-raised-floor", 0.7, &fe, &e) < 0)
+            goto fail;
+    }
+    printf("\nfriction (surface demo-raised-floor): pull %.3f, tilt %.3f -> mu_s %.3f -> "
+           "mu_d = 0.7 mu_s = %.4f\n",
+           fe.mu_s[0], fe.mu_s[1], fe.mu_s_all, fe.mu_d);
+    /* 3. the experiments */
+    if (mkdir(out, 0777) < 0 && errno != EEXIST) {
+        sl_err_set(&e, "%s: cannot create: %s", out, strerror(errno));
+        goto fail;
+    }
+    char motion[5][4096];
+    double mdt[5];
+    const char *names[5];
+    char dflt[4096];
+    snprintf(dflt, sizeof dflt, "%s/records",
+             getenv("SHAKELAB_SHARED") ? getenv("SHAKELAB_SHARED") : "../shared");
+    const char *rd = recdir ? recdir : dflt;
+    int have = 1;
+    for (int i = 0; i < 5; i++) {
+        int len = snprintf(motion[i], sizeof motion[i], "%.4000s/%s", rd, records[i].file);
+        have &= len > 0 && (size_t)len < sizeof motion[i] && access(motion[i], R_OK) == 0;
+    }
+    static const char *const rnames[5] = {"El Centro", "Taft", "Pacoima", "Kobe", "Northridge"};
+    if (have) {
+        for (int i = 0; i < 5; i++) {
+            mdt[i] = records[i].dt;
+            names[i] = rnames[i];
+        }
+    } else {
+        /* five of the generated motions, written out as time,acceleration files */
+        struct sl_motion_list ml;
+        if (sl_store_motions_load(st, set_id_of(st, set, &e), &ml, &e) < 0)
+            goto fail;
+        static const char *const gnames[5] = {"simqke-0", "simqke-1", "simqke-2", "simqke-3",
+                                              "simqke-4"};
+        for (int i = 0; i < 5 && i < (int)ml.count; i++) {
+            snprintf(motion[i], sizeof motion[i], "%s/%s.txt", out, gnames[i]);
+            FILE *f = fopen(motion[i], "w");
+            if (!f) {
+                sl_motion_list_free(&ml);
+                sl_err_set(&e, "%s: cannot write", motion[i]);
+                goto fail;
+            }
+            for (size_t k = 0; k < ml.m[i].n; k++)
+                fprintf(f, "%.6f,%.17g\n", k * ml.m[i].dt_s, ml.m[i].acc_ms2[k] / 9.80665);
+            fclose(f);
+            mdt[i] = ml.m[i].dt_s;
+            names[i] = gnames[i];
+        }
+        sl_motion_list_free(&ml);
+        printf("(%s not found: the experiments use five generated motions)\n", rd);
+    }
+    double t2 = seconds();
+    int nruns = 0;
+    long long existing = 0;
+    {
+        sqlite3_stmt *q;
+        if (sqlite3_prepare_v2(sl_store_db(st),
+                               "SELECT count(*) FROM run WHERE label LIKE 'demo k=%'", -1, &q,
+                               NULL) == SQLITE_OK) {
+            if (sqlite3_step(q) == SQLITE_ROW)
+                existing = sqlite3_column_int64(q, 0);
+            sqlite3_finalize(q);
+        }
+    }
+    if (existing >= 228) {
+        printf("reusing the %lld demo runs already in %s\n", existing, sl_store_path(st));
+    } else {
+        if (experiments(c, st, out, motion, mdt, names, &nruns, &e) < 0)
+            goto fail;
+        printf("experiments: %d runs (Table 3.1) recorded through the simulated rig into %s/ "
+               "and reduced, in %.2f s\n",
+               nruns, out, seconds() - t2);
+    }
+    /* 4. the model at mu_d from friction, and the comparison */
+    double mud[1] = {fe.mu_d};
+    struct predict_req fr = {
+        set,           NULL,   {hpga, 8, k, 4, mud, 1, 0.0}, thr, 8, (int)threads, "friction",
+        fe.surface_id, fe.json};
+    long long fcid;
+    if (predict_run(st, &fr, &fcid, &e) < 0)
+        goto fail;
+    printf("campaign %lld: the model at mu_d %.4f from the friction tests\n\n", fcid, fe.mu_d);
+    if (compare_print(st, fcid, NULL, NULL, 0, 0, 0, 0, stdout, &e) < 0)
+        goto fail;
+    printf("\nthe store: %s (query it with the sqlite3 shell, e.g.\n"
+           "  sqlite3 %s \"SELECT * FROM cell_compare WHERE campaign_id = %lld\")\n"
+           "total %.1f s\n",
+           sl_store_path(st), sl_store_path(st), fcid, seconds() - t0);
     sl_store_close(st);
     return CLI_OK;
 fail:

@@ -67,9 +67,12 @@ int sl_fragility_fit(const double *x, const int *n, const int *z, size_t m, stru
         if (z[j] > 0)
             min1 = fmin(min1, u[j]);
     }
-    if (max0 < min1) {
+    /* (quasi-)separation: no finite maximum (Albert & Anderson 1984); the
+     * likelihood keeps rising as beta -> 0 with theta in the gap, or at the
+     * one level where zeros and ones meet */
+    if (max0 <= min1) {
         f->status = SL_FIT_SEPARATED;
-        f->theta = exp(0.5 * (max0 + min1)); /* somewhere in the gap */
+        f->theta = exp(0.5 * (max0 + min1));
         return 0;
     }
     /* start: theta at the mean ln x, beta 0.5 */

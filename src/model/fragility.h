@@ -21,7 +21,7 @@ enum sl_fit_status {
     SL_FIT_OK = 0,
     SL_FIT_NONE_EXCEED = 1, /* no exceedance anywhere: theta above the data */
     SL_FIT_ALL_EXCEED = 2,  /* every trial exceeds: theta below the data */
-    SL_FIT_SEPARATED = 3,   /* zeros then ones with nothing between: beta -> 0 */
+    SL_FIT_SEPARATED = 3,   /* zeros then ones, meeting at one level at most: beta -> 0 */
 };
 
 struct sl_fragility {

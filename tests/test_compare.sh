@@ -1,0 +1,105 @@
+#!/usr/bin/env bash
+# test_compare.sh — the views and compare against values worked out by hand
+# on a small store, and the whole demo against the report's Table 3.1.
+# usage: test_compare.sh SHAKELAB   (env SHAKELAB_SOURCE, SHAKELAB_SHARED)
+set -u
+SL=$(realpath "$1")
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+cd "$T"
+fails=0 checks=0
+ok() { checks=$((checks + 1)); }
+no() { checks=$((checks + 1)); fails=$((fails + 1)); echo "FAIL: $*" >&2; }
+check() { if eval "$1"; then ok; else no "$1"; fi; }
+expect() {
+    local code=$1 msg=$2; shift 2
+    "$@" >out.txt 2>err.txt; local rc=$?
+    if [ "$rc" -ne "$code" ]; then no "exit $rc (want $code): $*"; cat err.txt >&2; return; fi
+    if ! grep -qF -- "$msg" err.txt; then no "stderr lacks '$msg': $*"; cat err.txt >&2; return; fi
+    ok
+}
+DB=$T/s.db
+q() { sqlite3 -batch -noheader "$DB" "$1"; }
+
+# --- a small store worked by hand: four runs at HPGA 0.5, k 0 with peaks 0.05,
+# 0.15, 0.6 and 2.4 in (mean 0.8; beyond 0.1: 3/4, beyond 0.5: 2/4, beyond 2: 1/4),
+# one at HPGA 0.3 (peak 0), one failed run that must not count
+$SL --db "$DB" motion list >/dev/null
+q "INSERT INTO run (run_id, target_hpga_g, target_k, driver_uri, rate_hz, started_at, status)
+   VALUES (1, 0.5, 0, 'x', 100, 't', 'complete'), (2, 0.5, 0, 'x', 100, 't', 'complete'),
+          (3, 0.5, 0, 'x', 100, 't', 'aborted'), (4, 0.5, 0, 'x', 100, 't', 'complete'),
+          (5, 0.3, 0, 'x', 100, 't', 'complete'), (6, 0.5, 0, 'x', 100, 't', 'failed');
+   INSERT INTO reduction (run_id, processing_version, processing, hpga_ms2, k, peak_disp_m,
+          acc_at_peak_ms2, flags) VALUES
+     (1, 1, '{}', 0.49 * 9.80665, 0.0, 0.05 * 0.0254, 0.2 * 9.80665, ''),
+     (2, 1, '{}', 0.51 * 9.80665, 0.0, 0.15 * 0.0254, 0.2 * 9.80665, 'spike:th'),
+     (3, 1, '{}', 0.50 * 9.80665, 0.0, 0.60 * 0.0254, 0.2 * 9.80665, ''),
+     (4, 1, '{}', 0.50 * 9.80665, 0.0, 2.40 * 0.0254, 0.2 * 9.80665, ''),
+     (5, 1, '{}', 0.30 * 9.80665, 0.0, 0.0, 0.3 * 9.80665, ''),
+     (6, 1, '{}', 0.50 * 9.80665, 0.0, 9.0 * 0.0254, 0.2 * 9.80665, '');"
+row=$(q "SELECT n_runs, printf('%.6f', mean_peak_disp_in), p_exceed, n_exceed, printf('%.4f', mean_hpga_achieved_g), n_flagged FROM cell_experiment WHERE hpga_g = 0.5 AND k = 0 AND threshold_in = 0.1")
+check '[ "$row" = "4|0.800000|0.75|3|0.5000|1" ]'
+check '[ "$(q "SELECT p_exceed FROM cell_experiment WHERE hpga_g = 0.5 AND k = 0 AND threshold_in = 0.5")" = 0.5 ]'
+check '[ "$(q "SELECT p_exceed FROM cell_experiment WHERE hpga_g = 0.5 AND k = 0 AND threshold_in = 2.0")" = 0.25 ]'
+check '[ "$(q "SELECT n_runs, p_exceed FROM cell_experiment WHERE hpga_g = 0.3 AND threshold_in = 0.1")" = "1|0.0" ]'
+check '[ "$(q "SELECT count(DISTINCT threshold_in) FROM cell_experiment")" = 8 ]'
+# the model for the same cells, and the two side by side
+$SL --db "$DB" motion generate --name m --count 6 --seed 5 >/dev/null
+$SL --db "$DB" predict --motions m --mu-d 0.2 --hpga 0.3,0.5 --k 0 --name small --csv >/dev/null
+check '[ "$(q "SELECT count(*) FROM cell_compare WHERE campaign_id = 1")" = 16 ]'
+mp=$(q "SELECT printf('%.6f', avg(peak_disp_m) / 0.0254) FROM prediction_full WHERE campaign_id = 1 AND hpga_g = 0.5")
+check '[ "$(q "SELECT printf('"'"'%.6f'"'"', model_mean_peak_disp_in) FROM cell_compare WHERE hpga_g = 0.5 AND threshold_in = 1.0")" = "$mp" ]'
+$SL --db "$DB" compare --campaign small --csv >c.csv || no "compare"
+check '[ "$(head -1 c.csv)" = "hpga_g,k,n_runs,exp_mean_peak_disp_in,model_mean_peak_disp_in,threshold_in,exp_p,model_p" ]'
+check 'grep -q "^0.5,0.000000,4,0.800000,$mp,0.1,0.750000," c.csv'
+check '[ "$(tail -n +2 c.csv | wc -l)" = 16 ]'
+$SL --db "$DB" compare --campaign 1 --thresholds 0.5 --csv >c5.csv
+check '[ "$(tail -n +2 c5.csv | wc -l)" = 2 ] && grep -q ",0.5,0.500000," c5.csv'
+$SL --db "$DB" compare --campaign small --fits --boot 50 --csv >f.csv || no "fits"
+check '[ "$(head -1 f.csv)" = "source,k,threshold_in,status,theta_g,beta,theta_lo_g,theta_hi_g,beta_lo,beta_hi,nll" ]'
+check 'grep -q "^experiment,0.000000,0.1,separated," f.csv'   # 0 of 1 at 0.3, then 3 of 4
+expect 1 "no campaign 'nope'" $SL --db "$DB" compare --campaign nope
+expect 1 "no friction tests for surface 'default'" $SL --db "$DB" compare
+$SL --db "$DB" friction add pull --force 20 --normal 100 >/dev/null
+expect 1 "no campaign at the current friction estimate" $SL --db "$DB" compare
+$SL --db "$DB" predict --motions m --mu-d 0.2,0.3 --hpga 0.5 --k 0 --name two >/dev/null
+expect 1 "has 2 values of mu_d: choose one with --mu-d" $SL --db "$DB" compare --campaign two
+check '$SL --db "$DB" compare --campaign two --mu-d 0.3 --csv | grep -q "^0.5,0.000000,4,"'
+
+# --- the whole demo: Table 3.1's runs, reduced, compared
+if [ -n "${SHAKELAB_SHARED:-}" ] && [ -r "$SHAKELAB_SHARED/paper/experimental_runs.csv" ]; then
+    D=$T/demo.db
+    (cd "$T" && $SL --db "$D" demo --out demo-runs >demo.txt 2>demo.err) || no "demo"
+    check 'grep -q "experiments: 228 runs (Table 3.1)" demo.txt && grep -q "experiment (exp) beside model" demo.txt'
+    check 'grep -q "pull 0.143, tilt 0.455 -> mu_s 0.299 -> mu_d = 0.7 mu_s = 0.2093" demo.txt'
+    # the runs per cell are the report's (experimental_runs.csv: table,k,hpga,n_runs)
+    tail -n +2 "$SHAKELAB_SHARED/paper/experimental_runs.csv" | tr -d '\r' | while IFS=, read -r tab k h n; do
+        if [ "$k" = TOTAL ]; then
+            kv=TOTAL
+            got=$(sqlite3 "$D" "SELECT sum(n_runs) FROM cell_experiment WHERE abs(hpga_g - $h) < 1e-9 AND threshold_in = 1.0")
+        else
+            kv=$(awk -v k="$k" 'BEGIN { split(k, a, "/"); printf "%.6f", (a[2] ? a[1] / a[2] : a[1]) }')
+            got=$(sqlite3 "$D" "SELECT n_runs FROM cell_experiment WHERE abs(hpga_g - $h) < 1e-9 AND abs(k - $kv) < 1e-6 AND threshold_in = 1.0")
+        fi
+        [ "$got" = "$n" ] || echo "cell $h $k ($kv): $got runs, the report has $n"
+    done >cells.txt
+    cat cells.txt >&2
+    check '[ ! -s cells.txt ]'
+    check '[ "$(sqlite3 "$D" "SELECT count(*) FROM run WHERE label LIKE '"'"'demo%'"'"' AND status = '"'"'complete'"'"'")" = 228 ]'
+    # no flag on a run that slid; a run that did not slide has a still LVDT and no mu_d
+    # (a slide too short to have 10 samples inside it cannot give mu_d: flagged)
+    check '[ "$(sqlite3 "$D" "SELECT count(*) FROM reduction WHERE peak_disp_m > 0 AND flags != '"'"''"'"' AND NOT (flags = '"'"'mu_d_unidentified'"'"' AND peak_disp_m < 0.25 * 0.0254)")" = 0 ]'
+    check '[ "$(sqlite3 "$D" "SELECT count(*) FROM reduction WHERE peak_disp_m = 0 AND flags != '"'"'flat:lvdt,mu_d_unidentified'"'"'")" = 0 ]'
+    # the rig's true mu_d, identified from the runs
+    check 'awk -v m="$(sqlite3 "$D" "SELECT avg(mu_d_identified) FROM reduction")" "BEGIN { exit !(m > 0.205 && m < 0.215) }"'
+    check '[ "$(sqlite3 "$D" "SELECT mu_d_source FROM campaign ORDER BY campaign_id DESC LIMIT 1")" = friction ]'
+    # the experiments slide further than SIMQKE's model at 0.7 g, as the report found
+    check '[ "$(sqlite3 "$D" "SELECT exp_mean_peak_disp_in > model_mean_peak_disp_in FROM cell_compare WHERE hpga_g = 0.7 AND k = 0 AND threshold_in = 1.0 ORDER BY campaign_id DESC LIMIT 1")" = 1 ]'
+    (cd "$T" && $SL --db "$D" compare --surface demo-raised-floor --csv >dc.csv) || no "compare after demo"
+    check '[ "$(tail -n +2 dc.csv | wc -l)" = 160 ]'      # 5 HPGA x 4 k x 8 thresholds
+else
+    echo "test_compare: ../shared absent, the demo check is skipped"
+fi
+
+echo "test_compare: $checks checks, $fails failed"
+[ "$fails" -eq 0 ] && [ "$checks" -gt 0 ]
