@@ -20,6 +20,13 @@ expect() {
 }
 DB=$T/s.db
 q() { sqlite3 -batch -noheader "$DB" "$1"; }
+# compare's CSV against the cell_compare view, read by the sqlite3 shell
+view_csv() {
+    sqlite3 -csv "$1" "SELECT printf('%g', hpga_g), printf('%.6f', k), n_runs,
+      printf('%.6f', exp_mean_peak_disp_in), printf('%.6f', model_mean_peak_disp_in),
+      printf('%g', threshold_in), printf('%.6f', exp_p), printf('%.6f', model_p)
+      FROM cell_compare WHERE campaign_id = $2 ORDER BY k, hpga_g, threshold_in"
+}
 
 # --- a small store worked by hand: four runs at HPGA 0.5, k 0 with peaks 0.05,
 # 0.15, 0.6 and 2.4 in (mean 0.8; beyond 0.1: 3/4, beyond 0.5: 2/4, beyond 2: 1/4),
@@ -53,6 +60,7 @@ $SL --db "$DB" compare --campaign small --csv >c.csv || no "compare"
 check '[ "$(head -1 c.csv)" = "hpga_g,k,n_runs,exp_mean_peak_disp_in,model_mean_peak_disp_in,threshold_in,exp_p,model_p" ]'
 check 'grep -q "^0.5,0.000000,4,0.800000,$mp,0.1,0.750000," c.csv'
 check '[ "$(tail -n +2 c.csv | wc -l)" = 16 ]'
+check '[ "$(tail -n +2 c.csv)" = "$(view_csv "$DB" 1)" ]'
 $SL --db "$DB" compare --campaign 1 --thresholds 0.5 --csv >c5.csv
 check '[ "$(tail -n +2 c5.csv | wc -l)" = 2 ] && grep -q ",0.5,0.500000," c5.csv'
 $SL --db "$DB" compare --campaign small --fits --boot 50 --csv >f.csv || no "fits"
@@ -97,6 +105,8 @@ if [ -n "${SHAKELAB_SHARED:-}" ] && [ -r "$SHAKELAB_SHARED/paper/experimental_ru
     check '[ "$(sqlite3 "$D" "SELECT exp_mean_peak_disp_in > model_mean_peak_disp_in FROM cell_compare WHERE hpga_g = 0.7 AND k = 0 AND threshold_in = 1.0 ORDER BY campaign_id DESC LIMIT 1")" = 1 ]'
     (cd "$T" && $SL --db "$D" compare --surface demo-raised-floor --csv >dc.csv) || no "compare after demo"
     check '[ "$(tail -n +2 dc.csv | wc -l)" = 160 ]'      # 5 HPGA x 4 k x 8 thresholds
+    last=$(sqlite3 "$D" "SELECT max(campaign_id) FROM campaign")
+    check '[ "$(tail -n +2 dc.csv)" = "$(view_csv "$D" "$last")" ]'
 else
     echo "test_compare: ../shared absent, the demo check is skipped"
 fi

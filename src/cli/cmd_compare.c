@@ -136,34 +136,96 @@ int compare_print(struct sl_store *st, long long cid, const char *mu_s, const do
         if (nm == 0)
             return sl_err_set(e, "campaign %lld has no predictions", cid);
     }
-    if (sqlite3_prepare_v2(db,
-                           "SELECT hpga_g, k, threshold_in, n_runs, exp_mean_peak_disp_in, "
-                           "model_mean_peak_disp_in, exp_p, model_p, exp_n_exceed, model_n FROM "
-                           "cell_compare WHERE campaign_id = ? AND abs(mu_d - ?) < 1e-12 ORDER "
-                           "BY k, hpga_g, threshold_in",
-                           -1, &s, NULL) != SQLITE_OK)
+    /* The experiment's cells, binned in one pass over the run results (the
+     * same as the cell_experiment view, which is for the sqlite3 shell), then
+     * each beside the model's cell from cell_prediction. */
+    struct cell {
+        double h, k, sum_peak;
+        int n;
+        double *peaks;
+        int cap;
+    } cells[256];
+    int nc = 0;
+    if (sqlite3_prepare_v2(db, "SELECT target_hpga_g, target_k, peak_disp_in FROM run_result", -1,
+                           &s, NULL) != SQLITE_OK)
         return sl_err_set(e, "%s: %s", sl_store_path(st), sqlite3_errmsg(db));
-    sqlite3_bind_int64(s, 1, cid);
-    sqlite3_bind_double(s, 2, mu);
-    size_t n = 0, cap = 256;
-    struct row *rows = malloc(cap * sizeof *rows);
-    while (rows && sqlite3_step(s) == SQLITE_ROW) {
-        double t = sqlite3_column_double(s, 2);
-        if (!wanted(t, thr, nthr))
-            continue;
-        if (n == cap) {
-            struct row *nr = realloc(rows, 2 * cap * sizeof *nr);
-            if (!nr)
-                break;
-            rows = nr;
-            cap *= 2;
+    int oom = 0;
+    while (sqlite3_step(s) == SQLITE_ROW) {
+        double h = sqlite3_column_double(s, 0), k = sqlite3_column_double(s, 1);
+        double pk = sqlite3_column_double(s, 2);
+        int c = 0;
+        while (c < nc && !(cells[c].h == h && cells[c].k == k))
+            c++;
+        if (c == nc) {
+            if (nc == 256)
+                continue;
+            cells[nc++] = (struct cell){h, k, 0, 0, NULL, 0};
         }
-        rows[n++] = (struct row){
-            sqlite3_column_double(s, 0), sqlite3_column_double(s, 1), t,
-            sqlite3_column_double(s, 4), sqlite3_column_double(s, 5), sqlite3_column_double(s, 6),
-            sqlite3_column_double(s, 7), sqlite3_column_int(s, 3),    sqlite3_column_int(s, 8),
-            sqlite3_column_int(s, 9)};
+        struct cell *q = &cells[c];
+        if (q->n == q->cap) {
+            int cap = q->cap ? 2 * q->cap : 64;
+            double *np = realloc(q->peaks, (size_t)cap * sizeof *np);
+            if (!np) {
+                oom = 1;
+                break;
+            }
+            q->peaks = np;
+            q->cap = cap;
+        }
+        q->peaks[q->n++] = pk;
+        q->sum_peak += pk;
     }
+    sqlite3_finalize(s);
+    size_t n = 0, cap = 256;
+    struct row *rows = oom ? NULL : malloc(cap * sizeof *rows);
+    if (rows &&
+        sqlite3_prepare_v2(db,
+                           "SELECT hpga_g, k, threshold_in, mean_peak_disp_in, p_exceed, n, "
+                           "CAST(round(p_exceed * n) AS INTEGER) FROM cell_prediction WHERE "
+                           "campaign_id = ? AND abs(mu_d - ?) < 1e-12 ORDER BY k, hpga_g, "
+                           "threshold_in",
+                           -1, &s, NULL) != SQLITE_OK) {
+        free(rows);
+        rows = NULL;
+    }
+    if (rows) {
+        sqlite3_bind_int64(s, 1, cid);
+        sqlite3_bind_double(s, 2, mu);
+        while (sqlite3_step(s) == SQLITE_ROW) {
+            double h = sqlite3_column_double(s, 0), k = sqlite3_column_double(s, 1);
+            double t = sqlite3_column_double(s, 2);
+            if (!wanted(t, thr, nthr))
+                continue;
+            const struct cell *q = NULL;
+            for (int c = 0; c < nc; c++) /* as the view joins: to 1e-9 */
+                if (fabs(cells[c].h - h) < 5e-10 && fabs(cells[c].k - k) < 5e-10)
+                    q = &cells[c];
+            if (!q || q->n == 0)
+                continue;
+            int ez = 0;
+            for (int i = 0; i < q->n; i++)
+                ez += q->peaks[i] > t;
+            if (n == cap) {
+                struct row *nr = realloc(rows, 2 * cap * sizeof *nr);
+                if (!nr)
+                    break;
+                rows = nr;
+                cap *= 2;
+            }
+            rows[n++] = (struct row){q->h,
+                                     q->k,
+                                     t,
+                                     q->sum_peak / q->n,
+                                     sqlite3_column_double(s, 3),
+                                     (double)ez / q->n,
+                                     sqlite3_column_double(s, 4),
+                                     q->n,
+                                     ez,
+                                     sqlite3_column_int(s, 5)};
+        }
+    }
+    for (int c = 0; c < nc; c++)
+        free(cells[c].peaks);
     sqlite3_finalize(s);
     if (!rows)
         return sl_err_set(e, "out of memory");
