@@ -14,6 +14,7 @@ sndfile_dep = dependency('sndfile')
 comedi_dep = dependency('comedilib', required: get_option('comedi'))
 inih_dep = dependency('inih')
 crypto_dep = dependency('libcrypto')
+plplot_dep = dependency('plplot')
 
 inc = include_directories('src', 'drivers')
 
@@ -70,6 +71,11 @@ reduce_lib = static_library('sl_reduce', 'src/reduce/signal.c', 'src/reduce/redu
   include_directories: inc, dependencies: [formats_dep])
 reduce_dep = declare_dependency(link_with: reduce_lib, dependencies: [formats_dep])
 
+# report/ — figures (PLplot) and the HTML report
+report_lib = static_library('sl_report', 'src/report/plot.c', include_directories: inc,
+  dependencies: [model_dep, plplot_dep])
+report_dep = declare_dependency(link_with: report_lib, dependencies: [model_dep, plplot_dep])
+
 # store/ — SQLite access and the embedded migrations
 store_lib = static_library('sl_store', 'src/store/store.c', migrations_c,
   include_directories: inc, dependencies: [formats_dep, reduce_dep, sqlite_dep])
@@ -80,8 +86,9 @@ shakelab = executable('shakelab',
   'src/cli/main.c', 'src/cli/args.c', 'src/cli/cmd_motion.c', 'src/cli/cmd_slide.c',
   'src/cli/cmd_predict.c', 'src/cli/cmd_demo.c', 'src/cli/cmd_record.c', 'src/cli/cmd_runs.c',
   'src/cli/cmd_reduce.c', 'src/cli/cmd_friction.c', 'src/cli/cmd_compare.c',
+  'src/cli/cmd_report.c',
   include_directories: inc,
-  dependencies: [acq_dep, store_dep],
+  dependencies: [acq_dep, store_dep, report_dep],
   install: true)
 
 subdir('tests')

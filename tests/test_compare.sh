@@ -107,6 +107,36 @@ if [ -n "${SHAKELAB_SHARED:-}" ] && [ -r "$SHAKELAB_SHARED/paper/experimental_ru
     check '[ "$(tail -n +2 dc.csv | wc -l)" = 160 ]'      # 5 HPGA x 4 k x 8 thresholds
     last=$(sqlite3 "$D" "SELECT max(campaign_id) FROM campaign")
     check '[ "$(tail -n +2 dc.csv)" = "$(view_csv "$D" "$last")" ]'
+    # the report, rendered by headless Chromium: the page, its table and plots
+    R=$T/demo-runs/report.html
+    check 'grep -q "the report: demo-runs/report.html" demo.txt && [ -s "$R" ]'
+    CHROME=$(command -v chromium || command -v chromium-browser || true)
+    if [ -n "$CHROME" ]; then
+        flags="--headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking --disable-component-update --disable-sync --user-data-dir=$T/chrome"
+        timeout 120 "$CHROME" $flags --dump-dom "file://$R" >dom.html 2>/dev/null
+        check '[ "$(grep -o "<svg" dom.html | wc -l)" -ge 14 ]'      # 8 fragility, 5 runs, 1 spectrum
+        check '[ "$(grep -o "<tr>" dom.html | wc -l)" = 161 ]'       # the comparison, 160 cells
+        check 'grep -q "probability of exceeding" dom.html && grep -q "relative displacement, in" dom.html'
+        timeout 120 "$CHROME" $flags --window-size=1000,3000 --screenshot="$T/shot.png" "file://$R" >/dev/null 2>&1
+        # the rendered page is not blank: count the pixels that are not white
+        check 'python3 - "$T/shot.png" <<'"'"'P'"'"'
+import struct, sys, zlib
+d = open(sys.argv[1], "rb").read()
+assert d[:8] == b"\x89PNG\r\n\x1a\n"
+i, idat, w, h = 8, b"", 0, 0
+while i < len(d):
+    n, t = struct.unpack(">I4s", d[i:i + 8]); c = d[i + 8:i + 8 + n]
+    if t == b"IHDR": w, h, bd, ct = struct.unpack(">IIBB", c[:10])
+    if t == b"IDAT": idat += c
+    i += 12 + n
+raw = zlib.decompress(idat); bpp = 4 if ct == 6 else 3
+ink = sum(1 for y in range(0, h, 7) for x in range(0, w, 7)
+          if raw[y * (w * bpp + 1) + 1 + x * bpp] < 200)
+sys.exit(0 if w == 1000 and ink > 500 else 1)
+P'
+    else
+        echo "test_compare: chromium is not installed, the rendering check is skipped"
+    fi
 else
     echo "test_compare: ../shared absent, the demo check is skipped"
 fi

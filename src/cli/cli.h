@@ -56,6 +56,12 @@ int cmd_recover(const struct cli *c, int argc, char **argv);
 int cmd_reduce(const struct cli *c, int argc, char **argv);
 int cmd_friction(const struct cli *c, int argc, char **argv);
 int cmd_compare(const struct cli *c, int argc, char **argv);
+int cmd_report(const struct cli *c, int argc, char **argv);
+/* the campaign compare and report use: C by id or name, else the latest at
+ * the surface's current friction estimate */
+int compare_campaign(struct sl_store *st, const char *camp, const char *surface, long long *id,
+                     struct sl_err *e);
+int report_write(struct sl_store *st, long long campaign_id, const char *path, struct sl_err *e);
 /* compare's tables (or fits) for one campaign; mu_d NULL: its only value */
 int compare_print(struct sl_store *st, long long campaign_id, const char *mu_d,
                   const double *thresholds, size_t nthr, int fits, int boot, int csv, FILE *out,
@@ -72,6 +78,20 @@ struct friction_est {
 };
 int friction_estimate(struct sl_store *st, const char *surface, double scale,
                       struct friction_est *fe, struct sl_err *e);
+
+/* A run's series from its file in SI, as the reduction sees them (the
+ * channels' x point into si). meta: target HPGA, target k, markers. */
+#include "reduce/reduce.h"
+struct run_series {
+    struct sl_chanmap *map;
+    double *si;
+    struct sl_reduce_channel ch[SL_MAX_CHANNELS];
+    size_t n, nchan;
+    double rate_hz;
+    double meta[4];
+};
+int run_series_load(struct sl_store *st, long long run_id, struct run_series *rs, struct sl_err *e);
+void run_series_free(struct run_series *rs);
 
 /* reduce one run from its file into the store (record calls it at the end) */
 struct sl_reduce_opts;

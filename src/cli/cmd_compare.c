@@ -341,6 +341,12 @@ int compare_print(struct sl_store *st, long long cid, const char *mu_s, const do
     return rc;
 }
 
+int compare_campaign(struct sl_store *st, const char *camp, const char *surface, long long *id,
+                     struct sl_err *e)
+{
+    return camp ? find_campaign(st, camp, id, e) : default_campaign(st, surface, id, e);
+}
+
 int cmd_compare(const struct cli *c, int argc, char **argv)
 {
     static const struct option opts[] = {

@@ -36,7 +36,7 @@ static const char help[] =
     "    records are El Centro, Taft, Pacoima, Kobe and Northridge from --records\n"
     "    (default ../shared/records) when there, else five generated motions;\n"
     " 4. a campaign at mu_d from the friction tests, and the comparison.\n"
-    "Run files go to --out (default shakelab-demo/).\n";
+    "Run files and the report (report.html) go to --out (default shakelab-demo/).\n";
 
 struct demo_record {
     const char *file;
@@ -324,6 +324,11 @@ int cmd_demo(const struct cli *c, int argc, char **argv)
     printf("campaign %lld: the model at mu_d %.4f from the friction tests\n\n", fcid, fe.mu_d);
     if (compare_print(st, fcid, NULL, NULL, 0, 0, 0, 0, stdout, &e) < 0)
         goto fail;
+    char report[4200];
+    snprintf(report, sizeof report, "%.4000s/report.html", out);
+    if (report_write(st, fcid, report, &e) < 0)
+        goto fail;
+    printf("\nthe report: %s\n", report);
     printf("\nthe store: %s (query it with the sqlite3 shell, e.g.\n"
            "  sqlite3 %s \"SELECT * FROM cell_compare WHERE campaign_id = %lld\")\n"
            "total %.1f s\n",

@@ -25,11 +25,18 @@ static const char help[] =
     "pre-event window; --lowpass adds a zero-phase Butterworth (off by default).\n"
     "The processing is stored with each result.\n";
 
+void run_series_free(struct run_series *rs)
+{
+    free(rs->map);
+    free(rs->si);
+    memset(rs, 0, sizeof *rs);
+}
+
 /* The run's file, converted as it was recorded: stored sample -> the
  * driver's physical value (physN in the file) -> the map's unit -> SI. */
-int reduce_run(struct sl_store *st, long long run_id, const struct sl_reduce_opts *o,
-               struct sl_err *e)
+int run_series_load(struct sl_store *st, long long run_id, struct run_series *rs, struct sl_err *e)
 {
+    memset(rs, 0, sizeof *rs);
     sqlite3 *db = sl_store_db(st);
     sqlite3_stmt *s;
     if (sqlite3_prepare_v2(db,
@@ -45,23 +52,21 @@ int reduce_run(struct sl_store *st, long long run_id, const struct sl_reduce_opt
     char path[4096] = "";
     if (sqlite3_column_text(s, 0))
         snprintf(path, sizeof path, "%s", sqlite3_column_text(s, 0));
-    double col[4];
     for (int i = 0; i < 4; i++)
-        col[i] =
+        rs->meta[i] =
             sqlite3_column_type(s, i + 1) == SQLITE_NULL ? NAN : sqlite3_column_double(s, i + 1);
     sqlite3_finalize(s);
     if (!*path)
-        return sl_err_set(e, "run %lld has no file to reduce", run_id);
+        return sl_err_set(e, "run %lld has no file", run_id);
     struct sl_chanfile_info info;
     struct sl_chanfile *f = sl_chanfile_open(path, &info, e);
     if (!f)
         return -1;
     int rc = -1;
-    struct sl_chanmap *map = malloc(sizeof *map);
+    rs->map = malloc(sizeof *rs->map);
     size_t n = (size_t)info.frames, nc = (size_t)info.channels, chunk = 8192;
     void *raw = malloc(chunk * nc * (info.is_int ? sizeof(int32_t) : sizeof(double)));
-    double *si = NULL;
-    struct sl_reduce_channel ch[SL_MAX_CHANNELS];
+    struct sl_chanmap *map = rs->map;
     if (!map || !raw) {
         sl_err_set(e, "out of memory");
         goto out;
@@ -71,7 +76,7 @@ int reduce_run(struct sl_store *st, long long run_id, const struct sl_reduce_opt
             sl_err_set(e, "%s: no channel map inside (not recorded by shakelab)", path);
         goto out;
     }
-    if (!(si = malloc((n ? n : 1) * map->n * sizeof(double)))) {
+    if (!(rs->si = malloc((n ? n : 1) * map->n * sizeof(double)))) {
         sl_err_set(e, "out of memory");
         goto out;
     }
@@ -91,9 +96,9 @@ int reduce_run(struct sl_store *st, long long run_id, const struct sl_reduce_opt
         if (sl_ini_get(info.run_ini, "run", key, v, sizeof v) == 0)
             sscanf(v, "%lf %lf %lf %lf @ %lf", &p[0], &p[1], &p[2], &p[3], &p[4]);
         p[5] = p[2] == 0 && p[3] == 0 && q->npoly <= 2;
-        ch[c] = (struct sl_reduce_channel){
+        rs->ch[c] = (struct sl_reduce_channel){
             q->name, q->role, q->full_scale > 0 ? sl_unit_to_si(q->unit, q->full_scale) : 0.0,
-            si + c * n};
+            rs->si + c * n};
     }
     size_t done = 0;
     while (done < n) {
@@ -105,7 +110,7 @@ int reduce_run(struct sl_store *st, long long run_id, const struct sl_reduce_opt
         for (size_t c = 0; c < map->n; c++) {
             const struct sl_channel *q = &map->ch[c];
             const double *p = conv[c];
-            double *out = ch[c].x + done;
+            double *out = rs->ch[c].x + done;
             size_t in = (size_t)q->input;
             if (p[5]) {
                 /* linear all the way: si = A + B x */
@@ -130,23 +135,39 @@ int reduce_run(struct sl_store *st, long long run_id, const struct sl_reduce_opt
         }
         done += (size_t)got;
     }
-    n = done;
-    for (size_t c = 0; c < map->n; c++) /* channels laid out n apart, as read */
-        if (n != (size_t)info.frames && c > 0)
-            memmove(si + c * n, ch[c].x, n * sizeof(double)), ch[c].x = si + c * n;
-    struct sl_reduce_input in = {info.rate_hz, n, ch, map->n, col[0], col[1], col[2], col[3]};
-    struct sl_reduction red;
-    char proc[1024];
-    if (sl_reduce(&in, o, &red, e) < 0 || sl_reduce_processing_json(o, proc, sizeof proc) < 0 ||
-        sl_store_reduction_save(st, run_id, &red, proc, e) < 0)
-        goto out;
+    for (size_t c = 1; c < map->n; c++) /* channels laid out done apart */
+        if (done != n) {
+            memmove(rs->si + c * done, rs->ch[c].x, done * sizeof(double));
+            rs->ch[c].x = rs->si + c * done;
+        }
+    rs->n = done;
+    rs->nchan = map->n;
+    rs->rate_hz = info.rate_hz;
     rc = 0;
 out:
     sl_chanfile_close(f, NULL);
     sl_chanfile_info_free(&info);
-    free(map);
     free(raw);
-    free(si);
+    if (rc < 0)
+        run_series_free(rs);
+    return rc;
+}
+
+int reduce_run(struct sl_store *st, long long run_id, const struct sl_reduce_opts *o,
+               struct sl_err *e)
+{
+    struct run_series rs;
+    if (run_series_load(st, run_id, &rs, e) < 0)
+        return -1;
+    struct sl_reduce_input in = {rs.rate_hz, rs.n,       rs.ch,      rs.nchan,
+                                 rs.meta[0], rs.meta[1], rs.meta[2], rs.meta[3]};
+    struct sl_reduction red;
+    char proc[1024];
+    int rc = -1;
+    if (sl_reduce(&in, o, &red, e) == 0 && sl_reduce_processing_json(o, proc, sizeof proc) == 0 &&
+        sl_store_reduction_save(st, run_id, &red, proc, e) == 0)
+        rc = 0;
+    run_series_free(&rs);
     return rc;
 }
 

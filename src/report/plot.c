@@ -1,0 +1,194 @@
+/* plot.c — the report's figures through PLplot (see plot.h). */
+#include "plot.h"
+
+#include <math.h>
+#include <plplot.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "model/err.h"
+#include "model/fragility.h"
+
+void sl_wilson90(int z, int n, double *lo, double *hi)
+{
+    if (n <= 0) {
+        *lo = 0;
+        *hi = 1;
+        return;
+    }
+    double zc = 1.6448536269514722, p = (double)z / n, d = 1 + zc * zc / n;
+    double c = (p + zc * zc / (2.0 * n)) / d;
+    double h = zc * sqrt(p * (1 - p) / n + zc * zc / (4.0 * n * n)) / d;
+    *lo = fmax(0, c - h);
+    *hi = fmin(1, c + h);
+}
+
+/* A new PLplot stream writing SVG to path, white page, 800 x 560 */
+static int open_svg(const char *path, int rows, struct sl_err *err)
+{
+    FILE *f = fopen(path, "w");
+    if (!f)
+        return sl_err_set(err, "%s: cannot write the plot", path);
+    fclose(f);
+    PLINT strm;
+    plmkstrm(&strm);
+    plsdev("svg");
+    plsfnam(path);
+    plscolbg(255, 255, 255);
+    plspage(0, 0, 800, rows > 1 ? 720 : 560, 0, 0);
+    plssub(1, rows);
+    plinit();
+    plscol0(1, 0, 0, 0);       /* black axes and labels */
+    plscol0(2, 200, 40, 30);   /* experiment: red */
+    plscol0(3, 30, 80, 200);   /* model: blue */
+    plscol0(4, 20, 140, 60);   /* green */
+    plscol0(5, 120, 120, 120); /* grey */
+    plcol0(1);
+    return 0;
+}
+
+static double lognormal_cdf(double x, double theta, double beta)
+{
+    return 0.5 * erfc(-log(x / theta) / (beta * sqrt(2.0)));
+}
+
+static void fit_curve(const struct sl_fragility *f, double x0, double x1, int color, int style)
+{
+    if (!f || f->status != SL_FIT_OK)
+        return;
+    enum { N = 200 };
+    PLFLT x[N], y[N];
+    for (int i = 0; i < N; i++) {
+        x[i] = x0 + (x1 - x0) * i / (N - 1.0);
+        y[i] = lognormal_cdf(x[i], f->theta, f->beta);
+    }
+    plcol0(color);
+    pllsty(style);
+    plline(N, x, y);
+    pllsty(1);
+}
+
+int sl_plot_fragility(const char *path, const char *title, const struct sl_plot_stripes *exp,
+                      const struct sl_fragility *fe, const struct sl_plot_stripes *model,
+                      const struct sl_fragility *fm, struct sl_err *err)
+{
+    if (open_svg(path, 1, err) < 0)
+        return -1;
+    double x1 = 0.8;
+    for (size_t i = 0; model && i < model->m; i++)
+        x1 = fmax(x1, model->x[i] + 0.05);
+    plenv(0.0, x1, -0.02, 1.02, 0, 0);
+    pllab("horizontal peak ground acceleration, g", "probability of exceeding", title);
+    fit_curve(fm, 0.01, x1, 3, 1);
+    fit_curve(fe, 0.01, x1, 2, 2);
+    for (size_t i = 0; model && i < model->m; i++) {
+        PLFLT px = model->x[i], py = model->n[i] ? (double)model->z[i] / model->n[i] : 0;
+        plcol0(3);
+        plpoin(1, &px, &py, 4); /* circles: the model's fractions */
+    }
+    for (size_t i = 0; exp && i < exp->m; i++) {
+        double lo, hi;
+        sl_wilson90(exp->z[i], exp->n[i], &lo, &hi);
+        PLFLT px = exp->x[i], py = exp->n[i] ? (double)exp->z[i] / exp->n[i] : 0, pl = lo, ph = hi;
+        plcol0(2);
+        plerry(1, &px, &pl, &ph);
+        plpoin(1, &px, &py, 17); /* filled: the experiment's fractions */
+    }
+    plcol0(1);
+    plmtex("t", -1.5, 0.03, 0.0, "red: experiment (90% intervals), dashed its fit");
+    plmtex("t", -3.0, 0.03, 0.0, "blue: model, solid its fit");
+    plend1();
+    return 0;
+}
+
+static void minmax(const double *v, size_t n, double *lo, double *hi)
+{
+    *lo = INFINITY;
+    *hi = -INFINITY;
+    for (size_t i = 0; i < n; i++)
+        if (isfinite(v[i])) {
+            *lo = fmin(*lo, v[i]);
+            *hi = fmax(*hi, v[i]);
+        }
+    if (!(*hi > *lo)) {
+        *lo -= 1;
+        *hi += 1;
+    }
+    double pad = 0.05 * (*hi - *lo);
+    *lo -= pad;
+    *hi += pad;
+}
+
+int sl_plot_history(const char *path, const char *title, const double *t, const double *ag,
+                    const double *ab, const double *x, size_t n, struct sl_err *err)
+{
+    if (n < 2)
+        return sl_err_set(err, "a history needs 2 samples");
+    if (open_svg(path, 3, err) < 0)
+        return -1;
+    PLFLT *pt = malloc(n * sizeof *pt), *py = malloc(n * sizeof *py);
+    if (!pt || !py) {
+        free(pt);
+        free(py);
+        plend1();
+        return sl_err_set(err, "out of memory");
+    }
+    const double *ys[3] = {ag, ab, x};
+    static const char *const lab[3] = {"table acceleration, g", "block acceleration, g",
+                                       "relative displacement, in"};
+    for (size_t i = 0; i < n; i++)
+        pt[i] = t[i];
+    for (int p = 0; p < 3; p++) {
+        double lo, hi;
+        minmax(ys[p], n, &lo, &hi);
+        plcol0(1);
+        plenv(t[0], t[n - 1], lo, hi, 0, 0);
+        pllab(p == 2 ? "time, s" : "", lab[p], p == 0 ? title : "");
+        for (size_t i = 0; i < n; i++)
+            py[i] = isfinite(ys[p][i]) ? ys[p][i] : 0;
+        plcol0(p == 0 ? 5 : (p == 1 ? 2 : 3));
+        plline((PLINT)n, pt, py);
+    }
+    free(pt);
+    free(py);
+    plend1();
+    return 0;
+}
+
+int sl_plot_spectrum(const char *path, const char *title, const double *T, const double *mean,
+                     const double *target, size_t n, struct sl_err *err)
+{
+    if (open_svg(path, 1, err) < 0)
+        return -1;
+    double hi = 0;
+    for (size_t i = 0; i < n; i++)
+        hi = fmax(hi, fmax(mean[i], target[i]));
+    plenv(0.0, T[n - 1] * 1.02, 0.0, hi * 1.1, 0, 0);
+    pllab("period, s", "pseudo-acceleration, g (5 % damping)", title);
+    PLFLT *x = malloc(n * sizeof *x), *y = malloc(n * sizeof *y);
+    if (!x || !y) {
+        free(x);
+        free(y);
+        plend1();
+        return sl_err_set(err, "out of memory");
+    }
+    for (size_t i = 0; i < n; i++) {
+        x[i] = T[i];
+        y[i] = target[i];
+    }
+    plcol0(1);
+    pllsty(2);
+    plline((PLINT)n, x, y);
+    pllsty(1);
+    for (size_t i = 0; i < n; i++)
+        y[i] = mean[i];
+    plcol0(3);
+    plline((PLINT)n, x, y);
+    plcol0(1);
+    plmtex("t", -1.5, 0.55, 0.0, "blue: mean of the motions; dashed: NEHRP target");
+    free(x);
+    free(y);
+    plend1();
+    return 0;
+}
