@@ -2,24 +2,10 @@
 # test_cli.sh — the command line and the store end to end, checked with an
 # independent tool: the sqlite3 shell recomputes what shakelab stored.
 # usage: test_cli.sh SHAKELAB
-set -u
 SL=$(realpath "$1")
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-cd "$T"
-fails=0 checks=0
-ok() { checks=$((checks + 1)); }
-no() { checks=$((checks + 1)); fails=$((fails + 1)); echo "FAIL: $*" >&2; }
-check() { if eval "$1"; then ok; else no "$1"; fi; }
+. "$(dirname "$0")/lib.sh"
 q() { sqlite3 -batch -noheader "$DB" "$1"; }
 # expect CODE SUBSTRING CMD...: exit code and a message on stderr
-expect() {
-    local code=$1 msg=$2; shift 2
-    "$@" >out.txt 2>err.txt; local rc=$?
-    if [ "$rc" -ne "$code" ]; then no "exit $rc (want $code): $*"; cat err.txt >&2; return; fi
-    if ! grep -qF -- "$msg" err.txt; then no "stderr lacks '$msg': $*"; cat err.txt >&2; return; fi
-    ok
-}
 counts() { q "SELECT (SELECT count(*) FROM motion_set), (SELECT count(*) FROM motion),
                      (SELECT count(*) FROM campaign), (SELECT count(*) FROM prediction)"; }
 DB=$T/a.db
@@ -152,5 +138,4 @@ check '[ "$(sha256sum new.db)" = "$sum" ] && [ ! -e new.db-wal ]'
 echo "not a database" >junk.db
 expect 1 "junk.db" $SL --db junk.db motion list
 
-echo "test_cli: $checks checks, $fails failed"
-[ "$fails" -eq 0 ] && [ "$checks" -gt 0 ]
+finish test_cli

@@ -2,22 +2,8 @@
 # test_compare.sh — the views and compare against values worked out by hand
 # on a small store, and the whole demo against the report's Table 3.1.
 # usage: test_compare.sh SHAKELAB   (env SHAKELAB_SOURCE, SHAKELAB_SHARED)
-set -u
 SL=$(realpath "$1")
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-cd "$T"
-fails=0 checks=0
-ok() { checks=$((checks + 1)); }
-no() { checks=$((checks + 1)); fails=$((fails + 1)); echo "FAIL: $*" >&2; }
-check() { if eval "$1"; then ok; else no "$1"; fi; }
-expect() {
-    local code=$1 msg=$2; shift 2
-    "$@" >out.txt 2>err.txt; local rc=$?
-    if [ "$rc" -ne "$code" ]; then no "exit $rc (want $code): $*"; cat err.txt >&2; return; fi
-    if ! grep -qF -- "$msg" err.txt; then no "stderr lacks '$msg': $*"; cat err.txt >&2; return; fi
-    ok
-}
+. "$(dirname "$0")/lib.sh"
 DB=$T/s.db
 q() { sqlite3 -batch -noheader "$DB" "$1"; }
 # compare's CSV against the cell_compare view, read by the sqlite3 shell
@@ -141,5 +127,4 @@ else
     echo "test_compare: ../shared absent, the demo check is skipped"
 fi
 
-echo "test_compare: $checks checks, $fails failed"
-[ "$fails" -eq 0 ] && [ "$checks" -gt 0 ]
+finish test_compare

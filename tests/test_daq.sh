@@ -3,25 +3,11 @@
 # what shakelab writes and writes what shakelab replays; sha256sum checks the
 # stored hashes; the sqlite3 shell reads the run log.
 # usage: test_daq.sh SHAKELAB   (env SHAKELAB_SOURCE, SHAKELAB_SHARED)
-set -u
 SL=$(realpath "$1")
 SRC=${SHAKELAB_SOURCE:?}
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-cd "$T"
-fails=0 checks=0
-ok() { checks=$((checks + 1)); }
-no() { checks=$((checks + 1)); fails=$((fails + 1)); echo "FAIL: $*" >&2; }
-check() { if eval "$1"; then ok; else no "$1"; fi; }
+. "$(dirname "$0")/lib.sh"
 DB=$T/d.db
 q() { sqlite3 -batch -noheader "$DB" "$1"; }
-expect() {
-    local code=$1 msg=$2; shift 2
-    "$@" >out.txt 2>err.txt; local rc=$?
-    if [ "$rc" -ne "$code" ]; then no "exit $rc (want $code): $*"; cat err.txt >&2; return; fi
-    if ! grep -qF -- "$msg" err.txt; then no "stderr lacks '$msg': $*"; cat err.txt >&2; return; fi
-    ok
-}
 frames() { sox --i -s "$1"; }
 rawsum() { sox "$1" -t raw - | sha256sum | cut -d' ' -f1; }
 
@@ -186,5 +172,4 @@ f=$(q "SELECT file_path FROM run WHERE run_id = $id")
 n=$(frames $f)
 check '[ "$n" -gt 1000 ] && [ "$(q "SELECT frames FROM run WHERE run_id = $id")" = "$n" ]'
 
-echo "test_daq: $checks checks, $fails failed"
-[ "$fails" -eq 0 ] && [ "$checks" -gt 0 ]
+finish test_daq

@@ -3,25 +3,11 @@
 # answers: the exact solver run by `shakelab slide` on the same input, files
 # made with sox whose peaks are known, and the report's friction numbers.
 # usage: test_reduce.sh SHAKELAB   (env SHAKELAB_SOURCE, SHAKELAB_SHARED)
-set -u
 SL=$(realpath "$1")
 SRC=${SHAKELAB_SOURCE:?}
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-cd "$T"
-fails=0 checks=0
-ok() { checks=$((checks + 1)); }
-no() { checks=$((checks + 1)); fails=$((fails + 1)); echo "FAIL: $*" >&2; }
-check() { if eval "$1"; then ok; else no "$1"; fi; }
+. "$(dirname "$0")/lib.sh"
 DB=$T/r.db
 q() { sqlite3 -batch -noheader "$DB" "$1"; }
-expect() {
-    local code=$1 msg=$2; shift 2
-    "$@" >out.txt 2>err.txt; local rc=$?
-    if [ "$rc" -ne "$code" ]; then no "exit $rc (want $code): $*"; cat err.txt >&2; return; fi
-    if ! grep -qF -- "$msg" err.txt; then no "stderr lacks '$msg': $*"; cat err.txt >&2; return; fi
-    ok
-}
 within() { awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { exit !(a != "" && b != 0 && (a - b) / b <= t && (b - a) / b <= t) }'; }
 last() { q "SELECT max(run_id) FROM run"; }
 red() { q "SELECT $1 FROM reduction WHERE run_id = ${2:-$(last)}"; }
@@ -202,5 +188,4 @@ check 'echo "$mud" | grep -q "|friction|0.209[0-9]*|Table C1"'
 check 'awk -F, "NR == 2 { exit !(sprintf(\"%.4f\", \$3) == \"0.2093\") }" pf.csv'
 expect 1 "no friction tests for surface 'other'" $SL --db "$FDB" predict --motions m --mu-d friction --surface other
 
-echo "test_reduce: $checks checks, $fails failed"
-[ "$fails" -eq 0 ] && [ "$checks" -gt 0 ]
+finish test_reduce
