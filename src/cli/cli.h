@@ -61,6 +61,9 @@ int cmd_report(const struct cli *c, int argc, char **argv);
  * the surface's current friction estimate */
 int compare_campaign(struct sl_store *st, const char *camp, const char *surface, long long *id,
                      struct sl_err *e);
+/* the model's fragility stripes of a campaign: HPGA, n, exceedances (count) */
+int model_stripes(struct sl_store *st, long long cid, double mu, double k, double thr, double *x,
+                  int *n, int *z, int max, struct sl_err *e);
 int report_write(struct sl_store *st, long long campaign_id, const char *path, struct sl_err *e);
 /* compare's tables (or fits) for one campaign; mu_d NULL: its only value */
 int compare_print(struct sl_store *st, long long campaign_id, const char *mu_d,

@@ -88,6 +88,33 @@ static int wanted(double t, const double *thr, size_t nthr)
     return 0;
 }
 
+int model_stripes(struct sl_store *st, long long cid, double mu, double k, double thr, double *x,
+                  int *n, int *z, int max, struct sl_err *e)
+{
+    sqlite3 *db = sl_store_db(st);
+    sqlite3_stmt *s;
+    if (sqlite3_prepare_v2(db,
+                           "SELECT c.hpga_g, c.n, x.n_exceed FROM prediction_cell c JOIN "
+                           "prediction_exceed x USING (cell_id) WHERE c.campaign_id = ? AND "
+                           "abs(c.mu_d - ?) < 1e-12 AND abs(c.k - ?) < 5e-10 AND x.threshold_in "
+                           "= ? ORDER BY c.hpga_g",
+                           -1, &s, NULL) != SQLITE_OK)
+        return sl_err_set(e, "%s: %s", sl_store_path(st), sqlite3_errmsg(db));
+    sqlite3_bind_int64(s, 1, cid);
+    sqlite3_bind_double(s, 2, mu);
+    sqlite3_bind_double(s, 3, k);
+    sqlite3_bind_double(s, 4, thr);
+    int m = 0;
+    while (m < max && sqlite3_step(s) == SQLITE_ROW) {
+        x[m] = sqlite3_column_double(s, 0);
+        n[m] = sqlite3_column_int(s, 1);
+        z[m] = sqlite3_column_int(s, 2);
+        m++;
+    }
+    sqlite3_finalize(s);
+    return m;
+}
+
 static void print_fit(FILE *out, int csv, const char *src, double k, double t,
                       const struct sl_fragility *f)
 {
@@ -307,27 +334,12 @@ int compare_print(struct sl_store *st, long long cid, const char *mu_s, const do
             }
             print_fit(out, csv, "experiment", rows[a].k, rows[a].t, &f);
             /* the model at every HPGA of its grid */
-            if (sqlite3_prepare_v2(db,
-                                   "SELECT c.hpga_g, c.n, x.n_exceed FROM prediction_cell c JOIN "
-                                   "prediction_exceed x USING (cell_id) WHERE c.campaign_id = ? "
-                                   "AND abs(c.mu_d - ?) < 1e-12 AND round(c.k, 9) = round(?, 9) "
-                                   "AND x.threshold_in = ? ORDER BY c.hpga_g",
-                                   -1, &s, NULL) != SQLITE_OK) {
-                rc = sl_err_set(e, "%s: %s", sl_store_path(st), sqlite3_errmsg(db));
+            int got = model_stripes(st, cid, mu, rows[a].k, rows[a].t, x, nn, zz, 64, e);
+            if (got < 0) {
+                rc = -1;
                 break;
             }
-            sqlite3_bind_int64(s, 1, cid);
-            sqlite3_bind_double(s, 2, mu);
-            sqlite3_bind_double(s, 3, rows[a].k);
-            sqlite3_bind_double(s, 4, rows[a].t);
-            m = 0;
-            while (sqlite3_step(s) == SQLITE_ROW && m < 64) {
-                x[m] = sqlite3_column_double(s, 0);
-                nn[m] = sqlite3_column_int(s, 1);
-                zz[m] = sqlite3_column_int(s, 2);
-                m++;
-            }
-            sqlite3_finalize(s);
+            m = (size_t)got;
             if (m && sl_fragility_fit_boot(x, nn, zz, m, boot, 2027, &f, e) < 0) {
                 rc = -1;
                 break;

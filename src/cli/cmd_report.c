@@ -79,9 +79,10 @@ static int q1(sqlite3 *db, const char *sql, long long id, char *out, size_t len)
     return ok ? 0 : -1;
 }
 
-static int fragility_figure(FILE *o, sqlite3 *db, long long cid, double mu, double k, double thr,
-                            const char *tmp, struct sl_err *e)
+static int fragility_figure(FILE *o, struct sl_store *st, long long cid, double mu, double k,
+                            double thr, const char *tmp, struct sl_err *e)
 {
+    sqlite3 *db = sl_store_db(st);
     double xe[64], xm[64];
     int ne[64], ze[64], nm[64], zm[64];
     size_t me = 0, mm = 0;
@@ -102,24 +103,10 @@ static int fragility_figure(FILE *o, sqlite3 *db, long long cid, double mu, doub
         me++;
     }
     sqlite3_finalize(s);
-    if (sqlite3_prepare_v2(db,
-                           "SELECT c.hpga_g, c.n, x.n_exceed FROM prediction_cell c JOIN "
-                           "prediction_exceed x USING (cell_id) WHERE c.campaign_id = ? AND "
-                           "abs(c.mu_d - ?) < 1e-12 AND abs(c.k - ?) < 5e-10 AND x.threshold_in "
-                           "= ? ORDER BY c.hpga_g",
-                           -1, &s, NULL) != SQLITE_OK)
-        return sl_err_set(e, "%s", sqlite3_errmsg(db));
-    sqlite3_bind_int64(s, 1, cid);
-    sqlite3_bind_double(s, 2, mu);
-    sqlite3_bind_double(s, 3, k);
-    sqlite3_bind_double(s, 4, thr);
-    while (sqlite3_step(s) == SQLITE_ROW && mm < 64) {
-        xm[mm] = sqlite3_column_double(s, 0);
-        nm[mm] = sqlite3_column_int(s, 1);
-        zm[mm] = sqlite3_column_int(s, 2);
-        mm++;
-    }
-    sqlite3_finalize(s);
+    int got = model_stripes(st, cid, mu, k, thr, xm, nm, zm, 64, e);
+    if (got < 0)
+        return -1;
+    mm = (size_t)got;
     if (!me && !mm)
         return 0;
     struct sl_fragility fe, fm;
@@ -222,7 +209,7 @@ int report_write(struct sl_store *st, long long cid, const char *out_path, struc
     int rc = 0;
     for (int t = 0; t < 2 && rc == 0; t++)
         for (int ik = 0; ik < 4 && rc == 0; ik++)
-            rc = fragility_figure(o, db, cid, mu, kv[ik], t ? 2.0 : 1.0, tmp, e);
+            rc = fragility_figure(o, st, cid, mu, kv[ik], t ? 2.0 : 1.0, tmp, e);
     /* time histories: a run per record at the strongest shaking, k = 1/3 */
     fprintf(o, "<h2>Runs: table and block acceleration, relative displacement</h2>\n");
     if (rc == 0 &&
