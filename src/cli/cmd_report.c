@@ -148,8 +148,11 @@ int report_write(struct sl_store *st, long long cid, const char *out_path, struc
     q1(db, "SELECT mu_d_source FROM campaign WHERE campaign_id = ?", cid, src, sizeof src);
     q1(db, "SELECT coalesce(friction_estimate, '') FROM campaign WHERE campaign_id = ?", cid, fest,
        sizeof fest);
-    q1(db, "SELECT hpga_grid_g || ' x k ' || k_grid FROM campaign WHERE campaign_id = ?", cid, grid,
-       sizeof grid);
+    q1(db,
+       "SELECT 'HPGA ' || (SELECT group_concat(printf('%g', value), ', ') FROM "
+       "json_each(hpga_grid_g)) || ' g; k ' || (SELECT group_concat(printf('%.4g', value), ', ') "
+       "FROM json_each(k_grid)) FROM campaign WHERE campaign_id = ?",
+       cid, grid, sizeof grid);
     q1(db, "SELECT software_version FROM campaign WHERE campaign_id = ?", cid, ver, sizeof ver);
     double mu = atof(mu_s + (mu_s[0] == '['));
     fprintf(o,
