@@ -254,13 +254,6 @@ long sl_chanfile_read(struct sl_chanfile *f, void *frames, size_t max, struct sl
     return (long)got;
 }
 
-int sl_chanfile_seek(struct sl_chanfile *f, uint64_t frame, struct sl_err *err)
-{
-    if (sf_seek(f->sf, (sf_count_t)frame, SEEK_SET) < 0)
-        return sl_err_set(err, "%s: cannot seek to frame %llu", f->path, (unsigned long long)frame);
-    return 0;
-}
-
 void sl_chanfile_info_free(struct sl_chanfile_info *info)
 {
     free(info->run_ini);

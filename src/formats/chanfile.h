@@ -55,7 +55,6 @@ struct sl_chanfile *sl_chanfile_open(const char *path, struct sl_chanfile_info *
                                      struct sl_err *err);
 /* Up to max frames; returns frames read, 0 at the end, -1 on error. */
 long sl_chanfile_read(struct sl_chanfile *f, void *frames, size_t max, struct sl_err *err);
-int sl_chanfile_seek(struct sl_chanfile *f, uint64_t frame, struct sl_err *err);
 void sl_chanfile_info_free(struct sl_chanfile_info *info);
 /* Closes a reader or a writer; a writer's close syncs first. */
 int sl_chanfile_close(struct sl_chanfile *f, struct sl_err *err);

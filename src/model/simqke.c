@@ -262,16 +262,6 @@ size_t sl_simqke_nsamples(const struct sl_simqke_plan *p)
     return p->n;
 }
 
-size_t sl_simqke_nperiods(const struct sl_simqke_plan *p)
-{
-    return (size_t)p->nkk;
-}
-
-const double *sl_simqke_periods(const struct sl_simqke_plan *p)
-{
-    return p->tq;
-}
-
 struct sl_simqke_work *sl_simqke_work_new(const struct sl_simqke_plan *p)
 {
     struct sl_simqke_work *w = calloc(1, sizeof *w);

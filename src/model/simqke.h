@@ -61,8 +61,6 @@ struct sl_simqke_plan *sl_simqke_plan_new(const struct sl_simqke_opts *o, sl_tar
                                           const void *ctx, struct sl_err *err);
 void sl_simqke_plan_free(struct sl_simqke_plan *p);
 size_t sl_simqke_nsamples(const struct sl_simqke_plan *p);
-size_t sl_simqke_nperiods(const struct sl_simqke_plan *p);
-const double *sl_simqke_periods(const struct sl_simqke_plan *p); /* TQ, ascending */
 
 struct sl_simqke_work;
 struct sl_simqke_work *sl_simqke_work_new(const struct sl_simqke_plan *p);

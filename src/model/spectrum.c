@@ -6,7 +6,13 @@
 #include "err.h"
 #include "units.h"
 
-void sl_nj_init(struct sl_nj *m, double period_s, double zeta, double h)
+/* Exact one-step map for period T (s), damping zeta (0 <= zeta < 1), step h. */
+struct sl_nj {
+    double a11, a12, a21, a22; /* state transition */
+    double b11, b12, b21, b22; /* input at step start and end */
+};
+
+static void nj_init(struct sl_nj *m, double period_s, double zeta, double h)
 {
     double w = 2.0 * SL_PI / period_s;
     double dw = zeta * w, w2 = w * w;
@@ -47,7 +53,7 @@ int sl_sdof_response(const double *acc, size_t n, double dt, double period_s, do
     if (check_args(n, dt, period_s, zeta, err) < 0)
         return -1;
     struct sl_nj m;
-    sl_nj_init(&m, period_s, zeta, dt);
+    nj_init(&m, period_s, zeta, dt);
     double x = 0.0, v = 0.0;
     u[0] = 0.0;
     for (size_t i = 1; i < n; i++) {
@@ -118,7 +124,7 @@ int sl_response_spectrum(const double *acc, size_t n, double dt, const double *p
         size_t tail = 0;
         while (k + lanes < np && lanes < LANES && substeps(dt, periods[k + lanes]) == nsub) {
             double T = periods[k + lanes];
-            sl_nj_init(&m[lanes], T, zeta, dt / nsub);
+            nj_init(&m[lanes], T, zeta, dt / nsub);
             size_t tl = tail_periods > 0.0 ? (size_t)ceil(tail_periods * T / dt) : 0;
             tail = tl > tail ? tl : tail;
             lanes++;

@@ -12,13 +12,6 @@
 
 struct sl_err;
 
-/* Exact one-step map for period T (s), damping zeta (0 <= zeta < 1), step h. */
-struct sl_nj {
-    double a11, a12, a21, a22; /* state transition */
-    double b11, b12, b21, b22; /* input at step start and end */
-};
-void sl_nj_init(struct sl_nj *m, double period_s, double zeta, double h);
-
 /* Relative displacement history u[0..n-1] (m) from rest, no sub-steps. */
 int sl_sdof_response(const double *acc, size_t n, double dt, double period_s, double zeta,
                      double *u, struct sl_err *err);

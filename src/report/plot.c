@@ -10,7 +10,8 @@
 #include "model/err.h"
 #include "model/fragility.h"
 
-void sl_wilson90(int z, int n, double *lo, double *hi)
+/* 90 % Wilson score interval of z successes in n trials */
+static void wilson90(int z, int n, double *lo, double *hi)
 {
     if (n <= 0) {
         *lo = 0;
@@ -89,7 +90,7 @@ int sl_plot_fragility(const char *path, const char *title, const struct sl_plot_
     }
     for (size_t i = 0; exp && i < exp->m; i++) {
         double lo, hi;
-        sl_wilson90(exp->z[i], exp->n[i], &lo, &hi);
+        wilson90(exp->z[i], exp->n[i], &lo, &hi);
         PLFLT px = exp->x[i], py = exp->n[i] ? (double)exp->z[i] / exp->n[i] : 0, pl = lo, ph = hi;
         plcol0(2);
         plerry(1, &px, &pl, &ph);

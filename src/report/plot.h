@@ -31,7 +31,4 @@ int sl_plot_history(const char *path, const char *title, const double *t, const 
 int sl_plot_spectrum(const char *path, const char *title, const double *period_s,
                      const double *mean_g, const double *target_g, size_t n, struct sl_err *err);
 
-/* 90 % Wilson score interval of z successes in n trials */
-void sl_wilson90(int z, int n, double *lo, double *hi);
-
 #endif

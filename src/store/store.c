@@ -21,11 +21,6 @@ static int db_err(struct sl_store *st, struct sl_err *err, const char *what)
     return sl_err_set(err, "%s: %s: %s", st->path, what, sqlite3_errmsg(st->db));
 }
 
-int sl_store_schema_version(void)
-{
-    return sl_migrations_count;
-}
-
 sqlite3 *sl_store_db(struct sl_store *st)
 {
     return st->db;

@@ -22,7 +22,6 @@ struct sl_store *sl_store_open(const char *path, struct sl_err *err);
 void sl_store_close(struct sl_store *st);
 sqlite3 *sl_store_db(struct sl_store *st);
 const char *sl_store_path(const struct sl_store *st);
-int sl_store_schema_version(void); /* the newest this build knows */
 
 int sl_store_begin(struct sl_store *st, struct sl_err *err);
 int sl_store_commit(struct sl_store *st, struct sl_err *err);
