@@ -126,6 +126,16 @@ static double rms_about(const double *x, size_t a, size_t b, double mu)
     return m ? sqrt(s / m) : 0.0;
 }
 
+/* where |x| is largest (the first such sample) */
+static size_t peak_index(const double *x, size_t n)
+{
+    size_t im = 0;
+    for (size_t i = 1; i < n; i++)
+        if (fabs(x[i]) > fabs(x[im]))
+            im = i;
+    return im;
+}
+
 /* flags that look at a channel as recorded */
 static void check_channel(const struct sl_reduce_channel *c, size_t n, size_t npre,
                           const struct sl_reduce_opts *o, struct sl_reduction *r)
@@ -234,10 +244,7 @@ int sl_reduce(const struct sl_reduce_input *in, const struct sl_reduce_opts *o,
     /* HPGA, VPGA, k */
     double *th = w[SL_ROLE_TABLE_H], *tv = w[SL_ROLE_TABLE_V];
     if (th) {
-        size_t im = 0;
-        for (size_t i = 1; i < n; i++)
-            if (fabs(th[i]) > fabs(th[im]))
-                im = i;
+        size_t im = peak_index(th, n);
         r->hpga_ms2 = fabs(th[im]);
         r->hpga_time_s = im * dt;
         if (isfinite(in->target_hpga_g) && in->target_hpga_g > 0) {
@@ -249,10 +256,7 @@ int sl_reduce(const struct sl_reduce_input *in, const struct sl_reduce_opts *o,
         flag(r, "no_table_h", NULL);
     }
     if (tv) {
-        size_t im = 0;
-        for (size_t i = 1; i < n; i++)
-            if (fabs(tv[i]) > fabs(tv[im]))
-                im = i;
+        size_t im = peak_index(tv, n);
         r->vpga_ms2 = fabs(tv[im]);
         r->vpga_time_s = im * dt;
         if (th && r->hpga_ms2 > 0) {
@@ -266,10 +270,7 @@ int sl_reduce(const struct sl_reduce_input *in, const struct sl_reduce_opts *o,
     /* the LVDT: peak, residual, sliding */
     double *x = w[SL_ROLE_LVDT], *ab = w[SL_ROLE_BLOCK_H];
     if (ab) {
-        double pk = 0;
-        for (size_t i = 0; i < n; i++)
-            pk = fabs(ab[i]) > pk ? fabs(ab[i]) : pk;
-        r->peak_block_acc_ms2 = pk;
+        r->peak_block_acc_ms2 = fabs(ab[peak_index(ab, n)]);
     } else {
         flag(r, "no_block_h", NULL);
     }
@@ -278,10 +279,7 @@ int sl_reduce(const struct sl_reduce_input *in, const struct sl_reduce_opts *o,
         rc = 0;
         goto out;
     }
-    size_t ip = 0;
-    for (size_t i = 1; i < n; i++)
-        if (fabs(x[i]) > fabs(x[ip]))
-            ip = i;
+    size_t ip = peak_index(x, n);
     r->peak_disp_m = fabs(x[ip]);
     r->peak_disp_time_s = ip * dt;
     size_t tail = (size_t)llround(0.5 * in->rate_hz);
