@@ -13,7 +13,7 @@ sqlite_dep = dependency('sqlite3')
 sndfile_dep = dependency('sndfile')
 comedi_dep = dependency('comedilib', required: get_option('comedi'))
 inih_dep = dependency('inih')
-crypto_dep = dependency('libcrypto')
+nettle_dep = dependency('nettle')
 plplot_dep = dependency('plplot')
 
 inc = include_directories('src', 'drivers')
@@ -45,9 +45,9 @@ subdir('schema')
 formats_lib = static_library('sl_formats',
   'src/formats/record.c', 'src/formats/chanmap.c', 'src/formats/chanfile.c',
   'src/formats/hash.c',
-  include_directories: inc, dependencies: [model_dep, inih_dep, sndfile_dep, crypto_dep])
+  include_directories: inc, dependencies: [model_dep, inih_dep, sndfile_dep, nettle_dep])
 formats_dep = declare_dependency(link_with: formats_lib,
-  dependencies: [model_dep, inih_dep, sndfile_dep, crypto_dep])
+  dependencies: [model_dep, inih_dep, sndfile_dep, nettle_dep])
 
 # drivers/ — one file per driver and the static table; comedi when found
 driver_src = ['drivers/drivers.c', 'drivers/sim.c', 'drivers/replay.c']

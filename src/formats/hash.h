@@ -1,4 +1,4 @@
-/* hash.h — SHA-256 of a file, from OpenSSL's libcrypto (never by hand). */
+/* hash.h — SHA-256 of a file, from GNU Nettle (never by hand). */
 #ifndef SL_HASH_H
 #define SL_HASH_H
 
