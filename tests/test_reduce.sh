@@ -121,8 +121,9 @@ check 'flags | grep -q "nonfinite:table_h"'
 mk lvs.wav synth 1 sine 0 : synth 4 square 0.25 vol 0.62
 sox -M th.wav tv.wav bh.wav lvs.wav stroke.wav; rec stroke.wav
 check 'flags | grep -q "lvdt_stroke"'
-# pre-event noise: the table shakes before the motion (white noise, 0.05 g rms)
-mk thn.wav synth 5 whitenoise vol 1        # about 0.09 g rms
+# pre-event noise: the table shakes before the motion (white noise, 0.09 g rms
+# after the mix halves it; -R: the same noise every run)
+sox -R -n -r 100 -b 16 -D thn.wav synth 5 whitenoise vol 3
 sox -m thn.wav th.wav thn2.wav; sox -M thn2.wav tv.wav bh.wav lv.wav noisy.wav; rec noisy.wav
 check 'flags | grep -q "noisy_pre:table_h"'
 # achieved HPGA more than 10 % off the target
