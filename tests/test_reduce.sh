@@ -140,6 +140,17 @@ check '[ "$(red "peak_disp_m IS NULL")" = 1 ]'
 # the CSV of runs carries the reduction
 check '$SL --db "$DB" runs --csv | grep "^$(last)," | grep -q ",0.400[0-9]*,,,,,,,\"no_table_v,no_block_h,no_lvdt\"$"'
 
+# the reduction made while each run streamed in is, to the bit, that of its
+# file read back (reduce again); every column at 17 digits
+every() { q "SELECT run_id, processing, $(for c in hpga_ms2 hpga_time_s vpga_ms2 vpga_time_s k \
+    peak_disp_m peak_disp_time_s acc_at_peak_ms2 peak_block_acc_ms2 residual_disp_m slide_time_s \
+    mu_d_identified mu_d_scatter hpga_deviation k_deviation pre_event_s; do
+    printf "printf('%%!.17g', %s), " $c; done) mu_d_samples, flags FROM reduction ORDER BY run_id"; }
+every >streamed.txt
+$SL --db "$DB" reduce --all >/dev/null || no "reduce --all"
+every >reread.txt
+check '[ "$(wc -l <streamed.txt)" -ge 10 ] && cmp -s streamed.txt reread.txt'
+
 # --- 3. permanent markers against the LVDT (residual 2.5 sin(pi/2 x 4)... the clean run)
 id=$(q "SELECT min(run_id) FROM run WHERE file_path LIKE '%' AND run_id IN (SELECT run_id FROM reduction WHERE flags = '' AND abs(peak_disp_m / 0.0254 - 2.5) < 0.01)")
 res=$(red "abs(residual_disp_m) / 0.0254" "$id")

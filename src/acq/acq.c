@@ -149,10 +149,14 @@ int sl_acq_run(const struct sl_acq_opts *o, struct sl_acq_result *res, struct sl
         size_t written = 0;
         if (sl_chanfile_write(f, buf, (size_t)got, &written, err) < 0) {
             res->frames += written; /* what did reach the file is kept and counted */
+            if (o->sink && written)
+                o->sink(o->sink_user, &si, buf, written);
             res->failed = 1;
             break;
         }
         res->frames += (uint64_t)got;
+        if (o->sink)
+            o->sink(o->sink_user, &si, buf, (size_t)got);
         double t = now();
         if (t - last_sync >= 0.5) { /* at least once a second, with margin */
             if (sl_chanfile_sync(f, err) < 0) {

@@ -10,11 +10,13 @@
 #define SL_ACQ_H
 
 #include <signal.h>
+#include <stddef.h>
 #include <stdint.h>
 
 #include "formats/chanmap.h"
 
 struct sl_err;
+struct sl_stream_info;
 
 struct sl_acq_opts {
     const char *uri;
@@ -26,6 +28,10 @@ struct sl_acq_opts {
     const char *run_ini;         /* the run's metadata for the file */
     volatile sig_atomic_t *stop; /* set by a signal handler */
     int live;                    /* live status on stderr */
+    /* optional: each block of raw frames once it is in the file (after a
+     * failed write, the frames that did reach it) */
+    void (*sink)(void *user, const struct sl_stream_info *si, const void *frames, size_t n);
+    void *sink_user;
 };
 
 struct sl_acq_result {

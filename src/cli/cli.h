@@ -96,10 +96,22 @@ struct run_series {
 int run_series_load(struct sl_store *st, long long run_id, struct run_series *rs, struct sl_err *e);
 void run_series_free(struct run_series *rs);
 
-/* reduce one run from its file into the store (record calls it at the end) */
-struct sl_reduce_opts;
+/* reduce one run from its file into the store */
 int reduce_run(struct sl_store *st, long long run_id, const struct sl_reduce_opts *o,
                struct sl_err *e);
+/* the reducer's view of a map's channels (names point into map) */
+void reduce_channels(const struct sl_chanmap *map, struct sl_reduce_channel *ch);
+/* A run begun in the store, acquired into its file (sl_acq_run) and reduced
+ * as it streams by; returns what sl_acq_run does. *reduced says whether red
+ * holds the reduction, else rerr says why. */
+struct sl_acq_opts;
+struct sl_acq_result;
+int acquire_reduced(const struct sl_acq_opts *ao, const struct sl_reduce_opts *ro,
+                    const struct sl_reduce_targets *t, struct sl_acq_result *res,
+                    struct sl_reduction *red, int *reduced, struct sl_err *e, struct sl_err *rerr);
+/* a reduction into the store, with its processing */
+int reduction_save(struct sl_store *st, long long run_id, const struct sl_reduce_opts *o,
+                   const struct sl_reduction *red, struct sl_err *e);
 
 /* motion generate's engine, shared with demo: a SIMQKE set into the store,
  * all or nothing. */

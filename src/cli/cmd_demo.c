@@ -99,13 +99,17 @@ static int experiments(const struct cli *c, struct sl_store *st, const char *out
                          "[run]\nrun_id = %lld\nshakelab = %s\ndriver = demo\nrate = 100\n"
                          "record_name = %s\ntarget_hpga_g = %g\ntarget_k = %.17g\nrep = %d\n",
                          (long long)id, SL_VERSION, names[rec], hpga[ih], kv[ik], r / 5 + 1);
-                struct sl_acq_opts ao = {uri, &map, 100.0, 0, 0, path, run_ini, c->stop, 0};
+                struct sl_acq_opts ao = {uri,     &map,    100.0, 0,    0,   path,
+                                         run_ini, c->stop, 0,     NULL, NULL};
                 struct sl_acq_result res;
+                struct sl_reduce_targets t = {hpga[ih], kv[ik], NAN, NAN};
+                struct sl_reduction red;
+                int reduced;
                 char hex[65] = "";
-                if (sl_acq_run(&ao, &res, e) < 0 || res.failed ||
-                    sl_sha256_file(path, hex, e) < 0 ||
+                if (acquire_reduced(&ao, &ro, &t, &res, &red, &reduced, e, e) < 0 || res.failed ||
+                    !reduced || sl_sha256_file(path, hex, e) < 0 ||
                     sl_store_run_end(st, id, "complete", res.frames, hex, NULL, e) < 0 ||
-                    reduce_run(st, id, &ro, e) < 0) {
+                    reduction_save(st, id, &ro, &red, e) < 0) {
                     free(path);
                     return -1;
                 }

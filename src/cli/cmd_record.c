@@ -48,6 +48,58 @@ static int mkdirs(const char *dir)
     return 0;
 }
 
+/* the acquisition's sink: each block through the reducer, converted as
+ * the file will be read (the driver's conversion, then the map's) */
+struct stream_reduce {
+    const struct sl_chanmap *map;
+    const struct sl_reduce_opts *o;
+    struct sl_reducer *r;
+    struct sl_si_conv conv[SL_MAX_CHANNELS];
+    size_t col[SL_MAX_CHANNELS];
+    int failed;
+    struct sl_err *err;
+};
+
+static void stream_reduce_block(void *user, const struct sl_stream_info *si, const void *frames,
+                                size_t n)
+{
+    struct stream_reduce *s = user;
+    if (s->failed)
+        return;
+    if (!s->r) {
+        struct sl_reduce_channel ch[SL_MAX_CHANNELS];
+        reduce_channels(s->map, ch);
+        for (size_t c = 0; c < s->map->n; c++) {
+            sl_si_conv_init(&s->conv[c], &s->map->ch[c], si->phys[c], si->phys_origin[c]);
+            s->col[c] = c;
+        }
+        if (!(s->r = sl_reducer_new(si->rate_hz, ch, s->map->n, s->o, s->err))) {
+            s->failed = 1;
+            return;
+        }
+    }
+    if (sl_reducer_feed_raw(s->r, s->conv, s->col, frames, si->kind == SL_RAW_INT32, si->nchan, n,
+                            s->err) < 0)
+        s->failed = 1;
+}
+
+int acquire_reduced(const struct sl_acq_opts *ao, const struct sl_reduce_opts *ro,
+                    const struct sl_reduce_targets *t, struct sl_acq_result *res,
+                    struct sl_reduction *red, int *reduced, struct sl_err *e, struct sl_err *rerr)
+{
+    struct stream_reduce sr = {ao->map, ro, NULL, {{0}}, {0}, 0, rerr};
+    struct sl_acq_opts o = *ao;
+    o.sink = stream_reduce_block;
+    o.sink_user = &sr;
+    *reduced = 0;
+    sl_err_set(rerr, "nothing was recorded");
+    int rc = sl_acq_run(&o, res, e);
+    if (rc == 0 && sr.r && !sr.failed && sl_reducer_finish(sr.r, t, red, rerr) == 0)
+        *reduced = 1;
+    sl_reducer_free(sr.r);
+    return rc;
+}
+
 int cmd_record(const struct cli *c, int argc, char **argv)
 {
     enum {
@@ -195,10 +247,17 @@ int cmd_record(const struct cli *c, int argc, char **argv)
              (long long)run_id, SL_VERSION, uri, rate, label ? label : "", name ? name : "", hpga,
              k, rep);
     struct sl_acq_opts ao = {
-        uri, &map, rate, duration, speed, path, run_ini, c->stop, !quiet && cli_is_tty(stderr)};
+        uri,  &map, rate, duration, speed, path, run_ini, c->stop, !quiet && cli_is_tty(stderr),
+        NULL, NULL};
     struct sl_acq_result res;
     int rc = CLI_OK;
-    if (sl_acq_run(&ao, &res, &e) < 0) {
+    struct sl_reduce_opts ro;
+    sl_reduce_defaults(&ro);
+    struct sl_reduce_targets t = {hpga, k, NAN, NAN};
+    struct sl_reduction red;
+    struct sl_err re;
+    int reduced;
+    if (acquire_reduced(&ao, &ro, &t, &res, &red, &reduced, &e, &re) < 0) {
         /* the source could not be opened: nothing was recorded, no file made */
         sl_store_run_end(st, run_id, "failed", 0, NULL, e.msg, NULL);
         char sql[96];
@@ -219,11 +278,8 @@ int cmd_record(const struct cli *c, int argc, char **argv)
             cli_fail("record", &se);
             rc = CLI_FAIL;
         }
-        /* reduce what was recorded, the moment the run ends */
-        struct sl_reduce_opts ro;
-        sl_reduce_defaults(&ro);
-        struct sl_err re;
-        if (res.frames >= 3 && reduce_run(st, run_id, &ro, &re) < 0)
+        /* the reduction, made as the run streamed by */
+        if (res.frames >= 3 && (!reduced || reduction_save(st, run_id, &ro, &red, &re) < 0))
             fprintf(stderr, "shakelab: record: run %lld was recorded but not reduced: %s\n",
                     (long long)run_id, re.msg);
         if (res.failed) {

@@ -1,7 +1,8 @@
 /* cmd_reduce.c — `shakelab reduce RUN...|--all`: runs to their numbers.
- * reduce_run() is also what `record` calls when a run ends. */
+ * Each run's file is streamed through the reducer that record runs live. */
 #include <getopt.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -17,12 +18,13 @@ static const char help[] =
     "usage: shakelab reduce RUN... | --all [--lowpass HZ] [--lowpass-order N]\n"
     "                       [--pre-event S] [--spike-fraction F]\n"
     "\n"
-    "Reduces runs again (record reduces each run when it ends): HPGA, VPGA and k\n"
-    "from the table accelerometers, the LVDT's peak (zeroed on the pre-event\n"
-    "window, never high-passed), the block's acceleration at that instant, the\n"
-    "residual, the time sliding, mu_d identified from the block accelerometer\n"
-    "while sliding, and quality flags. Accelerometer offsets come from the\n"
-    "pre-event window; --lowpass adds a zero-phase Butterworth (off by default).\n"
+    "Reduces runs again from their files (record reduces each run as it streams\n"
+    "in, to the same numbers): HPGA, VPGA and k from the table accelerometers,\n"
+    "the LVDT's peak (zeroed on the pre-event window, never high-passed), the\n"
+    "block's acceleration at that instant, the residual, the time sliding, mu_d\n"
+    "identified from the block accelerometer while sliding, and quality flags.\n"
+    "Accelerometer offsets come from the pre-event window; --lowpass adds a\n"
+    "zero-phase Butterworth (off by default).\n"
     "The processing is stored with each result.\n";
 
 void run_series_free(struct run_series *rs)
@@ -32,11 +34,32 @@ void run_series_free(struct run_series *rs)
     memset(rs, 0, sizeof *rs);
 }
 
-/* The run's file, converted as it was recorded: stored sample -> the
- * driver's physical value (physN in the file) -> the map's unit -> SI. */
-int run_series_load(struct sl_store *st, long long run_id, struct run_series *rs, struct sl_err *e)
+/* A run's file open for reading, with what converts its samples as they
+ * were recorded: stored sample -> the driver's physical value (physN in
+ * the file) -> the map's unit -> SI. */
+struct run_file {
+    char path[4096];
+    double meta[4]; /* target HPGA, target k, markers */
+    struct sl_chanfile *f;
+    struct sl_chanfile_info info;
+    struct sl_chanmap *map;
+    struct sl_si_conv conv[SL_MAX_CHANNELS];
+    size_t col[SL_MAX_CHANNELS];
+};
+
+static void run_file_close(struct run_file *rf)
 {
-    memset(rs, 0, sizeof *rs);
+    sl_chanfile_close(rf->f, NULL);
+    sl_chanfile_info_free(&rf->info);
+    free(rf->map);
+    rf->f = NULL;
+    rf->map = NULL;
+}
+
+static int run_file_open(struct sl_store *st, long long run_id, struct run_file *rf,
+                         struct sl_err *e)
+{
+    memset(rf, 0, sizeof *rf);
     sqlite3 *db = sl_store_db(st);
     sqlite3_stmt *s;
     if (sqlite3_prepare_v2(db,
@@ -49,125 +72,160 @@ int run_series_load(struct sl_store *st, long long run_id, struct run_series *rs
         sqlite3_finalize(s);
         return sl_err_set(e, "%s: no run %lld", sl_store_path(st), run_id);
     }
-    char path[4096] = "";
     if (sqlite3_column_text(s, 0))
-        snprintf(path, sizeof path, "%s", sqlite3_column_text(s, 0));
+        snprintf(rf->path, sizeof rf->path, "%s", sqlite3_column_text(s, 0));
     for (int i = 0; i < 4; i++)
-        rs->meta[i] =
+        rf->meta[i] =
             sqlite3_column_type(s, i + 1) == SQLITE_NULL ? NAN : sqlite3_column_double(s, i + 1);
     sqlite3_finalize(s);
-    if (!*path)
+    if (!*rf->path)
         return sl_err_set(e, "run %lld has no file", run_id);
-    struct sl_chanfile_info info;
-    struct sl_chanfile *f = sl_chanfile_open(path, &info, e);
-    if (!f)
+    if (!(rf->f = sl_chanfile_open(rf->path, &rf->info, e)))
         return -1;
-    int rc = -1;
-    rs->map = malloc(sizeof *rs->map);
-    size_t n = (size_t)info.frames, nc = (size_t)info.channels, chunk = 8192;
-    void *raw = malloc(chunk * nc * (info.is_int ? sizeof(int32_t) : sizeof(double)));
-    struct sl_chanmap *map = rs->map;
-    if (!map || !raw) {
+    if (!(rf->map = malloc(sizeof *rf->map))) {
         sl_err_set(e, "out of memory");
-        goto out;
+        goto fail;
     }
-    if (!info.map_ini || sl_chanmap_parse(info.map_ini, path, map, e) < 0) {
-        if (!info.map_ini)
-            sl_err_set(e, "%s: no channel map inside (not recorded by shakelab)", path);
-        goto out;
+    if (!rf->info.map_ini) {
+        sl_err_set(e, "%s: no channel map inside (not recorded by shakelab)", rf->path);
+        goto fail;
     }
-    if (!(rs->si = malloc((n ? n : 1) * map->n * sizeof(double)))) {
-        sl_err_set(e, "out of memory");
-        goto out;
-    }
-    /* per channel: stored sample -> physical (physN) -> unit -> SI; folded into
-     * one linear map when every step is linear */
-    double conv[SL_MAX_CHANNELS][6]; /* phys c0..c3, origin, then a flag */
-    for (size_t c = 0; c < map->n; c++) {
-        const struct sl_channel *q = &map->ch[c];
-        if (q->input >= (int)nc) {
-            sl_err_set(e, "%s: channel '%s' is input %d of %zu", path, q->name, q->input, nc);
-            goto out;
+    if (sl_chanmap_parse(rf->info.map_ini, rf->path, rf->map, e) < 0)
+        goto fail;
+    for (size_t c = 0; c < rf->map->n; c++) {
+        const struct sl_channel *q = &rf->map->ch[c];
+        if (q->input >= rf->info.channels) {
+            sl_err_set(e, "%s: channel '%s' is input %d of %d", rf->path, q->name, q->input,
+                       rf->info.channels);
+            goto fail;
         }
-        double *p = conv[c];
-        p[0] = 0, p[1] = 1, p[2] = 0, p[3] = 0, p[4] = 0;
+        double p[5] = {0, 1, 0, 0, 0}; /* phys c0..c3, origin */
         char key[32], v[256];
         snprintf(key, sizeof key, "phys%d", q->input);
-        if (sl_ini_get(info.run_ini, "run", key, v, sizeof v) == 0)
+        if (sl_ini_get(rf->info.run_ini, "run", key, v, sizeof v) == 0)
             sscanf(v, "%lf %lf %lf %lf @ %lf", &p[0], &p[1], &p[2], &p[3], &p[4]);
-        p[5] = p[2] == 0 && p[3] == 0 && q->npoly <= 2;
-        rs->ch[c] = (struct sl_reduce_channel){
-            q->name, q->role, q->full_scale > 0 ? sl_unit_to_si(q->unit, q->full_scale) : 0.0,
-            rs->si + c * n};
+        sl_si_conv_init(&rf->conv[c], q, p, p[4]);
+        rf->col[c] = (size_t)q->input;
+    }
+    return 0;
+fail:
+    run_file_close(rf);
+    return -1;
+}
+
+/* reading a run's file in chunks of raw frames */
+static void *chunk_buffer(const struct run_file *rf, size_t chunk)
+{
+    return malloc(chunk * (size_t)rf->info.channels *
+                  (rf->info.is_int ? sizeof(int32_t) : sizeof(double)));
+}
+
+int run_series_load(struct sl_store *st, long long run_id, struct run_series *rs, struct sl_err *e)
+{
+    memset(rs, 0, sizeof *rs);
+    struct run_file rf;
+    if (run_file_open(st, run_id, &rf, e) < 0)
+        return -1;
+    size_t n = (size_t)rf.info.frames, nc = (size_t)rf.info.channels, chunk = 8192;
+    size_t nmap = rf.map->n;
+    void *raw = chunk_buffer(&rf, chunk);
+    double *si = malloc((n ? n : 1) * (nmap ? nmap : 1) * sizeof *si);
+    int rc = -1;
+    if (!raw || !si) {
+        sl_err_set(e, "out of memory");
+        goto out;
     }
     size_t done = 0;
     while (done < n) {
-        long got = sl_chanfile_read(f, raw, n - done < chunk ? n - done : chunk, e);
+        long got = sl_chanfile_read(rf.f, raw, n - done < chunk ? n - done : chunk, e);
         if (got < 0)
             goto out;
         if (got == 0)
             break;
-        for (size_t c = 0; c < map->n; c++) {
-            const struct sl_channel *q = &map->ch[c];
-            const double *p = conv[c];
-            double *out = rs->ch[c].x + done;
-            size_t in = (size_t)q->input;
-            if (p[5]) {
-                /* linear all the way: si = A + B x */
-                double c0 = q->npoly ? q->poly[0] : q->offset;
-                double c1 = q->npoly == 2 ? q->poly[1] : (q->npoly ? 0.0 : q->scale);
-                double s1 = sl_unit_to_si(q->unit, 1.0);
-                double B = s1 * c1 * p[1], A = s1 * (c0 + c1 * (p[0] - p[1] * p[4]));
-                if (info.is_int)
-                    for (long i = 0; i < got; i++)
-                        out[i] = A + B * ((int32_t *)raw)[(size_t)i * nc + in];
-                else
-                    for (long i = 0; i < got; i++)
-                        out[i] = A + B * ((double *)raw)[(size_t)i * nc + in];
-                continue;
-            }
-            for (long i = 0; i < got; i++) {
-                double x = info.is_int ? (double)((int32_t *)raw)[(size_t)i * nc + in]
-                                       : ((double *)raw)[(size_t)i * nc + in];
-                double u = x - p[4], phys = p[0] + u * (p[1] + u * (p[2] + u * p[3]));
-                out[i] = sl_unit_to_si(q->unit, sl_chan_value(q, phys));
-            }
+        for (size_t c = 0; c < nmap; c++) {
+            const void *src = rf.info.is_int ? (const void *)((int32_t *)raw + rf.col[c])
+                                             : (const void *)((double *)raw + rf.col[c]);
+            sl_si_conv_apply(&rf.conv[c], src, rf.info.is_int, nc, (size_t)got, si + c * n + done);
         }
         done += (size_t)got;
     }
-    for (size_t c = 1; c < map->n; c++) /* channels laid out done apart */
-        if (done != n) {
-            memmove(rs->si + c * done, rs->ch[c].x, done * sizeof(double));
-            rs->ch[c].x = rs->si + c * done;
-        }
+    for (size_t c = 0; c < nmap; c++) { /* channels laid out done apart */
+        if (done != n && c > 0)
+            memmove(si + c * done, si + c * n, done * sizeof(double));
+        const struct sl_channel *q = &rf.map->ch[c];
+        rs->ch[c] = (struct sl_reduce_channel){
+            q->name, q->role, q->full_scale > 0 ? sl_unit_to_si(q->unit, q->full_scale) : 0.0,
+            si + c * done};
+    }
+    rs->si = si;
+    si = NULL;
+    rs->map = rf.map; /* the names the channels point to */
+    rf.map = NULL;
     rs->n = done;
-    rs->nchan = map->n;
-    rs->rate_hz = info.rate_hz;
+    rs->nchan = nmap;
+    rs->rate_hz = rf.info.rate_hz;
+    memcpy(rs->meta, rf.meta, sizeof rs->meta);
     rc = 0;
 out:
-    sl_chanfile_close(f, NULL);
-    sl_chanfile_info_free(&info);
+    run_file_close(&rf);
     free(raw);
-    if (rc < 0)
-        run_series_free(rs);
+    free(si);
     return rc;
 }
 
+void reduce_channels(const struct sl_chanmap *map, struct sl_reduce_channel *ch)
+{
+    for (size_t c = 0; c < map->n; c++) {
+        const struct sl_channel *q = &map->ch[c];
+        ch[c] = (struct sl_reduce_channel){
+            q->name, q->role, q->full_scale > 0 ? sl_unit_to_si(q->unit, q->full_scale) : 0.0,
+            NULL};
+    }
+}
+
+int reduction_save(struct sl_store *st, long long run_id, const struct sl_reduce_opts *o,
+                   const struct sl_reduction *red, struct sl_err *e)
+{
+    char proc[1024];
+    if (sl_reduce_processing_json(o, proc, sizeof proc) < 0)
+        return sl_err_set(e, "reduce: the processing does not fit its record");
+    return sl_store_reduction_save(st, run_id, red, proc, e);
+}
+
+/* the file streamed through the reducer, chunk by chunk */
 int reduce_run(struct sl_store *st, long long run_id, const struct sl_reduce_opts *o,
                struct sl_err *e)
 {
-    struct run_series rs;
-    if (run_series_load(st, run_id, &rs, e) < 0)
+    struct run_file rf;
+    if (run_file_open(st, run_id, &rf, e) < 0)
         return -1;
-    struct sl_reduce_input in = {rs.rate_hz, rs.n,       rs.ch,      rs.nchan,
-                                 rs.meta[0], rs.meta[1], rs.meta[2], rs.meta[3]};
-    struct sl_reduction red;
-    char proc[1024];
+    size_t chunk = 4096;
+    struct sl_reduce_channel ch[SL_MAX_CHANNELS];
+    reduce_channels(rf.map, ch);
+    void *raw = chunk_buffer(&rf, chunk);
+    struct sl_reducer *r = raw ? sl_reducer_new(rf.info.rate_hz, ch, rf.map->n, o, e) : NULL;
     int rc = -1;
-    if (sl_reduce(&in, o, &red, e) == 0 && sl_reduce_processing_json(o, proc, sizeof proc) == 0 &&
-        sl_store_reduction_save(st, run_id, &red, proc, e) == 0)
+    if (!raw) {
+        sl_err_set(e, "out of memory");
+        goto out;
+    }
+    if (!r)
+        goto out;
+    long got;
+    while ((got = sl_chanfile_read(rf.f, raw, chunk, e)) > 0)
+        if (sl_reducer_feed_raw(r, rf.conv, rf.col, raw, rf.info.is_int, (size_t)rf.info.channels,
+                                (size_t)got, e) < 0)
+            goto out;
+    if (got < 0)
+        goto out;
+    struct sl_reduce_targets t = {rf.meta[0], rf.meta[1], rf.meta[2], rf.meta[3]};
+    struct sl_reduction red;
+    if (sl_reducer_finish(r, &t, &red, e) == 0 && reduction_save(st, run_id, o, &red, e) == 0)
         rc = 0;
-    run_series_free(&rs);
+out:
+    sl_reducer_free(r);
+    free(raw);
+    run_file_close(&rf);
     return rc;
 }
 

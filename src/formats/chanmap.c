@@ -3,6 +3,7 @@
 
 #include <errno.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <ini.h>
 #include <math.h>
 #include <stdio.h>
@@ -58,6 +59,42 @@ double sl_unit_to_si(enum sl_unit u, double v)
         return v * 1e-3;
     default:
         return v;
+    }
+}
+
+void sl_si_conv_init(struct sl_si_conv *k, const struct sl_channel *q, const double p[4],
+                     double origin)
+{
+    k->q = q;
+    memcpy(k->p, p, sizeof k->p);
+    k->origin = origin;
+    k->linear = p[2] == 0 && p[3] == 0 && q->npoly <= 2;
+    double c0 = q->npoly ? q->poly[0] : q->offset;
+    double c1 = q->npoly == 2 ? q->poly[1] : (q->npoly ? 0.0 : q->scale);
+    double s1 = sl_unit_to_si(q->unit, 1.0);
+    k->B = s1 * c1 * p[1];
+    k->A = s1 * (c0 + c1 * (p[0] - p[1] * origin));
+}
+
+void sl_si_conv_apply(const struct sl_si_conv *k, const void *raw, int is_int, size_t stride,
+                      size_t n, double *out)
+{
+    const int32_t *ri = raw;
+    const double *rd = raw;
+    if (k->linear) {
+        double A = k->A, B = k->B;
+        if (is_int)
+            for (size_t i = 0; i < n; i++)
+                out[i] = A + B * ri[i * stride];
+        else
+            for (size_t i = 0; i < n; i++)
+                out[i] = A + B * rd[i * stride];
+        return;
+    }
+    for (size_t i = 0; i < n; i++) {
+        double u = (is_int ? (double)ri[i * stride] : rd[i * stride]) - k->origin;
+        double phys = k->p[0] + u * (k->p[1] + u * (k->p[2] + u * k->p[3]));
+        out[i] = sl_unit_to_si(k->q->unit, sl_chan_value(k->q, phys));
     }
 }
 

@@ -84,6 +84,22 @@ double sl_chan_value(const struct sl_channel *c, double raw);
 double sl_unit_to_si(enum sl_unit u, double v);
 double sl_unit_from_si(enum sl_unit u, double si);
 
+/* A stored sample of one channel -> SI: the driver's physical polynomial
+ * phys(x) = sum_k p[k] (x - origin)^k (identity for replay and sim), then
+ * the map's calibration, then the unit; one linear map si = A + B x when
+ * every step is linear. Recording and reduction convert through this. */
+struct sl_si_conv {
+    const struct sl_channel *q;
+    double p[4], origin;
+    int linear;
+    double A, B;
+};
+void sl_si_conv_init(struct sl_si_conv *k, const struct sl_channel *q, const double p[4],
+                     double origin);
+/* n samples, stride apart, from int32_t (is_int) or double raw samples */
+void sl_si_conv_apply(const struct sl_si_conv *k, const void *raw, int is_int, size_t stride,
+                      size_t n, double *out);
+
 /* The map as INI text again (what the store and channel files keep). */
 int sl_chanmap_format(const struct sl_chanmap *m, char *buf, size_t len);
 

@@ -2,6 +2,7 @@
 #include "reduce.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -126,222 +127,528 @@ static double rms_about(const double *x, size_t a, size_t b, double mu)
     return m ? sqrt(s / m) : 0.0;
 }
 
-/* where |x| is largest (the first such sample) */
-static size_t peak_index(const double *x, size_t n)
+enum { SL_REDUCER_BLOCK = 512 };
+
+/* what is tracked of each channel as recorded */
+struct chan_track {
+    char name[64];
+    enum sl_role role;
+    double fs, clip_at;
+    double lo, hi;
+    size_t run, bad;
+    int clipped;
+    double a, b;  /* the two samples before the next (NAN: none, or not finite) */
+    double spike; /* largest min(|v - a|, |v - b|) of a sample leaving both the same way */
+    double pre_mu, pre_rms;
+};
+
+/* the last few samples, for the velocity's neighbours and the look back
+ * from the peak */
+struct ring_slot {
+    double v, ab, tv;
+};
+
+struct sl_reducer {
+    struct sl_reduce_opts o;
+    double rate, dt;
+    size_t nchan;
+    struct chan_track ch[SL_MAX_CHANNELS];
+    int idx[SL_ROLE_COUNT]; /* the first channel of each role, -1 if none */
+    int err;                /* a feed failed: finish refuses */
+    /* the first frames, held until the pre-event window is known */
+    double *held;
+    size_t nheld, hold; /* channel c at held[c * hold] */
+    int started;
+    size_t n; /* frames fed */
+    size_t npre;
+    double off[SL_ROLE_COUNT]; /* the pre-event offsets (LVDT: its zero) */
+    double vthr;
+    /* with a low-pass, the role channels kept whole */
+    double *keep[SL_ROLE_COUNT];
+    size_t nkeep, keep_cap;
+    /* the tracked quantities, over the offset (and filtered) role channels */
+    size_t i; /* frames tracked */
+    double th_peak, tv_peak, ab_peak, x_peak;
+    size_t th_at, tv_at, x_at;
+    double acc_at_peak;
+    double x1, x2; /* x[i - 1], x[i - 2] */
+    struct ring_slot *ring;
+    size_t ring_mask, back;
+    double *tail;
+    size_t ntail, tail_mask;
+    size_t nslide, nmu, mu_cap;
+    double *mu;
+    double *conv; /* feed_raw's converted block */
+};
+
+static const enum sl_role tracked[] = {SL_ROLE_TABLE_H, SL_ROLE_TABLE_V, SL_ROLE_BLOCK_H,
+                                       SL_ROLE_LVDT};
+
+/* 2^k - 1 for the least 2^k >= n (and >= 4) */
+static size_t pow2_mask(size_t n)
 {
-    size_t im = 0;
-    for (size_t i = 1; i < n; i++)
-        if (fabs(x[i]) > fabs(x[im]))
-            im = i;
-    return im;
+    size_t p = 4;
+    while (p < n)
+        p *= 2;
+    return p - 1;
 }
 
-/* flags that look at a channel as recorded */
-static void check_channel(const struct sl_reduce_channel *c, size_t n, size_t npre,
-                          const struct sl_reduce_opts *o, struct sl_reduction *r)
+struct sl_reducer *sl_reducer_new(double rate_hz, const struct sl_reduce_channel *ch, size_t nchan,
+                                  const struct sl_reduce_opts *o, struct sl_err *err)
 {
-    double lo = INFINITY, hi = -INFINITY;
-    size_t run = 0, bad = 0;
-    double fs = c->full_scale_si;
+    if (!(rate_hz > 0)) {
+        sl_err_set(err, "reduce: the rate must be > 0");
+        return NULL;
+    }
+    if (nchan > SL_MAX_CHANNELS) {
+        sl_err_set(err, "reduce: %zu channels (at most %d)", nchan, SL_MAX_CHANNELS);
+        return NULL;
+    }
+    if (!(o->pre_event_s >= 0) || !(o->pre_event_s * rate_hz < 1e7)) {
+        sl_err_set(err, "reduce: a pre-event window of %g s at %g samples/s", o->pre_event_s,
+                   rate_hz);
+        return NULL;
+    }
+    struct sl_reducer *r = calloc(1, sizeof *r);
+    if (!r) {
+        sl_err_set(err, "out of memory");
+        return NULL;
+    }
+    r->o = *o;
+    r->rate = rate_hz;
+    r->dt = 1.0 / rate_hz;
+    r->nchan = nchan;
+    for (int k = 0; k < SL_ROLE_COUNT; k++)
+        r->idx[k] = -1;
+    for (size_t c = 0; c < nchan; c++) {
+        struct chan_track *t = &r->ch[c];
+        snprintf(t->name, sizeof t->name, "%s", ch[c].name);
+        t->role = ch[c].role;
+        t->fs = ch[c].full_scale_si;
+        t->clip_at = t->fs > 0 ? (1.0 - o->clip_fraction) * t->fs : INFINITY;
+        t->a = t->b = NAN;
+        t->lo = INFINITY;
+        t->hi = -INFINITY;
+        if (r->idx[t->role] < 0)
+            r->idx[t->role] = (int)c;
+    }
+    /* the window is the first pre_event_s but at most half the run: known
+     * for sure once twice the window has come (and 3 frames, for a velocity) */
+    size_t npre0 = (size_t)llround(o->pre_event_s * rate_hz);
+    r->hold = 2 * npre0 > 3 ? 2 * npre0 : 3;
+    /* rings of powers of two: the look back from the peak and the
+     * velocity's neighbours; the last 0.5 s for the residual */
+    r->back = (size_t)ceil(0.1 * rate_hz);
+    r->ring_mask = pow2_mask(r->back + 2);
+    r->ntail = (size_t)llround(0.5 * rate_hz);
+    r->tail_mask = pow2_mask(r->ntail);
+    r->held = malloc(r->hold * (nchan ? nchan : 1) * sizeof *r->held);
+    r->ring = calloc(r->ring_mask + 1, sizeof *r->ring);
+    r->tail = malloc((r->tail_mask + 1) * sizeof *r->tail);
+    r->conv = malloc((nchan ? nchan : 1) * SL_REDUCER_BLOCK * sizeof *r->conv);
+    if (!r->held || !r->ring || !r->tail || !r->conv) {
+        sl_reducer_free(r);
+        sl_err_set(err, "out of memory");
+        return NULL;
+    }
+    return r;
+}
+
+void sl_reducer_free(struct sl_reducer *r)
+{
+    if (!r)
+        return;
+    free(r->held);
+    for (int k = 0; k < SL_ROLE_COUNT; k++)
+        free(r->keep[k]);
+    free(r->ring);
+    free(r->tail);
+    free(r->mu);
+    free(r->conv);
+    free(r);
+}
+
+/* flags that look at a channel as recorded: range, clipping, non-finite
+ * samples, spikes (a sample that leaves both neighbours, the same way, by
+ * more than a fraction of the range; a step, such as the block's
+ * acceleration reversing under Coulomb friction, is not one) */
+static void check_samples(struct chan_track *t, const double *x, size_t n)
+{
+    /* a and b hold NAN for a non-finite sample, so that any comparison
+     * with one fails, as the spike test wants */
+    double lo = t->lo, hi = t->hi, a = t->a, b = t->b, spike = t->spike, clip_at = t->clip_at;
+    size_t run = t->run, bad = t->bad;
+    int clipped = t->clipped;
     for (size_t i = 0; i < n; i++) {
-        double v = c->x[i];
-        if (!isfinite(v)) {
+        double v = x[i];
+        int finite = isfinite(v);
+        double da = b - a, dv = b - (finite ? v : NAN); /* b, the middle sample */
+        if (da * dv > 0) {
+            double m = fabs(da) < fabs(dv) ? fabs(da) : fabs(dv);
+            spike = m > spike ? m : spike;
+        }
+        a = b;
+        b = finite ? v : NAN;
+        if (!finite) {
             bad++;
             run = 0;
             continue;
         }
         lo = v < lo ? v : lo;
         hi = v > hi ? v : hi;
-        if (fs > 0 && fabs(v) >= (1.0 - o->clip_fraction) * fs) {
+        if (fabs(v) >= clip_at) {
             if (++run == 3)
-                flag(r, c->role == SL_ROLE_LVDT ? "lvdt_stroke" : "clipped",
-                     c->role == SL_ROLE_LVDT ? NULL : c->name);
+                clipped = 1;
         } else {
             run = 0;
         }
     }
-    if (bad)
-        flag(r, "nonfinite", c->name);
-    if (!(hi > lo)) {
-        flag(r, "flat", c->name);
-        return;
-    }
-    /* a spike: one sample that leaves both neighbours, the same way, by more
-     * than a fraction of the range (a step, such as the block's acceleration
-     * reversing under Coulomb friction, is not one) */
-    double range = fs > 0 ? 2.0 * fs : hi - lo, lim_j = o->spike_fraction * range;
-    for (size_t i = 1; i + 1 < n; i++) {
-        double a = c->x[i - 1], v = c->x[i], b = c->x[i + 1];
-        if (!isfinite(a) || !isfinite(v) || !isfinite(b))
-            continue;
-        if (fabs(v - a) > lim_j && fabs(v - b) > lim_j && (v - a) * (v - b) > 0) {
-            flag(r, "spike", c->name);
-            break;
-        }
-    }
-    double pre_mu = mean_of(c->x, 0, npre), pre_rms = rms_about(c->x, 0, npre, pre_mu);
-    double lim = c->role == SL_ROLE_LVDT ? o->pre_noise_lvdt_m : o->pre_noise_g * SL_G;
-    if (c->role != SL_ROLE_OTHER && pre_rms > lim)
-        flag(r, "noisy_pre", c->name);
+    t->lo = lo, t->hi = hi, t->a = a, t->b = b, t->spike = spike;
+    t->run = run, t->bad = bad, t->clipped = clipped;
 }
 
-int sl_reduce(const struct sl_reduce_input *in, const struct sl_reduce_opts *o,
-              struct sl_reduction *r, struct sl_err *err)
+/* the role channels' quantities, frame by frame: peaks, the LVDT's
+ * velocity by central differences, the time sliding, the mu_d samples (from
+ * samples well inside a slide: both neighbours slide the same way), the
+ * block's acceleration at the LVDT's peak and the last samples for the
+ * residual */
+static int track(struct sl_reducer *r, const double *th, const double *tv, const double *ab,
+                 const double *x, size_t n, struct sl_err *err)
 {
-    memset(r, 0, sizeof *r);
-    r->hpga_ms2 = r->hpga_time_s = r->vpga_ms2 = r->vpga_time_s = r->k = NAN;
-    r->hpga_deviation = r->k_deviation = NAN;
-    r->peak_disp_m = r->peak_disp_time_s = r->acc_at_peak_ms2 = r->peak_block_acc_ms2 = NAN;
-    r->residual_disp_m = r->slide_time_s = r->mu_d = r->mu_d_scatter = NAN;
-    if (!(in->rate_hz > 0))
-        return sl_err_set(err, "reduce: the rate must be > 0");
-    size_t n = in->n;
-    if (n < 3)
-        return sl_err_set(err, "reduce: a run needs at least 3 frames (got %zu)", n);
-    double dt = 1.0 / in->rate_hz;
-    int idx[SL_ROLE_COUNT];
-    for (int k = 0; k < SL_ROLE_COUNT; k++)
-        idx[k] = -1;
-    for (size_t c = 0; c < in->nchan; c++)
-        if (idx[in->ch[c].role] < 0)
-            idx[in->ch[c].role] = (int)c;
-    /* the pre-event window: the first second, cut where the table moves */
-    size_t npre = (size_t)llround(o->pre_event_s * in->rate_hz);
-    if (npre > n / 2)
+    double half_rate = 0.5 * r->rate, vthr = r->vthr;
+    size_t M = r->ring_mask;
+    for (size_t f = 0; f < n; f++) {
+        size_t i = r->i + f;
+        if (th && (i == 0 || fabs(th[f]) > r->th_peak))
+            r->th_peak = fabs(th[f]), r->th_at = i;
+        if (tv && (i == 0 || fabs(tv[f]) > r->tv_peak))
+            r->tv_peak = fabs(tv[f]), r->tv_at = i;
+        if (ab && (i == 0 || fabs(ab[f]) > r->ab_peak))
+            r->ab_peak = fabs(ab[f]);
+        if (!x)
+            continue;
+        struct ring_slot *s = &r->ring[i & M];
+        s->v = 0.0; /* v[0], and v[n - 1] at the end, are 0 */
+        s->ab = ab ? ab[f] : 0.0;
+        s->tv = tv ? tv[f] : 0.0;
+        if (i >= 2) {
+            double vm = (x[f] - r->x2) * half_rate; /* v[i - 1] */
+            struct ring_slot *m = &r->ring[(i - 1) & M];
+            m->v = vm;
+            if (fabs(vm) > vthr)
+                r->nslide++;
+            if (i >= 4 && ab) { /* mu_d at i - 2, between v[i - 3] and v[i - 1] */
+                const struct ring_slot *c = &r->ring[(i - 2) & M], *p = &r->ring[(i - 3) & M];
+                if (fabs(c->v) > vthr && p->v * c->v > 0 && vm * c->v > 0 && fabs(p->v) > vthr &&
+                    fabs(vm) > vthr) {
+                    double nf = SL_G + c->tv;
+                    if (nf > 0) {
+                        if (r->nmu == r->mu_cap) {
+                            size_t cap = r->mu_cap ? 2 * r->mu_cap : 4096;
+                            double *mu = realloc(r->mu, cap * sizeof *mu);
+                            if (!mu)
+                                return sl_err_set(err, "out of memory");
+                            r->mu = mu, r->mu_cap = cap;
+                        }
+                        r->mu[r->nmu++] = fabs(c->ab) / nf;
+                    }
+                }
+            }
+        }
+        if (i == 0 || fabs(x[f]) > r->x_peak) {
+            r->x_peak = fabs(x[f]), r->x_at = i;
+            /* the block's acceleration at the peak, on the sliding side as
+             * the model's: the peak is where the block stops, so the last
+             * sliding sample before it (within 0.1 s), else the sample itself */
+            size_t j = i > 0 ? i - 1 : 0;
+            while (j > 0 && i - j < r->back && !(fabs(r->ring[j & M].v) > vthr))
+                j--;
+            r->acc_at_peak = fabs(fabs(r->ring[j & M].v) > vthr ? r->ring[j & M].ab : s->ab);
+        }
+        r->tail[i & r->tail_mask] = x[f];
+        r->x2 = r->x1;
+        r->x1 = x[f];
+    }
+    r->i += n;
+    return 0;
+}
+
+/* offsets off, then track; or keep the offset values whole for a filter */
+static int track_raw(struct sl_reducer *r, const double *const *x, size_t n, struct sl_err *err)
+{
+    enum { B = 256 };
+    double w[4][B];
+    for (size_t at = 0; at < n; at += B) {
+        size_t m = n - at < B ? n - at : B;
+        const double *p[4] = {0};
+        for (int q = 0; q < 4; q++) {
+            int c = r->idx[tracked[q]];
+            if (c < 0)
+                continue;
+            double mu = r->off[tracked[q]], *out = w[q];
+            const double *in = x[c] + at;
+            for (size_t i = 0; i < m; i++)
+                out[i] = isfinite(in[i]) ? in[i] - mu : 0.0;
+            p[q] = out;
+        }
+        if (r->o.lowpass_hz > 0) { /* the filter needs them whole */
+            if (r->nkeep + m > r->keep_cap) {
+                size_t cap = r->keep_cap ? 2 * r->keep_cap : 65536;
+                while (cap < r->nkeep + m)
+                    cap *= 2;
+                for (int q = 0; q < 4; q++) {
+                    if (!p[q])
+                        continue;
+                    double *k = realloc(r->keep[tracked[q]], cap * sizeof *k);
+                    if (!k)
+                        return sl_err_set(err, "out of memory");
+                    r->keep[tracked[q]] = k;
+                }
+                r->keep_cap = cap;
+            }
+            for (int q = 0; q < 4; q++)
+                if (p[q])
+                    memcpy(r->keep[tracked[q]] + r->nkeep, p[q], m * sizeof(double));
+            r->nkeep += m;
+        } else if (track(r, p[0], p[1], p[2], p[3], m, err) < 0) {
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* The pre-event window, the offsets and the velocity threshold, from the
+ * frames held; then the held frames go the way of every other. */
+static int start(struct sl_reducer *r, struct sl_err *err)
+{
+    size_t n = r->nheld, H = r->hold;
+    size_t npre = (size_t)llround(r->o.pre_event_s * r->rate);
+    if (npre > n / 2) /* only when the run is shorter than twice the window */
         npre = n / 2;
-    if (idx[SL_ROLE_TABLE_H] >= 0) {
-        const double *x = in->ch[idx[SL_ROLE_TABLE_H]].x;
+    if (r->idx[SL_ROLE_TABLE_H] >= 0) { /* cut where the table moves */
+        const double *x = r->held + (size_t)r->idx[SL_ROLE_TABLE_H] * H;
         size_t nb = npre < 10 ? npre : 10;
         double base = mean_of(x, 0, nb);
         for (size_t i = nb; i < npre; i++)
-            if (isfinite(x[i]) && fabs(x[i] - base) > o->onset_g * SL_G) {
+            if (isfinite(x[i]) && fabs(x[i] - base) > r->o.onset_g * SL_G) {
                 npre = i;
                 break;
             }
     }
     if (npre < 2)
         npre = 2;
-    r->pre_event_used_s = npre * dt;
-    for (size_t c = 0; c < in->nchan; c++)
-        check_channel(&in->ch[c], n, npre, o, r);
-
-    /* in place: offsets (accelerometers) and zero (LVDT) from the pre-event
-     * window, the optional low-pass; never a high-pass */
-    double *w[SL_ROLE_COUNT] = {0};
-    int rc = -1;
-    for (int k = 0; k < SL_ROLE_COUNT; k++) {
-        if (idx[k] < 0 || k == SL_ROLE_OTHER)
-            continue;
-        const struct sl_reduce_channel *c = &in->ch[idx[k]];
-        w[k] = c->x;
-        double mu = mean_of(c->x, 0, npre);
-        for (size_t i = 0; i < n; i++)
-            w[k][i] = isfinite(w[k][i]) ? w[k][i] - mu : 0.0;
-        if (o->lowpass_hz > 0 && sl_role_is_accel((enum sl_role)k) &&
-            sl_lowpass_zero_phase(w[k], n, in->rate_hz, o->lowpass_hz, o->lowpass_order, err) < 0)
-            goto out;
+    r->npre = npre;
+    for (size_t c = 0; c < r->nchan; c++) {
+        struct chan_track *t = &r->ch[c];
+        const double *x = r->held + c * H;
+        t->pre_mu = mean_of(x, 0, npre);
+        t->pre_rms = rms_about(x, 0, npre, t->pre_mu);
     }
-    /* HPGA, VPGA, k */
-    double *th = w[SL_ROLE_TABLE_H], *tv = w[SL_ROLE_TABLE_V];
+    for (int k = 0; k < SL_ROLE_COUNT; k++)
+        if (r->idx[k] >= 0)
+            r->off[k] = r->ch[r->idx[k]].pre_mu;
+    /* the sliding threshold clears the pre-event noise and quantisation */
+    r->vthr = r->o.slide_speed_ms;
+    if (r->idx[SL_ROLE_LVDT] >= 0) {
+        const double *x = r->held + (size_t)r->idx[SL_ROLE_LVDT] * H;
+        double mu = r->off[SL_ROLE_LVDT], s = 0;
+        size_t m = 0;
+        for (size_t i = 1; i < npre; i++) {
+            double a = isfinite(x[i - 1]) ? x[i - 1] - mu : 0.0;
+            double b = isfinite(x[i + 1]) ? x[i + 1] - mu : 0.0;
+            double v = (b - a) * (0.5 * r->rate);
+            if (isfinite(v)) {
+                s += v * v;
+                m++;
+            }
+        }
+        double vn = m ? sqrt(s / m) : 0.0;
+        r->vthr = fmax(r->o.slide_speed_ms, 5.0 * vn);
+    }
+    r->started = 1;
+    const double *x[SL_MAX_CHANNELS];
+    for (size_t c = 0; c < r->nchan; c++) {
+        x[c] = r->held + c * H;
+        check_samples(&r->ch[c], x[c], n);
+    }
+    return track_raw(r, x, n, err);
+}
+
+int sl_reducer_feed(struct sl_reducer *r, const double *const *x, size_t n, struct sl_err *err)
+{
+    if (r->err)
+        return sl_err_set(err, "reduce: an earlier block failed");
+    size_t at = 0;
+    if (!r->started) {
+        size_t m = r->hold - r->nheld < n ? r->hold - r->nheld : n;
+        for (size_t c = 0; c < r->nchan; c++)
+            memcpy(r->held + c * r->hold + r->nheld, x[c], m * sizeof(double));
+        r->nheld += m;
+        r->n += m;
+        at = m;
+        if (r->nheld < r->hold)
+            return 0;
+        if (start(r, err) < 0)
+            goto fail;
+    }
+    if (at < n) {
+        const double *y[SL_MAX_CHANNELS];
+        for (size_t c = 0; c < r->nchan; c++) {
+            y[c] = x[c] + at;
+            check_samples(&r->ch[c], y[c], n - at);
+        }
+        if (track_raw(r, y, n - at, err) < 0)
+            goto fail;
+        r->n += n - at;
+    }
+    return 0;
+fail:
+    r->err = 1;
+    return -1;
+}
+
+int sl_reducer_feed_raw(struct sl_reducer *r, const struct sl_si_conv *conv, const size_t *col,
+                        const void *raw, int is_int, size_t stride, size_t n, struct sl_err *err)
+{
+    enum { B = SL_REDUCER_BLOCK };
+    const double *x[SL_MAX_CHANNELS];
+    for (size_t at = 0; at < n; at += B) {
+        size_t m = n - at < B ? n - at : B;
+        for (size_t c = 0; c < r->nchan; c++) {
+            size_t off = at * stride + col[c];
+            const void *src = is_int ? (const void *)((const int32_t *)raw + off)
+                                     : (const void *)((const double *)raw + off);
+            sl_si_conv_apply(&conv[c], src, is_int, stride, m, r->conv + c * B);
+            x[c] = r->conv + c * B;
+        }
+        if (sl_reducer_feed(r, x, m, err) < 0)
+            return -1;
+    }
+    return 0;
+}
+
+int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
+                      struct sl_reduction *out, struct sl_err *err)
+{
+    struct sl_reduction *res = out;
+    memset(res, 0, sizeof *res);
+    res->hpga_ms2 = res->hpga_time_s = res->vpga_ms2 = res->vpga_time_s = res->k = NAN;
+    res->hpga_deviation = res->k_deviation = NAN;
+    res->peak_disp_m = res->peak_disp_time_s = res->acc_at_peak_ms2 = res->peak_block_acc_ms2 = NAN;
+    res->residual_disp_m = res->slide_time_s = res->mu_d = res->mu_d_scatter = NAN;
+    if (r->err)
+        return sl_err_set(err, "reduce: an earlier block failed");
+    size_t n = r->n;
+    if (n < 3)
+        return sl_err_set(err, "reduce: a run needs at least 3 frames (got %zu)", n);
+    if (!r->started && start(r, err) < 0)
+        return -1;
+    if (r->o.lowpass_hz > 0) {
+        for (int q = 0; q < 3; q++) /* the accelerometers */
+            if (r->keep[tracked[q]] &&
+                sl_lowpass_zero_phase(r->keep[tracked[q]], r->nkeep, r->rate, r->o.lowpass_hz,
+                                      r->o.lowpass_order, err) < 0)
+                return -1;
+        if (track(r, r->keep[SL_ROLE_TABLE_H], r->keep[SL_ROLE_TABLE_V], r->keep[SL_ROLE_BLOCK_H],
+                  r->keep[SL_ROLE_LVDT], r->nkeep, err) < 0)
+            return -1;
+    }
+    res->pre_event_used_s = r->npre * r->dt;
+    const struct sl_reduce_opts *o = &r->o;
+    for (size_t c = 0; c < r->nchan; c++) {
+        const struct chan_track *k = &r->ch[c];
+        if (k->clipped)
+            flag(res, k->role == SL_ROLE_LVDT ? "lvdt_stroke" : "clipped",
+                 k->role == SL_ROLE_LVDT ? NULL : k->name);
+        if (k->bad)
+            flag(res, "nonfinite", k->name);
+        if (!(k->hi > k->lo)) {
+            flag(res, "flat", k->name);
+            continue;
+        }
+        double range = k->fs > 0 ? 2.0 * k->fs : k->hi - k->lo;
+        if (k->spike > o->spike_fraction * range)
+            flag(res, "spike", k->name);
+        double lim = k->role == SL_ROLE_LVDT ? o->pre_noise_lvdt_m : o->pre_noise_g * SL_G;
+        if (k->role != SL_ROLE_OTHER && k->pre_rms > lim)
+            flag(res, "noisy_pre", k->name);
+    }
+    int th = r->idx[SL_ROLE_TABLE_H] >= 0, tv = r->idx[SL_ROLE_TABLE_V] >= 0;
+    int ab = r->idx[SL_ROLE_BLOCK_H] >= 0, x = r->idx[SL_ROLE_LVDT] >= 0;
     if (th) {
-        size_t im = peak_index(th, n);
-        r->hpga_ms2 = fabs(th[im]);
-        r->hpga_time_s = im * dt;
-        if (isfinite(in->target_hpga_g) && in->target_hpga_g > 0) {
-            r->hpga_deviation = r->hpga_ms2 / (in->target_hpga_g * SL_G) - 1.0;
-            if (fabs(r->hpga_deviation) > o->hpga_tolerance)
-                flag(r, "hpga_off_target", NULL);
+        res->hpga_ms2 = r->th_peak;
+        res->hpga_time_s = r->th_at * r->dt;
+        if (isfinite(t->target_hpga_g) && t->target_hpga_g > 0) {
+            res->hpga_deviation = res->hpga_ms2 / (t->target_hpga_g * SL_G) - 1.0;
+            if (fabs(res->hpga_deviation) > o->hpga_tolerance)
+                flag(res, "hpga_off_target", NULL);
         }
     } else {
-        flag(r, "no_table_h", NULL);
+        flag(res, "no_table_h", NULL);
     }
     if (tv) {
-        size_t im = peak_index(tv, n);
-        r->vpga_ms2 = fabs(tv[im]);
-        r->vpga_time_s = im * dt;
-        if (th && r->hpga_ms2 > 0) {
-            r->k = r->vpga_ms2 / r->hpga_ms2;
-            if (isfinite(in->target_k))
-                r->k_deviation = r->k - in->target_k;
+        res->vpga_ms2 = r->tv_peak;
+        res->vpga_time_s = r->tv_at * r->dt;
+        if (th && res->hpga_ms2 > 0) {
+            res->k = res->vpga_ms2 / res->hpga_ms2;
+            if (isfinite(t->target_k))
+                res->k_deviation = res->k - t->target_k;
         }
     } else {
-        flag(r, "no_table_v", NULL);
+        flag(res, "no_table_v", NULL);
     }
-    /* the LVDT: peak, residual, sliding */
-    double *x = w[SL_ROLE_LVDT], *ab = w[SL_ROLE_BLOCK_H];
-    if (ab) {
-        r->peak_block_acc_ms2 = fabs(ab[peak_index(ab, n)]);
-    } else {
-        flag(r, "no_block_h", NULL);
-    }
+    if (ab)
+        res->peak_block_acc_ms2 = r->ab_peak;
+    else
+        flag(res, "no_block_h", NULL);
     if (!x) {
-        flag(r, "no_lvdt", NULL);
-        rc = 0;
-        goto out;
+        flag(res, "no_lvdt", NULL);
+        return 0;
     }
-    size_t ip = peak_index(x, n);
-    r->peak_disp_m = fabs(x[ip]);
-    r->peak_disp_time_s = ip * dt;
-    size_t tail = (size_t)llround(0.5 * in->rate_hz);
-    r->residual_disp_m = mean_of(x, n > tail ? n - tail : 0, n);
-    /* velocity by central differences; the threshold clears the pre-event
-     * noise and quantisation */
-    double *v = malloc(n * sizeof *v), *mu = malloc(n * sizeof *mu);
-    if (!v || !mu) {
-        free(v);
-        free(mu);
-        sl_err_set(err, "out of memory");
-        goto out;
-    }
-    v[0] = v[n - 1] = 0.0;
-    for (size_t i = 1; i + 1 < n; i++)
-        v[i] = (x[i + 1] - x[i - 1]) * (0.5 * in->rate_hz);
-    double vn = rms_about(v, 1, npre, 0.0);
-    double vthr = fmax(o->slide_speed_ms, 5.0 * vn);
-    size_t nslide = 0, nmu = 0;
-    for (size_t i = 1; i + 1 < n; i++) {
-        if (fabs(v[i]) <= vthr)
-            continue;
-        nslide++;
-        /* mu_d from samples well inside a slide: neighbours slide the same way */
-        if (!ab || i < 2 || i + 2 >= n || !(v[i - 1] * v[i] > 0 && v[i + 1] * v[i] > 0) ||
-            fabs(v[i - 1]) <= vthr || fabs(v[i + 1]) <= vthr)
-            continue;
-        double nf = SL_G + (tv ? tv[i] : 0.0);
-        if (nf > 0)
-            mu[nmu++] = fabs(ab[i]) / nf;
-    }
-    r->slide_time_s = nslide * dt;
-    /* the block's acceleration at the peak, on the sliding side as the
-     * model's: the peak is where the block stops, so take the last sliding
-     * sample before it (within 0.1 s), else the sample itself */
-    if (ab) {
-        size_t back = (size_t)ceil(0.1 * in->rate_hz), j = ip > 0 ? ip - 1 : 0;
-        while (j > 0 && ip - j < back && !(fabs(v[j]) > vthr))
-            j--;
-        r->acc_at_peak_ms2 = fabs(ab[fabs(v[j]) > vthr ? j : ip]);
-    }
-    if (nmu >= 10) {
-        r->mu_d = median(mu, nmu);
-        for (size_t i = 0; i < nmu; i++)
-            mu[i] = fabs(mu[i] - r->mu_d);
-        r->mu_d_scatter = 1.4826 * median(mu, nmu);
-        r->mu_d_samples = nmu;
+    res->peak_disp_m = r->x_peak;
+    res->peak_disp_time_s = r->x_at * r->dt;
+    /* the residual: the mean of the last 0.5 s, oldest first */
+    size_t nt = n < r->ntail ? n : r->ntail;
+    double s = 0;
+    for (size_t i = n - nt; i < n; i++)
+        s += r->tail[i & r->tail_mask];
+    res->residual_disp_m = nt ? s / nt : 0.0;
+    res->slide_time_s = r->nslide * r->dt;
+    if (ab)
+        res->acc_at_peak_ms2 = r->acc_at_peak;
+    if (r->nmu >= 10) {
+        res->mu_d = median(r->mu, r->nmu);
+        for (size_t i = 0; i < r->nmu; i++)
+            r->mu[i] = fabs(r->mu[i] - res->mu_d);
+        res->mu_d_scatter = 1.4826 * median(r->mu, r->nmu);
+        res->mu_d_samples = r->nmu;
     } else {
-        flag(r, "mu_d_unidentified", NULL);
+        flag(res, "mu_d_unidentified", NULL);
     }
-    free(v);
-    free(mu);
     /* permanent markers against the LVDT's residual */
-    if (isfinite(in->marker_left_m) || isfinite(in->marker_right_m)) {
-        double ml = in->marker_left_m, mr = in->marker_right_m;
+    if (isfinite(t->marker_left_m) || isfinite(t->marker_right_m)) {
+        double ml = t->marker_left_m, mr = t->marker_right_m;
         double m = isfinite(ml) && isfinite(mr) ? 0.5 * (fabs(ml) + fabs(mr))
                                                 : fabs(isfinite(ml) ? ml : mr);
-        double res = fabs(r->residual_disp_m);
-        if (fabs(res - m) > o->marker_tolerance * fmax(m, res))
-            flag(r, "markers_disagree", NULL);
+        double rd = fabs(res->residual_disp_m);
+        if (fabs(rd - m) > o->marker_tolerance * fmax(m, rd))
+            flag(res, "markers_disagree", NULL);
     }
-    rc = 0;
-out:
+    return 0;
+}
+
+int sl_reduce(const struct sl_reduce_input *in, const struct sl_reduce_opts *o,
+              struct sl_reduction *r, struct sl_err *err)
+{
+    struct sl_reducer *rd = sl_reducer_new(in->rate_hz, in->ch, in->nchan, o, err);
+    if (!rd) {
+        memset(r, 0, sizeof *r);
+        return -1;
+    }
+    const double *x[SL_MAX_CHANNELS];
+    for (size_t c = 0; c < in->nchan; c++)
+        x[c] = in->ch[c].x;
+    int rc = sl_reducer_feed(rd, x, in->n, err) == 0 ? sl_reducer_finish(rd, &in->t, r, err) : -1;
+    sl_reducer_free(rd);
     return rc;
 }

@@ -1,5 +1,6 @@
 /* reduce.h — a recorded run reduced to the numbers of the report's Table 3.2
- * and more (issue 4). Pure: calibrated SI series in, numbers and flags out.
+ * and more (issue 4). Pure: calibrated SI series in, numbers and flags out,
+ * a whole run at once or block by block as it is recorded.
  *
  *  - a pre-event window: the first pre_event_s, cut where motion starts (the
  *    table leaves its starting level by onset_g); accelerometer offsets and
@@ -50,8 +51,13 @@ struct sl_reduce_channel {
     const char *name;
     enum sl_role role;
     double full_scale_si; /* 0: not given */
-    double *x;            /* SI: m/s² for accelerometers, m for the LVDT; the
-                             reduction works in place (offsets, zero, filter) */
+    const double *x;      /* SI (m/s² for accelerometers, m for the LVDT): the
+                             samples for sl_reduce; sl_reducer_new ignores it */
+};
+
+struct sl_reduce_targets {
+    double target_hpga_g, target_k;       /* NAN: not given */
+    double marker_left_m, marker_right_m; /* NAN: not given */
 };
 
 struct sl_reduce_input {
@@ -59,8 +65,7 @@ struct sl_reduce_input {
     size_t n;
     const struct sl_reduce_channel *ch;
     size_t nchan;
-    double target_hpga_g, target_k;       /* NAN: not given */
-    double marker_left_m, marker_right_m; /* NAN: not given */
+    struct sl_reduce_targets t;
 };
 
 struct sl_reduction {
@@ -74,7 +79,27 @@ struct sl_reduction {
     char flags[1024];
 };
 
+/* A whole run at once (the input is not changed). */
 int sl_reduce(const struct sl_reduce_input *in, const struct sl_reduce_opts *o,
               struct sl_reduction *r, struct sl_err *err);
+
+/* The same reduction as the run streams by, block after block, so a run is
+ * reduced the moment it ends without being read again: the blocks may have
+ * any sizes and the result is the same to the bit. Memory is small and
+ * fixed apart from the mu_d samples (and, with a low-pass, the role
+ * channels, which a zero-phase filter needs whole). Channel names are
+ * copied. */
+struct sl_reducer;
+struct sl_reducer *sl_reducer_new(double rate_hz, const struct sl_reduce_channel *ch, size_t nchan,
+                                  const struct sl_reduce_opts *o, struct sl_err *err);
+/* n frames: x[c] points to channel c's n samples, SI */
+int sl_reducer_feed(struct sl_reducer *r, const double *const *x, size_t n, struct sl_err *err);
+/* n frames of raw samples (int32_t if is_int, else double), frame f's sample
+ * of channel c at raw[f * stride + col[c]], converted by conv[c] */
+int sl_reducer_feed_raw(struct sl_reducer *r, const struct sl_si_conv *conv, const size_t *col,
+                        const void *raw, int is_int, size_t stride, size_t n, struct sl_err *err);
+int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
+                      struct sl_reduction *out, struct sl_err *err);
+void sl_reducer_free(struct sl_reducer *r);
 
 #endif
