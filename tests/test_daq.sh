@@ -135,6 +135,10 @@ for i in 1 2 3 4; do
     check '[ "$(sox $f -t raw - | sha256sum)" = "$(sox $full -t raw - | head -c $bytes | sha256sum)" ]'
     $SL --db "$DB" recover $id >/dev/null || no "recover $id"
     check '[ "$(q "SELECT status, frames, sha256 FROM run WHERE run_id = $id")" = "aborted|$n|$(sha256sum $f | cut -d" " -f1)" ]'
+    # and reduced: its HPGA is the largest table count sox finds in the file (1e-4 g a count)
+    peak=$(sox "$f" -n remix 1 stat 2>&1 | awk '/^Maximum amplitude/ { a = $3 } /^Minimum amplitude/ { b = -$3 }
+        END { print 3.2768 * (a > b ? a : b) }')
+    check 'awk -v h="$(q "SELECT hpga_ms2 / 9.80665 FROM reduction WHERE run_id = $id")" -v p="$peak" "BEGIN { exit !(h != \"\" && h - p < 0.003 && p - h < 0.003) }"'
 done
 expect 1 "nothing to recover" $SL --db "$DB" recover 1
 

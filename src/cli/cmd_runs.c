@@ -28,7 +28,7 @@ static const char recover_help[] =
     "usage: shakelab recover RUN\n"
     "\n"
     "Finalises an interrupted run: counts the frames its file holds, hashes it,\n"
-    "and marks it aborted.\n";
+    "marks it aborted and reduces what it holds.\n";
 
 /* Runs left "recording" by a recorder that died become "interrupted". */
 static int mark_interrupted(struct sl_store *st, struct sl_err *e)
@@ -257,6 +257,11 @@ int cmd_recover(const struct cli *c, int argc, char **argv)
         goto out;
     }
     printf("run %ld aborted: %llu frames in %s, sha256 %s\n", id, frames, path, hex);
+    struct sl_reduce_opts ro;
+    sl_reduce_defaults(&ro);
+    if (frames >= 3 && reduce_run(st, id, &ro, &e) < 0)
+        fprintf(stderr, "shakelab: recover: run %ld was recovered but not reduced: %s\n", id,
+                e.msg);
     rc = CLI_OK;
 out:
     sl_store_close(st);
