@@ -49,6 +49,43 @@ static int open_svg(const char *path, int rows, struct sl_err *err)
     return 0;
 }
 
+static const char *const open_circle = "\u25CB", *const filled_circle = "\u25CF";
+static const double symbol_scale = 0.6; /* of the text height, in the plot and its legend */
+
+/* a legend in a white, framed box at a corner inside the plot: each entry a
+ * line (style > 0), a symbol (UTF-8, drawn with plstring as the points
+ * are), or both */
+struct legend_entry {
+    const char *text;
+    int color, line_style;
+    const char *symbol;
+};
+
+static void legend(PLINT position, const struct legend_entry *e, int n)
+{
+    enum { MAX = 8 };
+    PLINT opt[MAX], tcol[MAX], lcol[MAX], lsty[MAX], scol[MAX], snum[MAX];
+    PLFLT lw[MAX], ssc[MAX];
+    const char *text[MAX], *sym[MAX];
+    n = n < MAX ? n : MAX;
+    for (int i = 0; i < n; i++) {
+        opt[i] = (e[i].line_style > 0 ? PL_LEGEND_LINE : 0) | (e[i].symbol ? PL_LEGEND_SYMBOL : 0);
+        text[i] = e[i].text;
+        tcol[i] = 1;
+        lcol[i] = scol[i] = e[i].color;
+        lsty[i] = e[i].line_style > 0 ? e[i].line_style : 1;
+        lw[i] = 1.0;
+        ssc[i] = symbol_scale;
+        snum[i] = 1;
+        sym[i] = e[i].symbol ? e[i].symbol : "";
+    }
+    PLFLT w, h;
+    pllegend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
+             position | (position & PL_POSITION_OUTSIDE ? 0 : PL_POSITION_INSIDE), 0.02, 0.0, 0.06,
+             0, 1, 1, 0, 0, n, opt, 1.0, 0.75, 2.0, 0.0, tcol, text, NULL, NULL, NULL, NULL, lcol,
+             lsty, lw, scol, ssc, snum, sym);
+}
+
 static double lognormal_cdf(double x, double theta, double beta)
 {
     return 0.5 * erfc(-log(x / theta) / (beta * sqrt(2.0)));
@@ -79,14 +116,20 @@ int sl_plot_fragility(const char *path, const char *title, const struct sl_plot_
     double x1 = 0.8;
     for (size_t i = 0; model && i < model->m; i++)
         x1 = fmax(x1, model->x[i] + 0.05);
-    plenv(0.0, x1, -0.02, 1.02, 0, 0);
+    /* the plot on the left, its legend beside it */
+    pladv(0);
+    plvpor(0.11, 0.57, 0.12, 0.90);
+    plwind(0.0, x1, -0.02, 1.02);
+    plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
     pllab("horizontal peak ground acceleration, g", "probability of exceeding", title);
     fit_curve(fm, 0.01, x1, 3, 1);
     fit_curve(fe, 0.01, x1, 2, 2);
     for (size_t i = 0; model && i < model->m; i++) {
         PLFLT px = model->x[i], py = model->n[i] ? (double)model->z[i] / model->n[i] : 0;
         plcol0(3);
-        plpoin(1, &px, &py, 4); /* circles: the model's fractions */
+        plschr(0.0, symbol_scale);
+        plstring(1, &px, &py, open_circle); /* the model's fractions */
+        plschr(0.0, 1.0);
     }
     for (size_t i = 0; exp && i < exp->m; i++) {
         double lo, hi;
@@ -94,11 +137,17 @@ int sl_plot_fragility(const char *path, const char *title, const struct sl_plot_
         PLFLT px = exp->x[i], py = exp->n[i] ? (double)exp->z[i] / exp->n[i] : 0, pl = lo, ph = hi;
         plcol0(2);
         plerry(1, &px, &pl, &ph);
-        plpoin(1, &px, &py, 17); /* filled: the experiment's fractions */
+        plschr(0.0, symbol_scale);
+        plstring(1, &px, &py, filled_circle); /* the experiment's fractions */
+        plschr(0.0, 1.0);
     }
-    plcol0(1);
-    plmtex("t", -1.5, 0.03, 0.0, "red: experiment (90% intervals), dashed its fit");
-    plmtex("t", -3.0, 0.03, 0.0, "blue: model, solid its fit");
+    const struct legend_entry e[] = {
+        {"experiment: runs, 90 % interval", 2, 0, filled_circle},
+        {"experiment: lognormal fit", 2, 2, NULL},
+        {"model: motions", 3, 0, open_circle},
+        {"model: lognormal fit", 3, 1, NULL},
+    };
+    legend(PL_POSITION_RIGHT | PL_POSITION_OUTSIDE, e, 4);
     plend1();
     return 0;
 }
@@ -186,8 +235,9 @@ int sl_plot_spectrum(const char *path, const char *title, const double *T, const
         y[i] = mean[i];
     plcol0(3);
     plline((PLINT)n, x, y);
-    plcol0(1);
-    plmtex("t", -1.5, 0.55, 0.0, "blue: mean of the motions; dashed: NEHRP target");
+    const struct legend_entry e[] = {{"mean of the motions", 3, 1, NULL},
+                                     {"NEHRP 1997 design spectrum", 1, 2, NULL}};
+    legend(PL_POSITION_RIGHT | PL_POSITION_TOP, e, 2);
     free(x);
     free(y);
     plend1();
