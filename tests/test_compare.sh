@@ -91,6 +91,12 @@ if [ -n "${SHAKELAB_SHARED:-}" ] && [ -r "$SHAKELAB_SHARED/paper/experimental_ru
     check '[ "$(sqlite3 "$D" "SELECT exp_mean_peak_disp_in > model_mean_peak_disp_in FROM cell_compare WHERE hpga_g = 0.7 AND k = 0 AND threshold_in = 1.0 ORDER BY campaign_id DESC LIMIT 1")" = 1 ]'
     (cd "$T" && $SL --db "$D" compare --surface demo-raised-floor --csv >dc.csv) || no "compare after demo"
     check '[ "$(tail -n +2 dc.csv | wc -l)" = 160 ]'      # 5 HPGA x 4 k x 8 thresholds
+    # no --surface: the demo's is the one surface with friction tests
+    (cd "$T" && $SL --db "$D" compare --csv >dn.csv) || no "compare after demo, no --surface"
+    check 'cmp -s dc.csv dn.csv'
+    # a second surface with tests and none on 'default': which one must be said
+    $SL --db "$D" friction add tilt --angle 20 --surface steel >/dev/null
+    expect 1 "no friction tests for surface 'default'" $SL --db "$D" compare
     last=$(sqlite3 "$D" "SELECT max(campaign_id) FROM campaign")
     check '[ "$(tail -n +2 dc.csv)" = "$(view_csv "$D" "$last")" ]'
     # the report, rendered by headless Chromium: the page, its table and plots

@@ -73,12 +73,15 @@ int compare_print(struct sl_store *st, long long campaign_id, const char *mu_d,
 /* The friction estimate of a surface: method means, mu_s (their mean),
  * mu_d = scale x mu_s, and the whole of it as JSON for the campaign. */
 struct friction_est {
+    char surface[128]; /* the surface's name */
     long long surface_id;
     int n[2]; /* pull, tilt */
     double mu_s[2];
     double mu_s_all, scale, mu_d;
     char json[1536];
 };
+/* surface NULL: 'default' if it has friction tests, else the one surface
+ * that has them */
 int friction_estimate(struct sl_store *st, const char *surface, double scale,
                       struct friction_est *fe, struct sl_err *e);
 

@@ -19,7 +19,8 @@ static const char help[] =
     "their mean peak displacement, the fraction beyond each threshold, and the\n"
     "model's. Runs are binned by target HPGA and k. By default the campaign is\n"
     "the latest whose mu_d came from the current friction estimate of the\n"
-    "surface (default 'default'). --fits adds lognormal fragility fits (Baker\n"
+    "surface (default 'default', or the one surface with friction tests). --fits adds lognormal "
+    "fragility fits (Baker\n"
     "2015, maximum likelihood; theta in g, beta, 90 % bootstrap intervals).\n"
     "--csv: hpga_g,k,n_runs,exp_mean_peak_disp_in,model_mean_peak_disp_in,\n"
     "threshold_in,exp_p,model_p; with --fits: source,k,threshold_in,status,\n"
@@ -52,7 +53,7 @@ static int default_campaign(struct sl_store *st, const char *surface, long long 
                           "%s: no campaign at the current friction estimate of '%s' (mu_d "
                           "%.6f); run 'shakelab predict --motions SET --mu-d friction' or give "
                           "--campaign",
-                          sl_store_path(st), surface, fe.mu_d);
+                          sl_store_path(st), fe.surface, fe.mu_d);
     return 0;
 }
 
@@ -366,7 +367,7 @@ int cmd_compare(const struct cli *c, int argc, char **argv)
         {"thresholds", 1, 0, 't'}, {"fits", 0, 0, 'f'},    {"boot", 1, 0, 'b'},
         {"csv", 0, 0, 'v'},        {"help", 0, 0, 'h'},    {0, 0, 0, 0},
     };
-    const char *camp = NULL, *surface = "default", *mu = NULL;
+    const char *camp = NULL, *surface = NULL, *mu = NULL;
     double *thr = NULL;
     size_t nthr = 0;
     long boot = 1000;

@@ -22,7 +22,8 @@ static const char help[] =
     "The summary gives each method's mean and the row 'all': mu_s, the mean of the\n"
     "method means (as the report, §3.2.3), and mu_d = scale x mu_s; the default\n"
     "scale 0.7 is the report's reading of Table C1 (static/kinetic ratios,\n"
-    "Dimarogonas 1996). The surface defaults to 'default'.\n"
+    "Dimarogonas 1996). The surface defaults to 'default' (summary: to 'default'\n"
+    "or, if it has no tests, to the one surface that has).\n"
     "--csv: method,n,mu_s,scale,mu_d.\n";
 
 static const char scale_source[] = "Table C1 (Dimarogonas 1996): the report's mu_d = 0.7 mu_s";
@@ -54,11 +55,39 @@ static int surface_id(struct sl_store *st, const char *name, int create, long lo
                  : sl_err_set(e, "%s: no friction tests for surface '%s'", sl_store_path(st), name);
 }
 
+/* no surface named: 'default' if it has friction tests, else the only
+ * surface that has any, else 'default' (whose absence the caller reports) */
+static void default_surface(struct sl_store *st, char *name, size_t len)
+{
+    snprintf(name, len, "default");
+    sqlite3_stmt *s;
+    if (sqlite3_prepare_v2(sl_store_db(st),
+                           "SELECT name FROM surface WHERE surface_id IN (SELECT surface_id FROM "
+                           "friction_test) ORDER BY name = 'default' DESC, name LIMIT 2",
+                           -1, &s, NULL) != SQLITE_OK)
+        return;
+    int n = 0;
+    char first[128] = "";
+    while (sqlite3_step(s) == SQLITE_ROW && n < 2) {
+        const char *v = (const char *)sqlite3_column_text(s, 0);
+        if (n++ == 0)
+            snprintf(first, sizeof first, "%s", v);
+    }
+    sqlite3_finalize(s);
+    if (!strcmp(first, "default") || n == 1)
+        snprintf(name, len, "%s", first);
+}
+
 int friction_estimate(struct sl_store *st, const char *surface, double scale,
                       struct friction_est *fe, struct sl_err *e)
 {
     memset(fe, 0, sizeof *fe);
     fe->scale = scale;
+    if (surface)
+        snprintf(fe->surface, sizeof fe->surface, "%s", surface);
+    else
+        default_surface(st, fe->surface, sizeof fe->surface);
+    surface = fe->surface;
     if (surface_id(st, surface, 0, &fe->surface_id, e) < 0)
         return -1;
     sqlite3 *db = sl_store_db(st);
@@ -212,7 +241,7 @@ static int summary(const struct cli *c, int argc, char **argv)
                                          {"csv", 0, 0, 'c'},
                                          {"help", 0, 0, 'h'},
                                          {0, 0, 0, 0}};
-    const char *surface = "default";
+    const char *surface = NULL;
     double scale = 0.7;
     int csv = 0, o;
     struct sl_err e;
@@ -256,7 +285,7 @@ static int summary(const struct cli *c, int argc, char **argv)
                        scale * fe.mu_s[m]);
         printf("all,%d,%.6f,%g,%.6f\n", fe.n[0] + fe.n[1], fe.mu_s_all, scale, fe.mu_d);
     } else {
-        printf("surface '%s'\n%-6s %4s %10s %7s %10s\n", surface, "method", "n", "mu_s", "scale",
+        printf("surface '%s'\n%-6s %4s %10s %7s %10s\n", fe.surface, "method", "n", "mu_s", "scale",
                "mu_d");
         for (int m = 0; m < 2; m++)
             if (fe.n[m])

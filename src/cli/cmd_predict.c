@@ -23,7 +23,8 @@ static const char help[] =
     "cell the mean peak displacement, the mean acceleration at the peak and the\n"
     "probability that the peak exceeds each threshold (in). mu_s defaults to\n"
     "mu_d. --mu-d friction: mu_d from the surface's friction tests (shakelab friction\n"
-    "summary), stored with the campaign. --csv: hpga_g,k,mu_d,n,mean_peak_disp_in,\n"
+    "summary; the surface as there), stored with the campaign. --csv: "
+    "hpga_g,k,mu_d,n,mean_peak_disp_in,\n"
     "mean_acc_at_peak_g,\n"
     "threshold_in,p_exceed.\n";
 
@@ -202,7 +203,7 @@ int cmd_predict(const struct cli *c, int argc, char **argv)
     };
     double *hpga = NULL, *k = NULL, *mu = NULL, *thr = NULL, mu_s = 0;
     size_t nh = 0, nk = 0, nmu = 0, nthr = 0;
-    const char *set = NULL, *name = NULL, *surface = "default";
+    const char *set = NULL, *name = NULL, *surface = NULL;
     int from_friction = 0;
     struct friction_est fe;
     long threads = cli_threads_default();

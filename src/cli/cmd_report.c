@@ -319,7 +319,7 @@ int cmd_report(const struct cli *c, int argc, char **argv)
                                          {"out", 1, 0, 'o'},
                                          {"help", 0, 0, 'h'},
                                          {0, 0, 0, 0}};
-    const char *camp = NULL, *surface = "default", *out = NULL;
+    const char *camp = NULL, *surface = NULL, *out = NULL;
     int o;
     while ((o = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
         switch (o) {
