@@ -107,7 +107,38 @@ if [ -n "${SHAKELAB_SHARED:-}" ] && [ -r "$SHAKELAB_SHARED/paper/experimental_ru
         flags="--headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking --disable-component-update --disable-sync --user-data-dir=$T/chrome"
         timeout 120 "$CHROME" $flags --dump-dom "file://$R" >dom.html 2>/dev/null
         check '[ "$(grep -o "<svg" dom.html | wc -l)" -ge 14 ]'      # 8 fragility, 5 runs, 1 spectrum
-        check '[ "$(grep -o "<tr>" dom.html | wc -l)" = 161 ]'       # the comparison, 160 cells
+        # the comparison's tables, read back from the rendered page, against the
+        # cell_compare view read by the sqlite3 shell: a table per k, a row per
+        # HPGA (runs, mean peaks, then exp and model P for each threshold)
+        sqlite3 -csv "$D" "SELECT k, printf('%g', hpga_g), n_runs, printf('%.3f', exp_mean_peak_disp_in),
+            printf('%.3f', model_mean_peak_disp_in), printf('%.3f', exp_p), printf('%.3f', model_p)
+            FROM cell_compare WHERE campaign_id = $last ORDER BY k, hpga_g, threshold_in" >want.csv
+        check 'python3 - dom.html want.csv <<'"'"'P'"'"'
+import csv, sys
+from html.parser import HTMLParser
+class T(HTMLParser):
+    def __init__(self):
+        super().__init__(); self.tables = []; self.cell = None
+    def handle_starttag(self, tag, a):
+        a = dict(a)
+        if tag == "table" and a.get("class") == "compare": self.tables.append((float(a["data-k"]), []))
+        elif tag == "tr" and self.tables: self.tables[-1][1].append([])
+        elif tag == "td" and self.tables: self.cell = ""
+    def handle_data(self, d):
+        if self.cell is not None: self.cell += d
+    def handle_endtag(self, tag):
+        if tag == "td" and self.cell is not None: self.tables[-1][1][-1].append(self.cell); self.cell = None
+t = T(); t.feed(open(sys.argv[1]).read())
+want = {}
+for k, h, n, em, mm, ep, mp in csv.reader(open(sys.argv[2])):
+    want.setdefault((float(k), h), [h, n, em, mm]).extend([ep, mp])
+got = {(k, r[0]): r for k, rows in t.tables for r in rows if r}
+rows = sum(1 for k, rs in t.tables for r in rs if r)
+ok = len(t.tables) == 4 and rows == len(want) == 20 and all(
+    any(abs(k - gk) < 1e-12 and h == gh and r == g for (gk, gh), g in got.items())
+    for (k, h), r in want.items())
+sys.exit(0 if ok and len(next(iter(want.values()))) == 4 + 2 * 8 else 1)
+P'
         check 'grep -q "probability of exceeding" dom.html && grep -q "relative displacement, in" dom.html'
         timeout 120 "$CHROME" $flags --window-size=1000,3000 --screenshot="$T/shot.png" "file://$R" >/dev/null 2>&1
         # the rendered page is not blank: count the pixels that are not white

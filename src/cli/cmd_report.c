@@ -128,6 +128,113 @@ static int fragility_figure(FILE *o, struct sl_store *st, long long cid, double 
     return inline_svg(o, path, cap) < 0 ? sl_err_set(e, "%s: no SVG drawn", path) : 0;
 }
 
+/* the friction estimate the campaign's mu_d came from, as a table */
+static void friction_table(FILE *o, sqlite3 *db, long long cid)
+{
+    sqlite3_stmt *s;
+    if (sqlite3_prepare_v2(db,
+                           "SELECT json_extract(friction_estimate, '$.surface'), "
+                           "json_extract(friction_estimate, '$.pull.n'), "
+                           "json_extract(friction_estimate, '$.pull.mu_s'), "
+                           "json_extract(friction_estimate, '$.tilt.n'), "
+                           "json_extract(friction_estimate, '$.tilt.mu_s'), "
+                           "json_extract(friction_estimate, '$.mu_s'), "
+                           "json_extract(friction_estimate, '$.scale'), "
+                           "json_extract(friction_estimate, '$.scale_source'), "
+                           "json_extract(friction_estimate, '$.mu_d') FROM campaign WHERE "
+                           "campaign_id = ?",
+                           -1, &s, NULL) != SQLITE_OK)
+        return;
+    sqlite3_bind_int64(s, 1, cid);
+    if (sqlite3_step(s) == SQLITE_ROW) {
+        fprintf(o, "<h2>Friction estimate</h2>\n<p>Surface ");
+        esc(o, (const char *)sqlite3_column_text(s, 0));
+        fprintf(o, ".</p><table id=\"friction\"><tr><th>test</th><th>n</th><th>mu_s</th></tr>\n");
+        static const char *const m[2] = {"pulling (F/N)", "tilting (tan theta)"};
+        for (int i = 0; i < 2; i++)
+            if (sqlite3_column_int(s, 1 + 2 * i) > 0)
+                fprintf(o, "<tr><td>%s</td><td>%d</td><td>%.4f</td></tr>\n", m[i],
+                        sqlite3_column_int(s, 1 + 2 * i), sqlite3_column_double(s, 2 + 2 * i));
+        fprintf(o,
+                "<tr><td>mean of the methods</td><td></td><td>%.4f</td></tr></table>\n<p>mu_d = "
+                "%.4g mu_s = %.4f (the scale from ",
+                sqlite3_column_double(s, 5), sqlite3_column_double(s, 6),
+                sqlite3_column_double(s, 8));
+        esc(o, (const char *)sqlite3_column_text(s, 7));
+        fprintf(o, ").</p>\n");
+    }
+    sqlite3_finalize(s);
+}
+
+/* experiment beside model: a table per k, a row per HPGA, the mean peak
+ * and the fraction beyond each threshold side by side; returns the cells */
+static int compare_tables(FILE *o, sqlite3 *db, long long cid, double mu)
+{
+    int cells = 0;
+    double thr[32];
+    int nt = 0;
+    sqlite3_stmt *s;
+    if (sqlite3_prepare_v2(db,
+                           "SELECT DISTINCT threshold_in FROM cell_compare WHERE campaign_id = ? "
+                           "AND abs(mu_d - ?) < 1e-12 ORDER BY threshold_in",
+                           -1, &s, NULL) != SQLITE_OK)
+        return 0;
+    sqlite3_bind_int64(s, 1, cid);
+    sqlite3_bind_double(s, 2, mu);
+    while (sqlite3_step(s) == SQLITE_ROW && nt < 32)
+        thr[nt++] = sqlite3_column_double(s, 0);
+    sqlite3_finalize(s);
+    fprintf(o, "<h2>Experiment beside model</h2>\n<p>Runs binned by target HPGA and k: their "
+               "number, the mean peak sliding and the fraction sliding beyond each threshold, "
+               "the experiment's (exp) beside the model's.</p>\n");
+    if (sqlite3_prepare_v2(db,
+                           "SELECT hpga_g, k, n_runs, exp_mean_peak_disp_in, "
+                           "model_mean_peak_disp_in, threshold_in, exp_p, model_p FROM "
+                           "cell_compare WHERE campaign_id = ? AND abs(mu_d - ?) < 1e-12 ORDER "
+                           "BY k, hpga_g, threshold_in",
+                           -1, &s, NULL) != SQLITE_OK)
+        return 0;
+    sqlite3_bind_int64(s, 1, cid);
+    sqlite3_bind_double(s, 2, mu);
+    double k_at = NAN, h_at = NAN;
+    char kb[32];
+    while (sqlite3_step(s) == SQLITE_ROW) {
+        double h = sqlite3_column_double(s, 0), k = sqlite3_column_double(s, 1);
+        if (k != k_at) {
+            if (!isnan(k_at))
+                fprintf(o, "</tr></table></div>\n");
+            const char *kl = cli_k_label(k, kb, sizeof kb);
+            fprintf(o,
+                    "<h3>k = %s</h3>\n<div class=\"wide\"><table class=\"compare\" "
+                    "data-k=\"%.17g\"><tr><th "
+                    "rowspan=\"2\">HPGA, g</th><th rowspan=\"2\">runs</th><th colspan=\"2\">mean "
+                    "peak, in</th>",
+                    kl, k);
+            for (int i = 0; i < nt; i++)
+                fprintf(o, "<th colspan=\"2\">P &gt; %g in</th>", thr[i]);
+            fprintf(o, "</tr>\n<tr>");
+            for (int i = 0; i <= nt; i++)
+                fprintf(o, "<th>exp</th><th>model</th>");
+            fprintf(o, "</tr>");
+            k_at = k;
+            h_at = NAN;
+        }
+        if (h != h_at) {
+            fprintf(o, "%s<tr><td>%g</td><td>%d</td><td>%.3f</td><td>%.3f</td>",
+                    isnan(h_at) ? "\n" : "</tr>\n", h, sqlite3_column_int(s, 2),
+                    sqlite3_column_double(s, 3), sqlite3_column_double(s, 4));
+            h_at = h;
+        }
+        fprintf(o, "<td>%.3f</td><td>%.3f</td>", sqlite3_column_double(s, 6),
+                sqlite3_column_double(s, 7));
+        cells++;
+    }
+    if (!isnan(k_at))
+        fprintf(o, "</tr></table></div>\n");
+    sqlite3_finalize(s);
+    return cells;
+}
+
 int report_write(struct sl_store *st, long long cid, const char *out_path, struct sl_err *e)
 {
     sqlite3 *db = sl_store_db(st);
@@ -159,8 +266,9 @@ int report_write(struct sl_store *st, long long cid, const char *out_path, struc
             "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
             "<title>shakelab report: campaign %lld</title><style>body{font-family:sans-"
             "serif;max-width:900px;margin:2em auto;color:#111}table{border-collapse:"
-            "collapse;font-size:12px}td,th{border:1px solid #bbb;padding:2px 6px;text-align:"
-            "right}figure{margin:1em 0}svg{max-width:100%%;height:auto}</style></head><body>\n",
+            "collapse;font-size:11px}td,th{border:1px solid #bbb;padding:2px 4px;text-align:"
+            "right}.wide{overflow-x:auto}figure{margin:1em "
+            "0}svg{max-width:100%%;height:auto}</style></head><body>\n",
             cid);
     fprintf(o,
             "<h1>Sliding of unrestrained equipment: experiment and model</h1>\n<p>Campaign "
@@ -172,40 +280,10 @@ int report_write(struct sl_store *st, long long cid, const char *out_path, struc
     fprintf(o, ", mu_d %.4f from %s, grid ", mu, src);
     esc(o, grid);
     fprintf(o, "; shakelab %s.</p>\n", ver);
-    if (fest[0]) {
-        fprintf(o, "<h2>Friction estimate</h2><pre>");
-        esc(o, fest);
-        fprintf(o, "</pre>\n");
-    }
-    /* the comparison */
-    fprintf(o, "<h2>Experiment beside model</h2><table id=\"compare\"><tr><th>HPGA, g</th><th>"
-               "k</th><th>runs</th><th>exp mean, in</th><th>model mean, in</th><th>threshold, "
-               "in</th><th>exp P</th><th>model P</th></tr>\n");
+    if (fest[0])
+        friction_table(o, db, cid);
+    int rows = compare_tables(o, db, cid, mu);
     sqlite3_stmt *s;
-    int rows = 0;
-    if (sqlite3_prepare_v2(db,
-                           "SELECT hpga_g, k, n_runs, exp_mean_peak_disp_in, "
-                           "model_mean_peak_disp_in, threshold_in, exp_p, model_p FROM "
-                           "cell_compare WHERE campaign_id = ? AND abs(mu_d - ?) < 1e-12 ORDER "
-                           "BY k, hpga_g, threshold_in",
-                           -1, &s, NULL) == SQLITE_OK) {
-        sqlite3_bind_int64(s, 1, cid);
-        sqlite3_bind_double(s, 2, mu);
-        char kb[32];
-        while (sqlite3_step(s) == SQLITE_ROW) {
-            fprintf(o,
-                    "<tr><td>%g</td><td>%s</td><td>%d</td><td>%.4f</td><td>%.4f</td><td>%g</td>"
-                    "<td>%.3f</td><td>%.3f</td></tr>\n",
-                    sqlite3_column_double(s, 0),
-                    cli_k_label(sqlite3_column_double(s, 1), kb, sizeof kb),
-                    sqlite3_column_int(s, 2), sqlite3_column_double(s, 3),
-                    sqlite3_column_double(s, 4), sqlite3_column_double(s, 5),
-                    sqlite3_column_double(s, 6), sqlite3_column_double(s, 7));
-            rows++;
-        }
-        sqlite3_finalize(s);
-    }
-    fprintf(o, "</table>\n");
     /* fragility curves: 1 and 2 in, each k (Figs 3.25-3.26) */
     fprintf(o, "<h2>Fragility curves</h2>\n");
     static const double kv[4] = {0.0, 0.25, 1.0 / 3.0, 0.5};
