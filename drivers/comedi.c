@@ -10,9 +10,13 @@
  * fails the run with a clear message after every sample before it.
  *
  * Raw counts are delivered (less count_offset for 16-bit boards, so they fit
- * signed 16-bit PCM). Their physical conversion comes from the board's soft
- * calibration (SDF_SOFT_CALIBRATED: comedi_get_softcal_converter) or from the
- * range (comedi_to_phys's linear map), and is written into the file. */
+ * signed 16-bit PCM). Their physical conversion comes from a soft
+ * calibration (comedi_get_softcal_converter) or from the range
+ * (comedi_to_phys's linear map), and is written into the file. The soft
+ * calibration is the file given as `comedi:/dev/comediN,cal=FILE` (as
+ * comedi_soft_calibrate writes them; then it must cover every channel), else
+ * for a board that is SDF_SOFT_CALIBRATED its default calibration file when
+ * there is one. */
 #include <comedilib.h>
 #include <errno.h>
 #include <fcntl.h>
@@ -56,9 +60,32 @@ static void cdev_close(void *ctx)
     free(d);
 }
 
-static void *cdev_open(const char *path, const struct sl_channel *ch, size_t nchan, double rate,
+static void *cdev_open(const char *options, const struct sl_channel *ch, size_t nchan, double rate,
                        struct sl_stream_info *info, struct sl_err *err)
 {
+    /* DEVICE[,cal=FILE] */
+    char path[256], calfile[4096] = "";
+    size_t plen = strcspn(options, ",");
+    if (plen >= sizeof path)
+        return sl_err_set(err, "comedi: the device name is too long"), NULL;
+    memcpy(path, options, plen);
+    path[plen] = 0;
+    for (const char *o = options + plen; *o == ',';) {
+        o++;
+        size_t n = strcspn(o, ",");
+        if (n > 4 && !strncmp(o, "cal=", 4) && n - 4 < sizeof calfile) {
+            memcpy(calfile, o + 4, n - 4);
+            calfile[n - 4] = 0;
+        } else {
+            return sl_err_set(err, "comedi: unknown option '%.*s' (comedi:DEVICE[,cal=FILE])",
+                              (int)n, o),
+                   NULL;
+        }
+        o += n;
+    }
+    if (*calfile && access(calfile, R_OK) != 0)
+        return sl_err_set(err, "comedi: cal=%s: cannot read it: %s", calfile, strerror(errno)),
+               NULL;
     if (!*path)
         return sl_err_set(err, "comedi: give a device (comedi:/dev/comedi0)"), NULL;
     if (nchan > SL_MAX_CHANNELS)
@@ -89,12 +116,18 @@ static void *cdev_open(const char *path, const struct sl_channel *ch, size_t nch
     int nboard = comedi_get_n_channels(d->dev, sd);
     comedi_set_global_oor_behavior(COMEDI_OOR_NUMBER);
     comedi_calibration_t *cal = NULL;
-    if (flags & SDF_SOFT_CALIBRATED) {
-        char *cp = comedi_get_default_calibration_path(d->dev);
-        if (cp) {
-            cal = comedi_parse_calibration_file(cp);
-            free(cp);
+    char calpath[4096] = "";
+    if (*calfile) {
+        snprintf(calpath, sizeof calpath, "%s", calfile);
+        if (!(cal = comedi_parse_calibration_file(calfile))) {
+            sl_err_set(err, "comedi: cal=%s: not a comedi calibration file", calfile);
+            goto fail;
         }
+    } else if (flags & SDF_SOFT_CALIBRATED) {
+        char *cp = comedi_get_default_calibration_path(d->dev);
+        if (cp && access(cp, R_OK) == 0 && (cal = comedi_parse_calibration_file(cp)))
+            snprintf(calpath, sizeof calpath, "%s", cp);
+        free(cp);
     }
     lsampl_t maxdata = 0;
     size_t at = 0;
@@ -116,9 +149,20 @@ static void *cdev_open(const char *path, const struct sl_channel *ch, size_t nch
         d->chanlist[c] = CR_PACK((unsigned)in, (unsigned)range, (unsigned)aref);
         maxdata = comedi_get_maxdata(d->dev, sd, (unsigned)in);
         comedi_polynomial_t poly;
-        if (cal && comedi_get_softcal_converter(sd, (unsigned)in, (unsigned)range,
-                                                COMEDI_TO_PHYSICAL, cal, &poly) == 0) {
-            for (unsigned k = 0; k <= poly.order && k < 4; k++)
+        int soft = cal && comedi_get_softcal_converter(sd, (unsigned)in, (unsigned)range,
+                                                       COMEDI_TO_PHYSICAL, cal, &poly) == 0;
+        if (soft && poly.order > 3) {
+            sl_err_set(err, "comedi: %s: input %d range %d: a polynomial of order %u (at most 3)",
+                       calpath, in, range, poly.order);
+            goto fail_cal;
+        }
+        if (!soft && *calfile) {
+            sl_err_set(err, "comedi: cal=%s has no calibration of subdevice %u input %d range %d",
+                       calfile, sd, in, range);
+            goto fail_cal;
+        }
+        if (soft) {
+            for (unsigned k = 0; k <= poly.order; k++)
                 info->phys[c][k] = poly.coefficients[k];
             info->phys_origin[c] = poly.expansion_origin;
         } else {
@@ -132,7 +176,8 @@ static void *cdev_open(const char *path, const struct sl_channel *ch, size_t nch
             info->phys[c][1] = (r->max - r->min) / maxdata;
         }
         at += (size_t)snprintf(info->calibration + at, sizeof info->calibration - at,
-                               "comedi_range%d = %d\n", in, range);
+                               "comedi_range%d = %d\ncomedi_conversion%d = %s\n", in, range, in,
+                               soft ? "soft calibration" : "range");
         if (at >= sizeof info->calibration)
             at = sizeof info->calibration - 1;
     }
@@ -189,9 +234,13 @@ static void *cdev_open(const char *path, const struct sl_channel *ch, size_t nch
     at = strlen(info->calibration);
     snprintf(info->calibration + at, sizeof info->calibration - at,
              "comedi_board = %s\ncomedi_driver = %s\ncomedi_maxdata = %u\n"
-             "comedi_convert_ns = %u\n",
+             "comedi_convert_ns = %u\ncomedi_calibration_file = %s\n",
              comedi_get_board_name(d->dev), comedi_get_driver_name(d->dev), (unsigned)maxdata,
-             cmd->convert_arg);
+             cmd->convert_arg,
+             *calpath ? calpath
+             : flags & SDF_SOFT_CALIBRATED
+                 ? "none (soft-calibrated board: run comedi_soft_calibrate)"
+                 : "none");
     return d;
 fail_cal:
     if (cal)

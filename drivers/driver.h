@@ -39,7 +39,7 @@ struct sl_stream_info {
      * for replay and sim): sum of phys[c][k] (x - phys_origin[c])^k */
     double phys[SL_DRIVER_MAX_CHANNELS][4];
     double phys_origin[SL_DRIVER_MAX_CHANNELS];
-    char calibration[512]; /* INI lines the driver adds about its conversion */
+    char calibration[4096]; /* INI lines the driver adds about its conversion */
 };
 
 /* The physical value of a stored sample of channel c. */

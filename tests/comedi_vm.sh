@@ -6,7 +6,10 @@
 # (a sawtooth on channel 0, a square wave on 1), then
 #   1. shakelab record --driver comedi:/dev/comedi0, 2 channels, 100 S/s, 4 s;
 #   2. an overrun provoked by pausing the recorder at 1,000 S/s x 8 channels;
-#   3. a rate the board cannot do.
+#   3. a rate the board cannot do;
+#   4. a soft calibration given as cal=FILE (comedilib's calibration format):
+#      its polynomials in the file, a map it does not cover and a file that is
+#      not one refused.
 # Outside: the files come back over a second serial port; sox decodes them;
 # the sawtooth's amplitude and period and the scan rate must be within 1 %.
 # Exits 77 only when qemu, busybox or the kernel package cannot be had.
@@ -59,6 +62,30 @@ unit = V
 range = 0
 aref = ground
 M
+# a calibration as comedi_soft_calibrate writes it: channels 0 and 1 of range 0,
+# counts to volts with a gain 1 % above the range's and an offset of 0.25 V
+C0=0.25 C1=$(awk 'BEGIN { printf "%.17g", 1.01 * 20 / 65535 }') C2=1e-12
+P2=$(awk 'BEGIN { printf "%.17g", 1e-12 }')   # C2 as the file will print it
+cat >cal.txt <<C
+{
+	driver_name => "comedi_test",
+	board_name => "comedi_test",
+	calibrations => [
+		{
+			subdevice => 0,
+			channels => [0, 1,],
+			ranges => [0,],
+			arefs => [],
+			caldacs => [],
+			softcal_to_phys => {
+				expansion_origin => 32768,
+				coefficients => [$C0, $C1, $C2,],
+			},
+		},
+	],
+}
+C
+{ cat map2.ini; printf '\n[channel flat]\ninput = 2\nrole = other\nunit = V\nrange = 0\n'; } >map3.ini
 { printf '[acquisition]\nrate = 1000\n'; for c in 0 1 2 3 4 5 6 7; do
     printf '\n[channel c%d]\ninput = %d\nrole = other\nunit = V\nrange = 0\n' $c $c; done; } >map8.ini
 cat >init <<EOF2
@@ -81,8 +108,18 @@ out "OVR_RC \$?"
 shakelab --db vm.db record --driver comedi:/dev/comedi0 --channels /map2.ini --rate 3 \
     --duration 1 --out bad >bad.out 2>bad.err
 out "BAD_RC \$?"
+shakelab --db vm.db record --driver comedi:/dev/comedi0,cal=/cal.txt --channels /map2.ini \
+    --duration 2 --out cal >cal.out 2>cal.err
+out "CAL_RC \$?"
+shakelab --db vm.db record --driver comedi:/dev/comedi0,cal=/cal.txt --channels /map3.ini \
+    --duration 1 --out cal3 >cal3.out 2>cal3.err
+out "CAL3_RC \$?"
+shakelab --db vm.db record --driver comedi:/dev/comedi0,cal=/map2.ini --channels /map2.ini \
+    --duration 1 --out calbad >calbad.out 2>calbad.err
+out "CALBAD_RC \$?"
 shakelab --db vm.db runs --csv >runs.csv
-for f in rec.err ovr.err bad.err runs.csv runs/run-000001.wav ovr/run-000002.wav; do
+for f in rec.err ovr.err bad.err cal.err cal3.err calbad.err runs.csv runs/run-000001.wav \
+    ovr/run-000002.wav cal/run-000004.wav; do
     out "BEGIN \$f"; base64 \$f >/dev/ttyS1; out "END \$f"
 done
 out "DONE"
@@ -90,7 +127,8 @@ poweroff -f
 EOF2
 chmod +x init
 python3 "$HERE/vm_initramfs.py" initrd.gz "$SL" "$BB" init "$MOD/comedi.ko" \
-    "$MOD/drivers/comedi_test.ko" -- "$T/map2.ini=/map2.ini" "$T/map8.ini=/map8.ini" ||
+    "$MOD/drivers/comedi_test.ko" -- "$T/map2.ini=/map2.ini" "$T/map8.ini=/map8.ini" \
+    "$T/map3.ini=/map3.ini" "$T/cal.txt=/cal.txt" ||
     { echo "FAIL: cannot build the initramfs"; exit 1; }
 start=$(date +%s)
 timeout 600 qemu-system-x86_64 -accel tcg -m 512 -smp 1 -nodefaults -display none -no-reboot \
@@ -101,9 +139,10 @@ echo "comedi-vm: kernel $KVER booted and ran in $(( $(date +%s) - start )) s"
 tr -d '\r' <data.raw >data.txt   # the serial line ends in CRLF
 grep -q DONE data.txt || { echo "FAIL: the VM did not finish"; tail -30 console.txt; exit 1; }
 extract() { awk -v f="$1" '$0 == "BEGIN " f { on = 1; next } $0 == "END " f { on = 0 } on' data.txt | base64 -d; }
-for f in rec.err ovr.err bad.err runs.csv; do extract $f >$f; done
+for f in rec.err ovr.err bad.err cal.err cal3.err calbad.err runs.csv; do extract $f >$f; done
 extract runs/run-000001.wav >rec.wav
 extract ovr/run-000002.wav >ovr.wav
+extract cal/run-000004.wav >cal.wav
 
 # 1. the recording: two channels at 100 S/s for 4 s, read back by sox
 check 'grep -q "^REC_RC 0$" data.txt'
@@ -146,6 +185,38 @@ check '[ "${n:-0}" -gt 500 ] && grep -q "^2,.*,failed,$n,ovr/run-000002.wav," ru
 # 3. a rate the board cannot do: what it grants is said
 check 'grep -q "^BAD_RC 1$" data.txt && grep -q "cannot sample at 3 samples/s; it grants 3.0000" bad.err'
 check 'grep -q "^3,,,,,,failed,0,," runs.csv'   # no source, no file
+
+# 4. the soft calibration: each channel's polynomial as the file has it, its
+# origin moved by the 32768 that makes counts signed; the recorded sawtooth
+# through that polynomial is 1 % above the range's 2 V; what it does not
+# cover, and a file that is not a calibration, are refused
+check 'grep -q "^CAL_RC 0$" data.txt && grep -q "^4,.*,complete,200,cal/run-000004.wav," runs.csv'
+for c in 0 1; do
+    check 'strings cal.wav | grep -qxF "phys$c = $C0 $C1 $P2 0 @ 0"'
+    check 'strings cal.wav | grep -qxF "comedi_conversion$c = soft calibration"'
+done
+check 'strings cal.wav | grep -qxF "comedi_calibration_file = /cal.txt"'
+sox cal.wav -t raw -e signed -b 16 cal.raw
+amp_c=$(python3 - cal.raw "$C0" "$C1" "$C2" <<'P'
+import struct, sys
+raw = open(sys.argv[1], 'rb').read()
+c0, c1, c2 = map(float, sys.argv[2:5])
+x = struct.unpack('<%dh' % (len(raw) // 2), raw)[0::2]
+v = [c0 + c1 * u + c2 * u * u for u in x]           # the calibration, applied by hand
+drops = [i for i in range(1, len(v)) if v[i] - v[i - 1] < -1]
+n_per = (drops[-1] - drops[0]) / (len(drops) - 1)
+slopes = []
+for a, b in zip(drops, drops[1:]):
+    seg = v[a + 1:b - 1]
+    n = len(seg); mx = (n - 1) / 2; my = sum(seg) / n
+    slopes.append(sum((i - mx) * (y - my) for i, y in enumerate(seg)) / sum((i - mx) ** 2 for i in range(n)))
+print("%.6f" % (sum(slopes) / len(slopes) * n_per / 2))
+P
+)
+echo "comedi-vm: through the soft calibration the sawtooth's amplitude is $amp_c V (2.02 V wanted: 1 % above the range's 2 V)"
+check 'awk -v a="$amp_c" "BEGIN { exit !(a > 0.99 * 2.02 && a < 1.01 * 2.02) }"'
+check 'grep -q "^CAL3_RC 1$" data.txt && grep -q "cal=/cal.txt has no calibration of subdevice 0 input 2 range 0" cal3.err'
+check 'grep -q "^CALBAD_RC 1$" data.txt && grep -q "cal=/map2.ini: not a comedi calibration file" calbad.err'
 
 echo "comedi-vm: $checks checks, $fails failed"
 [ "$fails" -eq 0 ] && [ "$checks" -gt 0 ]

@@ -161,6 +161,8 @@ expect 1 "afile/out: cannot write there" $SL --db "$DB" record --driver replay:s
 expect 1 "missing.ini: cannot open" $SL --db "$DB" record --driver replay:s16.wav --channels missing.ini
 expect 1 "comedi: /dev/nonexistent0: no such device" $SL --db "$DB" record --driver comedi:/dev/nonexistent0 --channels map.ini
 expect 1 "comedi: /dev/null: not a comedi device" $SL --db "$DB" record --driver comedi:/dev/null --channels map.ini
+expect 1 "comedi: unknown option 'gain=2' (comedi:DEVICE[,cal=FILE])" $SL --db "$DB" record --driver comedi:/dev/null,gain=2 --channels map.ini
+expect 1 "comedi: cal=nope.cal: cannot read it" $SL --db "$DB" record --driver comedi:/dev/null,cal=nope.cal --channels map.ini
 expect 1 "sim: hpga=G (> 0) is required" $SL --db "$DB" record --driver "sim:motion=$MOT,mu_d=0.2" --channels map.ini
 expect 2 "--k must be in [0, 1)" $SL --db "$DB" record --driver replay:s16.wav --channels map.ini --k 1
 # a full disk: the file-size limit stops the writes; the run fails, the file reads

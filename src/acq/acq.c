@@ -65,7 +65,6 @@ int sl_acq_run(const struct sl_acq_opts *o, struct sl_acq_result *res, struct sl
     void *ctx = d->open(opts, o->map->ch, o->map->n, o->rate_hz, &si, err);
     if (!ctx)
         return -1;
-    snprintf(res->driver_cal, sizeof res->driver_cal, "%s", si.calibration);
     /* integer counts keep their width, so other readers see the same values */
     enum sl_cf_kind kind = si.kind == SL_RAW_DOUBLE   ? SL_CF_DOUBLE
                            : si.bits && si.bits <= 16 ? SL_CF_INT16

@@ -38,9 +38,8 @@ struct sl_acq_result {
     uint64_t frames;
     double seconds; /* wall time */
     uint64_t overruns;
-    int stopped;          /* ended by *stop */
-    int failed;           /* ended by an error (message in err) */
-    char driver_cal[512]; /* the driver's own calibration lines */
+    int stopped; /* ended by *stop */
+    int failed;  /* ended by an error (message in err) */
 };
 
 /* Opens the driver first (bad devices, rates and files fail here, before

@@ -26,8 +26,9 @@ static const char help[] =
     "\n"
     "Streams a run from the driver into DIR/run-NNNNNN.wav (default DIR runs/)\n"
     "with the run's metadata inside the file, and logs it in the store. URIs:\n"
-    "comedi:/dev/comedi0, replay:FILE, sim:motion=FILE,dt=S,hpga=G,k=K,mu_s=M,\n"
-    "mu_d=M[,noise=G][,seed=N][,adc_bits=16,adc_volts=10][,pre=1][,post=2].\n"
+    "comedi:/dev/comedi0[,cal=FILE] (FILE: a soft calibration, as\n"
+    "comedi_soft_calibrate writes), replay:FILE, sim:motion=FILE,dt=S,hpga=G,k=K,\n"
+    "mu_s=M,mu_d=M[,noise=G][,seed=N][,adc_bits=16,adc_volts=10][,pre=1][,post=2].\n"
     "The rate is --rate, else the map's [acquisition] rate, else 100. --speed\n"
     "defaults to max for replay and sim. SIGINT/SIGTERM end the run cleanly;\n"
     "after a kill, 'shakelab recover RUN' finalises it.\n";
