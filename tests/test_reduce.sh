@@ -42,6 +42,23 @@ scale = 0.001
 full_scale = 20
 M
 
+# --- 0. the bundled recorded run (fixtures/halfsine-run.wav, written by an
+# earlier shakelab) replays and reduces to the solver's answer; sox reads it
+FR=$SRC/fixtures/halfsine-run.wav
+check '[ "$(sox --i -c "$FR")" = 4 ] && [ "$(sox --i -r "$FR")" = 100 ] && [ "$(sox --i -s "$FR")" = 501 ]'
+peak=$(sox "$FR" -n remix 1 stat 2>&1 | awk '/^Maximum amplitude/ { print 3.2768 * $3 }')
+check 'within "$peak" 0.5 2e-4'                        # the table's peak count, 1e-4 g each
+$SL --db "$DB" record --quiet --channels "$SRC/fixtures/rig.ini" --driver "replay:$FR" \
+    --record-name halfsine --hpga 0.5 --k 1/4 --rep 1 || no "replay the fixture"
+want=$($SL slide "$SRC/fixtures/halfsine-0.5g-0.5s.at2" --hpga 0.5 --k 1/4 --mu-d 0.2 --csv | tail -1)
+check 'within "$(red "hpga_ms2 / 9.80665")" 0.5 2e-4'
+check 'within "$(red k)" 0.25 1e-3'
+check 'within "$(red "peak_disp_m / 0.0254")" "$(echo "$want" | cut -d, -f1)" 1e-3'
+check 'within "$(red "acc_at_peak_ms2 / 9.80665")" "$(echo "$want" | cut -d, -f2)" 1e-2'
+check 'within "$(red mu_d_identified)" 0.2 1e-2'
+check '[ -z "$(flags)" ]'
+check '[ "$(sox "$FR" -t raw - | sha256sum)" = "$(sox "$(q "SELECT file_path FROM run WHERE run_id = $(last)")" -t raw - | sha256sum)" ]'
+
 # --- 1. a run from a real record reduces to the solver's own answer
 R=${SHAKELAB_SHARED:-}/records/Kobe_Japan_1995__KJM-000.txt
 if [ -r "$R" ]; then
