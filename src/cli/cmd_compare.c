@@ -276,12 +276,21 @@ int compare_print(struct sl_store *st, long long cid, const char *mu_s, const do
             fprintf(out, "campaign %lld, mu_d = %g: experiment (exp) beside model\n", cid, mu);
             for (size_t i = 0; i < n; i++) {
                 if (i == 0 || rows[i].k != rows[i - 1].k) {
-                    fprintf(out, "\nk = %s\n%-6s %4s %10s %10s",
-                            cli_k_label(rows[i].k, kb, sizeof kb), "HPGA", "runs", "exp in",
-                            "model in");
-                    for (size_t j = i; j < n && rows[j].k == rows[i].k && rows[j].h == rows[i].h;
-                         j++)
-                        fprintf(out, "   P>%-5g exp/model", rows[j].t);
+                    /* two header lines: the thresholds, then exp / model under each */
+                    fprintf(out, "\nk = %s\n%-6s %4s %21s", cli_k_label(rows[i].k, kb, sizeof kb),
+                            "", "", "mean peak, in");
+                    size_t nt = 0;
+                    while (i + nt < n && rows[i + nt].k == rows[i].k && rows[i + nt].h == rows[i].h)
+                        nt++;
+                    for (size_t j = i; j < i + nt; j++) {
+                        char th[32];
+                        int w = snprintf(th, sizeof th, "P > %g in", rows[j].t), pad = (17 - w) / 2;
+                        fprintf(out, "   %*s%-*s", pad > 0 ? pad : 0, "", 17 - (pad > 0 ? pad : 0),
+                                th);
+                    }
+                    fprintf(out, "\n%-6s %4s %10s %10s", "HPGA", "runs", "exp", "model");
+                    for (size_t j = 0; j < nt; j++)
+                        fprintf(out, "   %7s / %-7s", "exp", "model");
                     fputc('\n', out);
                 }
                 if (i == 0 || rows[i].h != rows[i - 1].h || rows[i].k != rows[i - 1].k) {
