@@ -166,6 +166,23 @@ static void friction_table(FILE *o, sqlite3 *db, long long cid)
     sqlite3_finalize(s);
 }
 
+/* columns of the campaign's cell_compare rows at mu_d, in an order */
+static sqlite3_stmt *campaign_cells(sqlite3 *db, const char *columns, const char *order,
+                                    long long cid, double mu)
+{
+    char sql[512];
+    snprintf(sql, sizeof sql,
+             "SELECT %s FROM cell_compare WHERE campaign_id = ? AND abs(mu_d - ?) < 1e-12 "
+             "ORDER BY %s",
+             columns, order);
+    sqlite3_stmt *s;
+    if (sqlite3_prepare_v2(db, sql, -1, &s, NULL) != SQLITE_OK)
+        return NULL;
+    sqlite3_bind_int64(s, 1, cid);
+    sqlite3_bind_double(s, 2, mu);
+    return s;
+}
+
 /* experiment beside model: a table per k, a row per HPGA, the mean peak
  * and the fraction beyond each threshold side by side; returns the cells */
 static int compare_tables(FILE *o, sqlite3 *db, long long cid, double mu)
@@ -173,29 +190,20 @@ static int compare_tables(FILE *o, sqlite3 *db, long long cid, double mu)
     int cells = 0;
     double thr[32];
     int nt = 0;
-    sqlite3_stmt *s;
-    if (sqlite3_prepare_v2(db,
-                           "SELECT DISTINCT threshold_in FROM cell_compare WHERE campaign_id = ? "
-                           "AND abs(mu_d - ?) < 1e-12 ORDER BY threshold_in",
-                           -1, &s, NULL) != SQLITE_OK)
+    sqlite3_stmt *s = campaign_cells(db, "DISTINCT threshold_in", "threshold_in", cid, mu);
+    if (!s)
         return 0;
-    sqlite3_bind_int64(s, 1, cid);
-    sqlite3_bind_double(s, 2, mu);
     while (sqlite3_step(s) == SQLITE_ROW && nt < 32)
         thr[nt++] = sqlite3_column_double(s, 0);
     sqlite3_finalize(s);
     fprintf(o, "<h2>Experiment beside model</h2>\n<p>Runs binned by target HPGA and k: their "
                "number, the mean peak sliding and the fraction sliding beyond each threshold, "
                "the experiment's (exp) beside the model's.</p>\n");
-    if (sqlite3_prepare_v2(db,
-                           "SELECT hpga_g, k, n_runs, exp_mean_peak_disp_in, "
-                           "model_mean_peak_disp_in, threshold_in, exp_p, model_p FROM "
-                           "cell_compare WHERE campaign_id = ? AND abs(mu_d - ?) < 1e-12 ORDER "
-                           "BY k, hpga_g, threshold_in",
-                           -1, &s, NULL) != SQLITE_OK)
+    if (!(s = campaign_cells(db,
+                             "hpga_g, k, n_runs, exp_mean_peak_disp_in, model_mean_peak_disp_in, "
+                             "threshold_in, exp_p, model_p",
+                             "k, hpga_g, threshold_in", cid, mu)))
         return 0;
-    sqlite3_bind_int64(s, 1, cid);
-    sqlite3_bind_double(s, 2, mu);
     double k_at = NAN, h_at = NAN;
     char kb[32];
     while (sqlite3_step(s) == SQLITE_ROW) {
