@@ -13,34 +13,9 @@ last() { q "SELECT max(run_id) FROM run"; }
 red() { q "SELECT $1 FROM reduction WHERE run_id = ${2:-$(last)}"; }
 flags() { red flags "${1:-}"; }
 
-cat >map.ini <<'M'
-[acquisition]
-rate = 100
-[channel table_h]
-input = 0
-role = table_h
-unit = g
-scale = 0.0001
-full_scale = 2.0
-[channel table_v]
-input = 1
-role = table_v
-unit = g
-scale = 0.0001
-full_scale = 2.0
-[channel block_h]
-input = 2
-role = block_h
-unit = g
-scale = 0.0001
-full_scale = 2.0
-[channel lvdt]
-input = 3
-role = lvdt
-unit = in
-scale = 0.001
-full_scale = 20
-M
+# the rig's map: accelerometers at 1e-4 g a count (2 g full scale), the LVDT
+# at 1e-3 in a count (20 in stroke)
+cp "$SRC/fixtures/rig.ini" map.ini
 
 # --- 0. the bundled recorded run (fixtures/halfsine-run.wav, written by an
 # earlier shakelab) replays and reduces to the solver's answer; sox reads it
@@ -48,7 +23,7 @@ FR=$SRC/fixtures/halfsine-run.wav
 check '[ "$(sox --i -c "$FR")" = 4 ] && [ "$(sox --i -r "$FR")" = 100 ] && [ "$(sox --i -s "$FR")" = 501 ]'
 peak=$(sox "$FR" -n remix 1 stat 2>&1 | awk '/^Maximum amplitude/ { print 3.2768 * $3 }')
 check 'within "$peak" 0.5 2e-4'                        # the table's peak count, 1e-4 g each
-$SL --db "$DB" record --quiet --channels "$SRC/fixtures/rig.ini" --driver "replay:$FR" \
+$SL --db "$DB" record --quiet --channels map.ini --driver "replay:$FR" \
     --record-name halfsine --hpga 0.5 --k 1/4 --rep 1 || no "replay the fixture"
 want=$($SL slide "$SRC/fixtures/halfsine-0.5g-0.5s.at2" --hpga 0.5 --k 1/4 --mu-d 0.2 --csv | tail -1)
 check 'within "$(red "hpga_ms2 / 9.80665")" 0.5 2e-4'
