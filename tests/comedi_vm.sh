@@ -12,13 +12,15 @@
 #      not one refused.
 # Outside: the files come back over a second serial port; sox decodes them;
 # the sawtooth's amplitude and period and the scan rate must be within 1 %.
-# Exits 77 only when qemu, busybox or the kernel package cannot be had.
+# Exits 77 only when qemu, busybox or the kernel package cannot be had, or
+# shakelab was built without comedi.
 # usage: comedi_vm.sh SHAKELAB [CACHE_DIR]
 set -u
 SL=$(realpath "$1")
 CACHE=${2:-${TMPDIR:-/tmp}/shakelab-vm-cache}
 HERE=$(cd "$(dirname "$0")" && pwd)
 skip() { echo "comedi-vm: skipped: $*"; exit 77; }
+"$SL" record --driver list | grep -q '^comedi ' || skip "this shakelab was built without comedi"
 command -v qemu-system-x86_64 >/dev/null || skip "qemu-system-x86_64 is not installed"
 BB=$(command -v busybox) || skip "busybox is not installed"
 file -L "$BB" 2>/dev/null | grep -q "statically linked" || [ -x /bin/busybox ] || skip "no static busybox"

@@ -159,10 +159,14 @@ expect 1 "is at 100 samples/s, not 200 (--rate)" $SL --db "$DB" record --driver 
 touch afile
 expect 1 "afile/out: cannot write there" $SL --db "$DB" record --driver replay:s16.wav --channels map.ini --out afile/out
 expect 1 "missing.ini: cannot open" $SL --db "$DB" record --driver replay:s16.wav --channels missing.ini
-expect 1 "comedi: /dev/nonexistent0: no such device" $SL --db "$DB" record --driver comedi:/dev/nonexistent0 --channels map.ini
-expect 1 "comedi: /dev/null: not a comedi device" $SL --db "$DB" record --driver comedi:/dev/null --channels map.ini
-expect 1 "comedi: unknown option 'gain=2' (comedi:DEVICE[,cal=FILE])" $SL --db "$DB" record --driver comedi:/dev/null,gain=2 --channels map.ini
-expect 1 "comedi: cal=nope.cal: cannot read it" $SL --db "$DB" record --driver comedi:/dev/null,cal=nope.cal --channels map.ini
+if $SL record --driver list | grep -q '^comedi '; then
+    expect 1 "comedi: /dev/nonexistent0: no such device" $SL --db "$DB" record --driver comedi:/dev/nonexistent0 --channels map.ini
+    expect 1 "comedi: /dev/null: not a comedi device" $SL --db "$DB" record --driver comedi:/dev/null --channels map.ini
+    expect 1 "comedi: unknown option 'gain=2' (comedi:DEVICE[,cal=FILE])" $SL --db "$DB" record --driver comedi:/dev/null,gain=2 --channels map.ini
+    expect 1 "comedi: cal=nope.cal: cannot read it" $SL --db "$DB" record --driver comedi:/dev/null,cal=nope.cal --channels map.ini
+else   # a build without libcomedi says so
+    expect 1 "comedi was not built" $SL --db "$DB" record --driver comedi:/dev/comedi0 --channels map.ini
+fi
 expect 1 "sim: hpga=G (> 0) is required" $SL --db "$DB" record --driver "sim:motion=$MOT,mu_d=0.2" --channels map.ini
 expect 2 "--k must be in [0, 1)" $SL --db "$DB" record --driver replay:s16.wav --channels map.ini --k 1
 # a full disk: the file-size limit stops the writes; the run fails, the file reads
