@@ -373,7 +373,7 @@ static int track(struct sl_reducer *r, const double *th, const double *tv, const
     return 0;
 }
 
-/* offsets off, then track; or keep the offset values whole for a filter */
+/* the pre-event offsets taken off, then tracked; or kept whole for the filter */
 static int track_raw(struct sl_reducer *r, const double *const *x, size_t n, struct sl_err *err)
 {
     enum { B = 256 };
