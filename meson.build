@@ -31,6 +31,8 @@ model_lib = static_library('sl_model',
   'src/model/simqke.c',
   'src/model/campaign.c',
   'src/model/fragility.c',
+  'src/model/friction.c',
+  'src/model/paper.c',
   include_directories: inc,
   # GCC's -O2 'very cheap' model leaves the synthesis and oscillator lanes
   # scalar; these loops are element-wise, so vectorising changes no value
@@ -76,11 +78,12 @@ report_lib = static_library('sl_report', 'src/report/plot.c', include_directorie
   dependencies: [model_dep, plplot_dep])
 report_dep = declare_dependency(link_with: report_lib, dependencies: [model_dep, plplot_dep])
 
-# store/ — SQLite access and the embedded migrations
-store_lib = static_library('sl_store', 'src/store/store.c', migrations_c,
-  include_directories: inc, dependencies: [formats_dep, reduce_dep, sqlite_dep])
-store_dep = declare_dependency(link_with: store_lib,
-  dependencies: [formats_dep, reduce_dep, sqlite_dep])
+# store/ — SQLite access, one file per entity, and the embedded migrations;
+# it keeps reductions (reduce/reduction.h, a type) without the reducer
+store_lib = static_library('sl_store', 'src/store/store.c', 'src/store/motions.c',
+  'src/store/campaigns.c', 'src/store/runs.c', 'src/store/friction.c', migrations_c,
+  include_directories: inc, dependencies: [formats_dep, sqlite_dep])
+store_dep = declare_dependency(link_with: store_lib, dependencies: [formats_dep, sqlite_dep])
 
 shakelab = executable('shakelab',
   'src/cli/main.c', 'src/cli/args.c', 'src/cli/cmd_motion.c', 'src/cli/cmd_slide.c',
@@ -88,7 +91,7 @@ shakelab = executable('shakelab',
   'src/cli/cmd_reduce.c', 'src/cli/cmd_friction.c', 'src/cli/cmd_compare.c',
   'src/cli/cmd_report.c',
   include_directories: inc,
-  dependencies: [acq_dep, store_dep, report_dep],
+  dependencies: [acq_dep, reduce_dep, store_dep, report_dep],
   install: true)
 
 subdir('tests')

@@ -7,6 +7,7 @@
 
 #include <signal.h>
 #include <stddef.h>
+#include <stdint.h>
 #include <stdio.h>
 
 #include "model/campaign.h"
@@ -59,31 +60,20 @@ int cmd_compare(const struct cli *c, int argc, char **argv);
 int cmd_report(const struct cli *c, int argc, char **argv);
 /* the campaign compare and report use: C by id or name, else the latest at
  * the surface's current friction estimate */
-int compare_campaign(struct sl_store *st, const char *camp, const char *surface, long long *id,
+int compare_campaign(struct sl_store *st, const char *camp, const char *surface, int64_t *id,
                      struct sl_err *e);
-/* the model's fragility stripes of a campaign: HPGA, n, exceedances (count) */
-int model_stripes(struct sl_store *st, long long cid, double mu, double k, double thr, double *x,
-                  int *n, int *z, int max, struct sl_err *e);
-int report_write(struct sl_store *st, long long campaign_id, const char *path, struct sl_err *e);
+int report_write(struct sl_store *st, int64_t campaign_id, const char *path, struct sl_err *e);
 /* compare's tables (or fits) for one campaign; mu_d NULL: its only value */
-int compare_print(struct sl_store *st, long long campaign_id, const char *mu_d,
+int compare_print(struct sl_store *st, int64_t campaign_id, const char *mu_d,
                   const double *thresholds, size_t nthr, int fits, int boot, int csv, FILE *out,
                   struct sl_err *e);
 
-/* The friction estimate of a surface: method means, mu_s (their mean),
- * mu_d = scale x mu_s, and the whole of it as JSON for the campaign. */
-struct friction_est {
-    char surface[128]; /* the surface's name */
-    long long surface_id;
-    int n[2]; /* pull, tilt */
-    double mu_s[2];
-    double mu_s_all, scale, mu_d;
-    char json[1536];
-};
-/* surface NULL: 'default' if it has friction tests, else the one surface
- * that has them */
+/* The friction estimate of a surface (store/friction.h), the message
+ * saying why when it has none. surface NULL: 'default' if it has friction
+ * tests, else the one surface that has them. */
+struct sl_surface_friction;
 int friction_estimate(struct sl_store *st, const char *surface, double scale,
-                      struct friction_est *fe, struct sl_err *e);
+                      struct sl_surface_friction *fe, struct sl_err *e);
 
 /* A run's series from its file in SI, as the reduction sees them (the
  * channels' x point into si). meta: target HPGA, target k, markers. */
@@ -96,11 +86,11 @@ struct run_series {
     double rate_hz;
     double meta[4];
 };
-int run_series_load(struct sl_store *st, long long run_id, struct run_series *rs, struct sl_err *e);
+int run_series_load(struct sl_store *st, int64_t run_id, struct run_series *rs, struct sl_err *e);
 void run_series_free(struct run_series *rs);
 
 /* reduce one run from its file into the store */
-int reduce_run(struct sl_store *st, long long run_id, const struct sl_reduce_opts *o,
+int reduce_run(struct sl_store *st, int64_t run_id, const struct sl_reduce_opts *o,
                struct sl_err *e);
 /* the reducer's view of a map's channels (names point into map) */
 void reduce_channels(const struct sl_chanmap *map, struct sl_reduce_channel *ch);
@@ -113,7 +103,7 @@ int acquire_reduced(const struct sl_acq_opts *ao, const struct sl_reduce_opts *r
                     const struct sl_reduce_targets *t, struct sl_acq_result *res,
                     struct sl_reduction *red, int *reduced, struct sl_err *e, struct sl_err *rerr);
 /* a reduction into the store, with its processing */
-int reduction_save(struct sl_store *st, long long run_id, const struct sl_reduce_opts *o,
+int reduction_save(struct sl_store *st, int64_t run_id, const struct sl_reduce_opts *o,
                    const struct sl_reduction *red, struct sl_err *e);
 
 /* motion generate's engine, shared with demo: a SIMQKE set into the store,
@@ -122,7 +112,7 @@ struct sl_simqke_opts;
 struct sl_nehrp;
 int motion_generate_set(struct sl_store *st, const char *name, unsigned long long seed,
                         size_t count, const struct sl_simqke_opts *so, const struct sl_nehrp *d,
-                        int threads, long long *set_id, struct sl_err *e);
+                        int threads, int64_t *set_id, struct sl_err *e);
 
 /* predict's engine, shared with demo: runs and stores a campaign and prints
  * its tables (csv: the contract's CSV). */
@@ -133,12 +123,10 @@ struct predict_req {
     const double *thresholds_in;
     size_t nthr;
     int threads;
-    const char *mu_d_source;       /* "value" or "friction" */
-    long long friction_surface_id; /* when from friction */
-    const char *friction_json;     /* the estimate used */
+    const struct sl_surface_friction *friction; /* mu_d from these tests; NULL: given */
 };
-int predict_run(struct sl_store *st, const struct predict_req *r, long long *campaign_id,
+int predict_run(struct sl_store *st, const struct predict_req *r, int64_t *campaign_id,
                 struct sl_err *e);
-int predict_print(struct sl_store *st, long long campaign_id, int csv, FILE *out, struct sl_err *e);
+int predict_print(struct sl_store *st, int64_t campaign_id, int csv, FILE *out, struct sl_err *e);
 
 #endif

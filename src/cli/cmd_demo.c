@@ -20,6 +20,11 @@
 #include "model/err.h"
 #include "model/nehrp.h"
 #include "model/simqke.h"
+#include "model/paper.h"
+#include "model/units.h"
+#include "store/friction.h"
+#include "store/motions.h"
+#include "store/runs.h"
 #include "store/store.h"
 
 static const char help[] =
@@ -129,8 +134,7 @@ static int experiments(const struct cli *c, struct sl_store *st, const char *out
 static int64_t set_id_of(struct sl_store *st, const char *name, struct sl_err *e)
 {
     int64_t id = -1;
-    sl_store_set_find(st, name, &id, NULL, e);
-    return id;
+    return sl_store_set_find(st, name, &id, NULL, e) == 1 ? id : -1;
 }
 
 static double seconds(void)
@@ -178,6 +182,7 @@ int cmd_demo(const struct cli *c, int argc, char **argv)
     struct sl_store *st = cli_open_store(c, "demo");
     if (!st)
         return CLI_FAIL;
+    struct sl_surface_friction fe = {0};
     char set[64];
     snprintf(set, sizeof set, "demo-nehrp97-seed-%ld", seed);
     double t0 = seconds();
@@ -185,12 +190,12 @@ int cmd_demo(const struct cli *c, int argc, char **argv)
     int f = sl_store_set_find(st, set, &set_id, NULL, &e);
     if (f < 0)
         goto fail;
-    if (f > 0) {
+    if (f == 0) {
         struct sl_nehrp d;
         struct sl_simqke_opts so;
         sl_simqke_defaults(&so);
-        long long id;
-        if (sl_nehrp_init(&d, 'D', 3.0, 1.0, &e) < 0 ||
+        int64_t id;
+        if (sl_nehrp_init(&d, SL_PAPER_SITE, SL_PAPER_SS_G, SL_PAPER_S1_G, &e) < 0 ||
             motion_generate_set(st, set, (unsigned long long)seed, 90, &so, &d, (int)threads, &id,
                                 &e) < 0)
             goto fail;
@@ -200,54 +205,50 @@ int cmd_demo(const struct cli *c, int argc, char **argv)
     } else {
         printf("reusing motion set '%s' from %s\n", set, sl_store_path(st));
     }
-    static const double hpga[] = {0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0};
-    static const double k[] = {0.0, 0.25, 1.0 / 3.0, 0.5};
-    static const double mu[] = {0.1, 0.2, 0.21, 0.3, 0.4};
-    static const double thr[] = {0.1, 0.2, 0.5, 0.75, 1.0, 2.0, 2.5, 3.0};
-    struct predict_req req = {set, NULL, {hpga, 8, k, 4, mu, 5, 0.0}, thr, 8, (int)threads, "value",
-                              0,   NULL};
+    struct predict_req req = {.set_name = set,
+                              .grid = {sl_paper_hpga_g, sl_paper_nhpga, sl_paper_k, sl_paper_nk,
+                                       sl_paper_mu_d, sl_paper_nmu_d, 0.0},
+                              .thresholds_in = sl_paper_thresholds_in,
+                              .nthr = sl_paper_nthresholds,
+                              .threads = (int)threads};
     double t1 = seconds();
-    long long cid;
+    int64_t cid;
     if (predict_run(st, &req, &cid, &e) < 0)
         goto fail;
     printf("campaign %lld: 90 motions x 8 HPGA x 4 k x 5 mu_d = 14400 exact solutions, "
            "solved and stored in %.2f s\n",
-           cid, seconds() - t1);
+           (long long)cid, seconds() - t1);
     if (predict_print(st, cid, 0, stdout, &e) < 0)
         goto fail;
     /* 2. the report's friction tests, once */
-    struct friction_est fe;
-    if (friction_estimate(st, "demo-raised-floor", 0.7, &fe, &e) < 0) {
-        static const char *const sql[] = {
-            "INSERT OR IGNORE INTO surface (name, description) VALUES ('demo-raised-floor', "
-            "'the report''s raised floor and block (demo)')",
-            "INSERT INTO friction_test (surface_id, method, force_n, normal_n, mu_s, note) "
-            "SELECT surface_id, 'pull', f, 100.0, f / 100.0, 'demo: the report''s pulling "
-            "tests, mean 0.143' FROM surface, (SELECT 14.0 AS f UNION ALL SELECT 14.5 UNION ALL "
-            "SELECT 14.2 UNION ALL SELECT 14.6 UNION ALL SELECT 14.2) WHERE name = "
-            "'demo-raised-floor'",
-            NULL};
-        for (int i = 0; sql[i]; i++)
-            if (sl_store_exec(st, sql[i], &e) < 0)
-                goto fail;
-        /* tilting: tan 24.40 and 24.54 degrees, mean 0.455 */
-        for (int i = 0; i < 2; i++) {
-            double a = i ? 24.54 : 24.40;
-            char q[512];
-            snprintf(q, sizeof q,
-                     "INSERT INTO friction_test (surface_id, method, angle_deg, mu_s, note) "
-                     "SELECT surface_id, 'tilt', %.17g, %.17g, 'demo: the report''s tilting "
-                     "tests, mean 0.455' FROM surface WHERE name = 'demo-raised-floor'",
-                     a, tan(a * 3.14159265358979323846 / 180.0));
-            if (sl_store_exec(st, q, &e) < 0)
+    if (friction_estimate(st, "demo-raised-floor", SL_PAPER_MU_D_OVER_MU_S, &fe, &e) < 0) {
+        /* pulling: 14.0 ... 14.2 N on 100 N, mean 0.143; tilting: 24.40 and
+         * 24.54 degrees, mean 0.455 */
+        static const double force[5] = {14.0, 14.5, 14.2, 14.6, 14.2}, angle[2] = {24.40, 24.54};
+        struct sl_friction_test t[7];
+        for (int i = 0; i < 7; i++) {
+            t[i] = i < 5 ? (struct sl_friction_test){.method = SL_FRICTION_PULL,
+                                                     .force_n = force[i],
+                                                     .normal_n = 100.0,
+                                                     .note = "demo: the report's pulling tests, "
+                                                             "mean 0.143"}
+                         : (struct sl_friction_test){.method = SL_FRICTION_TILT,
+                                                     .angle_deg = angle[i - 5],
+                                                     .note = "demo: the report's tilting tests, "
+                                                             "mean 0.455"};
+            if ((i < 5 ? sl_friction_pull(t[i].force_n, t[i].normal_n, &t[i].mu_s, &e)
+                       : sl_friction_tilt(t[i].angle_deg, &t[i].mu_s, &e)) < 0)
                 goto fail;
         }
-        if (friction_estimate(st, "demo-raised-floor", 0.7, &fe, &e) < 0)
+        if (sl_store_friction_add(st, "demo-raised-floor",
+                                  "the report's raised floor and block (demo)", t, 7, &e) < 0 ||
+            friction_estimate(st, "demo-raised-floor", SL_PAPER_MU_D_OVER_MU_S, &fe, &e) < 0)
             goto fail;
     }
     printf("\nfriction (surface demo-raised-floor): pull %.3f, tilt %.3f -> mu_s %.3f -> "
            "mu_d = 0.7 mu_s = %.4f\n",
-           fe.mu_s[0], fe.mu_s[1], fe.mu_s_all, fe.mu_d);
+           fe.est.mu_s_method[SL_FRICTION_PULL], fe.est.mu_s_method[SL_FRICTION_TILT], fe.est.mu_s,
+           fe.est.mu_d);
     /* 3. the experiments */
     if (mkdir(out, 0777) < 0 && errno != EEXIST) {
         sl_err_set(&e, "%s: cannot create: %s", out, strerror(errno));
@@ -287,7 +288,7 @@ int cmd_demo(const struct cli *c, int argc, char **argv)
                 goto fail;
             }
             for (size_t k = 0; k < ml.m[i].n; k++)
-                fprintf(f, "%.6f,%.17g\n", k * ml.m[i].dt_s, ml.m[i].acc_ms2[k] / 9.80665);
+                fprintf(f, "%.6f,%.17g\n", k * ml.m[i].dt_s, ml.m[i].acc_ms2[k] / SL_G);
             fclose(f);
             mdt[i] = ml.m[i].dt_s;
             names[i] = gnames[i];
@@ -297,19 +298,12 @@ int cmd_demo(const struct cli *c, int argc, char **argv)
     }
     double t2 = seconds();
     int nruns = 0;
-    long long existing = 0;
-    {
-        sqlite3_stmt *q;
-        if (sqlite3_prepare_v2(sl_store_db(st),
-                               "SELECT count(*) FROM run WHERE label LIKE 'demo k=%'", -1, &q,
-                               NULL) == SQLITE_OK) {
-            if (sqlite3_step(q) == SQLITE_ROW)
-                existing = sqlite3_column_int64(q, 0);
-            sqlite3_finalize(q);
-        }
-    }
+    int64_t existing = 0;
+    if (sl_store_runs_count_labelled(st, "demo k=", &existing, &e) < 0)
+        goto fail;
     if (existing >= 228) {
-        printf("reusing the %lld demo runs already in %s\n", existing, sl_store_path(st));
+        printf("reusing the %lld demo runs already in %s\n", (long long)existing,
+               sl_store_path(st));
     } else {
         if (experiments(c, st, out, motion, mdt, names, &nruns, &e) < 0)
             goto fail;
@@ -318,14 +312,19 @@ int cmd_demo(const struct cli *c, int argc, char **argv)
                nruns, out, seconds() - t2);
     }
     /* 4. the model at mu_d from friction, and the comparison */
-    double mud[1] = {fe.mu_d};
+    double mud[1] = {fe.est.mu_d};
     struct predict_req fr = {
-        set,           NULL,   {hpga, 8, k, 4, mud, 1, 0.0}, thr, 8, (int)threads, "friction",
-        fe.surface_id, fe.json};
-    long long fcid;
+        .set_name = set,
+        .grid = {sl_paper_hpga_g, sl_paper_nhpga, sl_paper_k, sl_paper_nk, mud, 1, 0.0},
+        .thresholds_in = sl_paper_thresholds_in,
+        .nthr = sl_paper_nthresholds,
+        .threads = (int)threads,
+        .friction = &fe};
+    int64_t fcid;
     if (predict_run(st, &fr, &fcid, &e) < 0)
         goto fail;
-    printf("campaign %lld: the model at mu_d %.4f from the friction tests\n\n", fcid, fe.mu_d);
+    printf("campaign %lld: the model at mu_d %.4f from the friction tests\n\n", (long long)fcid,
+           fe.est.mu_d);
     if (compare_print(st, fcid, NULL, NULL, 0, 0, 0, 0, stdout, &e) < 0)
         goto fail;
     char report[4200];
@@ -336,10 +335,12 @@ int cmd_demo(const struct cli *c, int argc, char **argv)
     printf("\nthe store: %s (query it with the sqlite3 shell, e.g.\n"
            "  sqlite3 %s \"SELECT * FROM cell_compare WHERE campaign_id = %lld\")\n"
            "total %.1f s\n",
-           sl_store_path(st), sl_store_path(st), fcid, seconds() - t0);
+           sl_store_path(st), sl_store_path(st), (long long)fcid, seconds() - t0);
+    sl_surface_friction_free(&fe);
     sl_store_close(st);
     return CLI_OK;
 fail:
+    sl_surface_friction_free(&fe);
     sl_store_close(st);
     return cli_fail("demo", &e);
 }

@@ -10,7 +10,8 @@
 
 #include "cli.h"
 #include "model/err.h"
-#include "model/units.h"
+#include "model/paper.h"
+#include "store/friction.h"
 #include "store/store.h"
 
 static const char help[] =
@@ -26,105 +27,30 @@ static const char help[] =
     "or, if it has no tests, to the one surface that has).\n"
     "--csv: method,n,mu_s,scale,mu_d.\n";
 
-static const char scale_source[] = "Table C1 (Dimarogonas 1996): the report's mu_d = 0.7 mu_s";
-
-static int surface_id(struct sl_store *st, const char *name, int create, long long *id,
-                      struct sl_err *e)
-{
-    sqlite3 *db = sl_store_db(st);
-    sqlite3_stmt *s;
-    if (create) {
-        if (sqlite3_prepare_v2(db, "INSERT OR IGNORE INTO surface (name) VALUES (?)", -1, &s,
-                               NULL) != SQLITE_OK)
-            return sl_err_set(e, "%s: %s", sl_store_path(st), sqlite3_errmsg(db));
-        sqlite3_bind_text(s, 1, name, -1, SQLITE_STATIC);
-        int rc = sqlite3_step(s);
-        sqlite3_finalize(s);
-        if (rc != SQLITE_DONE)
-            return sl_err_set(e, "%s: %s", sl_store_path(st), sqlite3_errmsg(db));
-    }
-    if (sqlite3_prepare_v2(db, "SELECT surface_id FROM surface WHERE name = ?", -1, &s, NULL) !=
-        SQLITE_OK)
-        return sl_err_set(e, "%s: %s", sl_store_path(st), sqlite3_errmsg(db));
-    sqlite3_bind_text(s, 1, name, -1, SQLITE_STATIC);
-    int found = sqlite3_step(s) == SQLITE_ROW;
-    if (found)
-        *id = sqlite3_column_int64(s, 0);
-    sqlite3_finalize(s);
-    return found ? 0
-                 : sl_err_set(e, "%s: no friction tests for surface '%s'", sl_store_path(st), name);
-}
-
-/* no surface named: 'default' if it has friction tests, else the only
- * surface that has any, else 'default' (whose absence the caller reports) */
-static void default_surface(struct sl_store *st, char *name, size_t len)
-{
-    snprintf(name, len, "default");
-    sqlite3_stmt *s;
-    if (sqlite3_prepare_v2(sl_store_db(st),
-                           "SELECT name FROM surface WHERE surface_id IN (SELECT surface_id FROM "
-                           "friction_test) ORDER BY name = 'default' DESC, name LIMIT 2",
-                           -1, &s, NULL) != SQLITE_OK)
-        return;
-    int n = 0;
-    char first[128] = "";
-    while (sqlite3_step(s) == SQLITE_ROW && n < 2) {
-        const char *v = (const char *)sqlite3_column_text(s, 0);
-        if (n++ == 0)
-            snprintf(first, sizeof first, "%s", v);
-    }
-    sqlite3_finalize(s);
-    if (!strcmp(first, "default") || n == 1)
-        snprintf(name, len, "%s", first);
-}
-
 int friction_estimate(struct sl_store *st, const char *surface, double scale,
-                      struct friction_est *fe, struct sl_err *e)
+                      struct sl_surface_friction *fe, struct sl_err *e)
 {
-    memset(fe, 0, sizeof *fe);
-    fe->scale = scale;
-    if (surface)
-        snprintf(fe->surface, sizeof fe->surface, "%s", surface);
-    else
-        default_surface(st, fe->surface, sizeof fe->surface);
-    surface = fe->surface;
-    if (surface_id(st, surface, 0, &fe->surface_id, e) < 0)
-        return -1;
-    sqlite3 *db = sl_store_db(st);
-    sqlite3_stmt *s;
-    if (sqlite3_prepare_v2(db,
-                           "SELECT method, count(*), avg(mu_s), group_concat(test_id) FROM "
-                           "friction_test WHERE surface_id = ? GROUP BY method ORDER BY method",
-                           -1, &s, NULL) != SQLITE_OK)
-        return sl_err_set(e, "%s: %s", sl_store_path(st), sqlite3_errmsg(db));
-    sqlite3_bind_int64(s, 1, fe->surface_id);
-    double sum = 0;
-    int nm = 0;
-    char ids[2][512] = {"", ""};
-    while (sqlite3_step(s) == SQLITE_ROW) {
-        int m = !strcmp((const char *)sqlite3_column_text(s, 0), "tilt");
-        fe->n[m] = sqlite3_column_int(s, 1);
-        fe->mu_s[m] = sqlite3_column_double(s, 2);
-        snprintf(ids[m], sizeof ids[m], "%s", sqlite3_column_text(s, 3));
-        sum += fe->mu_s[m];
-        nm++;
+    char *dflt = NULL;
+    if (!surface) {
+        if (sl_store_surface_default(st, &dflt, e) < 0)
+            return -1;
+        surface = dflt;
     }
-    sqlite3_finalize(s);
-    if (!nm)
-        return sl_err_set(e,
-                          "%s: no friction tests for surface '%s' (add them with 'shakelab "
-                          "friction add')",
-                          sl_store_path(st), surface);
-    fe->mu_s_all = sum / nm; /* the mean of the method means */
-    fe->mu_d = scale * fe->mu_s_all;
-    snprintf(fe->json, sizeof fe->json,
-             "{\"surface\":\"%s\",\"pull\":{\"n\":%d,\"mu_s\":%.17g,\"tests\":[%s]},"
-             "\"tilt\":{\"n\":%d,\"mu_s\":%.17g,\"tests\":[%s]},\"mu_s\":%.17g,"
-             "\"averaging\":\"mean of the method means\",\"scale\":%.17g,\"scale_source\":\"%s\","
-             "\"mu_d\":%.17g}",
-             surface, fe->n[0], fe->n[0] ? fe->mu_s[0] : 0.0, ids[0], fe->n[1],
-             fe->n[1] ? fe->mu_s[1] : 0.0, ids[1], fe->mu_s_all, scale,
-             scale == 0.7 ? scale_source : "given with --scale", fe->mu_d);
+    int found = sl_store_surface_friction(st, surface, scale, fe, e);
+    free(dflt);
+    if (found < 0) {
+        sl_surface_friction_free(fe);
+        return -1;
+    }
+    if (found == 0) {
+        sl_err_set(e,
+                   fe->surface_id ? "%s: no friction tests for surface '%s' (add them with "
+                                    "'shakelab friction add')"
+                                  : "%s: no friction tests for surface '%s'",
+                   sl_store_path(st), fe->surface);
+        sl_surface_friction_free(fe);
+        return -1;
+    }
     return 0;
 }
 
@@ -172,66 +98,32 @@ static int add(const struct cli *c, int argc, char **argv)
     }
     if (optind != argc)
         return cli_usage("friction add", "unexpected argument '%s'", argv[optind]);
-    double mu;
     int pull = !strcmp(method, "pull");
+    struct sl_friction_test t = {.method = pull ? SL_FRICTION_PULL : SL_FRICTION_TILT,
+                                 .force_n = force,
+                                 .normal_n = normal,
+                                 .angle_deg = angle,
+                                 .note = note};
     if (pull) {
         if (isnan(force) || isnan(normal) || !isnan(angle))
             return cli_usage("friction add", "a pulling test takes --force N and --normal N");
-        if (!(normal > 0))
-            return cli_usage("friction add", "the normal force must be > 0 N (got %g)", normal);
-        if (force < 0)
-            return cli_usage("friction add", "the pulling force must be >= 0 N (got %g)", force);
-        mu = force / normal; /* eq. 3.1 */
+        if (sl_friction_pull(force, normal, &t.mu_s, &e) < 0)
+            return cli_usage("friction add", "%s", e.msg);
     } else {
         if (isnan(angle) || !isnan(force) || !isnan(normal))
             return cli_usage("friction add", "a tilting test takes --angle DEG");
-        if (!(angle >= 0 && angle < 90))
-            return cli_usage("friction add", "the angle must be in [0, 90) degrees (got %g)",
-                             angle);
-        mu = tan(angle * SL_PI / 180.0); /* eq. 3.2 */
+        if (sl_friction_tilt(angle, &t.mu_s, &e) < 0)
+            return cli_usage("friction add", "%s", e.msg);
     }
     struct sl_store *st = cli_open_store(c, "friction add");
     if (!st)
         return CLI_FAIL;
-    long long sid;
-    sqlite3_stmt *s = NULL;
-    int rc = CLI_FAIL;
-    if (sl_store_begin(st, &e) < 0 || surface_id(st, surface, 1, &sid, &e) < 0)
-        goto fail;
-    if (sqlite3_prepare_v2(sl_store_db(st),
-                           "INSERT INTO friction_test (surface_id, method, force_n, normal_n, "
-                           "angle_deg, mu_s, note) VALUES (?, ?, ?, ?, ?, ?, ?)",
-                           -1, &s, NULL) != SQLITE_OK) {
-        sl_err_set(&e, "%s: %s", sl_store_path(st), sqlite3_errmsg(sl_store_db(st)));
-        goto fail;
-    }
-    sqlite3_bind_int64(s, 1, sid);
-    sqlite3_bind_text(s, 2, method, -1, SQLITE_STATIC);
-    if (pull) {
-        sqlite3_bind_double(s, 3, force);
-        sqlite3_bind_double(s, 4, normal);
-    } else {
-        sqlite3_bind_double(s, 5, angle);
-    }
-    sqlite3_bind_double(s, 6, mu);
-    if (note)
-        sqlite3_bind_text(s, 7, note, -1, SQLITE_STATIC);
-    if (sqlite3_step(s) != SQLITE_DONE) {
-        sl_err_set(&e, "%s: %s", sl_store_path(st), sqlite3_errmsg(sl_store_db(st)));
-        goto fail;
-    }
-    if (sl_store_commit(st, &e) < 0)
-        goto fail;
-    printf("%s test on '%s': mu_s = %.6f\n", method, surface, mu);
-    rc = CLI_OK;
-    goto out;
-fail:
-    sl_store_rollback(st);
-    cli_fail("friction add", &e);
-out:
-    sqlite3_finalize(s);
+    int rc = sl_store_friction_add(st, surface, NULL, &t, 1, &e);
     sl_store_close(st);
-    return rc;
+    if (rc < 0)
+        return cli_fail("friction add", &e);
+    printf("%s test on '%s': mu_s = %.6f\n", method, surface, t.mu_s);
+    return CLI_OK;
 }
 
 static int summary(const struct cli *c, int argc, char **argv)
@@ -242,7 +134,7 @@ static int summary(const struct cli *c, int argc, char **argv)
                                          {"help", 0, 0, 'h'},
                                          {0, 0, 0, 0}};
     const char *surface = NULL;
-    double scale = 0.7;
+    double scale = SL_PAPER_MU_D_OVER_MU_S;
     int csv = 0, o;
     struct sl_err e;
     while ((o = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
@@ -271,30 +163,32 @@ static int summary(const struct cli *c, int argc, char **argv)
     struct sl_store *st = cli_open_store(c, "friction summary");
     if (!st)
         return CLI_FAIL;
-    struct friction_est fe;
-    int rc = friction_estimate(st, surface, scale, &fe, &e);
+    struct sl_surface_friction sf;
+    int rc = friction_estimate(st, surface, scale, &sf, &e);
     sl_store_close(st);
     if (rc < 0)
         return cli_fail("friction summary", &e);
-    static const char *const names[] = {"pull", "tilt"};
+    const struct sl_friction_estimate *fe = &sf.est;
+    int n_all = fe->n[SL_FRICTION_PULL] + fe->n[SL_FRICTION_TILT];
     if (csv) {
         printf("method,n,mu_s,scale,mu_d\n");
-        for (int m = 0; m < 2; m++)
-            if (fe.n[m])
-                printf("%s,%d,%.6f,%g,%.6f\n", names[m], fe.n[m], fe.mu_s[m], scale,
-                       scale * fe.mu_s[m]);
-        printf("all,%d,%.6f,%g,%.6f\n", fe.n[0] + fe.n[1], fe.mu_s_all, scale, fe.mu_d);
+        for (int m = 0; m < SL_FRICTION_METHODS; m++)
+            if (fe->n[m])
+                printf("%s,%d,%.6f,%g,%.6f\n", sl_friction_method_name(m), fe->n[m],
+                       fe->mu_s_method[m], scale, scale * fe->mu_s_method[m]);
+        printf("all,%d,%.6f,%g,%.6f\n", n_all, fe->mu_s, scale, fe->mu_d);
     } else {
-        printf("surface '%s'\n%-6s %4s %10s %7s %10s\n", fe.surface, "method", "n", "mu_s", "scale",
+        printf("surface '%s'\n%-6s %4s %10s %7s %10s\n", sf.surface, "method", "n", "mu_s", "scale",
                "mu_d");
-        for (int m = 0; m < 2; m++)
-            if (fe.n[m])
-                printf("%-6s %4d %10.6f %7g %10.6f\n", names[m], fe.n[m], fe.mu_s[m], scale,
-                       scale * fe.mu_s[m]);
+        for (int m = 0; m < SL_FRICTION_METHODS; m++)
+            if (fe->n[m])
+                printf("%-6s %4d %10.6f %7g %10.6f\n", sl_friction_method_name(m), fe->n[m],
+                       fe->mu_s_method[m], scale, scale * fe->mu_s_method[m]);
         printf("%-6s %4d %10.6f %7g %10.6f   (mu_s: mean of the method means; scale: %s)\n", "all",
-               fe.n[0] + fe.n[1], fe.mu_s_all, scale, fe.mu_d,
-               scale == 0.7 ? scale_source : "given");
+               n_all, fe->mu_s, scale, fe->mu_d,
+               scale == SL_PAPER_MU_D_OVER_MU_S ? SL_PAPER_MU_D_OVER_MU_S_SOURCE : "given");
     }
+    sl_surface_friction_free(&sf);
     return CLI_OK;
 }
 

@@ -15,6 +15,7 @@
 #include "model/nehrp.h"
 #include "model/simqke.h"
 #include "model/units.h"
+#include "store/motions.h"
 #include "store/store.h"
 
 static const char help[] =
@@ -44,7 +45,7 @@ static const char *env_name(int e)
 
 int motion_generate_set(struct sl_store *st, const char *name, unsigned long long seed,
                         size_t count, const struct sl_simqke_opts *so, const struct sl_nehrp *d,
-                        int threads, long long *set_id, struct sl_err *e)
+                        int threads, int64_t *set_id, struct sl_err *e)
 {
     struct sl_simqke_plan *plan = sl_simqke_plan_new(so, sl_nehrp_target_ms2, d, e);
     if (!plan)
@@ -266,14 +267,14 @@ static int generate(const struct cli *c, int argc, char **argv)
     struct sl_store *st = cli_open_store(c, "motion generate");
     if (!st)
         return CLI_FAIL;
-    long long id;
+    int64_t id;
     if (motion_generate_set(st, name, seed, (size_t)count, &so, &d, (int)threads, &id, &e) < 0) {
         sl_store_close(st);
         return cli_fail("motion generate", &e);
     }
     printf("motion set '%s' (id %lld): %ld SIMQKE motions, seed %llu, NEHRP 1997 class %c "
            "(SDS %.3g g, SD1 %.3g g)\n",
-           name, id, count, seed, d.site, d.sds, d.sd1);
+           name, (long long)id, count, seed, d.site, d.sds, d.sd1);
     sl_store_close(st);
     return CLI_OK;
 }
@@ -381,29 +382,28 @@ static int list(const struct cli *c, int argc, char **argv)
     struct sl_store *st = cli_open_store(c, "motion list");
     if (!st)
         return CLI_FAIL;
-    sqlite3_stmt *s;
-    const char *sql = "SELECT s.set_id, s.name, s.kind, count(m.motion_id), min(m.dt_s), "
-                      "max((m.n_samples - 1) * m.dt_s), s.seed, s.created_at FROM motion_set s "
-                      "LEFT JOIN motion m USING (set_id) GROUP BY s.set_id ORDER BY s.set_id";
-    if (sqlite3_prepare_v2(sl_store_db(st), sql, -1, &s, NULL) != SQLITE_OK) {
-        cli_error("motion list", "%s: %s", sl_store_path(st), sqlite3_errmsg(sl_store_db(st)));
-        sl_store_close(st);
-        return CLI_FAIL;
-    }
+    struct sl_err e;
+    struct sl_set_summary *sets;
+    size_t n;
+    int rc = sl_store_sets_list(st, &sets, &n, &e);
+    sl_store_close(st);
+    if (rc < 0)
+        return cli_fail("motion list", &e);
     if (csv)
         printf("set_id,name,kind,motions,dt_s,duration_s,seed,created_at\n");
     else
         printf("%-6s %-24s %-7s %7s %8s %10s %20s  %s\n", "set", "name", "kind", "motions", "dt_s",
                "duration_s", "seed", "created");
-    while (sqlite3_step(s) == SQLITE_ROW) {
-        const char *seed = (const char *)sqlite3_column_text(s, 6);
+    for (size_t i = 0; i < n; i++) {
+        const struct sl_set_summary *q = &sets[i];
+        char seed[32] = "";
+        if (q->seed >= 0)
+            snprintf(seed, sizeof seed, "%lld", (long long)q->seed);
         printf(csv ? "%lld,%s,%s,%d,%g,%g,%s,%s\n" : "%-6lld %-24s %-7s %7d %8g %10g %20s  %s\n",
-               (long long)sqlite3_column_int64(s, 0), sqlite3_column_text(s, 1),
-               sqlite3_column_text(s, 2), sqlite3_column_int(s, 3), sqlite3_column_double(s, 4),
-               sqlite3_column_double(s, 5), seed ? seed : "", sqlite3_column_text(s, 7));
+               (long long)q->set_id, q->name, q->kind, q->motions, q->dt_s, q->duration_s, seed,
+               q->created_at);
     }
-    sqlite3_finalize(s);
-    sl_store_close(st);
+    sl_set_summaries_free(sets, n);
     return CLI_OK;
 }
 
@@ -422,9 +422,9 @@ static int export(const struct cli *c, int argc, char **argv)
         return CLI_FAIL;
     int64_t id;
     int f = sl_store_set_find(st, set, &id, NULL, &e);
-    if (f != 0) {
+    if (f != 1) {
         sl_store_close(st);
-        if (f > 0)
+        if (f == 0)
             return cli_error("motion export", "%s: no motion set named '%s'", c->db_path, set);
         return cli_fail("motion export", &e);
     }

@@ -8,6 +8,10 @@
 #include "cli.h"
 #include "model/campaign.h"
 #include "model/err.h"
+#include "model/paper.h"
+#include "store/campaigns.h"
+#include "store/friction.h"
+#include "store/motions.h"
 #include "store/store.h"
 
 static const char help[] =
@@ -28,14 +32,14 @@ static const char help[] =
     "mean_acc_at_peak_g,\n"
     "threshold_in,p_exceed.\n";
 
-int predict_run(struct sl_store *st, const struct predict_req *r, long long *campaign_id,
+int predict_run(struct sl_store *st, const struct predict_req *r, int64_t *campaign_id,
                 struct sl_err *e)
 {
     int64_t set_id, seed;
     int f = sl_store_set_find(st, r->set_name, &set_id, &seed, e);
     if (f < 0)
         return -1;
-    if (f > 0)
+    if (f == 0)
         return sl_err_set(e, "%s: no motion set named '%s'", sl_store_path(st), r->set_name);
     struct sl_motion_list ml;
     if (sl_store_motions_load(st, set_id, &ml, e) < 0)
@@ -68,9 +72,7 @@ int predict_run(struct sl_store *st, const struct predict_req *r, long long *cam
         .set_id = set_id,
         .seed = seed,
         .mu_s = g.mu_s,
-        .mu_d_source = r->mu_d_source ? r->mu_d_source : "value",
-        .friction_surface_id = r->friction_surface_id,
-        .friction_estimate = r->friction_json,
+        .friction = r->friction,
         .version = SL_VERSION,
     };
     int64_t id;
@@ -88,45 +90,19 @@ out:
 }
 
 /* The tables of one campaign, from the cell_prediction view. */
-int predict_print(struct sl_store *st, long long campaign_id, int csv, FILE *out, struct sl_err *e)
+int predict_print(struct sl_store *st, int64_t campaign_id, int csv, FILE *out, struct sl_err *e)
 {
-    sqlite3 *db = sl_store_db(st);
-    sqlite3_stmt *s;
-    const char *sql = "SELECT mu_d, hpga_g, k, threshold_in, n, mean_peak_disp_in, "
-                      "mean_acc_at_peak_g, p_exceed FROM cell_prediction WHERE campaign_id = ? "
-                      "ORDER BY mu_d, hpga_g, k, threshold_in";
-    if (sqlite3_prepare_v2(db, sql, -1, &s, NULL) != SQLITE_OK)
-        return sl_err_set(e, "%s: %s", sl_store_path(st), sqlite3_errmsg(db));
-    sqlite3_bind_int64(s, 1, campaign_id);
-    /* gather the grid (small) to lay the tables out */
-    size_t cap = 1024, n = 0;
-    struct row {
-        double mu, h, k, t, mean, acc, p;
-        int n;
-    } *rows = malloc(cap * sizeof *rows);
-    int rc;
-    while (rows && (rc = sqlite3_step(s)) == SQLITE_ROW) {
-        if (n == cap) {
-            struct row *nr = realloc(rows, 2 * cap * sizeof *nr);
-            if (!nr)
-                break;
-            rows = nr;
-            cap *= 2;
-        }
-        rows[n++] = (struct row){sqlite3_column_double(s, 0), sqlite3_column_double(s, 1),
-                                 sqlite3_column_double(s, 2), sqlite3_column_double(s, 3),
-                                 sqlite3_column_double(s, 5), sqlite3_column_double(s, 6),
-                                 sqlite3_column_double(s, 7), sqlite3_column_int(s, 4)};
-    }
-    sqlite3_finalize(s);
-    if (!rows)
-        return sl_err_set(e, "out of memory");
+    struct sl_cell_model *rows;
+    size_t n;
+    if (sl_store_cells_model(st, campaign_id, &rows, &n, e) < 0)
+        return -1;
     if (csv) {
         fprintf(out, "hpga_g,k,mu_d,n,mean_peak_disp_in,mean_acc_at_peak_g,threshold_in,"
                      "p_exceed\n");
         for (size_t i = 0; i < n; i++)
-            fprintf(out, "%g,%.6f,%g,%d,%.6f,%.6f,%g,%.6f\n", rows[i].h, rows[i].k, rows[i].mu,
-                    rows[i].n, rows[i].mean, rows[i].acc, rows[i].t, rows[i].p);
+            fprintf(out, "%g,%.6f,%g,%d,%.6f,%.6f,%g,%.6f\n", rows[i].hpga_g, rows[i].k,
+                    rows[i].mu_d, rows[i].n, rows[i].mean_peak_disp_in, rows[i].mean_acc_at_peak_g,
+                    rows[i].threshold_in, rows[i].p_exceed);
         free(rows);
         return 0;
     }
@@ -142,10 +118,10 @@ int predict_print(struct sl_store *st, long long campaign_id, int csv, FILE *out
             arr[cnt++] = (v);                                                                      \
     } while (0)
     for (size_t i = 0; i < n; i++) {
-        ADD(mus, nmu, rows[i].mu);
-        ADD(hs, nh, rows[i].h);
+        ADD(mus, nmu, rows[i].mu_d);
+        ADD(hs, nh, rows[i].hpga_g);
         ADD(ks, nk, rows[i].k);
-        ADD(ts, nt, rows[i].t);
+        ADD(ts, nt, rows[i].threshold_in);
     }
 #undef ADD
     char kb[32];
@@ -162,9 +138,10 @@ int predict_print(struct sl_store *st, long long campaign_id, int csv, FILE *out
                 fprintf(out, "%-6s", cli_k_label(ks[k], kb, sizeof kb));
                 for (size_t h = 0; h < nh; h++)
                     for (size_t i = 0; i < n; i++)
-                        if (rows[i].mu == mus[u] && rows[i].h == hs[h] && rows[i].k == ks[k] &&
-                            rows[i].t == ts[0]) {
-                            fprintf(out, " %9.6f", q ? rows[i].acc : rows[i].mean);
+                        if (rows[i].mu_d == mus[u] && rows[i].hpga_g == hs[h] &&
+                            rows[i].k == ks[k] && rows[i].threshold_in == ts[0]) {
+                            fprintf(out, " %9.6f",
+                                    q ? rows[i].mean_acc_at_peak_g : rows[i].mean_peak_disp_in);
                             break;
                         }
                 fputc('\n', out);
@@ -180,9 +157,9 @@ int predict_print(struct sl_store *st, long long campaign_id, int csv, FILE *out
                 fprintf(out, "%-6g", hs[h]);
                 for (size_t t = 0; t < nt; t++)
                     for (size_t i = 0; i < n; i++)
-                        if (rows[i].mu == mus[u] && rows[i].h == hs[h] && rows[i].k == ks[k] &&
-                            rows[i].t == ts[t]) {
-                            fprintf(out, " %9.6f", rows[i].p);
+                        if (rows[i].mu_d == mus[u] && rows[i].hpga_g == hs[h] &&
+                            rows[i].k == ks[k] && rows[i].threshold_in == ts[t]) {
+                            fprintf(out, " %9.6f", rows[i].p_exceed);
                             break;
                         }
                 fputc('\n', out);
@@ -205,7 +182,7 @@ int cmd_predict(const struct cli *c, int argc, char **argv)
     size_t nh = 0, nk = 0, nmu = 0, nthr = 0;
     const char *set = NULL, *name = NULL, *surface = NULL;
     int from_friction = 0;
-    struct friction_est fe;
+    struct sl_surface_friction fe = {0};
     long threads = cli_threads_default();
     int csv = 0, o, rc = CLI_USAGE;
     struct sl_err e;
@@ -280,7 +257,7 @@ int cmd_predict(const struct cli *c, int argc, char **argv)
         rc = CLI_FAIL;
         if (!(st = cli_open_store(c, "predict")))
             goto out;
-        if (friction_estimate(st, surface, 0.7, &fe, &e) < 0) {
+        if (friction_estimate(st, surface, SL_PAPER_MU_D_OVER_MU_S, &fe, &e) < 0) {
             cli_fail("predict", &e);
             sl_store_close(st);
             goto out;
@@ -289,7 +266,7 @@ int cmd_predict(const struct cli *c, int argc, char **argv)
             sl_store_close(st);
             goto out;
         }
-        mu[0] = fe.mu_d;
+        mu[0] = fe.est.mu_d;
         nmu = 1;
         rc = CLI_USAGE;
     }
@@ -317,21 +294,19 @@ int cmd_predict(const struct cli *c, int argc, char **argv)
     rc = CLI_FAIL;
     if (!st && !(st = cli_open_store(c, "predict")))
         goto out;
-    struct predict_req req = {set,
-                              name,
-                              g,
-                              thr,
-                              nthr,
-                              (int)threads,
-                              from_friction ? "friction" : "value",
-                              from_friction ? fe.surface_id : 0,
-                              from_friction ? fe.json : NULL};
-    long long id;
+    struct predict_req req = {.set_name = set,
+                              .campaign_name = name,
+                              .grid = g,
+                              .thresholds_in = thr,
+                              .nthr = nthr,
+                              .threads = (int)threads,
+                              .friction = from_friction ? &fe : NULL};
+    int64_t id;
     if (predict_run(st, &req, &id, &e) < 0 || predict_print(st, id, csv, stdout, &e) < 0) {
         cli_fail("predict", &e);
     } else {
         if (!csv)
-            printf("\ncampaign %lld stored in %s%s\n", id, sl_store_path(st),
+            printf("\ncampaign %lld stored in %s%s\n", (long long)id, sl_store_path(st),
                    from_friction ? " (mu_d from the friction tests)" : "");
         rc = CLI_OK;
     }
@@ -341,5 +316,6 @@ out:
     free(k);
     free(mu);
     free(thr);
+    sl_surface_friction_free(&fe);
     return rc;
 }

@@ -16,6 +16,7 @@
 #include "formats/hash.h"
 #include "model/err.h"
 #include "reduce/reduce.h"
+#include "store/runs.h"
 #include "store/store.h"
 
 static const char help[] =
@@ -260,11 +261,7 @@ int cmd_record(const struct cli *c, int argc, char **argv)
     int reduced;
     if (acquire_reduced(&ao, &ro, &t, &res, &red, &reduced, &e, &re) < 0) {
         /* the source could not be opened: nothing was recorded, no file made */
-        sl_store_run_end(st, run_id, "failed", 0, NULL, e.msg, NULL);
-        char sql[96];
-        snprintf(sql, sizeof sql, "UPDATE run SET file_path = NULL WHERE run_id = %lld",
-                 (long long)run_id);
-        sl_store_exec(st, sql, NULL);
+        sl_store_run_unstarted(st, run_id, e.msg, NULL);
         cli_fail("record", &e);
         rc = CLI_FAIL;
     } else {

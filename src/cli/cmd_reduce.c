@@ -12,6 +12,7 @@
 #include "model/err.h"
 #include "model/units.h"
 #include "reduce/reduce.h"
+#include "store/runs.h"
 #include "store/store.h"
 
 static const char help[] =
@@ -56,30 +57,23 @@ static void run_file_close(struct run_file *rf)
     rf->map = NULL;
 }
 
-static int run_file_open(struct sl_store *st, long long run_id, struct run_file *rf,
-                         struct sl_err *e)
+static int run_file_open(struct sl_store *st, int64_t run_id, struct run_file *rf, struct sl_err *e)
 {
     memset(rf, 0, sizeof *rf);
-    sqlite3 *db = sl_store_db(st);
-    sqlite3_stmt *s;
-    if (sqlite3_prepare_v2(db,
-                           "SELECT file_path, target_hpga_g, target_k, marker_left_m, "
-                           "marker_right_m FROM run WHERE run_id = ?",
-                           -1, &s, NULL) != SQLITE_OK)
-        return sl_err_set(e, "%s: %s", sl_store_path(st), sqlite3_errmsg(db));
-    sqlite3_bind_int64(s, 1, run_id);
-    if (sqlite3_step(s) != SQLITE_ROW) {
-        sqlite3_finalize(s);
-        return sl_err_set(e, "%s: no run %lld", sl_store_path(st), run_id);
-    }
-    if (sqlite3_column_text(s, 0))
-        snprintf(rf->path, sizeof rf->path, "%s", sqlite3_column_text(s, 0));
-    for (int i = 0; i < 4; i++)
-        rf->meta[i] =
-            sqlite3_column_type(s, i + 1) == SQLITE_NULL ? NAN : sqlite3_column_double(s, i + 1);
-    sqlite3_finalize(s);
+    struct sl_run_info ri;
+    int found = sl_store_run_get(st, run_id, &ri, e);
+    if (found < 0)
+        return -1;
+    if (found == 0)
+        return sl_err_set(e, "%s: no run %lld", sl_store_path(st), (long long)run_id);
+    snprintf(rf->path, sizeof rf->path, "%s", ri.file_path);
+    rf->meta[0] = ri.target_hpga_g;
+    rf->meta[1] = ri.target_k;
+    rf->meta[2] = ri.marker_left_m;
+    rf->meta[3] = ri.marker_right_m;
+    sl_run_info_free(&ri);
     if (!*rf->path)
-        return sl_err_set(e, "run %lld has no file", run_id);
+        return sl_err_set(e, "run %lld has no file", (long long)run_id);
     if (!(rf->f = sl_chanfile_open(rf->path, &rf->info, e)))
         return -1;
     if (!(rf->map = malloc(sizeof *rf->map))) {
@@ -120,7 +114,7 @@ static void *chunk_buffer(const struct run_file *rf, size_t chunk)
                   (rf->info.is_int ? sizeof(int32_t) : sizeof(double)));
 }
 
-int run_series_load(struct sl_store *st, long long run_id, struct run_series *rs, struct sl_err *e)
+int run_series_load(struct sl_store *st, int64_t run_id, struct run_series *rs, struct sl_err *e)
 {
     memset(rs, 0, sizeof *rs);
     struct run_file rf;
@@ -183,7 +177,7 @@ void reduce_channels(const struct sl_chanmap *map, struct sl_reduce_channel *ch)
     }
 }
 
-int reduction_save(struct sl_store *st, long long run_id, const struct sl_reduce_opts *o,
+int reduction_save(struct sl_store *st, int64_t run_id, const struct sl_reduce_opts *o,
                    const struct sl_reduction *red, struct sl_err *e)
 {
     char proc[1024];
@@ -193,7 +187,7 @@ int reduction_save(struct sl_store *st, long long run_id, const struct sl_reduce
 }
 
 /* the file streamed through the reducer, chunk by chunk */
-int reduce_run(struct sl_store *st, long long run_id, const struct sl_reduce_opts *o,
+int reduce_run(struct sl_store *st, int64_t run_id, const struct sl_reduce_opts *o,
                struct sl_err *e)
 {
     struct run_file rf;
@@ -282,27 +276,13 @@ int cmd_reduce(const struct cli *c, int argc, char **argv)
     struct sl_store *st = cli_open_store(c, "reduce");
     if (!st)
         return CLI_FAIL;
-    long long *ids = NULL;
+    int64_t *ids = NULL;
     size_t nids = 0;
     int rc = CLI_OK;
     if (all) {
-        sqlite3_stmt *s;
-        if (sqlite3_prepare_v2(sl_store_db(st),
-                               "SELECT run_id FROM run WHERE file_path IS NOT NULL AND status "
-                               "!= 'recording' ORDER BY run_id",
-                               -1, &s, NULL) == SQLITE_OK) {
-            size_t cap = 0;
-            while (sqlite3_step(s) == SQLITE_ROW) {
-                if (nids == cap) {
-                    cap = cap ? 2 * cap : 256;
-                    long long *ni = realloc(ids, cap * sizeof *ni);
-                    if (!ni)
-                        break;
-                    ids = ni;
-                }
-                ids[nids++] = sqlite3_column_int64(s, 0);
-            }
-            sqlite3_finalize(s);
+        if (sl_store_runs_reducible(st, &ids, &nids, &e) < 0) {
+            rc = cli_fail("reduce", &e);
+            goto out;
         }
     } else {
         ids = calloc((size_t)(argc - optind), sizeof *ids);
@@ -324,7 +304,7 @@ int cmd_reduce(const struct cli *c, int argc, char **argv)
     size_t done = 0;
     for (size_t i = 0; i < nids; i++) {
         if (reduce_run(st, ids[i], &ro, &e) < 0) {
-            fprintf(stderr, "shakelab: reduce: run %lld: %s\n", ids[i], e.msg);
+            fprintf(stderr, "shakelab: reduce: run %lld: %s\n", (long long)ids[i], e.msg);
             rc = CLI_FAIL;
             continue;
         }

@@ -10,6 +10,7 @@
 #include "model/err.h"
 #include "model/units.h"
 #include "reduce/reduce.h"
+#include "store/runs.h"
 #include "store/store.h"
 
 static const char runs_help[] =
@@ -33,37 +34,25 @@ static const char recover_help[] =
 /* Runs left "recording" by a recorder that died become "interrupted". */
 static int mark_interrupted(struct sl_store *st, struct sl_err *e)
 {
-    sqlite3 *db = sl_store_db(st);
-    sqlite3_stmt *s;
-    if (sqlite3_prepare_v2(db, "SELECT run_id, file_path FROM run WHERE status = 'recording'", -1,
-                           &s, NULL) != SQLITE_OK)
-        return sl_err_set(e, "%s: %s", sl_store_path(st), sqlite3_errmsg(db));
-    long long ids[256];
-    int n = 0;
-    while (sqlite3_step(s) == SQLITE_ROW && n < 256) {
-        const char *path = (const char *)sqlite3_column_text(s, 1);
-        if (!path || sl_acq_lock_free(path) != 0)
-            ids[n++] = sqlite3_column_int64(s, 0);
-    }
-    sqlite3_finalize(s);
-    for (int i = 0; i < n; i++) {
-        char sql[128];
-        snprintf(sql, sizeof sql,
-                 "UPDATE run SET status = 'interrupted' WHERE run_id = %lld AND status = "
-                 "'recording'",
-                 ids[i]);
-        if (sl_store_exec(st, sql, e) < 0)
-            return -1;
-    }
-    return 0;
+    struct sl_run_ref *runs;
+    size_t n;
+    if (sl_store_runs_recording(st, &runs, &n, e) < 0)
+        return -1;
+    int rc = 0;
+    for (size_t i = 0; i < n && rc == 0; i++)
+        if (!*runs[i].file_path || sl_acq_lock_free(runs[i].file_path) != 0)
+            rc = sl_store_run_mark_interrupted(st, runs[i].run_id, e);
+    sl_run_refs_free(runs, n);
+    return rc;
 }
 
-static void opt_num(char *buf, size_t len, sqlite3_stmt *s, int col, const char *fmt)
+/* a value or "" for NAN */
+static void opt_num(char *buf, size_t len, double v, const char *fmt)
 {
-    if (sqlite3_column_type(s, col) == SQLITE_NULL)
+    if (isnan(v))
         buf[0] = 0;
     else
-        snprintf(buf, len, fmt, sqlite3_column_double(s, col));
+        snprintf(buf, len, fmt, v);
 }
 
 static int set(const struct cli *c, int argc, char **argv)
@@ -91,22 +80,13 @@ static int set(const struct cli *c, int argc, char **argv)
     if (!st)
         return CLI_FAIL;
     int rc = CLI_FAIL;
-    sqlite3_stmt *s;
-    if (sqlite3_prepare_v2(sl_store_db(st),
-                           "UPDATE run SET marker_left_m = coalesce(?, marker_left_m), "
-                           "marker_right_m = coalesce(?, marker_right_m) WHERE run_id = ?",
-                           -1, &s, NULL) != SQLITE_OK) {
-        cli_error("runs set", "%s: %s", sl_store_path(st), sqlite3_errmsg(sl_store_db(st)));
+    int found = sl_store_run_set_markers(st, id, isnan(ml) ? NAN : ml * SL_M_PER_IN,
+                                         isnan(mr) ? NAN : mr * SL_M_PER_IN, &e);
+    if (found < 0) {
+        cli_fail("runs set", &e);
         goto out;
     }
-    if (!isnan(ml))
-        sqlite3_bind_double(s, 1, ml * SL_M_PER_IN);
-    if (!isnan(mr))
-        sqlite3_bind_double(s, 2, mr * SL_M_PER_IN);
-    sqlite3_bind_int64(s, 3, id);
-    int ok = sqlite3_step(s) == SQLITE_DONE;
-    sqlite3_finalize(s);
-    if (!ok || sqlite3_changes(sl_store_db(st)) == 0) {
+    if (found == 0) {
         cli_error("runs set", "%s: no run %ld", sl_store_path(st), id);
         goto out;
     }
@@ -145,20 +125,12 @@ int cmd_runs(const struct cli *c, int argc, char **argv)
         sl_store_close(st);
         return cli_fail("runs", &e);
     }
-    sqlite3_stmt *s;
-    sqlite3 *db = sl_store_db(st);
-    if (sqlite3_prepare_v2(db,
-                           "SELECT run_id, coalesce(label, ''), coalesce(record_name, ''), "
-                           "target_hpga_g, target_k, rep, status, coalesce(frames, 0), "
-                           "coalesce(file_path, ''), r.hpga_ms2 / 9.80665, r.vpga_ms2 / "
-                           "9.80665, r.k, r.peak_disp_m / 0.0254, r.acc_at_peak_ms2 / 9.80665, "
-                           "r.residual_disp_m / 0.0254, r.mu_d_identified, coalesce(r.flags, "
-                           "'') FROM run LEFT JOIN reduction r USING (run_id) ORDER BY run_id",
-                           -1, &s, NULL) != SQLITE_OK) {
-        cli_error("runs", "%s: %s", sl_store_path(st), sqlite3_errmsg(db));
-        sl_store_close(st);
-        return CLI_FAIL;
-    }
+    struct sl_run_row *rows;
+    size_t n;
+    int rc = sl_store_runs_list(st, &rows, &n, &e);
+    sl_store_close(st);
+    if (rc < 0)
+        return cli_fail("runs", &e);
     if (csv)
         printf("run_id,label,record_name,target_hpga_g,target_k,rep,status,frames,file,hpga_g,"
                "vpga_g,k,peak_disp_in,acc_at_peak_g,residual_disp_in,mu_d_identified,flags\n");
@@ -166,31 +138,36 @@ int cmd_runs(const struct cli *c, int argc, char **argv)
         printf("%-5s %-12s %-10s %6s %8s %3s %-11s %7s %7s %7s %8s %8s %8s  %s  %s\n", "run",
                "label", "record", "hpga_g", "k", "rep", "status", "frames", "hpga", "k_got",
                "peak_in", "acc_pk_g", "mu_d_id", "file", "flags");
-    while (sqlite3_step(s) == SQLITE_ROW) {
-        char h[32], k[32], rep[32], red[7][32];
-        opt_num(h, sizeof h, s, 3, "%g");
-        opt_num(k, sizeof k, s, 4, "%.6f");
-        opt_num(rep, sizeof rep, s, 5, "%.0f");
-        for (int i = 0; i < 7; i++)
-            opt_num(red[i], sizeof red[i], s, 9 + i, "%.6f");
-        const char *flags = (const char *)sqlite3_column_text(s, 16);
+    for (size_t i = 0; i < n; i++) {
+        const struct sl_run_row *r = &rows[i];
+        char h[32], k[32], rep[32] = "", red[7][32];
+        opt_num(h, sizeof h, r->target_hpga_g, "%g");
+        opt_num(k, sizeof k, r->target_k, "%.6f");
+        if (r->rep >= 0)
+            snprintf(rep, sizeof rep, "%lld", (long long)r->rep);
+        const double v[7] = {r->hpga_ms2 / SL_G,
+                             r->vpga_ms2 / SL_G,
+                             r->k,
+                             r->peak_disp_m / SL_M_PER_IN,
+                             r->acc_at_peak_ms2 / SL_G,
+                             r->residual_disp_m / SL_M_PER_IN,
+                             r->mu_d};
+        for (int j = 0; j < 7; j++)
+            opt_num(red[j], sizeof red[j], v[j], "%.6f");
+        const char *flags = r->flags, *quote = strchr(flags, ',') ? "\"" : "";
         if (csv)
             printf("%lld,%s,%s,%s,%s,%s,%s,%lld,%s,%s,%s,%s,%s,%s,%s,%s,%s%s%s\n",
-                   (long long)sqlite3_column_int64(s, 0), sqlite3_column_text(s, 1),
-                   sqlite3_column_text(s, 2), h, k, rep, sqlite3_column_text(s, 6),
-                   (long long)sqlite3_column_int64(s, 7), sqlite3_column_text(s, 8), red[0], red[1],
-                   red[2], red[3], red[4], red[5], red[6], strchr(flags, ',') ? "\"" : "", flags,
-                   strchr(flags, ',') ? "\"" : "");
+                   (long long)r->run_id, r->label, r->record_name, h, k, rep, r->status,
+                   (long long)r->frames, r->file_path, red[0], red[1], red[2], red[3], red[4],
+                   red[5], red[6], quote, flags, quote);
         else
             printf("%-5lld %-12.12s %-10.10s %6s %8.8s %3s %-11s %7lld %7.7s %7.7s %8.8s %8.8s "
                    "%8.8s  %s  %s\n",
-                   (long long)sqlite3_column_int64(s, 0), sqlite3_column_text(s, 1),
-                   sqlite3_column_text(s, 2), h, k, rep, sqlite3_column_text(s, 6),
-                   (long long)sqlite3_column_int64(s, 7), red[0], red[2], red[3], red[4], red[6],
-                   sqlite3_column_text(s, 8), flags);
+                   (long long)r->run_id, r->label, r->record_name, h, k, rep, r->status,
+                   (long long)r->frames, red[0], red[2], red[3], red[4], red[6], r->file_path,
+                   flags);
     }
-    sqlite3_finalize(s);
-    sl_store_close(st);
+    sl_run_rows_free(rows, n);
     return CLI_OK;
 }
 
@@ -214,24 +191,20 @@ int cmd_recover(const struct cli *c, int argc, char **argv)
         cli_fail("recover", &e);
         goto out;
     }
-    sqlite3_stmt *s;
-    sqlite3 *db = sl_store_db(st);
-    if (sqlite3_prepare_v2(db, "SELECT status, file_path FROM run WHERE run_id = ?", -1, &s,
-                           NULL) != SQLITE_OK) {
-        cli_error("recover", "%s: %s", sl_store_path(st), sqlite3_errmsg(db));
+    struct sl_run_info ri;
+    int found = sl_store_run_get(st, id, &ri, &e);
+    if (found < 0) {
+        cli_fail("recover", &e);
         goto out;
     }
-    sqlite3_bind_int64(s, 1, id);
-    if (sqlite3_step(s) != SQLITE_ROW) {
-        sqlite3_finalize(s);
+    if (found == 0) {
         cli_error("recover", "%s: no run %ld", sl_store_path(st), id);
         goto out;
     }
     char status[32], path[4096];
-    snprintf(status, sizeof status, "%s", sqlite3_column_text(s, 0));
-    snprintf(path, sizeof path, "%s",
-             sqlite3_column_text(s, 1) ? (const char *)sqlite3_column_text(s, 1) : "");
-    sqlite3_finalize(s);
+    snprintf(status, sizeof status, "%s", ri.status);
+    snprintf(path, sizeof path, "%s", ri.file_path);
+    sl_run_info_free(&ri);
     if (!strcmp(status, "recording")) {
         cli_error("recover", "run %ld is still being recorded (its file is locked)", id);
         goto out;

@@ -7,6 +7,15 @@
 
 #include "err.h"
 #include "prng.h"
+#include "units.h"
+
+void sl_stripes_free(struct sl_stripes *s)
+{
+    free(s->hpga_g);
+    free(s->n);
+    free(s->n_exceed);
+    *s = (struct sl_stripes){0};
+}
 
 static double Phi(double t)
 {
@@ -15,7 +24,7 @@ static double Phi(double t)
 
 static double phi(double t)
 {
-    return exp(-0.5 * t * t) / sqrt(2.0 * 3.14159265358979323846);
+    return exp(-0.5 * t * t) / sqrt(2.0 * SL_PI);
 }
 
 /* -ln L for P = Phi(a + b u) */

@@ -31,6 +31,15 @@ struct sl_fragility {
     double theta_lo, theta_hi, beta_lo, beta_hi; /* 90 % bootstrap, NAN if not run */
 };
 
+/* Fragility data at one k and threshold: at each HPGA level (g), the trials
+ * and how many of them slid beyond the threshold (Baker's stripes). */
+struct sl_stripes {
+    double *hpga_g;
+    int *n, *n_exceed;
+    size_t m;
+};
+void sl_stripes_free(struct sl_stripes *s);
+
 int sl_fragility_fit(const double *x, const int *n, const int *z, size_t m, struct sl_fragility *f,
                      struct sl_err *err);
 /* fit, then B bootstrap fits with the seed; 5th and 95th percentiles */

@@ -1,5 +1,5 @@
 /* reduce.h — a recorded run reduced to the numbers of the report's Table 3.2
- * and more (issue 4). Pure: calibrated SI series in, numbers and flags out,
+ * and more. Pure: calibrated SI series in, numbers and flags out,
  * a whole run at once or block by block as it is recorded.
  *
  *  - a pre-event window: the first pre_event_s, cut where motion starts (the
@@ -25,10 +25,9 @@
 #include <stddef.h>
 
 #include "formats/chanmap.h"
+#include "reduce/reduction.h"
 
 struct sl_err;
-
-#define SL_REDUCE_VERSION 1
 
 struct sl_reduce_opts {
     double pre_event_s;      /* 1.0 */
@@ -66,17 +65,6 @@ struct sl_reduce_input {
     const struct sl_reduce_channel *ch;
     size_t nchan;
     struct sl_reduce_targets t;
-};
-
-struct sl_reduction {
-    double hpga_ms2, hpga_time_s, vpga_ms2, vpga_time_s, k;
-    double hpga_deviation, k_deviation; /* (HPGA - target) / target, k - target */
-    double peak_disp_m, peak_disp_time_s, acc_at_peak_ms2, peak_block_acc_ms2;
-    double residual_disp_m, slide_time_s;
-    double mu_d, mu_d_scatter;
-    size_t mu_d_samples;
-    double pre_event_used_s;
-    char flags[1024];
 };
 
 /* A whole run at once (the input is not changed). */

@@ -1,0 +1,24 @@
+/* reduction.h — what a run is reduced to (the type only, no functions), so
+ * that the store keeps reductions without depending on the reducer.
+ * reduce.h says how each number is found. */
+#ifndef SL_REDUCTION_H
+#define SL_REDUCTION_H
+
+#include <stddef.h>
+
+/* the reducer's version: stored with each reduction, raised whenever the
+ * same file and options would give other numbers */
+#define SL_REDUCE_VERSION 1
+
+struct sl_reduction {
+    double hpga_ms2, hpga_time_s, vpga_ms2, vpga_time_s, k;
+    double hpga_deviation, k_deviation; /* (HPGA - target) / target, k - target */
+    double peak_disp_m, peak_disp_time_s, acc_at_peak_ms2, peak_block_acc_ms2;
+    double residual_disp_m, slide_time_s;
+    double mu_d, mu_d_scatter;
+    size_t mu_d_samples;
+    double pre_event_used_s;
+    char flags[1024];
+};
+
+#endif

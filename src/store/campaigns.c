@@ -1,0 +1,559 @@
+/* campaigns.c — campaigns, their predictions and cells (see campaigns.h). */
+#include "campaigns.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "model/err.h"
+#include "model/paper.h"
+#include "model/units.h"
+#include "store/db.h"
+#include "store/friction.h"
+#include "store/store.h"
+
+/* a JSON string's body: quotes, backslashes and control characters escaped */
+static size_t json_escape(char *out, size_t cap, const char *s)
+{
+    size_t len = 0;
+    for (; *s; s++) {
+        unsigned char c = (unsigned char)*s;
+        char tmp[8];
+        const char *put = tmp;
+        if (c == '"' || c == '\\')
+            snprintf(tmp, sizeof tmp, "\\%c", c);
+        else if (c < 0x20)
+            snprintf(tmp, sizeof tmp, "\\u%04x", c);
+        else
+            tmp[0] = (char)c, tmp[1] = 0;
+        for (; *put; put++, len++)
+            if (len + 1 < cap)
+                out[len] = *put;
+    }
+    if (cap)
+        out[len < cap ? len : cap - 1] = 0;
+    return len;
+}
+
+/* printf into a string of the right size (malloc'd), NULL out of memory */
+static char *format_alloc(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+static char *format_alloc(const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    int len = vsnprintf(NULL, 0, fmt, ap);
+    va_end(ap);
+    char *out = len >= 0 ? malloc((size_t)len + 1) : NULL;
+    if (out) {
+        va_start(ap, fmt);
+        vsnprintf(out, (size_t)len + 1, fmt, ap);
+        va_end(ap);
+    }
+    return out;
+}
+
+/* The friction estimate a campaign's mu_d came from, as it is kept in the
+ * campaign (malloc'd). The report reads it back with json_extract. */
+static char *friction_json(const struct sl_surface_friction *f)
+{
+    size_t ns = json_escape(NULL, 0, f->surface) + 1;
+    char *surface = malloc(ns);
+    if (!surface)
+        return NULL;
+    json_escape(surface, ns, f->surface);
+    const struct sl_friction_estimate *e = &f->est;
+    const char *source =
+        e->scale == SL_PAPER_MU_D_OVER_MU_S ? SL_PAPER_MU_D_OVER_MU_S_SOURCE : "given with --scale";
+    char *out = format_alloc(
+        "{\"surface\":\"%s\",\"pull\":{\"n\":%d,\"mu_s\":%.17g,\"tests\":[%s]},"
+        "\"tilt\":{\"n\":%d,\"mu_s\":%.17g,\"tests\":[%s]},\"mu_s\":%.17g,"
+        "\"averaging\":\"mean of the method means\",\"scale\":%.17g,\"scale_source\":\"%s\","
+        "\"mu_d\":%.17g}",
+        surface, e->n[SL_FRICTION_PULL],
+        e->n[SL_FRICTION_PULL] ? e->mu_s_method[SL_FRICTION_PULL] : 0.0, f->tests[SL_FRICTION_PULL],
+        e->n[SL_FRICTION_TILT], e->n[SL_FRICTION_TILT] ? e->mu_s_method[SL_FRICTION_TILT] : 0.0,
+        f->tests[SL_FRICTION_TILT], e->mu_s, e->scale, source, e->mu_d);
+    free(surface);
+    return out;
+}
+
+static int campaign_row(struct sl_store *st, const struct sl_campaign_meta *meta,
+                        const struct sl_grid *g, int64_t *id, struct sl_err *err)
+{
+    char *hj = sl_db_json_array(g->hpga_g, g->nh), *kj = sl_db_json_array(g->k, g->nk);
+    char *mj = sl_db_json_array(g->mu_d, g->nmu);
+    char *fj = meta->friction ? friction_json(meta->friction) : NULL;
+    sqlite3_stmt *s = NULL;
+    int rc = -1;
+    if (!hj || !kj || !mj || (meta->friction && !fj)) {
+        sl_err_set(err, "out of memory");
+        goto out;
+    }
+    if (sl_db_prepare(st,
+                      "INSERT INTO campaign (name, set_id, seed, mu_s, mu_d_source, "
+                      "friction_surface_id, friction_estimate, hpga_grid_g, k_grid, mu_d_grid, "
+                      "software_version) VALUES (coalesce(?, 'campaign-' || (SELECT coalesce(max("
+                      "campaign_id), 0) + 1 FROM campaign)), ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                      &s, err) < 0)
+        goto out;
+    sl_db_bind_opt_text(s, 1, meta->name);
+    sqlite3_bind_int64(s, 2, meta->set_id);
+    if (meta->seed >= 0)
+        sqlite3_bind_int64(s, 3, meta->seed);
+    if (meta->mu_s > 0)
+        sqlite3_bind_double(s, 4, meta->mu_s);
+    sqlite3_bind_text(s, 5, meta->friction ? "friction" : "value", -1, SQLITE_STATIC);
+    if (meta->friction)
+        sqlite3_bind_int64(s, 6, meta->friction->surface_id);
+    sl_db_bind_opt_text(s, 7, fj);
+    sqlite3_bind_text(s, 8, hj, -1, SQLITE_STATIC);
+    sqlite3_bind_text(s, 9, kj, -1, SQLITE_STATIC);
+    sqlite3_bind_text(s, 10, mj, -1, SQLITE_STATIC);
+    sqlite3_bind_text(s, 11, meta->version, -1, SQLITE_STATIC);
+    int r = sqlite3_step(s);
+    if (r == SQLITE_CONSTRAINT)
+        sl_err_set(err, "%s: a campaign named '%s' already exists", st->path,
+                   meta->name ? meta->name : "?");
+    else if (r != SQLITE_DONE)
+        sl_db_err(st, err, "cannot add the campaign");
+    else {
+        *id = sqlite3_last_insert_rowid(st->db);
+        rc = 0;
+    }
+out:
+    sqlite3_finalize(s);
+    free(hj);
+    free(kj);
+    free(mj);
+    free(fj);
+    return rc;
+}
+
+#define PRED_ROWS 100
+
+static void bind_pred(sqlite3_stmt *s, int base, sqlite3_int64 cell, int64_t motion,
+                      const struct sl_prediction *p)
+{
+    sqlite3_bind_int64(s, base + 1, cell);
+    sqlite3_bind_int64(s, base + 2, motion);
+    sqlite3_bind_double(s, base + 3, p->peak_disp_m);
+    sqlite3_bind_double(s, base + 4, p->acc_at_peak_ms2);
+    sqlite3_bind_double(s, base + 5, p->residual_disp_m);
+    sqlite3_bind_double(s, base + 6, p->slide_time_s);
+}
+
+int sl_store_campaign_save(struct sl_store *st, const struct sl_campaign_meta *meta,
+                           const struct sl_grid *g, const int64_t *motion_ids, size_t nm,
+                           const struct sl_prediction *pred, const double *thresholds_in,
+                           size_t nthr, int64_t *campaign_id, struct sl_err *err)
+{
+    size_t ncell = g->nmu * g->nh * g->nk;
+    struct sl_cell *cells = calloc(ncell, sizeof *cells);
+    size_t *counts = calloc(ncell * (nthr ? nthr : 1), sizeof *counts);
+    double *thr_m = calloc(nthr ? nthr : 1, sizeof *thr_m);
+    sqlite3_stmt *sp = NULL, *sp1 = NULL, *sc = NULL, *se = NULL, *st_thr = NULL;
+    int rc = -1;
+    /* predictions go in PRED_ROWS at a time: SQLite's cost is mostly per
+     * statement (cursors, halting, constraint bookkeeping) */
+    static const char one_sql[] = "INSERT INTO prediction VALUES (?, ?, ?, ?, ?, ?)";
+    char pred_sql[sizeof one_sql + PRED_ROWS * 22];
+    int len = snprintf(pred_sql, sizeof pred_sql, "%s", one_sql);
+    for (int r = 1; r < PRED_ROWS; r++)
+        len += snprintf(pred_sql + len, sizeof pred_sql - len, ", (?, ?, ?, ?, ?, ?)");
+    if (!cells || !counts || !thr_m) {
+        sl_err_set(err, "out of memory");
+        goto out;
+    }
+    for (size_t t = 0; t < nthr; t++)
+        thr_m[t] = thresholds_in[t] * SL_M_PER_IN;
+    for (size_t c = 0; c < ncell; c++)
+        cells[c].n_exceed = counts + c * nthr;
+    sl_campaign_cells(pred, nm, g, thr_m, nthr, cells);
+
+    if (sl_store_begin(st, err) < 0)
+        goto out;
+    int64_t id;
+    if (campaign_row(st, meta, g, &id, err) < 0)
+        goto fail;
+    if (sl_db_prepare(st, "INSERT INTO campaign_threshold VALUES (?, ?)", &st_thr, err) < 0 ||
+        sl_db_prepare(st, pred_sql, &sp, err) < 0 || sl_db_prepare(st, one_sql, &sp1, err) < 0 ||
+        sl_db_prepare(st,
+                      "INSERT INTO prediction_cell (campaign_id, mu_d, hpga_g, k, n, "
+                      "mean_peak_disp_m, mean_acc_at_peak_ms2) VALUES (?, ?, ?, ?, ?, ?, ?)",
+                      &sc, err) < 0 ||
+        sl_db_prepare(st, "INSERT INTO prediction_exceed VALUES (?, ?, ?)", &se, err) < 0)
+        goto fail;
+    for (size_t t = 0; t < nthr; t++) {
+        sqlite3_bind_int64(st_thr, 1, id);
+        sqlite3_bind_double(st_thr, 2, thresholds_in[t]);
+        if (sl_db_step_done(st, st_thr, err, "cannot add a threshold") < 0)
+            goto fail;
+    }
+    for (size_t iu = 0; iu < g->nmu; iu++)
+        for (size_t ih = 0; ih < g->nh; ih++)
+            for (size_t ik = 0; ik < g->nk; ik++) {
+                const struct sl_cell *c = &cells[(iu * g->nh + ih) * g->nk + ik];
+                sqlite3_bind_int64(sc, 1, id);
+                sqlite3_bind_double(sc, 2, g->mu_d[iu]);
+                sqlite3_bind_double(sc, 3, g->hpga_g[ih]);
+                sqlite3_bind_double(sc, 4, g->k[ik]);
+                sqlite3_bind_int64(sc, 5, (sqlite3_int64)c->n);
+                sqlite3_bind_double(sc, 6, c->mean_peak_disp_m);
+                sqlite3_bind_double(sc, 7, c->mean_acc_at_peak_ms2);
+                if (sl_db_step_done(st, sc, err, "cannot add a cell") < 0)
+                    goto fail;
+                sqlite3_int64 cell = sqlite3_last_insert_rowid(st->db);
+                for (size_t t = 0; t < nthr; t++) {
+                    sqlite3_bind_int64(se, 1, cell);
+                    sqlite3_bind_double(se, 2, thresholds_in[t]);
+                    sqlite3_bind_int64(se, 3, (sqlite3_int64)c->n_exceed[t]);
+                    if (sl_db_step_done(st, se, err, "cannot add an exceedance count") < 0)
+                        goto fail;
+                }
+                size_t im = 0;
+                for (; im + PRED_ROWS <= nm; im += PRED_ROWS) {
+                    for (int r = 0; r < PRED_ROWS; r++)
+                        bind_pred(sp, 6 * r, cell, motion_ids[im + r],
+                                  &pred[sl_grid_slot(g, im + r, iu, ih, ik)]);
+                    if (sl_db_step_done(st, sp, err, "cannot add predictions") < 0)
+                        goto fail;
+                }
+                for (; im < nm; im++) {
+                    bind_pred(sp1, 0, cell, motion_ids[im], &pred[sl_grid_slot(g, im, iu, ih, ik)]);
+                    if (sl_db_step_done(st, sp1, err, "cannot add a prediction") < 0)
+                        goto fail;
+                }
+            }
+    if (sl_store_commit(st, err) < 0)
+        goto fail;
+    *campaign_id = id;
+    rc = 0;
+    goto out;
+fail:
+    sl_store_rollback(st);
+out:
+    sqlite3_finalize(sp);
+    sqlite3_finalize(sp1);
+    sqlite3_finalize(sc);
+    sqlite3_finalize(se);
+    sqlite3_finalize(st_thr);
+    free(cells);
+    free(counts);
+    free(thr_m);
+    return rc;
+}
+
+/* a statement whose first column is one id: 1 with it, 0 no row, -1 */
+static int one_id(struct sl_store *st, sqlite3_stmt *s, int64_t *id, struct sl_err *err)
+{
+    int rc = sqlite3_step(s), found = 0;
+    if (rc == SQLITE_ROW) {
+        *id = sqlite3_column_int64(s, 0);
+        found = 1;
+    } else if (rc != SQLITE_DONE) {
+        found = sl_db_err(st, err, "cannot look up the campaign");
+    }
+    sqlite3_finalize(s);
+    return found;
+}
+
+int sl_store_campaign_find(struct sl_store *st, const char *name_or_id, int64_t *id,
+                           struct sl_err *err)
+{
+    sqlite3_stmt *s;
+    if (sl_db_prepare(st,
+                      "SELECT campaign_id FROM campaign WHERE name = ?1 OR "
+                      "CAST(campaign_id AS TEXT) = ?1",
+                      &s, err) < 0)
+        return -1;
+    sqlite3_bind_text(s, 1, name_or_id, -1, SQLITE_STATIC);
+    return one_id(st, s, id, err);
+}
+
+int sl_store_campaign_latest_friction(struct sl_store *st, int64_t surface_id, double mu_d,
+                                      int64_t *id, struct sl_err *err)
+{
+    sqlite3_stmt *s;
+    if (sl_db_prepare(st,
+                      "SELECT campaign_id FROM campaign WHERE mu_d_source = 'friction' AND "
+                      "friction_surface_id = ? AND abs(json_extract(friction_estimate, "
+                      "'$.mu_d') - ?) < ? ORDER BY campaign_id DESC LIMIT 1",
+                      &s, err) < 0)
+        return -1;
+    sqlite3_bind_int64(s, 1, surface_id);
+    sqlite3_bind_double(s, 2, mu_d);
+    sqlite3_bind_double(s, 3, SL_GRID_EPS);
+    return one_id(st, s, id, err);
+}
+
+int sl_store_campaign_get(struct sl_store *st, int64_t id, struct sl_campaign_info *ci,
+                          struct sl_err *err)
+{
+    memset(ci, 0, sizeof *ci);
+    sqlite3_stmt *s;
+    if (sl_db_prepare(st,
+                      "SELECT c.campaign_id, c.set_id, c.name, s.name, c.mu_d_source, "
+                      "c.software_version, c.hpga_grid_g, c.k_grid, c.mu_d_grid, "
+                      "c.friction_estimate IS NOT NULL, json_extract(friction_estimate, "
+                      "'$.surface'), json_extract(friction_estimate, '$.scale_source'), "
+                      "json_extract(friction_estimate, '$.pull.n'), json_extract("
+                      "friction_estimate, '$.pull.mu_s'), json_extract(friction_estimate, "
+                      "'$.tilt.n'), json_extract(friction_estimate, '$.tilt.mu_s'), "
+                      "json_extract(friction_estimate, '$.mu_s'), json_extract("
+                      "friction_estimate, '$.scale'), json_extract(friction_estimate, '$.mu_d') "
+                      "FROM campaign c JOIN motion_set s USING (set_id) WHERE campaign_id = ?",
+                      &s, err) < 0)
+        return -1;
+    sqlite3_bind_int64(s, 1, id);
+    int rc = sqlite3_step(s), oom = 0;
+    if (rc != SQLITE_ROW) {
+        sqlite3_finalize(s);
+        return rc == SQLITE_DONE ? 0 : sl_db_err(st, err, "cannot read the campaign");
+    }
+    ci->campaign_id = sqlite3_column_int64(s, 0);
+    ci->set_id = sqlite3_column_int64(s, 1);
+    ci->name = sl_db_col_strdup(s, 2, &oom);
+    ci->set_name = sl_db_col_strdup(s, 3, &oom);
+    ci->mu_d_source = sl_db_col_strdup(s, 4, &oom);
+    ci->software_version = sl_db_col_strdup(s, 5, &oom);
+    char *grids[3] = {sl_db_col_strdup(s, 6, &oom), sl_db_col_strdup(s, 7, &oom),
+                      sl_db_col_strdup(s, 8, &oom)};
+    ci->has_friction = sqlite3_column_int(s, 9);
+    if (ci->has_friction) {
+        ci->friction_surface = sl_db_col_strdup(s, 10, &oom);
+        ci->scale_source = sl_db_col_strdup(s, 11, &oom);
+        ci->friction = (struct sl_friction_estimate){
+            .n = {sqlite3_column_int(s, 12), sqlite3_column_int(s, 14)},
+            .mu_s_method = {sqlite3_column_double(s, 13), sqlite3_column_double(s, 15)},
+            .mu_s = sqlite3_column_double(s, 16),
+            .scale = sqlite3_column_double(s, 17),
+            .mu_d = sqlite3_column_double(s, 18),
+        };
+    }
+    sqlite3_finalize(s);
+    rc = oom ? sl_err_set(err, "out of memory") : 1;
+    if (rc == 1 && (sl_db_json_doubles(st, grids[0], &ci->hpga_g, &ci->nh, err) < 0 ||
+                    sl_db_json_doubles(st, grids[1], &ci->k, &ci->nk, err) < 0 ||
+                    sl_db_json_doubles(st, grids[2], &ci->mu_d, &ci->nmu, err) < 0))
+        rc = -1;
+    for (int i = 0; i < 3; i++)
+        free(grids[i]);
+    if (rc < 0)
+        sl_campaign_info_free(ci);
+    return rc;
+}
+
+void sl_campaign_info_free(struct sl_campaign_info *ci)
+{
+    free(ci->name);
+    free(ci->set_name);
+    free(ci->mu_d_source);
+    free(ci->software_version);
+    free(ci->hpga_g);
+    free(ci->k);
+    free(ci->mu_d);
+    free(ci->friction_surface);
+    free(ci->scale_source);
+    memset(ci, 0, sizeof *ci);
+}
+
+int sl_store_campaign_mu_d(struct sl_store *st, int64_t id, double **mu_d, size_t *n,
+                           struct sl_err *err)
+{
+    *mu_d = NULL;
+    *n = 0;
+    sqlite3_stmt *s;
+    if (sl_db_prepare(st, "SELECT DISTINCT mu_d FROM prediction_cell WHERE campaign_id = ?", &s,
+                      err) < 0)
+        return -1;
+    sqlite3_bind_int64(s, 1, id);
+    size_t cap = 0;
+    int rc;
+    while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
+        if (*n == cap) {
+            cap = cap ? 2 * cap : 8;
+            double *nv = realloc(*mu_d, cap * sizeof *nv);
+            if (!nv) {
+                rc = SQLITE_NOMEM;
+                break;
+            }
+            *mu_d = nv;
+        }
+        (*mu_d)[(*n)++] = sqlite3_column_double(s, 0);
+    }
+    sqlite3_finalize(s);
+    if (rc != SQLITE_DONE) {
+        free(*mu_d);
+        *mu_d = NULL;
+        *n = 0;
+        return rc == SQLITE_NOMEM ? sl_err_set(err, "out of memory")
+                                  : sl_db_err(st, err, "cannot read the campaign's mu_d");
+    }
+    return 0;
+}
+
+/* rows of a statement into a growing array of size-byte elements, each
+ * filled by row(); 0 or -1 */
+static int collect(struct sl_store *st, sqlite3_stmt *s, size_t size,
+                   void (*row)(sqlite3_stmt *s, void *out), void **out, size_t *n,
+                   struct sl_err *err)
+{
+    *out = NULL;
+    *n = 0;
+    size_t cap = 0;
+    int rc;
+    while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
+        if (*n == cap) {
+            cap = cap ? 2 * cap : 256;
+            void *nv = realloc(*out, cap * size);
+            if (!nv) {
+                rc = SQLITE_NOMEM;
+                break;
+            }
+            *out = nv;
+        }
+        row(s, (char *)*out + (*n)++ * size);
+    }
+    sqlite3_finalize(s);
+    if (rc != SQLITE_DONE) {
+        free(*out);
+        *out = NULL;
+        *n = 0;
+        return rc == SQLITE_NOMEM ? sl_err_set(err, "out of memory")
+                                  : sl_db_err(st, err, "cannot read the cells");
+    }
+    return 0;
+}
+
+static void model_row(sqlite3_stmt *s, void *out)
+{
+    *(struct sl_cell_model *)out = (struct sl_cell_model){
+        .mu_d = sqlite3_column_double(s, 0),
+        .hpga_g = sqlite3_column_double(s, 1),
+        .k = sqlite3_column_double(s, 2),
+        .threshold_in = sqlite3_column_double(s, 3),
+        .n = sqlite3_column_int(s, 4),
+        .mean_peak_disp_in = sqlite3_column_double(s, 5),
+        .mean_acc_at_peak_g = sqlite3_column_double(s, 6),
+        .p_exceed = sqlite3_column_double(s, 7),
+    };
+}
+
+int sl_store_cells_model(struct sl_store *st, int64_t id, struct sl_cell_model **cells, size_t *n,
+                         struct sl_err *err)
+{
+    sqlite3_stmt *s;
+    if (sl_db_prepare(st,
+                      "SELECT mu_d, hpga_g, k, threshold_in, n, mean_peak_disp_in, "
+                      "mean_acc_at_peak_g, p_exceed FROM cell_prediction WHERE campaign_id = ? "
+                      "ORDER BY mu_d, hpga_g, k, threshold_in",
+                      &s, err) < 0)
+        return -1;
+    sqlite3_bind_int64(s, 1, id);
+    return collect(st, s, sizeof **cells, model_row, (void **)cells, n, err);
+}
+
+static void compare_row(sqlite3_stmt *s, void *out)
+{
+    *(struct sl_cell_compare *)out = (struct sl_cell_compare){
+        .hpga_g = sqlite3_column_double(s, 0),
+        .k = sqlite3_column_double(s, 1),
+        .threshold_in = sqlite3_column_double(s, 2),
+        .n_runs = sqlite3_column_int(s, 3),
+        .exp_mean_peak_disp_in = sqlite3_column_double(s, 4),
+        .model_mean_peak_disp_in = sqlite3_column_double(s, 5),
+        .exp_p = sqlite3_column_double(s, 6),
+        .model_p = sqlite3_column_double(s, 7),
+        .exp_n_exceed = sqlite3_column_int(s, 8),
+        .model_n = sqlite3_column_int(s, 9),
+    };
+}
+
+int sl_store_cells_compare(struct sl_store *st, int64_t id, double mu_d,
+                           struct sl_cell_compare **cells, size_t *n, struct sl_err *err)
+{
+    sqlite3_stmt *s;
+    if (sl_db_prepare(st,
+                      "SELECT hpga_g, k, threshold_in, n_runs, exp_mean_peak_disp_in, "
+                      "model_mean_peak_disp_in, exp_p, model_p, exp_n_exceed, model_n FROM "
+                      "cell_compare WHERE campaign_id = ? AND abs(mu_d - ?) < ? ORDER BY k, "
+                      "hpga_g, threshold_in",
+                      &s, err) < 0)
+        return -1;
+    sqlite3_bind_int64(s, 1, id);
+    sqlite3_bind_double(s, 2, mu_d);
+    sqlite3_bind_double(s, 3, SL_GRID_EPS);
+    return collect(st, s, sizeof **cells, compare_row, (void **)cells, n, err);
+}
+
+struct stripe {
+    double x;
+    int n, z;
+};
+
+static void stripe_row(sqlite3_stmt *s, void *out)
+{
+    *(struct stripe *)out = (struct stripe){sqlite3_column_double(s, 0), sqlite3_column_int(s, 1),
+                                            sqlite3_column_int(s, 2)};
+}
+
+static int stripes(struct sl_store *st, sqlite3_stmt *s, struct sl_stripes *out, struct sl_err *err)
+{
+    memset(out, 0, sizeof *out);
+    struct stripe *v;
+    size_t m;
+    if (collect(st, s, sizeof *v, stripe_row, (void **)&v, &m, err) < 0)
+        return -1;
+    out->hpga_g = malloc((m ? m : 1) * sizeof *out->hpga_g);
+    out->n = malloc((m ? m : 1) * sizeof *out->n);
+    out->n_exceed = malloc((m ? m : 1) * sizeof *out->n_exceed);
+    if (!out->hpga_g || !out->n || !out->n_exceed) {
+        free(v);
+        sl_stripes_free(out);
+        return sl_err_set(err, "out of memory");
+    }
+    for (size_t i = 0; i < m; i++) {
+        out->hpga_g[i] = v[i].x;
+        out->n[i] = v[i].n;
+        out->n_exceed[i] = v[i].z;
+    }
+    out->m = m;
+    free(v);
+    return 0;
+}
+
+int sl_store_stripes_model(struct sl_store *st, int64_t id, double mu_d, double k,
+                           double threshold_in, struct sl_stripes *out, struct sl_err *err)
+{
+    sqlite3_stmt *s;
+    if (sl_db_prepare(st,
+                      "SELECT c.hpga_g, c.n, x.n_exceed FROM prediction_cell c JOIN "
+                      "prediction_exceed x USING (cell_id) WHERE c.campaign_id = ?1 AND "
+                      "abs(c.mu_d - ?2) < ?5 AND abs(c.k - ?3) < ?5 AND abs(x.threshold_in - "
+                      "?4) < ?5 ORDER BY c.hpga_g",
+                      &s, err) < 0)
+        return -1;
+    sqlite3_bind_int64(s, 1, id);
+    sqlite3_bind_double(s, 2, mu_d);
+    sqlite3_bind_double(s, 3, k);
+    sqlite3_bind_double(s, 4, threshold_in);
+    sqlite3_bind_double(s, 5, SL_GRID_EPS);
+    return stripes(st, s, out, err);
+}
+
+int sl_store_stripes_experiment(struct sl_store *st, double k, double threshold_in,
+                                struct sl_stripes *out, struct sl_err *err)
+{
+    sqlite3_stmt *s;
+    if (sl_db_prepare(st,
+                      "SELECT hpga_g, n_runs, n_exceed FROM cell_experiment WHERE abs(k - ?1) < "
+                      "?3 AND abs(threshold_in - ?2) < ?3 ORDER BY hpga_g",
+                      &s, err) < 0)
+        return -1;
+    sqlite3_bind_double(s, 1, k);
+    sqlite3_bind_double(s, 2, threshold_in);
+    sqlite3_bind_double(s, 3, SL_GRID_EPS);
+    return stripes(st, s, out, err);
+}

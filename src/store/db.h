@@ -1,0 +1,38 @@
+/* db.h — private to src/store/: the SQLite connection behind struct
+ * sl_store and the helpers every entity file uses. Nothing outside
+ * src/store/ includes it, so nothing outside sees SQLite. */
+#ifndef SL_STORE_DB_H
+#define SL_STORE_DB_H
+
+#include <sqlite3.h>
+#include <stddef.h>
+#include <stdint.h>
+
+struct sl_err;
+
+struct sl_store {
+    sqlite3 *db;
+    char *path;
+};
+
+/* "PATH: what: sqlite's message"; returns -1 */
+int sl_db_err(struct sl_store *st, struct sl_err *err, const char *what);
+int sl_db_exec(struct sl_store *st, const char *sql, struct sl_err *err);
+int sl_db_prepare(struct sl_store *st, const char *sql, sqlite3_stmt **s, struct sl_err *err);
+/* steps a statement that returns no rows, then resets it; 0 or -1 */
+int sl_db_step_done(struct sl_store *st, sqlite3_stmt *s, struct sl_err *err, const char *what);
+
+/* NAN binds and reads as NULL, NULL text as NULL */
+void sl_db_bind_opt_double(sqlite3_stmt *s, int i, double v);
+void sl_db_bind_opt_text(sqlite3_stmt *s, int i, const char *v);
+double sl_db_col_opt_double(sqlite3_stmt *s, int col);
+/* a text column copied (malloc'd, "" for NULL); *oom set when out of memory */
+char *sl_db_col_strdup(sqlite3_stmt *s, int col, int *oom);
+
+/* "[a,b,c]" with each value printed to round-trip (malloc'd) */
+char *sl_db_json_array(const double *v, size_t n);
+/* a JSON array of numbers read back (malloc'd); 0 or -1 */
+int sl_db_json_doubles(struct sl_store *st, const char *json, double **v, size_t *n,
+                       struct sl_err *err);
+
+#endif

@@ -1,0 +1,258 @@
+/* motions.c — motion sets and motions (see motions.h). */
+#include "motions.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "model/err.h"
+#include "store/db.h"
+
+int sl_store_set_add(struct sl_store *st, const char *name, const char *kind, int64_t seed,
+                     const char *params_json, int64_t *set_id, struct sl_err *err)
+{
+    sqlite3_stmt *s;
+    if (sl_db_prepare(st,
+                      "INSERT INTO motion_set (name, kind, seed, params, software_version) "
+                      "VALUES (?, ?, ?, ?, ?)",
+                      &s, err) < 0)
+        return -1;
+    sqlite3_bind_text(s, 1, name, -1, SQLITE_STATIC);
+    sqlite3_bind_text(s, 2, kind, -1, SQLITE_STATIC);
+    if (seed >= 0)
+        sqlite3_bind_int64(s, 3, seed);
+    else
+        sqlite3_bind_null(s, 3);
+    sqlite3_bind_text(s, 4, params_json, -1, SQLITE_STATIC);
+    sqlite3_bind_text(s, 5, SL_VERSION, -1, SQLITE_STATIC);
+    int rc = sqlite3_step(s);
+    sqlite3_finalize(s);
+    if (rc == SQLITE_CONSTRAINT)
+        return sl_err_set(err, "%s: a motion set named '%s' already exists", st->path, name);
+    if (rc != SQLITE_DONE)
+        return sl_db_err(st, err, "cannot add the motion set");
+    *set_id = sqlite3_last_insert_rowid(st->db);
+    return 0;
+}
+
+int sl_store_set_find(struct sl_store *st, const char *name, int64_t *set_id, int64_t *seed,
+                      struct sl_err *err)
+{
+    sqlite3_stmt *s;
+    if (sl_db_prepare(st, "SELECT set_id, seed FROM motion_set WHERE name = ?", &s, err) < 0)
+        return -1;
+    sqlite3_bind_text(s, 1, name, -1, SQLITE_STATIC);
+    int rc = sqlite3_step(s), found = 0;
+    if (rc == SQLITE_ROW) {
+        *set_id = sqlite3_column_int64(s, 0);
+        if (seed)
+            *seed = sqlite3_column_type(s, 1) == SQLITE_NULL ? -1 : sqlite3_column_int64(s, 1);
+        found = 1;
+    } else if (rc != SQLITE_DONE) {
+        found = sl_db_err(st, err, "cannot look up the motion set");
+    }
+    sqlite3_finalize(s);
+    return found;
+}
+
+int sl_store_sets_list(struct sl_store *st, struct sl_set_summary **sets, size_t *n,
+                       struct sl_err *err)
+{
+    *sets = NULL;
+    *n = 0;
+    sqlite3_stmt *s;
+    if (sl_db_prepare(st,
+                      "SELECT s.set_id, s.name, s.kind, count(m.motion_id), "
+                      "coalesce(min(m.dt_s), 0), coalesce(max((m.n_samples - 1) * m.dt_s), 0), "
+                      "coalesce(s.seed, -1), s.created_at FROM motion_set s LEFT JOIN motion m "
+                      "USING (set_id) GROUP BY s.set_id ORDER BY s.set_id",
+                      &s, err) < 0)
+        return -1;
+    size_t cap = 0;
+    int rc, oom = 0;
+    while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
+        if (*n == cap) {
+            cap = cap ? 2 * cap : 16;
+            struct sl_set_summary *ns = realloc(*sets, cap * sizeof *ns);
+            if (!ns) {
+                oom = 1;
+                break;
+            }
+            *sets = ns;
+        }
+        struct sl_set_summary *q = &(*sets)[(*n)++];
+        *q = (struct sl_set_summary){
+            .set_id = sqlite3_column_int64(s, 0),
+            .name = sl_db_col_strdup(s, 1, &oom),
+            .kind = sl_db_col_strdup(s, 2, &oom),
+            .motions = sqlite3_column_int(s, 3),
+            .dt_s = sqlite3_column_double(s, 4),
+            .duration_s = sqlite3_column_double(s, 5),
+            .seed = sqlite3_column_int64(s, 6),
+            .created_at = sl_db_col_strdup(s, 7, &oom),
+        };
+    }
+    sqlite3_finalize(s);
+    if (oom || (rc != SQLITE_ROW && rc != SQLITE_DONE)) {
+        sl_set_summaries_free(*sets, *n);
+        *sets = NULL;
+        *n = 0;
+        return oom ? sl_err_set(err, "out of memory") : sl_db_err(st, err, "cannot list the sets");
+    }
+    return 0;
+}
+
+void sl_set_summaries_free(struct sl_set_summary *sets, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        free(sets[i].name);
+        free(sets[i].kind);
+        free(sets[i].created_at);
+    }
+    free(sets);
+}
+
+int sl_store_set_target(struct sl_store *st, int64_t set_id, char *site, double *ss_g, double *s1_g,
+                        struct sl_err *err)
+{
+    sqlite3_stmt *s;
+    if (sl_db_prepare(st,
+                      "SELECT json_extract(params, '$.site'), json_extract(params, '$.ss'), "
+                      "json_extract(params, '$.s1') FROM motion_set WHERE set_id = ?",
+                      &s, err) < 0)
+        return -1;
+    sqlite3_bind_int64(s, 1, set_id);
+    int rc = sqlite3_step(s), found = 0;
+    if (rc == SQLITE_ROW) {
+        const char *c = (const char *)sqlite3_column_text(s, 0);
+        if (c && c[0] && sqlite3_column_type(s, 1) != SQLITE_NULL &&
+            sqlite3_column_type(s, 2) != SQLITE_NULL) {
+            *site = c[0];
+            *ss_g = sqlite3_column_double(s, 1);
+            *s1_g = sqlite3_column_double(s, 2);
+            found = 1;
+        }
+    } else if (rc != SQLITE_DONE) {
+        found = sl_db_err(st, err, "cannot read the motion set");
+    }
+    sqlite3_finalize(s);
+    return found;
+}
+
+/* Sample blobs are float64 little-endian on every machine. */
+static void to_le(const double *src, unsigned char *dst, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        uint64_t u;
+        memcpy(&u, &src[i], 8);
+        for (int b = 0; b < 8; b++)
+            dst[8 * i + b] = (unsigned char)(u >> (8 * b));
+    }
+}
+
+static void from_le(const unsigned char *src, double *dst, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        uint64_t u = 0;
+        for (int b = 0; b < 8; b++)
+            u |= (uint64_t)src[8 * i + b] << (8 * b);
+        memcpy(&dst[i], &u, 8);
+    }
+}
+
+int sl_store_motion_add(struct sl_store *st, int64_t set_id, int idx, const char *name,
+                        const char *source, double dt_s, const double *acc, size_t n,
+                        struct sl_err *err)
+{
+    double peak = 0.0;
+    for (size_t i = 0; i < n; i++)
+        peak = fabs(acc[i]) > peak ? fabs(acc[i]) : peak;
+    unsigned char *blob = malloc(8 * n);
+    if (!blob)
+        return sl_err_set(err, "out of memory");
+    to_le(acc, blob, n);
+    sqlite3_stmt *s;
+    if (sl_db_prepare(st,
+                      "INSERT INTO motion (set_id, idx, name, source, dt_s, n_samples, "
+                      "peak_acc_ms2, acc_ms2) VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
+                      &s, err) < 0) {
+        free(blob);
+        return -1;
+    }
+    sqlite3_bind_int64(s, 1, set_id);
+    sqlite3_bind_int(s, 2, idx);
+    sqlite3_bind_text(s, 3, name, -1, SQLITE_STATIC);
+    sqlite3_bind_text(s, 4, source, -1, SQLITE_STATIC);
+    sqlite3_bind_double(s, 5, dt_s);
+    sqlite3_bind_int64(s, 6, (sqlite3_int64)n);
+    sqlite3_bind_double(s, 7, peak);
+    sqlite3_bind_blob64(s, 8, blob, 8 * n, free);
+    int rc = sl_db_step_done(st, s, err, "cannot add a motion");
+    sqlite3_finalize(s);
+    return rc;
+}
+
+int sl_store_motions_load(struct sl_store *st, int64_t set_id, struct sl_motion_list *out,
+                          struct sl_err *err)
+{
+    memset(out, 0, sizeof *out);
+    sqlite3_stmt *s;
+    if (sl_db_prepare(st,
+                      "SELECT motion_id, idx, name, source, dt_s, n_samples, acc_ms2 FROM motion "
+                      "WHERE set_id = ? ORDER BY idx",
+                      &s, err) < 0)
+        return -1;
+    sqlite3_bind_int64(s, 1, set_id);
+    size_t cap = 0;
+    int rc;
+    while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
+        if (out->count == cap) {
+            cap = cap ? 2 * cap : 64;
+            struct sl_motion *m = realloc(out->m, cap * sizeof *m);
+            if (!m)
+                goto oom;
+            out->m = m;
+        }
+        struct sl_motion *m = &out->m[out->count];
+        memset(m, 0, sizeof *m);
+        out->count++;
+        m->motion_id = sqlite3_column_int64(s, 0);
+        m->idx = sqlite3_column_int(s, 1);
+        m->name = strdup((const char *)sqlite3_column_text(s, 2));
+        m->source = strdup((const char *)sqlite3_column_text(s, 3));
+        m->dt_s = sqlite3_column_double(s, 4);
+        m->n = (size_t)sqlite3_column_int64(s, 5);
+        m->acc_ms2 = malloc(m->n * sizeof(double));
+        if (!m->name || !m->source || !m->acc_ms2)
+            goto oom;
+        if ((size_t)sqlite3_column_bytes(s, 6) != 8 * m->n) {
+            sqlite3_finalize(s);
+            sl_motion_list_free(out);
+            return sl_err_set(err, "%s: motion %lld is damaged (sample count)", st->path,
+                              (long long)m->motion_id);
+        }
+        from_le(sqlite3_column_blob(s, 6), m->acc_ms2, m->n);
+    }
+    sqlite3_finalize(s);
+    if (rc != SQLITE_DONE) {
+        sl_motion_list_free(out);
+        return sl_db_err(st, err, "cannot read motions");
+    }
+    return 0;
+oom:
+    sqlite3_finalize(s);
+    sl_motion_list_free(out);
+    return sl_err_set(err, "out of memory");
+}
+
+void sl_motion_list_free(struct sl_motion_list *l)
+{
+    for (size_t i = 0; i < l->count; i++) {
+        free(l->m[i].name);
+        free(l->m[i].source);
+        free(l->m[i].acc_ms2);
+    }
+    free(l->m);
+    l->m = NULL;
+    l->count = 0;
+}
