@@ -16,7 +16,7 @@ inih_dep = dependency('inih')
 nettle_dep = dependency('nettle')
 plplot_dep = dependency('plplot')
 
-inc = include_directories('src', 'drivers')
+inc = include_directories('.', 'src')
 
 version_h = configuration_data()
 version_h.set_quoted('SL_VERSION', meson.project_version())
@@ -46,7 +46,7 @@ subdir('schema')
 # formats/ — every file format (records; later channel maps and files)
 formats_lib = static_library('sl_formats',
   'src/formats/record.c', 'src/formats/chanmap.c', 'src/formats/chanfile.c',
-  'src/formats/hash.c',
+  'src/formats/hash.c', 'src/formats/runmeta.c',
   include_directories: inc, dependencies: [model_dep, inih_dep, sndfile_dep, nettle_dep])
 formats_dep = declare_dependency(link_with: formats_lib,
   dependencies: [model_dep, inih_dep, sndfile_dep, nettle_dep])
@@ -85,13 +85,21 @@ store_lib = static_library('sl_store', 'src/store/store.c', 'src/store/motions.c
   include_directories: inc, dependencies: [formats_dep, sqlite_dep])
 store_dep = declare_dependency(link_with: store_lib, dependencies: [formats_dep, sqlite_dep])
 
+# lab/ — what a lab does with the parts: a run from driver to store, runs
+# reduced again and recovered, motion sets, campaigns, the demo
+lab_lib = static_library('sl_lab', 'src/lab/runfile.c', 'src/lab/record.c', 'src/lab/runs.c',
+  'src/lab/motions.c', 'src/lab/campaign.c',
+  include_directories: inc, dependencies: [acq_dep, reduce_dep, store_dep, report_dep])
+lab_dep = declare_dependency(link_with: lab_lib,
+  dependencies: [acq_dep, reduce_dep, store_dep, report_dep])
+
 shakelab = executable('shakelab',
   'src/cli/main.c', 'src/cli/args.c', 'src/cli/cmd_motion.c', 'src/cli/cmd_slide.c',
   'src/cli/cmd_predict.c', 'src/cli/cmd_demo.c', 'src/cli/cmd_record.c', 'src/cli/cmd_runs.c',
   'src/cli/cmd_reduce.c', 'src/cli/cmd_friction.c', 'src/cli/cmd_compare.c',
   'src/cli/cmd_report.c',
   include_directories: inc,
-  dependencies: [acq_dep, reduce_dep, store_dep, report_dep],
+  dependencies: [lab_dep],
   install: true)
 
 subdir('tests')

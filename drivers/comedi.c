@@ -27,7 +27,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "driver.h"
+#include "drivers/driver.h"
 #include "formats/chanmap.h"
 #include "model/err.h"
 

@@ -1,7 +1,7 @@
 /* drivers.c — the static driver table, picked by URI prefix (libiio's way). */
 #include <string.h>
 
-#include "driver.h"
+#include "drivers/driver.h"
 
 extern const struct sl_driver sl_driver_sim;
 extern const struct sl_driver sl_driver_replay;

@@ -8,9 +8,10 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "driver.h"
+#include "drivers/driver.h"
 #include "formats/chanfile.h"
 #include "formats/chanmap.h"
+#include "formats/runmeta.h"
 #include "model/err.h"
 
 struct replay {
@@ -70,15 +71,15 @@ static void *replay_open(const char *path, const struct sl_channel *ch, size_t n
                                     .frames = r->info.frames};
     sl_stream_phys_identity(info);
     /* a file recorded by shakelab carries the conversion its driver used */
-    char v[256];
-    if (sl_ini_get(r->info.run_ini, "run", "count_offset", v, sizeof v) == 0)
-        info->count_offset = atoi(v);
+    info->count_offset = sl_runmeta_count_offset(r->info.run_ini);
     for (size_t c = 0; c < nchan; c++) {
-        char key[32];
-        snprintf(key, sizeof key, "phys%d", ch[c].input);
-        if (sl_ini_get(r->info.run_ini, "run", key, v, sizeof v) == 0)
-            sscanf(v, "%lf %lf %lf %lf @ %lf", &info->phys[c][0], &info->phys[c][1],
-                   &info->phys[c][2], &info->phys[c][3], &info->phys_origin[c]);
+        struct sl_err why;
+        if (sl_runmeta_phys(r->info.run_ini, ch[c].input, info->phys[c], &info->phys_origin[c],
+                            &why) < 0) {
+            sl_err_set(err, "replay: %s: %s", path, why.msg);
+            replay_close(r);
+            return NULL;
+        }
     }
     return r;
 }

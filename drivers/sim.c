@@ -14,7 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "driver.h"
+#include "drivers/driver.h"
 #include "formats/chanmap.h"
 #include "formats/record.h"
 #include "model/err.h"

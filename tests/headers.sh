@@ -7,7 +7,7 @@ n=0 bad=0
 for h in "$src"/src/*/*.h "$src"/drivers/*.h; do
     n=$((n + 1))
     if ! printf '#include "%s"\n' "$h" | "$cc" -std=c11 -Wall -Wextra -Werror -D_POSIX_C_SOURCE=200809L \
-        -I"$src/src" -I"$src/drivers" -I"$bld" -include "$bld/sl_version.h" -fsyntax-only -x c - ; then
+        -I"$src" -I"$src/src" -I"$bld" -include "$bld/sl_version.h" -fsyntax-only -x c - ; then
         echo "FAIL: $h does not compile on its own" >&2
         bad=$((bad + 1))
     fi

@@ -11,8 +11,9 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "driver.h"
+#include "drivers/driver.h"
 #include "formats/chanfile.h"
+#include "formats/runmeta.h"
 #include "model/err.h"
 
 static double now(void)
@@ -72,16 +73,21 @@ int sl_acq_run(const struct sl_acq_opts *o, struct sl_acq_result *res, struct sl
                                                       : SL_CF_INT32;
     /* the run's metadata, with the driver's conversion of each channel, so a
      * replay converts exactly as this run did */
-    char run_ini[16384];
-    size_t at = (size_t)snprintf(
-        run_ini, sizeof run_ini, "%s%scount_offset = %d\nbits = %d\n%s", o->run_ini,
-        o->run_ini[0] && o->run_ini[strlen(o->run_ini) - 1] != '\n' ? "\n" : "",
-        (int)si.count_offset, si.bits, si.calibration);
-    for (size_t c = 0; c < si.nchan && at < sizeof run_ini; c++)
-        at += (size_t)snprintf(run_ini + at, sizeof run_ini - at,
-                               "phys%zu = %.17g %.17g %.17g %.17g @ %.17g\ndriver_input%zu = %d\n",
-                               c, si.phys[c][0], si.phys[c][1], si.phys[c][2], si.phys[c][3],
-                               si.phys_origin[c], c, o->map->ch[c].input);
+    int inputs[SL_MAX_CHANNELS];
+    for (size_t c = 0; c < si.nchan; c++)
+        inputs[c] = o->map->ch[c].input;
+    struct sl_run_stream rs = {.count_offset = si.count_offset,
+                               .bits = si.bits,
+                               .driver_lines = si.calibration,
+                               .nchan = si.nchan,
+                               .phys = (const double(*)[4])si.phys,
+                               .origin = si.phys_origin,
+                               .driver_input = inputs};
+    char *run_ini = sl_runmeta_append_stream(o->run_ini, &rs);
+    if (!run_ini) {
+        d->close(ctx);
+        return sl_err_set(err, "out of memory");
+    }
     /* in the file, channel c is the map's channel c: the stored map says so */
     struct sl_chanmap *fmap = malloc(sizeof *fmap);
     char map_ini[16384];
@@ -94,11 +100,13 @@ int sl_acq_run(const struct sl_acq_opts *o, struct sl_acq_result *res, struct sl
     int fmt = fmap ? sl_chanmap_format(fmap, map_ini, sizeof map_ini) : -1;
     free(fmap);
     if (fmt < 0) {
+        free(run_ini);
         d->close(ctx);
         return sl_err_set(err, "the channel map is too large to store");
     }
     struct sl_chanfile *f =
         sl_chanfile_create(o->path, (int)si.nchan, o->rate_hz, kind, run_ini, map_ini, err);
+    free(run_ini);
     if (!f) {
         d->close(ctx);
         return -1;

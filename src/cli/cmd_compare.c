@@ -11,7 +11,7 @@
 #include "model/fragility.h"
 #include "model/paper.h"
 #include "store/campaigns.h"
-#include "store/friction.h"
+#include "lab/campaign.h"
 #include "store/store.h"
 
 static const char help[] =
@@ -28,32 +28,6 @@ static const char help[] =
     "--csv: hpga_g,k,n_runs,exp_mean_peak_disp_in,model_mean_peak_disp_in,\n"
     "threshold_in,exp_p,model_p; with --fits: source,k,threshold_in,status,\n"
     "theta_g,beta,theta_lo_g,theta_hi_g,beta_lo,beta_hi,nll.\n";
-
-/* the latest campaign at the surface's current friction estimate */
-static int default_campaign(struct sl_store *st, const char *surface, int64_t *id, struct sl_err *e)
-{
-    struct sl_surface_friction fe;
-    struct sl_err why;
-    if (friction_estimate(st, surface, SL_PAPER_MU_D_OVER_MU_S, &fe, &why) < 0)
-        return sl_err_set(e, "%s; or give --campaign", why.msg);
-    int found = sl_store_campaign_latest_friction(st, fe.surface_id, fe.est.mu_d, id, e);
-    if (found == 0)
-        sl_err_set(e,
-                   "%s: no campaign at the current friction estimate of '%s' (mu_d "
-                   "%.6f); run 'shakelab predict --motions SET --mu-d friction' or give "
-                   "--campaign",
-                   sl_store_path(st), fe.surface, fe.est.mu_d);
-    sl_surface_friction_free(&fe);
-    return found == 1 ? 0 : -1;
-}
-
-static int find_campaign(struct sl_store *st, const char *c, int64_t *id, struct sl_err *e)
-{
-    int found = sl_store_campaign_find(st, c, id, e);
-    if (found == 0)
-        sl_err_set(e, "%s: no campaign '%s'", sl_store_path(st), c);
-    return found == 1 ? 0 : -1;
-}
 
 struct row {
     double h, k, t, em, mm, ep, mp;
@@ -250,12 +224,6 @@ int compare_print(struct sl_store *st, int64_t cid, const char *mu_s, const doub
     return rc;
 }
 
-int compare_campaign(struct sl_store *st, const char *camp, const char *surface, int64_t *id,
-                     struct sl_err *e)
-{
-    return camp ? find_campaign(st, camp, id, e) : default_campaign(st, surface, id, e);
-}
-
 int cmd_compare(const struct cli *c, int argc, char **argv)
 {
     static const struct option opts[] = {
@@ -318,7 +286,7 @@ int cmd_compare(const struct cli *c, int argc, char **argv)
     }
     int64_t id = 0;
     int rc = CLI_OK;
-    if ((camp ? find_campaign(st, camp, &id, &e) : default_campaign(st, surface, &id, &e)) < 0 ||
+    if (sl_lab_campaign(st, camp, surface, &id, &e) < 0 ||
         compare_print(st, id, mu, thr, nthr, fits, (int)boot, csv, stdout, &e) < 0)
         rc = cli_fail("compare", &e);
     free(thr);

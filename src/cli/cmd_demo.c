@@ -12,17 +12,16 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "acq/acq.h"
 #include "cli.h"
 #include "formats/chanmap.h"
-#include "formats/hash.h"
-#include "reduce/reduce.h"
+#include "lab/campaign.h"
+#include "lab/motions.h"
+#include "lab/record.h"
 #include "model/err.h"
 #include "model/nehrp.h"
 #include "model/simqke.h"
 #include "model/paper.h"
 #include "model/units.h"
-#include "store/friction.h"
 #include "store/motions.h"
 #include "store/runs.h"
 #include "store/store.h"
@@ -71,54 +70,46 @@ static int experiments(const struct cli *c, struct sl_store *st, const char *out
                        char motion[5][4096], const double *mdt, const char *names[5], int *nruns,
                        struct sl_err *e)
 {
-    static const double hpga[5] = {0.3, 0.4, 0.5, 0.6, 0.7};
-    static const int count[5] = {10, 10, 13, 13, 11};
-    static const double kv[4] = {0.0, 0.25, 1.0 / 3.0, 0.5};
-    static const char *const kl[4] = {"0", "1/4", "1/3", "1/2"};
+    const double *hpga = sl_paper_exp_hpga_g, *kv = sl_paper_k;
+    const int *count = sl_paper_exp_runs;
     struct sl_chanmap map;
     if (sl_chanmap_parse(demo_map, "demo map", &map, e) < 0)
         return -1;
-    char map_text[4096];
-    sl_chanmap_format(&map, map_text, sizeof map_text);
-    struct sl_reduce_opts ro;
-    sl_reduce_defaults(&ro);
     int total = 0, tty = cli_is_tty(stderr);
-    for (int ik = 0; ik < 4; ik++)
-        for (int ih = 0; ih < 5; ih++)
+    for (size_t ik = 0; ik < sl_paper_nk; ik++)
+        for (size_t ih = 0; ih < sl_paper_nexp_hpga; ih++)
             for (int r = 0; r < count[ih]; r++) {
                 int rec = r % 5;
-                char uri[8192], label[64];
+                char uri[8192], label[64], kb[32];
                 snprintf(uri, sizeof uri,
                          "sim:motion=%s,dt=%g,hpga=%g,k=%.17g,mu_s=0.3,mu_d=0.21,noise=0.002,"
                          "seed=%d,adc_bits=16,post=5",
                          motion[rec], mdt[rec], hpga[ih], kv[ik], 1000 + total);
-                snprintf(label, sizeof label, "demo k=%s", kl[ik]);
-                struct sl_run_new rn = {label, names[rec], hpga[ih], kv[ik], r / 5 + 1,
-                                        uri,   100.0,      map_text, out};
-                int64_t id;
-                char *path = NULL;
-                if (sl_store_run_begin(st, &rn, &map, &id, &path, e) < 0)
+                snprintf(label, sizeof label, "demo k=%s", cli_k_label(kv[ik], kb, sizeof kb));
+                struct sl_lab_record rq = {.uri = uri,
+                                           .map = &map,
+                                           .rate_hz = 100.0,
+                                           .out_dir = out,
+                                           .label = label,
+                                           .record_name = names[rec],
+                                           .target_hpga_g = hpga[ih],
+                                           .target_k = kv[ik],
+                                           .rep = r / 5 + 1,
+                                           .stop = c->stop};
+                struct sl_lab_recorded res;
+                int rc = sl_lab_record(st, &rq, &res, e);
+                if (rc == 0 && res.acq.failed)
+                    rc = sl_err_set(e, "run %lld: %s", (long long)res.run_id, res.acq_err.msg);
+                else if (rc == 0 && !res.hashed)
+                    rc = sl_err_set(e, "run %lld: %s cannot be hashed", (long long)res.run_id,
+                                    res.path);
+                else if (rc == 0 && !res.logged)
+                    *e = res.log_err, rc = -1;
+                else if (rc == 0 && !res.reduced)
+                    *e = res.reduce_err, rc = -1;
+                sl_lab_recorded_free(&res);
+                if (rc < 0)
                     return -1;
-                char run_ini[1024];
-                snprintf(run_ini, sizeof run_ini,
-                         "[run]\nrun_id = %lld\nshakelab = %s\ndriver = demo\nrate = 100\n"
-                         "record_name = %s\ntarget_hpga_g = %g\ntarget_k = %.17g\nrep = %d\n",
-                         (long long)id, SL_VERSION, names[rec], hpga[ih], kv[ik], r / 5 + 1);
-                struct sl_acq_opts ao = {uri,     &map,    100.0, 0,    0,   path,
-                                         run_ini, c->stop, 0,     NULL, NULL};
-                struct sl_acq_result res;
-                struct sl_reduce_targets t = {hpga[ih], kv[ik], NAN, NAN};
-                struct sl_reduction red;
-                int reduced;
-                char hex[65] = "";
-                if (acquire_reduced(&ao, &ro, &t, &res, &red, &reduced, e, e) < 0 || res.failed ||
-                    !reduced || sl_sha256_file(path, hex, e) < 0 ||
-                    sl_store_run_end(st, id, "complete", res.frames, hex, NULL, e) < 0 ||
-                    reduction_save(st, id, &ro, &red, e) < 0) {
-                    free(path);
-                    return -1;
-                }
-                free(path);
                 total++;
                 if (tty)
                     fprintf(stderr, "\r  recording the experiments: run %d of 228 ", total);
@@ -196,8 +187,8 @@ int cmd_demo(const struct cli *c, int argc, char **argv)
         sl_simqke_defaults(&so);
         int64_t id;
         if (sl_nehrp_init(&d, SL_PAPER_SITE, SL_PAPER_SS_G, SL_PAPER_S1_G, &e) < 0 ||
-            motion_generate_set(st, set, (unsigned long long)seed, 90, &so, &d, (int)threads, &id,
-                                &e) < 0)
+            sl_lab_generate(st, set, (uint64_t)seed, SL_PAPER_MOTIONS, &so, &d, (int)threads, &id,
+                            &e) < 0)
             goto fail;
         printf("generated motion set '%s': 90 SIMQKE motions on the NEHRP 1997 class D "
                "spectrum (SDS 2.0 g, SD1 1.0 g), seed %ld, in %.2f s\n",
@@ -205,15 +196,15 @@ int cmd_demo(const struct cli *c, int argc, char **argv)
     } else {
         printf("reusing motion set '%s' from %s\n", set, sl_store_path(st));
     }
-    struct predict_req req = {.set_name = set,
-                              .grid = {sl_paper_hpga_g, sl_paper_nhpga, sl_paper_k, sl_paper_nk,
-                                       sl_paper_mu_d, sl_paper_nmu_d, 0.0},
-                              .thresholds_in = sl_paper_thresholds_in,
-                              .nthr = sl_paper_nthresholds,
-                              .threads = (int)threads};
+    struct sl_lab_predict req = {.set_name = set,
+                                 .grid = {sl_paper_hpga_g, sl_paper_nhpga, sl_paper_k, sl_paper_nk,
+                                          sl_paper_mu_d, sl_paper_nmu_d, 0.0},
+                                 .thresholds_in = sl_paper_thresholds_in,
+                                 .nthr = sl_paper_nthresholds,
+                                 .threads = (int)threads};
     double t1 = seconds();
     int64_t cid;
-    if (predict_run(st, &req, &cid, &e) < 0)
+    if (sl_lab_predict(st, &req, &cid, &e) < 0)
         goto fail;
     printf("campaign %lld: 90 motions x 8 HPGA x 4 k x 5 mu_d = 14400 exact solutions, "
            "solved and stored in %.2f s\n",
@@ -221,7 +212,7 @@ int cmd_demo(const struct cli *c, int argc, char **argv)
     if (predict_print(st, cid, 0, stdout, &e) < 0)
         goto fail;
     /* 2. the report's friction tests, once */
-    if (friction_estimate(st, "demo-raised-floor", SL_PAPER_MU_D_OVER_MU_S, &fe, &e) < 0) {
+    if (sl_lab_friction(st, "demo-raised-floor", SL_PAPER_MU_D_OVER_MU_S, &fe, &e) < 0) {
         /* pulling: 14.0 ... 14.2 N on 100 N, mean 0.143; tilting: 24.40 and
          * 24.54 degrees, mean 0.455 */
         static const double force[5] = {14.0, 14.5, 14.2, 14.6, 14.2}, angle[2] = {24.40, 24.54};
@@ -242,7 +233,7 @@ int cmd_demo(const struct cli *c, int argc, char **argv)
         }
         if (sl_store_friction_add(st, "demo-raised-floor",
                                   "the report's raised floor and block (demo)", t, 7, &e) < 0 ||
-            friction_estimate(st, "demo-raised-floor", SL_PAPER_MU_D_OVER_MU_S, &fe, &e) < 0)
+            sl_lab_friction(st, "demo-raised-floor", SL_PAPER_MU_D_OVER_MU_S, &fe, &e) < 0)
             goto fail;
     }
     printf("\nfriction (surface demo-raised-floor): pull %.3f, tilt %.3f -> mu_s %.3f -> "
@@ -313,7 +304,7 @@ int cmd_demo(const struct cli *c, int argc, char **argv)
     }
     /* 4. the model at mu_d from friction, and the comparison */
     double mud[1] = {fe.est.mu_d};
-    struct predict_req fr = {
+    struct sl_lab_predict fr = {
         .set_name = set,
         .grid = {sl_paper_hpga_g, sl_paper_nhpga, sl_paper_k, sl_paper_nk, mud, 1, 0.0},
         .thresholds_in = sl_paper_thresholds_in,
@@ -321,7 +312,7 @@ int cmd_demo(const struct cli *c, int argc, char **argv)
         .threads = (int)threads,
         .friction = &fe};
     int64_t fcid;
-    if (predict_run(st, &fr, &fcid, &e) < 0)
+    if (sl_lab_predict(st, &fr, &fcid, &e) < 0)
         goto fail;
     printf("campaign %lld: the model at mu_d %.4f from the friction tests\n\n", (long long)fcid,
            fe.est.mu_d);

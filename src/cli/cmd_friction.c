@@ -11,6 +11,7 @@
 #include "cli.h"
 #include "model/err.h"
 #include "model/paper.h"
+#include "lab/campaign.h"
 #include "store/friction.h"
 #include "store/store.h"
 
@@ -26,33 +27,6 @@ static const char help[] =
     "Dimarogonas 1996). The surface defaults to 'default' (summary: to 'default'\n"
     "or, if it has no tests, to the one surface that has).\n"
     "--csv: method,n,mu_s,scale,mu_d.\n";
-
-int friction_estimate(struct sl_store *st, const char *surface, double scale,
-                      struct sl_surface_friction *fe, struct sl_err *e)
-{
-    char *dflt = NULL;
-    if (!surface) {
-        if (sl_store_surface_default(st, &dflt, e) < 0)
-            return -1;
-        surface = dflt;
-    }
-    int found = sl_store_surface_friction(st, surface, scale, fe, e);
-    free(dflt);
-    if (found < 0) {
-        sl_surface_friction_free(fe);
-        return -1;
-    }
-    if (found == 0) {
-        sl_err_set(e,
-                   fe->surface_id ? "%s: no friction tests for surface '%s' (add them with "
-                                    "'shakelab friction add')"
-                                  : "%s: no friction tests for surface '%s'",
-                   sl_store_path(st), fe->surface);
-        sl_surface_friction_free(fe);
-        return -1;
-    }
-    return 0;
-}
 
 static int add(const struct cli *c, int argc, char **argv)
 {
@@ -164,7 +138,7 @@ static int summary(const struct cli *c, int argc, char **argv)
     if (!st)
         return CLI_FAIL;
     struct sl_surface_friction sf;
-    int rc = friction_estimate(st, surface, scale, &sf, &e);
+    int rc = sl_lab_friction(st, surface, scale, &sf, &e);
     sl_store_close(st);
     if (rc < 0)
         return cli_fail("friction summary", &e);

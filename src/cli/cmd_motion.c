@@ -10,7 +10,7 @@
 #include <unistd.h>
 
 #include "cli.h"
-#include "formats/record.h"
+#include "lab/motions.h"
 #include "model/err.h"
 #include "model/nehrp.h"
 #include "model/simqke.h"
@@ -36,64 +36,6 @@ static const char help[] =
     "import: PEER AT2 files, one value per line (needs --dt), or two columns\n"
     "time,acceleration; values in g unless --unit m/s2. All files or none.\n"
     "export: each motion as DIR/NNN_NAME.txt, two columns time_s,acc_g.\n";
-
-static const char *env_name(int e)
-{
-    static const char *n[] = {"?", "stationary", "trapezoid", "exponential", "compound"};
-    return e >= 1 && e <= 4 ? n[e] : n[0];
-}
-
-int motion_generate_set(struct sl_store *st, const char *name, unsigned long long seed,
-                        size_t count, const struct sl_simqke_opts *so, const struct sl_nehrp *d,
-                        int threads, int64_t *set_id, struct sl_err *e)
-{
-    struct sl_simqke_plan *plan = sl_simqke_plan_new(so, sl_nehrp_target_ms2, d, e);
-    if (!plan)
-        return -1;
-    size_t n = sl_simqke_nsamples(plan);
-    double *acc = malloc(count * n * sizeof *acc);
-    int rc = -1;
-    if (!acc) {
-        sl_err_set(e, "out of memory for %zu motions", count);
-        goto out;
-    }
-    if (sl_simqke_generate(plan, seed, 0, count, threads, acc, e) < 0)
-        goto out;
-    char params[1024];
-    snprintf(params, sizeof params,
-             "{\"generator\":\"simqke\",\"target\":\"nehrp1997\",\"site\":\"%c\",\"ss\":%.17g,"
-             "\"s1\":%.17g,\"sds_g\":%.17g,\"sd1_g\":%.17g,\"duration_s\":%.17g,\"dt_s\":%.17g,"
-             "\"envelope\":\"%s\",\"trise_s\":%.17g,\"tlvl_s\":%.17g,\"a0\":%.17g,"
-             "\"alfa0\":%.17g,\"beta0\":%.17g,\"ipow\":%d,\"ts_s\":%.17g,\"tl_s\":%.17g,"
-             "\"periods\":%d,\"cycles\":%d,\"damping\":%.17g,\"p\":%.17g,\"agmx_ms2\":%.17g,"
-             "\"psd_floor\":%.17g,\"peak_adjust\":\"%s\",\"normalised_peak_g\":1}",
-             d->site, d->ss, d->s1, d->sds, d->sd1, so->duration_s, so->dt_s,
-             env_name(so->envelope), so->trise_s, so->tlvl_s, so->a0, so->alfa0, so->beta0,
-             so->ipow, so->ts_s, so->tl_s, so->nkk, so->ncycle, so->damping, so->p, so->agmx_ms2,
-             so->psd_floor, so->peak_adjust_each_cycle ? "each" : "last");
-    if (sl_store_begin(st, e) < 0)
-        goto out;
-    int64_t id;
-    if (sl_store_set_add(st, name, "simqke", (int64_t)seed, params, &id, e) < 0)
-        goto fail;
-    for (size_t i = 0; i < count; i++) {
-        char mname[32];
-        snprintf(mname, sizeof mname, "simqke-%04zu", i);
-        if (sl_store_motion_add(st, id, (int)i, mname, "simqke", so->dt_s, acc + i * n, n, e) < 0)
-            goto fail;
-    }
-    if (sl_store_commit(st, e) < 0)
-        goto fail;
-    *set_id = id;
-    rc = 0;
-    goto out;
-fail:
-    sl_store_rollback(st);
-out:
-    free(acc);
-    sl_simqke_plan_free(plan);
-    return rc;
-}
 
 static int generate(const struct cli *c, int argc, char **argv)
 {
@@ -181,10 +123,7 @@ static int generate(const struct cli *c, int argc, char **argv)
             bad = cli_double(optarg, "--dt", &so.dt_s, &e);
             break;
         case O_ENV:
-            so.envelope = 0;
-            for (int k = 1; k <= 4; k++)
-                if (!strcmp(optarg, env_name(k)))
-                    so.envelope = k;
+            so.envelope = sl_simqke_envelope_of(optarg);
             if (!so.envelope)
                 bad = sl_err_set(&e,
                                  "--envelope: stationary, trapezoid, exponential or "
@@ -268,7 +207,7 @@ static int generate(const struct cli *c, int argc, char **argv)
     if (!st)
         return CLI_FAIL;
     int64_t id;
-    if (motion_generate_set(st, name, seed, (size_t)count, &so, &d, (int)threads, &id, &e) < 0) {
+    if (sl_lab_generate(st, name, seed, (size_t)count, &so, &d, (int)threads, &id, &e) < 0) {
         sl_store_close(st);
         return cli_fail("motion generate", &e);
     }
@@ -277,12 +216,6 @@ static int generate(const struct cli *c, int argc, char **argv)
            name, (long long)id, count, seed, d.site, d.sds, d.sd1);
     sl_store_close(st);
     return CLI_OK;
-}
-
-static const char *base_name(const char *p)
-{
-    const char *s = strrchr(p, '/');
-    return s ? s + 1 : p;
 }
 
 static int import(const struct cli *c, int argc, char **argv)
@@ -322,48 +255,29 @@ static int import(const struct cli *c, int argc, char **argv)
         return cli_usage("motion import", "--name is required");
     if (optind >= argc)
         return cli_usage("motion import", "give one or more record files");
-    int nf = argc - optind;
-    struct sl_record *r = calloc((size_t)nf, sizeof *r);
-    if (!r)
-        return cli_error("motion import", "out of memory");
-    int rc = CLI_FAIL, nread = 0;
+    size_t nf = (size_t)(argc - optind);
+    const char *const *files = (const char *const *)argv + optind;
+    struct sl_record *r;
     /* read every file before touching the store: all or nothing */
-    for (; nread < nf; nread++)
-        if (sl_record_read(argv[optind + nread], dt, unit, &r[nread], &e) < 0) {
-            cli_fail("motion import", &e);
-            goto out;
-        }
+    if (sl_lab_import_read(files, nf, dt, unit, &r, &e) < 0)
+        return cli_fail("motion import", &e);
+    int rc = CLI_FAIL;
     struct sl_store *st = cli_open_store(c, "motion import");
     if (!st)
         goto out;
     int64_t id;
-    char params[512];
-    snprintf(params, sizeof params, "{\"generator\":\"import\",\"unit\":\"%s\",\"files\":%d}", unit,
-             nf);
-    if (sl_store_begin(st, &e) < 0 || sl_store_set_add(st, name, "import", -1, params, &id, &e) < 0)
-        goto fail;
-    for (int i = 0; i < nf; i++)
-        if (sl_store_motion_add(st, id, i, base_name(argv[optind + i]), argv[optind + i], r[i].dt_s,
-                                r[i].acc_ms2, r[i].n, &e) < 0)
-            goto fail;
-    if (sl_store_commit(st, &e) < 0)
-        goto fail;
-    for (int i = 0; i < nf; i++)
-        printf("%s: %s, %zu samples at dt %g s\n", argv[optind + i], r[i].format, r[i].n,
-               r[i].dt_s);
-    printf("motion set '%s' (id %lld): %d imported motion%s\n", name, (long long)id, nf,
-           nf > 1 ? "s" : "");
-    rc = CLI_OK;
+    if (sl_lab_import(st, name, unit, files, r, nf, &id, &e) < 0) {
+        cli_fail("motion import", &e);
+    } else {
+        for (size_t i = 0; i < nf; i++)
+            printf("%s: %s, %zu samples at dt %g s\n", files[i], r[i].format, r[i].n, r[i].dt_s);
+        printf("motion set '%s' (id %lld): %zu imported motion%s\n", name, (long long)id, nf,
+               nf > 1 ? "s" : "");
+        rc = CLI_OK;
+    }
     sl_store_close(st);
-    goto out;
-fail:
-    sl_store_rollback(st);
-    sl_store_close(st);
-    cli_fail("motion import", &e);
 out:
-    for (int i = 0; i < nread; i++)
-        sl_record_free(&r[i]);
-    free(r);
+    sl_lab_records_free(r, nf);
     return rc;
 }
 

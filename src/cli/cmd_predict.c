@@ -9,9 +9,8 @@
 #include "model/campaign.h"
 #include "model/err.h"
 #include "model/paper.h"
+#include "lab/campaign.h"
 #include "store/campaigns.h"
-#include "store/friction.h"
-#include "store/motions.h"
 #include "store/store.h"
 
 static const char help[] =
@@ -31,63 +30,6 @@ static const char help[] =
     "hpga_g,k,mu_d,n,mean_peak_disp_in,\n"
     "mean_acc_at_peak_g,\n"
     "threshold_in,p_exceed.\n";
-
-int predict_run(struct sl_store *st, const struct predict_req *r, int64_t *campaign_id,
-                struct sl_err *e)
-{
-    int64_t set_id, seed;
-    int f = sl_store_set_find(st, r->set_name, &set_id, &seed, e);
-    if (f < 0)
-        return -1;
-    if (f == 0)
-        return sl_err_set(e, "%s: no motion set named '%s'", sl_store_path(st), r->set_name);
-    struct sl_motion_list ml;
-    if (sl_store_motions_load(st, set_id, &ml, e) < 0)
-        return -1;
-    int rc = -1;
-    struct sl_motion_ref *refs = calloc(ml.count ? ml.count : 1, sizeof *refs);
-    int64_t *ids = calloc(ml.count ? ml.count : 1, sizeof *ids);
-    struct sl_prediction *pred = NULL;
-    const struct sl_grid g = r->grid;
-    if (!refs || !ids) {
-        sl_err_set(e, "out of memory");
-        goto out;
-    }
-    if (ml.count == 0) {
-        sl_err_set(e, "motion set '%s' has no motions", r->set_name);
-        goto out;
-    }
-    for (size_t i = 0; i < ml.count; i++) {
-        refs[i] = (struct sl_motion_ref){ml.m[i].acc_ms2, ml.m[i].n, ml.m[i].dt_s};
-        ids[i] = ml.m[i].motion_id;
-    }
-    if (!(pred = malloc(sl_grid_size(&g, ml.count) * sizeof *pred))) {
-        sl_err_set(e, "out of memory");
-        goto out;
-    }
-    if (sl_campaign_run(refs, ml.count, &g, r->threads, pred, e) < 0)
-        goto out;
-    struct sl_campaign_meta meta = {
-        .name = r->campaign_name,
-        .set_id = set_id,
-        .seed = seed,
-        .mu_s = g.mu_s,
-        .friction = r->friction,
-        .version = SL_VERSION,
-    };
-    int64_t id;
-    if (sl_store_campaign_save(st, &meta, &g, ids, ml.count, pred, r->thresholds_in, r->nthr, &id,
-                               e) < 0)
-        goto out;
-    *campaign_id = id;
-    rc = 0;
-out:
-    free(pred);
-    free(refs);
-    free(ids);
-    sl_motion_list_free(&ml);
-    return rc;
-}
 
 /* The tables of one campaign, from the cell_prediction view. */
 int predict_print(struct sl_store *st, int64_t campaign_id, int csv, FILE *out, struct sl_err *e)
@@ -257,7 +199,7 @@ int cmd_predict(const struct cli *c, int argc, char **argv)
         rc = CLI_FAIL;
         if (!(st = cli_open_store(c, "predict")))
             goto out;
-        if (friction_estimate(st, surface, SL_PAPER_MU_D_OVER_MU_S, &fe, &e) < 0) {
+        if (sl_lab_friction(st, surface, SL_PAPER_MU_D_OVER_MU_S, &fe, &e) < 0) {
             cli_fail("predict", &e);
             sl_store_close(st);
             goto out;
@@ -294,15 +236,15 @@ int cmd_predict(const struct cli *c, int argc, char **argv)
     rc = CLI_FAIL;
     if (!st && !(st = cli_open_store(c, "predict")))
         goto out;
-    struct predict_req req = {.set_name = set,
-                              .campaign_name = name,
-                              .grid = g,
-                              .thresholds_in = thr,
-                              .nthr = nthr,
-                              .threads = (int)threads,
-                              .friction = from_friction ? &fe : NULL};
+    struct sl_lab_predict req = {.set_name = set,
+                                 .campaign_name = name,
+                                 .grid = g,
+                                 .thresholds_in = thr,
+                                 .nthr = nthr,
+                                 .threads = (int)threads,
+                                 .friction = from_friction ? &fe : NULL};
     int64_t id;
-    if (predict_run(st, &req, &id, &e) < 0 || predict_print(st, id, csv, stdout, &e) < 0) {
+    if (sl_lab_predict(st, &req, &id, &e) < 0 || predict_print(st, id, csv, stdout, &e) < 0) {
         cli_fail("predict", &e);
     } else {
         if (!csv)

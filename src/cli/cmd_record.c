@@ -1,22 +1,15 @@
 /* cmd_record.c — `shakelab record`: a run from a driver into a channel file
  * and the store. */
-#include <errno.h>
 #include <getopt.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
-#include "acq/acq.h"
 #include "cli.h"
-#include "driver.h"
-#include "formats/chanfile.h"
+#include "drivers/driver.h"
 #include "formats/chanmap.h"
-#include "formats/hash.h"
+#include "lab/record.h"
 #include "model/err.h"
-#include "reduce/reduce.h"
-#include "store/runs.h"
 #include "store/store.h"
 
 static const char help[] =
@@ -33,74 +26,6 @@ static const char help[] =
     "The rate is --rate, else the map's [acquisition] rate, else 100. --speed\n"
     "defaults to max for replay and sim. SIGINT/SIGTERM end the run cleanly;\n"
     "after a kill, 'shakelab recover RUN' finalises it.\n";
-
-static int mkdirs(const char *dir)
-{
-    char buf[4096];
-    snprintf(buf, sizeof buf, "%s", dir);
-    for (char *p = buf + 1; *p; p++)
-        if (*p == '/') {
-            *p = 0;
-            if (mkdir(buf, 0777) < 0 && errno != EEXIST)
-                return -1;
-            *p = '/';
-        }
-    if (mkdir(buf, 0777) < 0 && errno != EEXIST)
-        return -1;
-    return 0;
-}
-
-/* the acquisition's sink: each block through the reducer, converted as
- * the file will be read (the driver's conversion, then the map's) */
-struct stream_reduce {
-    const struct sl_chanmap *map;
-    const struct sl_reduce_opts *o;
-    struct sl_reducer *r;
-    struct sl_si_conv conv[SL_MAX_CHANNELS];
-    size_t col[SL_MAX_CHANNELS];
-    int failed;
-    struct sl_err *err;
-};
-
-static void stream_reduce_block(void *user, const struct sl_stream_info *si, const void *frames,
-                                size_t n)
-{
-    struct stream_reduce *s = user;
-    if (s->failed)
-        return;
-    if (!s->r) {
-        struct sl_reduce_channel ch[SL_MAX_CHANNELS];
-        reduce_channels(s->map, ch);
-        for (size_t c = 0; c < s->map->n; c++) {
-            sl_si_conv_init(&s->conv[c], &s->map->ch[c], si->phys[c], si->phys_origin[c]);
-            s->col[c] = c;
-        }
-        if (!(s->r = sl_reducer_new(si->rate_hz, ch, s->map->n, s->o, s->err))) {
-            s->failed = 1;
-            return;
-        }
-    }
-    if (sl_reducer_feed_raw(s->r, s->conv, s->col, frames, si->kind == SL_RAW_INT32, si->nchan, n,
-                            s->err) < 0)
-        s->failed = 1;
-}
-
-int acquire_reduced(const struct sl_acq_opts *ao, const struct sl_reduce_opts *ro,
-                    const struct sl_reduce_targets *t, struct sl_acq_result *res,
-                    struct sl_reduction *red, int *reduced, struct sl_err *e, struct sl_err *rerr)
-{
-    struct stream_reduce sr = {ao->map, ro, NULL, {{0}}, {0}, 0, rerr};
-    struct sl_acq_opts o = *ao;
-    o.sink = stream_reduce_block;
-    o.sink_user = &sr;
-    *reduced = 0;
-    sl_err_set(rerr, "nothing was recorded");
-    int rc = sl_acq_run(&o, res, e);
-    if (rc == 0 && sr.r && !sr.failed && sl_reducer_finish(sr.r, t, red, rerr) == 0)
-        *reduced = 1;
-    sl_reducer_free(sr.r);
-    return rc;
-}
 
 int cmd_record(const struct cli *c, int argc, char **argv)
 {
@@ -192,15 +117,21 @@ int cmd_record(const struct cli *c, int argc, char **argv)
     }
     const char *dopts;
     const struct sl_driver *drv = sl_driver_find(uri, &dopts);
-    if (!drv)
-        return cli_error("record", "unknown driver '%.*s' in '%s' (this build has: %s)",
-                         (int)strcspn(uri, ":"), uri, uri,
+    if (!drv) {
+        char have[256] = "";
+        size_t at = 0;
+        for (const struct sl_driver *const *d = sl_drivers(); *d && at < sizeof have; d++)
+            at +=
+                (size_t)snprintf(have + at, sizeof have - at, "%s%s", at ? ", " : "", (*d)->prefix);
+        return cli_error("record", "unknown driver '%.*s' in '%s' (this build has: %s%s)",
+                         (int)strcspn(uri, ":"), uri, uri, have,
 #ifdef SL_HAVE_COMEDI
-                         "comedi, replay, sim"
+                         ""
 #else
-                         "replay, sim; comedi was not built"
+                         "; comedi was not built"
 #endif
         );
+    }
     if (!mapfile)
         return cli_usage("record", "--channels MAP is required");
     if (speed_s) {
@@ -227,70 +158,51 @@ int cmd_record(const struct cli *c, int argc, char **argv)
         return cli_fail("record", &e);
     if (rate == 0)
         rate = map.rate_hz > 0 ? map.rate_hz : 100.0;
-    if (mkdirs(out) < 0 || access(out, W_OK) != 0)
-        return cli_error("record", "%s: cannot write there: %s", out, strerror(errno));
-    char map_text[16384];
-    sl_chanmap_format(&map, map_text, sizeof map_text);
-
+    if (sl_lab_out_dir(out, &e) < 0)
+        return cli_fail("record", &e);
     struct sl_store *st = cli_open_store(c, "record");
     if (!st)
         return CLI_FAIL;
-    struct sl_run_new rn = {label, name, hpga, k, rep, uri, rate, map_text, out};
-    int64_t run_id;
-    char *path = NULL;
-    if (sl_store_run_begin(st, &rn, &map, &run_id, &path, &e) < 0) {
-        sl_store_close(st);
-        return cli_fail("record", &e);
-    }
-    char run_ini[4096];
-    snprintf(run_ini, sizeof run_ini,
-             "[run]\nrun_id = %lld\nshakelab = %s\ndriver = %s\nrate = %.17g\n"
-             "label = %s\nrecord_name = %s\ntarget_hpga_g = %.17g\ntarget_k = %.17g\nrep = %ld\n",
-             (long long)run_id, SL_VERSION, uri, rate, label ? label : "", name ? name : "", hpga,
-             k, rep);
-    struct sl_acq_opts ao = {
-        uri,  &map, rate, duration, speed, path, run_ini, c->stop, !quiet && cli_is_tty(stderr),
-        NULL, NULL};
-    struct sl_acq_result res;
+    struct sl_lab_record r = {.uri = uri,
+                              .map = &map,
+                              .rate_hz = rate,
+                              .duration_s = duration,
+                              .speed = speed,
+                              .out_dir = out,
+                              .label = label,
+                              .record_name = name,
+                              .target_hpga_g = hpga,
+                              .target_k = k,
+                              .rep = rep,
+                              .stop = c->stop,
+                              .live = !quiet && cli_is_tty(stderr)};
+    struct sl_lab_recorded res;
     int rc = CLI_OK;
-    struct sl_reduce_opts ro;
-    sl_reduce_defaults(&ro);
-    struct sl_reduce_targets t = {hpga, k, NAN, NAN};
-    struct sl_reduction red;
-    struct sl_err re;
-    int reduced;
-    if (acquire_reduced(&ao, &ro, &t, &res, &red, &reduced, &e, &re) < 0) {
+    if (sl_lab_record(st, &r, &res, &e) < 0) {
         /* the source could not be opened: nothing was recorded, no file made */
-        sl_store_run_unstarted(st, run_id, e.msg, NULL);
         cli_fail("record", &e);
         rc = CLI_FAIL;
     } else {
-        char hex[65] = "";
-        struct sl_err he;
-        int hashed = sl_sha256_file(path, hex, &he) == 0;
-        const char *status = res.failed ? "failed" : "complete";
-        struct sl_err se;
-        if (sl_store_run_end(st, run_id, status, res.frames, hashed ? hex : NULL,
-                             res.failed ? e.msg : (res.stopped ? "stopped by a signal" : NULL),
-                             &se) < 0) {
-            cli_fail("record", &se);
+        if (!res.logged) {
+            cli_fail("record", &res.log_err);
             rc = CLI_FAIL;
         }
-        /* the reduction, made as the run streamed by */
-        if (res.frames >= 3 && (!reduced || reduction_save(st, run_id, &ro, &red, &re) < 0))
+        if (res.reducible && !res.reduced)
             fprintf(stderr, "shakelab: record: run %lld was recorded but not reduced: %s\n",
-                    (long long)run_id, re.msg);
-        if (res.failed) {
+                    (long long)res.run_id, res.reduce_err.msg);
+        if (res.acq.failed) {
             cli_error("record", "run %lld failed after %llu frames: %s (%s keeps them)",
-                      (long long)run_id, (unsigned long long)res.frames, e.msg, path);
+                      (long long)res.run_id, (unsigned long long)res.acq.frames, res.acq_err.msg,
+                      res.path);
             rc = CLI_FAIL;
         } else if (!quiet) {
             printf("run %lld %s: %llu frames (%.2f s at %g samples/s) in %s, sha256 %s\n",
-                   (long long)run_id, res.stopped ? "stopped" : "complete",
-                   (unsigned long long)res.frames, res.frames / rate, rate, path, hex);
+                   (long long)res.run_id, res.acq.stopped ? "stopped" : "complete",
+                   (unsigned long long)res.acq.frames, res.acq.frames / rate, rate, res.path,
+                   res.sha256);
         }
     }
-    free(path);
+    sl_lab_recorded_free(&res);
     sl_store_close(st);
     return rc;
 }

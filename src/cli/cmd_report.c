@@ -15,6 +15,8 @@
 #include "model/spectrum.h"
 #include "model/units.h"
 #include "report/plot.h"
+#include "lab/campaign.h"
+#include "lab/runfile.h"
 #include "model/paper.h"
 #include "store/campaigns.h"
 #include "store/motions.h"
@@ -200,8 +202,8 @@ static int history_figures(FILE *o, struct sl_store *st, const char *tmp, struct
     int rc = 0;
     for (size_t r = 0; r < nr && rc == 0; r++) {
         int64_t id = runs[r].run_id;
-        struct run_series rs;
-        if (run_series_load(st, id, &rs, e) < 0) {
+        struct sl_lab_series rs;
+        if (sl_lab_series_load(st, id, &rs, e) < 0) {
             rc = -1;
             break;
         }
@@ -234,7 +236,7 @@ static int history_figures(FILE *o, struct sl_store *st, const char *tmp, struct
                 free(t);
             }
         }
-        run_series_free(&rs);
+        sl_lab_series_free(&rs);
     }
     sl_run_refs_free(runs, nr);
     return rc;
@@ -400,7 +402,7 @@ int cmd_report(const struct cli *c, int argc, char **argv)
     struct sl_err e;
     int64_t id = 0;
     int rc = CLI_OK;
-    if (compare_campaign(st, camp, surface, &id, &e) < 0 || report_write(st, id, out, &e) < 0)
+    if (sl_lab_campaign(st, camp, surface, &id, &e) < 0 || report_write(st, id, out, &e) < 0)
         rc = cli_fail("report", &e);
     else
         printf("report of campaign %lld written to %s\n", (long long)id, out);

@@ -3,13 +3,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "acq/acq.h"
 #include "cli.h"
-#include "formats/chanfile.h"
-#include "formats/hash.h"
+#include "lab/runs.h"
 #include "model/err.h"
 #include "model/units.h"
-#include "reduce/reduce.h"
 #include "store/runs.h"
 #include "store/store.h"
 
@@ -30,21 +27,6 @@ static const char recover_help[] =
     "\n"
     "Finalises an interrupted run: counts the frames its file holds, hashes it,\n"
     "marks it aborted and reduces what it holds.\n";
-
-/* Runs left "recording" by a recorder that died become "interrupted". */
-static int mark_interrupted(struct sl_store *st, struct sl_err *e)
-{
-    struct sl_run_ref *runs;
-    size_t n;
-    if (sl_store_runs_recording(st, &runs, &n, e) < 0)
-        return -1;
-    int rc = 0;
-    for (size_t i = 0; i < n && rc == 0; i++)
-        if (!*runs[i].file_path || sl_acq_lock_free(runs[i].file_path) != 0)
-            rc = sl_store_run_mark_interrupted(st, runs[i].run_id, e);
-    sl_run_refs_free(runs, n);
-    return rc;
-}
 
 /* a value or "" for NAN */
 static void opt_num(char *buf, size_t len, double v, const char *fmt)
@@ -80,20 +62,14 @@ static int set(const struct cli *c, int argc, char **argv)
     if (!st)
         return CLI_FAIL;
     int rc = CLI_FAIL;
-    int found = sl_store_run_set_markers(st, id, isnan(ml) ? NAN : ml * SL_M_PER_IN,
-                                         isnan(mr) ? NAN : mr * SL_M_PER_IN, &e);
+    int found = sl_lab_set_markers(st, id, isnan(ml) ? NAN : ml * SL_M_PER_IN,
+                                   isnan(mr) ? NAN : mr * SL_M_PER_IN, &e);
     if (found < 0) {
         cli_fail("runs set", &e);
         goto out;
     }
     if (found == 0) {
         cli_error("runs set", "%s: no run %ld", sl_store_path(st), id);
-        goto out;
-    }
-    struct sl_reduce_opts ro;
-    sl_reduce_defaults(&ro);
-    if (reduce_run(st, id, &ro, &e) < 0) {
-        cli_fail("runs set", &e);
         goto out;
     }
     printf("run %ld: markers stored, reduced again\n", id);
@@ -121,7 +97,7 @@ int cmd_runs(const struct cli *c, int argc, char **argv)
     if (!st)
         return CLI_FAIL;
     struct sl_err e;
-    if (mark_interrupted(st, &e) < 0) {
+    if (sl_lab_runs_refresh(st, &e) < 0) {
         sl_store_close(st);
         return cli_fail("runs", &e);
     }
@@ -186,57 +162,19 @@ int cmd_recover(const struct cli *c, int argc, char **argv)
     struct sl_store *st = cli_open_store(c, "recover");
     if (!st)
         return CLI_FAIL;
+    struct sl_lab_recovered r;
     int rc = CLI_FAIL;
-    if (mark_interrupted(st, &e) < 0) {
+    if (sl_lab_recover(st, id, &r, &e) < 0) {
         cli_fail("recover", &e);
-        goto out;
+    } else {
+        printf("run %ld aborted: %llu frames in %s, sha256 %s\n", id, (unsigned long long)r.frames,
+               r.path, r.sha256);
+        if (r.reducible && !r.reduced)
+            fprintf(stderr, "shakelab: recover: run %ld was recovered but not reduced: %s\n", id,
+                    r.reduce_err.msg);
+        rc = CLI_OK;
     }
-    struct sl_run_info ri;
-    int found = sl_store_run_get(st, id, &ri, &e);
-    if (found < 0) {
-        cli_fail("recover", &e);
-        goto out;
-    }
-    if (found == 0) {
-        cli_error("recover", "%s: no run %ld", sl_store_path(st), id);
-        goto out;
-    }
-    char status[32], path[4096];
-    snprintf(status, sizeof status, "%s", ri.status);
-    snprintf(path, sizeof path, "%s", ri.file_path);
-    sl_run_info_free(&ri);
-    if (!strcmp(status, "recording")) {
-        cli_error("recover", "run %ld is still being recorded (its file is locked)", id);
-        goto out;
-    }
-    if (strcmp(status, "interrupted")) {
-        cli_error("recover", "run %ld is %s, not interrupted: nothing to recover", id, status);
-        goto out;
-    }
-    struct sl_chanfile_info info;
-    struct sl_chanfile *f = sl_chanfile_open(path, &info, &e);
-    if (!f) {
-        cli_fail("recover", &e);
-        goto out;
-    }
-    unsigned long long frames = info.frames;
-    sl_chanfile_close(f, NULL);
-    sl_chanfile_info_free(&info);
-    char hex[65];
-    if (sl_sha256_file(path, hex, &e) < 0 ||
-        sl_store_run_end(st, id, "aborted", frames, hex, "recovered after the recorder died", &e) <
-            0) {
-        cli_fail("recover", &e);
-        goto out;
-    }
-    printf("run %ld aborted: %llu frames in %s, sha256 %s\n", id, frames, path, hex);
-    struct sl_reduce_opts ro;
-    sl_reduce_defaults(&ro);
-    if (frames >= 3 && reduce_run(st, id, &ro, &e) < 0)
-        fprintf(stderr, "shakelab: recover: run %ld was recovered but not reduced: %s\n", id,
-                e.msg);
-    rc = CLI_OK;
-out:
+    sl_lab_recovered_free(&r);
     sl_store_close(st);
     return rc;
 }

@@ -2,7 +2,6 @@
 #include "chanfile.h"
 
 #include <errno.h>
-#include <ini.h>
 #include <math.h>
 #include <sndfile.h>
 #include <stdlib.h>
@@ -276,29 +275,4 @@ int sl_chanfile_close(struct sl_chanfile *f, struct sl_err *err)
         rc = sl_err_set(err, "%s: close failed", f->path);
     cf_free(f);
     return rc;
-}
-
-struct ini_get {
-    const char *section, *key;
-    char *buf;
-    size_t len;
-    int found;
-};
-
-static int get_handler(void *user, const char *section, const char *key, const char *value)
-{
-    struct ini_get *g = user;
-    if (!g->found && !strcmp(section, g->section) && !strcmp(key, g->key)) {
-        snprintf(g->buf, g->len, "%s", value);
-        g->found = 1;
-    }
-    return 1;
-}
-
-int sl_ini_get(const char *ini, const char *section, const char *key, char *buf, size_t len)
-{
-    struct ini_get g = {section, key, buf, len, 0};
-    if (!ini || ini_parse_string(ini, get_handler, &g) < 0 || !g.found)
-        return -1;
-    return 0;
 }

@@ -5,9 +5,9 @@
  * leaves a file that libsndfile and sox read up to the last sync. Integer
  * counts go to PCM_16 or PCM_32 losslessly, float sources to FLOAT or DOUBLE.
  * The run's metadata travels inside the file, ahead of the samples, in two
- * chunks of INI text: "slrn" (run id, driver, rate, start time, count offset)
- * and "slmp" (the channel map with its calibration), so a file replays
- * without the store.
+ * chunks of INI text: "slrn" (the run and how its samples were stored, whose
+ * lines runmeta.h owns) and "slmp" (the channel map with its calibration,
+ * chanmap.h's format), so a file replays without the store.
  *
  * Any file libsndfile reads (WAV, FLAC, W64, CAF, AIFF, ...) opens for
  * reading: raw integers for integer PCM, values as stored for float data. */
@@ -58,8 +58,5 @@ long sl_chanfile_read(struct sl_chanfile *f, void *frames, size_t max, struct sl
 void sl_chanfile_info_free(struct sl_chanfile_info *info);
 /* Closes a reader or a writer; a writer's close syncs first. */
 int sl_chanfile_close(struct sl_chanfile *f, struct sl_err *err);
-
-/* A value of an INI text's key in a section, copied into buf; 0 or -1. */
-int sl_ini_get(const char *ini, const char *section, const char *key, char *buf, size_t len);
 
 #endif

@@ -445,3 +445,15 @@ int sl_chanmap_format(const struct sl_chanmap *m, char *buf, size_t len)
     }
     return at < len ? (int)at : -1;
 }
+
+char *sl_chanmap_format_alloc(const struct sl_chanmap *m)
+{
+    for (size_t len = 4096;; len *= 2) {
+        char *buf = malloc(len);
+        if (!buf)
+            return NULL;
+        if (sl_chanmap_format(m, buf, len) >= 0)
+            return buf;
+        free(buf);
+    }
+}

@@ -100,7 +100,10 @@ void sl_si_conv_init(struct sl_si_conv *k, const struct sl_channel *q, const dou
 void sl_si_conv_apply(const struct sl_si_conv *k, const void *raw, int is_int, size_t stride,
                       size_t n, double *out);
 
-/* The map as INI text again (what the store and channel files keep). */
+/* The map as INI text again (what the store and channel files keep):
+ * into buf (the length, or -1 when it does not fit), or malloc'd (NULL out
+ * of memory). */
 int sl_chanmap_format(const struct sl_chanmap *m, char *buf, size_t len);
+char *sl_chanmap_format_alloc(const struct sl_chanmap *m);
 
 #endif

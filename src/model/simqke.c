@@ -41,6 +41,23 @@ struct sl_simqke_work {
     double *phase; /* nf */
 };
 
+static const char *const envelope_names[] = {"stationary", "trapezoid", "exponential", "compound"};
+
+const char *sl_simqke_envelope_name(int envelope)
+{
+    return envelope >= SL_ENV_STATIONARY && envelope <= SL_ENV_COMPOUND
+               ? envelope_names[envelope - 1]
+               : NULL;
+}
+
+int sl_simqke_envelope_of(const char *name)
+{
+    for (int e = SL_ENV_STATIONARY; e <= SL_ENV_COMPOUND; e++)
+        if (!strcmp(name, envelope_names[e - 1]))
+            return e;
+    return 0;
+}
+
 void sl_simqke_defaults(struct sl_simqke_opts *o)
 {
     *o = (struct sl_simqke_opts){

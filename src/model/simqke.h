@@ -31,6 +31,11 @@ enum sl_envelope {
     SL_ENV_COMPOUND = 4,    /* ICASE 4: (t/TRISE)^IPOW, 1 until TLVL, exp(-ALFA0 (t-TLVL)) */
 };
 
+/* "stationary", "trapezoid", "exponential", "compound"; NULL for another
+ * value; and back (0 for a name it does not know) */
+const char *sl_simqke_envelope_name(int envelope);
+int sl_simqke_envelope_of(const char *name);
+
 struct sl_simqke_opts {
     double duration_s;          /* DUR */
     double dt_s;                /* DELT */

@@ -50,6 +50,16 @@ int sl_reduce_processing_json(const struct sl_reduce_opts *o, char *buf, size_t 
     return n > 0 && (size_t)n < len ? 0 : -1;
 }
 
+void sl_reduce_channels(const struct sl_chanmap *map, struct sl_reduce_channel *ch)
+{
+    for (size_t c = 0; c < map->n; c++) {
+        const struct sl_channel *q = &map->ch[c];
+        ch[c] = (struct sl_reduce_channel){
+            q->name, q->role, q->full_scale > 0 ? sl_unit_to_si(q->unit, q->full_scale) : 0.0,
+            NULL};
+    }
+}
+
 static void flag(struct sl_reduction *r, const char *what, const char *chan)
 {
     size_t at = strlen(r->flags);

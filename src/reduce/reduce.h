@@ -54,6 +54,9 @@ struct sl_reduce_channel {
                              samples for sl_reduce; sl_reducer_new ignores it */
 };
 
+/* The reducer's view of a map's channels (names point into map). */
+void sl_reduce_channels(const struct sl_chanmap *map, struct sl_reduce_channel *ch);
+
 struct sl_reduce_targets {
     double target_hpga_g, target_k;       /* NAN: not given */
     double marker_left_m, marker_right_m; /* NAN: not given */

@@ -2,14 +2,18 @@
 #include "motions.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "model/err.h"
+#include "model/nehrp.h"
+#include "model/simqke.h"
 #include "store/db.h"
+#include "store/store.h"
 
-int sl_store_set_add(struct sl_store *st, const char *name, const char *kind, int64_t seed,
-                     const char *params_json, int64_t *set_id, struct sl_err *err)
+static int set_add(struct sl_store *st, const char *name, const char *kind, int64_t seed,
+                   const char *params_json, int64_t *set_id, struct sl_err *err)
 {
     sqlite3_stmt *s;
     if (sl_db_prepare(st,
@@ -160,9 +164,9 @@ static void from_le(const unsigned char *src, double *dst, size_t n)
     }
 }
 
-int sl_store_motion_add(struct sl_store *st, int64_t set_id, int idx, const char *name,
-                        const char *source, double dt_s, const double *acc, size_t n,
-                        struct sl_err *err)
+static int motion_add(struct sl_store *st, int64_t set_id, int idx, const char *name,
+                      const char *source, double dt_s, const double *acc, size_t n,
+                      struct sl_err *err)
 {
     double peak = 0.0;
     for (size_t i = 0; i < n; i++)
@@ -190,6 +194,53 @@ int sl_store_motion_add(struct sl_store *st, int64_t set_id, int idx, const char
     int rc = sl_db_step_done(st, s, err, "cannot add a motion");
     sqlite3_finalize(s);
     return rc;
+}
+
+/* what made the set, as JSON: SIMQKE's settings and target, or the
+ * import's unit (the report reads the target back: sl_store_set_target) */
+static void params_json(const struct sl_set_new *set, size_t n, char *buf, size_t len)
+{
+    const struct sl_simqke_opts *so = set->simqke;
+    const struct sl_nehrp *d = set->target;
+    if (!so) {
+        snprintf(buf, len, "{\"generator\":\"import\",\"unit\":\"%s\",\"files\":%zu}", set->unit,
+                 n);
+        return;
+    }
+    snprintf(buf, len,
+             "{\"generator\":\"simqke\",\"target\":\"nehrp1997\",\"site\":\"%c\",\"ss\":%.17g,"
+             "\"s1\":%.17g,\"sds_g\":%.17g,\"sd1_g\":%.17g,\"duration_s\":%.17g,\"dt_s\":%.17g,"
+             "\"envelope\":\"%s\",\"trise_s\":%.17g,\"tlvl_s\":%.17g,\"a0\":%.17g,"
+             "\"alfa0\":%.17g,\"beta0\":%.17g,\"ipow\":%d,\"ts_s\":%.17g,\"tl_s\":%.17g,"
+             "\"periods\":%d,\"cycles\":%d,\"damping\":%.17g,\"p\":%.17g,\"agmx_ms2\":%.17g,"
+             "\"psd_floor\":%.17g,\"peak_adjust\":\"%s\",\"normalised_peak_g\":1}",
+             d->site, d->ss, d->s1, d->sds, d->sd1, so->duration_s, so->dt_s,
+             sl_simqke_envelope_name(so->envelope), so->trise_s, so->tlvl_s, so->a0, so->alfa0,
+             so->beta0, so->ipow, so->ts_s, so->tl_s, so->nkk, so->ncycle, so->damping, so->p,
+             so->agmx_ms2, so->psd_floor, so->peak_adjust_each_cycle ? "each" : "last");
+}
+
+int sl_store_set_save(struct sl_store *st, const struct sl_set_new *set,
+                      const struct sl_motion_new *m, size_t n, int64_t *set_id, struct sl_err *err)
+{
+    char params[1024];
+    params_json(set, n, params, sizeof params);
+    if (sl_store_begin(st, err) < 0)
+        return -1;
+    int64_t id = 0;
+    int rc = set_add(st, set->name, set->simqke ? "simqke" : "import",
+                     set->simqke ? (int64_t)set->seed : -1, params, &id, err);
+    for (size_t i = 0; i < n && rc == 0; i++)
+        rc = motion_add(st, id, (int)i, m[i].name, m[i].source, m[i].dt_s, m[i].acc_ms2, m[i].n,
+                        err);
+    if (rc == 0)
+        rc = sl_store_commit(st, err);
+    if (rc < 0) {
+        sl_store_rollback(st);
+        return -1;
+    }
+    *set_id = id;
+    return 0;
 }
 
 int sl_store_motions_load(struct sl_store *st, int64_t set_id, struct sl_motion_list *out,

@@ -8,19 +8,33 @@
 #include <stdint.h>
 
 struct sl_err;
+struct sl_nehrp;
+struct sl_simqke_opts;
 struct sl_store;
 
-/* kind: "simqke" | "import"; seed < 0: none; params: JSON. A set of that
- * name already there is an error that says so. */
-int sl_store_set_add(struct sl_store *st, const char *name, const char *kind, int64_t seed,
-                     const char *params_json, int64_t *set_id, struct sl_err *err);
+/* A new set: generated (simqke and target given, with its seed) or
+ * imported from files in a unit. */
+struct sl_set_new {
+    const char *name;
+    const struct sl_simqke_opts *simqke; /* NULL: imported */
+    const struct sl_nehrp *target;
+    uint64_t seed;
+    const char *unit; /* imported: "g" or "m/s2" */
+};
+struct sl_motion_new {
+    const char *name, *source;
+    double dt_s;
+    const double *acc_ms2;
+    size_t n;
+};
+/* The set and its n motions (index 0 .. n-1) in one transaction, with the
+ * settings that made it as JSON. A set of that name already there is an
+ * error that says so. */
+int sl_store_set_save(struct sl_store *st, const struct sl_set_new *set,
+                      const struct sl_motion_new *m, size_t n, int64_t *set_id, struct sl_err *err);
 /* 1 found (its id, and its seed or -1, when seed is not NULL), 0 none */
 int sl_store_set_find(struct sl_store *st, const char *name, int64_t *set_id, int64_t *seed,
                       struct sl_err *err);
-/* one motion of a set: n samples at dt_s, m/s² */
-int sl_store_motion_add(struct sl_store *st, int64_t set_id, int idx, const char *name,
-                        const char *source, double dt_s, const double *acc_ms2, size_t n,
-                        struct sl_err *err);
 
 /* The sets, in the order they were made. */
 struct sl_set_summary {

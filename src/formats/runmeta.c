@@ -1,0 +1,138 @@
+/* runmeta.c — the run's metadata in its file (see runmeta.h). */
+#include "runmeta.h"
+
+#include <ini.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "model/err.h"
+
+/* a growing string */
+struct text {
+    char *s;
+    size_t len, cap;
+    int oom;
+};
+
+static void put(struct text *t, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void put(struct text *t, const char *fmt, ...)
+{
+    if (t->oom)
+        return;
+    for (;;) {
+        va_list ap;
+        va_start(ap, fmt);
+        int n = vsnprintf(t->s + t->len, t->cap - t->len, fmt, ap);
+        va_end(ap);
+        if (n < 0) {
+            t->oom = 1;
+            return;
+        }
+        if (t->len + (size_t)n < t->cap) {
+            t->len += (size_t)n;
+            return;
+        }
+        size_t cap = 2 * (t->len + (size_t)n + 1);
+        char *s = realloc(t->s, cap);
+        if (!s) {
+            t->oom = 1;
+            return;
+        }
+        t->s = s;
+        t->cap = cap;
+    }
+}
+
+static char *text_done(struct text *t)
+{
+    if (t->oom) {
+        free(t->s);
+        return NULL;
+    }
+    return t->s;
+}
+
+static struct text text_new(void)
+{
+    struct text t = {malloc(1024), 0, 1024, 0};
+    if (!t.s)
+        t.oom = 1;
+    else
+        t.s[0] = 0;
+    return t;
+}
+
+char *sl_runmeta_format(const struct sl_run_meta *m)
+{
+    struct text t = text_new();
+    put(&t,
+        "[run]\nrun_id = %lld\nshakelab = %s\ndriver = %s\nrate = %.17g\nlabel = %s\n"
+        "record_name = %s\ntarget_hpga_g = %.17g\ntarget_k = %.17g\nrep = %ld\n",
+        (long long)m->run_id, SL_VERSION, m->driver, m->rate_hz, m->label ? m->label : "",
+        m->record_name ? m->record_name : "", m->target_hpga_g, m->target_k, m->rep);
+    return text_done(&t);
+}
+
+char *sl_runmeta_append_stream(const char *run_ini, const struct sl_run_stream *s)
+{
+    struct text t = text_new();
+    size_t n = strlen(run_ini);
+    put(&t, "%s%scount_offset = %d\nbits = %d\n%s", run_ini,
+        n && run_ini[n - 1] != '\n' ? "\n" : "", (int)s->count_offset, s->bits,
+        s->driver_lines ? s->driver_lines : "");
+    for (size_t c = 0; c < s->nchan; c++)
+        put(&t, "phys%zu = %.17g %.17g %.17g %.17g @ %.17g\ndriver_input%zu = %d\n", c,
+            s->phys[c][0], s->phys[c][1], s->phys[c][2], s->phys[c][3], s->origin[c], c,
+            s->driver_input[c]);
+    return text_done(&t);
+}
+
+struct get {
+    const char *key;
+    char *buf;
+    size_t len;
+    int found;
+};
+
+static int get_handler(void *user, const char *section, const char *key, const char *value)
+{
+    struct get *g = user;
+    if (!g->found && !strcmp(section, "run") && !strcmp(key, g->key)) {
+        snprintf(g->buf, g->len, "%s", value);
+        g->found = 1;
+    }
+    return 1;
+}
+
+int sl_runmeta_get(const char *run_ini, const char *key, char *buf, size_t len)
+{
+    struct get g = {key, buf, len, 0};
+    if (!run_ini || ini_parse_string(run_ini, get_handler, &g) < 0 || !g.found)
+        return -1;
+    return 0;
+}
+
+int32_t sl_runmeta_count_offset(const char *run_ini)
+{
+    char v[64];
+    return sl_runmeta_get(run_ini, "count_offset", v, sizeof v) == 0 ? (int32_t)atoi(v) : 0;
+}
+
+int sl_runmeta_phys(const char *run_ini, int c, double p[4], double *origin, struct sl_err *err)
+{
+    p[0] = p[2] = p[3] = 0.0;
+    p[1] = 1.0;
+    *origin = 0.0;
+    char key[32], v[256];
+    snprintf(key, sizeof key, "phys%d", c);
+    if (sl_runmeta_get(run_ini, key, v, sizeof v) < 0)
+        return 0;
+    double q[5];
+    if (sscanf(v, "%lf %lf %lf %lf @ %lf", &q[0], &q[1], &q[2], &q[3], &q[4]) != 5)
+        return sl_err_set(err, "the run's %s is not 'c0 c1 c2 c3 @ origin': '%s'", key, v);
+    memcpy(p, q, 4 * sizeof *p);
+    *origin = q[4];
+    return 0;
+}

@@ -1,0 +1,67 @@
+/* runmeta.h — a run's metadata as it travels inside its channel file: the
+ * [run] section of INI text in the file's "slrn" chunk. chanfile.h carries
+ * the chunk; this module is the only one that writes or reads what is in
+ * it, so a file replays and reduces without the store.
+ *
+ *   [run]
+ *   run_id = 7                    ; the store's id
+ *   shakelab = 0.1.0              ; the version that recorded it
+ *   driver = sim:motion=...       ; the URI it was recorded from
+ *   rate = 100                    ; samples/s
+ *   label = ...                   ; as given (empty: none)
+ *   record_name = kobe            ; (empty: none)
+ *   target_hpga_g = 0.5           ; nan: not given
+ *   target_k = 0.33333333333333331
+ *   rep = 1                       ; -1: not given
+ *   count_offset = 32768          ; stored sample = driver count - count_offset
+ *   bits = 16                     ; significant bits of an integer sample
+ *   comedi_board = ...            ; the driver's own lines
+ *   phys0 = c0 c1 c2 c3 @ origin  ; file channel 0: stored sample x -> physical
+ *                                 ; value sum c_k (x - origin)^k
+ *   driver_input0 = 3             ; the driver channel it came from
+ *
+ * Numbers are written to round-trip (%.17g). */
+#ifndef SL_RUNMETA_H
+#define SL_RUNMETA_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+struct sl_err;
+
+/* What the run is: the lines written before the acquisition starts. */
+struct sl_run_meta {
+    int64_t run_id;
+    const char *driver; /* the URI */
+    double rate_hz;
+    const char *label, *record_name; /* NULL: none */
+    double target_hpga_g, target_k;  /* NAN: not given */
+    long rep;                        /* < 0: not given */
+};
+/* the [run] section's opening lines (malloc'd), NULL out of memory */
+char *sl_runmeta_format(const struct sl_run_meta *m);
+
+/* How the acquisition stored its samples: added by the acquisition loop
+ * once the driver is open. */
+struct sl_run_stream {
+    int32_t count_offset;
+    int bits;
+    const char *driver_lines; /* INI lines of the driver's own, or "" */
+    size_t nchan;             /* file channels */
+    const double (*phys)[4];  /* per file channel: the conversion's c0..c3 */
+    const double *origin;     /* and its origin */
+    const int *driver_input;  /* the driver channel of each */
+};
+/* run_ini followed by the stream's lines (malloc'd), NULL out of memory */
+char *sl_runmeta_append_stream(const char *run_ini, const struct sl_run_stream *s);
+
+/* A key's value in the [run] section, copied into buf: 0, or -1 when the
+ * text, the section or the key is missing. */
+int sl_runmeta_get(const char *run_ini, const char *key, char *buf, size_t len);
+/* the count offset; 0 when not given */
+int32_t sl_runmeta_count_offset(const char *run_ini);
+/* File channel c's conversion, the identity (0 1 0 0 @ 0) when the file has
+ * none: 0, or -1 when the line is there but is not five numbers. */
+int sl_runmeta_phys(const char *run_ini, int c, double p[4], double *origin, struct sl_err *err);
+
+#endif

@@ -1,0 +1,62 @@
+/* record.h — one shaking-table run, from the driver to the store: the run
+ * and its channels logged, its samples streamed into its channel file
+ * (acq.h) with the run's metadata inside (runmeta.h), reduced block by
+ * block as they stream by (reduce.h), hashed, and its end and reduction
+ * stored. record, demo and every other recorder go through here.
+ *
+ * What is left when something fails: a driver that cannot be opened leaves
+ * a run logged as failed, with no file; once the file exists, every frame
+ * that reached it is kept and counted, and the run is logged as failed with
+ * the reason. */
+#ifndef SL_LAB_RECORD_H
+#define SL_LAB_RECORD_H
+
+#include <signal.h>
+#include <stdint.h>
+
+#include "acq/acq.h"
+#include "model/err.h"
+#include "reduce/reduce.h"
+
+struct sl_chanmap;
+struct sl_store;
+
+struct sl_lab_record {
+    const char *uri;
+    const struct sl_chanmap *map;
+    double rate_hz;
+    double duration_s;                   /* 0: until the source ends or a stop */
+    double speed;                        /* 0: as fast as possible; 1: real time; else factor */
+    const char *out_dir;                 /* the file is OUT_DIR/run-NNNNNN.wav */
+    const char *label, *record_name;     /* NULL: none */
+    double target_hpga_g, target_k;      /* NAN: not given */
+    long rep;                            /* < 0: not given */
+    const struct sl_reduce_opts *reduce; /* NULL: the defaults */
+    volatile sig_atomic_t *stop;         /* set by a signal handler */
+    int live;                            /* live status on stderr */
+};
+
+struct sl_lab_recorded {
+    int64_t run_id;
+    char *path;               /* its file (malloc'd) */
+    struct sl_acq_result acq; /* frames, and whether it stopped or failed */
+    struct sl_err acq_err;    /* with acq.failed: why */
+    int hashed;               /* sha256 holds the file's hash */
+    char sha256[65];
+    int logged; /* the run's end is in the store, else log_err says why */
+    struct sl_err log_err;
+    int reducible; /* it has enough frames to be reduced (3) */
+    int reduced;   /* its reduction is stored, else reduce_err says why */
+    struct sl_err reduce_err;
+};
+
+/* 0 once the run's file exists (res says how the run went); -1 when nothing
+ * was recorded, err saying why. Free res either way. */
+int sl_lab_record(struct sl_store *st, const struct sl_lab_record *r, struct sl_lab_recorded *res,
+                  struct sl_err *err);
+void sl_lab_recorded_free(struct sl_lab_recorded *res);
+
+/* The folder run files go to, made with its parents, and writable. */
+int sl_lab_out_dir(const char *dir, struct sl_err *err);
+
+#endif

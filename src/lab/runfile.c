@@ -1,0 +1,139 @@
+/* runfile.c — a stored run's file, read back (see runfile.h). */
+#include "runfile.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "formats/runmeta.h"
+#include "model/err.h"
+#include "store/runs.h"
+#include "store/store.h"
+
+void sl_lab_runfile_close(struct sl_lab_runfile *rf)
+{
+    sl_chanfile_close(rf->f, NULL);
+    sl_chanfile_info_free(&rf->info);
+    free(rf->map);
+    free(rf->path);
+    memset(rf, 0, sizeof *rf);
+}
+
+/* the conversion of each map channel, from the file's own lines */
+static int conversions(struct sl_lab_runfile *rf, struct sl_err *err)
+{
+    for (size_t c = 0; c < rf->map->n; c++) {
+        const struct sl_channel *q = &rf->map->ch[c];
+        if (q->input >= rf->info.channels)
+            return sl_err_set(err, "%s: channel '%s' is input %d of %d", rf->path, q->name,
+                              q->input, rf->info.channels);
+        double p[4], origin;
+        struct sl_err why;
+        if (sl_runmeta_phys(rf->info.run_ini, q->input, p, &origin, &why) < 0)
+            return sl_err_set(err, "%s: %s", rf->path, why.msg);
+        sl_si_conv_init(&rf->conv[c], q, p, origin);
+        rf->col[c] = (size_t)q->input;
+    }
+    return 0;
+}
+
+int sl_lab_runfile_open(struct sl_store *st, int64_t run_id, struct sl_lab_runfile *rf,
+                        struct sl_err *err)
+{
+    memset(rf, 0, sizeof *rf);
+    struct sl_run_info ri;
+    int found = sl_store_run_get(st, run_id, &ri, err);
+    if (found < 0)
+        return -1;
+    if (found == 0)
+        return sl_err_set(err, "%s: no run %lld", sl_store_path(st), (long long)run_id);
+    rf->path = ri.file_path;
+    ri.file_path = NULL;
+    rf->targets = (struct sl_reduce_targets){ri.target_hpga_g, ri.target_k, ri.marker_left_m,
+                                             ri.marker_right_m};
+    sl_run_info_free(&ri);
+    if (!*rf->path) {
+        sl_lab_runfile_close(rf);
+        return sl_err_set(err, "run %lld has no file", (long long)run_id);
+    }
+    if (!(rf->f = sl_chanfile_open(rf->path, &rf->info, err)))
+        goto fail;
+    if (!(rf->map = malloc(sizeof *rf->map))) {
+        sl_err_set(err, "out of memory");
+        goto fail;
+    }
+    if (!rf->info.map_ini) {
+        sl_err_set(err, "%s: no channel map inside (not recorded by shakelab)", rf->path);
+        goto fail;
+    }
+    if (sl_chanmap_parse(rf->info.map_ini, rf->path, rf->map, err) < 0 || conversions(rf, err) < 0)
+        goto fail;
+    return 0;
+fail:
+    sl_lab_runfile_close(rf);
+    return -1;
+}
+
+void *sl_lab_runfile_buffer(const struct sl_lab_runfile *rf, size_t frames)
+{
+    return malloc(frames * (size_t)rf->info.channels *
+                  (rf->info.is_int ? sizeof(int32_t) : sizeof(double)));
+}
+
+int sl_lab_series_load(struct sl_store *st, int64_t run_id, struct sl_lab_series *rs,
+                       struct sl_err *err)
+{
+    memset(rs, 0, sizeof *rs);
+    struct sl_lab_runfile rf;
+    if (sl_lab_runfile_open(st, run_id, &rf, err) < 0)
+        return -1;
+    size_t n = (size_t)rf.info.frames, nc = (size_t)rf.info.channels, chunk = 8192;
+    size_t nmap = rf.map->n;
+    void *raw = sl_lab_runfile_buffer(&rf, chunk);
+    double *si = malloc((n ? n : 1) * (nmap ? nmap : 1) * sizeof *si);
+    int rc = -1;
+    if (!raw || !si) {
+        sl_err_set(err, "out of memory");
+        goto out;
+    }
+    size_t done = 0;
+    while (done < n) {
+        long got = sl_chanfile_read(rf.f, raw, n - done < chunk ? n - done : chunk, err);
+        if (got < 0)
+            goto out;
+        if (got == 0)
+            break;
+        for (size_t c = 0; c < nmap; c++) {
+            const void *src = rf.info.is_int ? (const void *)((int32_t *)raw + rf.col[c])
+                                             : (const void *)((double *)raw + rf.col[c]);
+            sl_si_conv_apply(&rf.conv[c], src, rf.info.is_int, nc, (size_t)got, si + c * n + done);
+        }
+        done += (size_t)got;
+    }
+    sl_reduce_channels(rf.map, rs->ch);
+    for (size_t c = 0; c < nmap; c++) { /* channels laid out done apart */
+        if (done != n && c > 0)
+            memmove(si + c * done, si + c * n, done * sizeof(double));
+        rs->ch[c].x = si + c * done;
+    }
+    rs->si = si;
+    si = NULL;
+    rs->map = rf.map; /* the names the channels point to */
+    rf.map = NULL;
+    rs->n = done;
+    rs->nchan = nmap;
+    rs->rate_hz = rf.info.rate_hz;
+    rs->targets = rf.targets;
+    rc = 0;
+out:
+    sl_lab_runfile_close(&rf);
+    free(raw);
+    free(si);
+    return rc;
+}
+
+void sl_lab_series_free(struct sl_lab_series *rs)
+{
+    free(rs->map);
+    free(rs->si);
+    memset(rs, 0, sizeof *rs);
+}

@@ -1,0 +1,51 @@
+/* runfile.h — a stored run's file opened for reading, with what converts
+ * its samples exactly as they were converted while the run was recorded:
+ * stored sample -> the driver's physical value (the file's runmeta lines)
+ * -> the unit of the map stored in the file -> SI. The reduction and the
+ * report read runs through here and nowhere else. */
+#ifndef SL_LAB_RUNFILE_H
+#define SL_LAB_RUNFILE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "formats/chanfile.h"
+#include "formats/chanmap.h"
+#include "reduce/reduce.h"
+
+struct sl_err;
+struct sl_store;
+
+struct sl_lab_runfile {
+    char *path;
+    struct sl_reduce_targets targets; /* the run's targets and markers, from the store */
+    struct sl_chanfile *f;
+    struct sl_chanfile_info info;
+    struct sl_chanmap *map; /* the map inside the file */
+    struct sl_si_conv conv[SL_MAX_CHANNELS];
+    size_t col[SL_MAX_CHANNELS]; /* map channel c is file channel col[c] */
+};
+/* The run's file, positioned at its first frame; -1 with the reason when the
+ * run is not in the store, has no file, or the file is not one of
+ * shakelab's. */
+int sl_lab_runfile_open(struct sl_store *st, int64_t run_id, struct sl_lab_runfile *rf,
+                        struct sl_err *err);
+void sl_lab_runfile_close(struct sl_lab_runfile *rf);
+/* room for `frames` raw frames of the file (malloc'd) */
+void *sl_lab_runfile_buffer(const struct sl_lab_runfile *rf, size_t frames);
+
+/* A run's channels whole, in SI, as the reduction sees them: ch[c].x points
+ * into si; rate and the targets beside. */
+struct sl_lab_series {
+    struct sl_chanmap *map; /* the names the channels point to */
+    double *si;
+    struct sl_reduce_channel ch[SL_MAX_CHANNELS];
+    size_t n, nchan;
+    double rate_hz;
+    struct sl_reduce_targets targets;
+};
+int sl_lab_series_load(struct sl_store *st, int64_t run_id, struct sl_lab_series *rs,
+                       struct sl_err *err);
+void sl_lab_series_free(struct sl_lab_series *rs);
+
+#endif

@@ -1,0 +1,160 @@
+/* runs.c — runs after they were recorded (see runs.h). */
+#include "runs.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "acq/acq.h"
+#include "formats/chanfile.h"
+#include "formats/hash.h"
+#include "lab/runfile.h"
+#include "store/runs.h"
+#include "store/store.h"
+
+int sl_lab_runs_refresh(struct sl_store *st, struct sl_err *err)
+{
+    struct sl_run_ref *runs;
+    size_t n;
+    if (sl_store_runs_recording(st, &runs, &n, err) < 0)
+        return -1;
+    int rc = 0;
+    for (size_t i = 0; i < n && rc == 0; i++)
+        if (!*runs[i].file_path || sl_acq_lock_free(runs[i].file_path) != 0)
+            rc = sl_store_run_mark_interrupted(st, runs[i].run_id, err);
+    sl_run_refs_free(runs, n);
+    return rc;
+}
+
+int sl_lab_reduction_save(struct sl_store *st, int64_t run_id, const struct sl_reduce_opts *o,
+                          const struct sl_reduction *red, struct sl_err *err)
+{
+    char proc[1024];
+    if (sl_reduce_processing_json(o, proc, sizeof proc) < 0)
+        return sl_err_set(err, "reduce: the processing does not fit its record");
+    return sl_store_reduction_save(st, run_id, red, proc, err);
+}
+
+int sl_lab_reduce(struct sl_store *st, int64_t run_id, const struct sl_reduce_opts *o,
+                  struct sl_err *err)
+{
+    struct sl_lab_runfile rf;
+    if (sl_lab_runfile_open(st, run_id, &rf, err) < 0)
+        return -1;
+    size_t chunk = 4096;
+    struct sl_reduce_channel ch[SL_MAX_CHANNELS];
+    sl_reduce_channels(rf.map, ch);
+    void *raw = sl_lab_runfile_buffer(&rf, chunk);
+    struct sl_reducer *r = raw ? sl_reducer_new(rf.info.rate_hz, ch, rf.map->n, o, err) : NULL;
+    int rc = -1;
+    if (!raw) {
+        sl_err_set(err, "out of memory");
+        goto out;
+    }
+    if (!r)
+        goto out;
+    long got;
+    while ((got = sl_chanfile_read(rf.f, raw, chunk, err)) > 0)
+        if (sl_reducer_feed_raw(r, rf.conv, rf.col, raw, rf.info.is_int, (size_t)rf.info.channels,
+                                (size_t)got, err) < 0)
+            goto out;
+    if (got < 0)
+        goto out;
+    struct sl_reduction red;
+    if (sl_reducer_finish(r, &rf.targets, &red, err) == 0 &&
+        sl_lab_reduction_save(st, run_id, o, &red, err) == 0)
+        rc = 0;
+out:
+    sl_reducer_free(r);
+    free(raw);
+    sl_lab_runfile_close(&rf);
+    return rc;
+}
+
+int sl_lab_reduce_runs(struct sl_store *st, const int64_t *ids, size_t n,
+                       const struct sl_reduce_opts *o,
+                       void (*failed)(void *user, int64_t run_id, const char *msg), void *user,
+                       size_t *done, struct sl_err *err)
+{
+    *done = 0;
+    int64_t *all = NULL;
+    if (!ids) {
+        if (sl_store_runs_reducible(st, &all, &n, err) < 0)
+            return -1;
+        ids = all;
+    }
+    int rc = sl_store_begin(st, err);
+    for (size_t i = 0; i < n && rc == 0; i++) {
+        struct sl_err why;
+        if (sl_lab_reduce(st, ids[i], o, &why) < 0) {
+            if (failed)
+                failed(user, ids[i], why.msg);
+            continue;
+        }
+        (*done)++;
+    }
+    if (rc == 0 && sl_store_commit(st, err) < 0) {
+        sl_store_rollback(st);
+        rc = -1;
+    }
+    free(all);
+    return rc;
+}
+
+int sl_lab_set_markers(struct sl_store *st, int64_t run_id, double left_m, double right_m,
+                       struct sl_err *err)
+{
+    int found = sl_store_run_set_markers(st, run_id, left_m, right_m, err);
+    if (found <= 0)
+        return found;
+    struct sl_reduce_opts ro;
+    sl_reduce_defaults(&ro);
+    return sl_lab_reduce(st, run_id, &ro, err) < 0 ? -1 : 1;
+}
+
+int sl_lab_recover(struct sl_store *st, int64_t run_id, struct sl_lab_recovered *r,
+                   struct sl_err *err)
+{
+    memset(r, 0, sizeof *r);
+    if (sl_lab_runs_refresh(st, err) < 0)
+        return -1;
+    struct sl_run_info ri;
+    int found = sl_store_run_get(st, run_id, &ri, err);
+    if (found < 0)
+        return -1;
+    if (found == 0)
+        return sl_err_set(err, "%s: no run %lld", sl_store_path(st), (long long)run_id);
+    int rc = 0;
+    if (!strcmp(ri.status, "recording"))
+        rc = sl_err_set(err, "run %lld is still being recorded (its file is locked)",
+                        (long long)run_id);
+    else if (strcmp(ri.status, "interrupted"))
+        rc = sl_err_set(err, "run %lld is %s, not interrupted: nothing to recover",
+                        (long long)run_id, ri.status);
+    r->path = ri.file_path;
+    ri.file_path = NULL;
+    sl_run_info_free(&ri);
+    if (rc < 0)
+        return -1;
+    struct sl_chanfile_info info;
+    struct sl_chanfile *f = sl_chanfile_open(r->path, &info, err);
+    if (!f)
+        return -1;
+    r->frames = info.frames;
+    sl_chanfile_close(f, NULL);
+    sl_chanfile_info_free(&info);
+    if (sl_sha256_file(r->path, r->sha256, err) < 0 ||
+        sl_store_run_end(st, run_id, "aborted", r->frames, r->sha256,
+                         "recovered after the recorder died", err) < 0)
+        return -1;
+    struct sl_reduce_opts ro;
+    sl_reduce_defaults(&ro);
+    r->reducible = r->frames >= 3;
+    r->reduced = r->reducible && sl_lab_reduce(st, run_id, &ro, &r->reduce_err) == 0;
+    return 0;
+}
+
+void sl_lab_recovered_free(struct sl_lab_recovered *r)
+{
+    free(r->path);
+    r->path = NULL;
+}

@@ -1,0 +1,55 @@
+/* runs.h — runs after they were recorded: reduced again from their files
+ * (reduce, runs set), finalised after their recorder died (recover), and
+ * the run log kept honest about runs whose recorder is gone. */
+#ifndef SL_LAB_RUNS_H
+#define SL_LAB_RUNS_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "model/err.h"
+#include "reduce/reduce.h"
+
+struct sl_store;
+
+/* Runs still marked recording whose recorder no longer holds their file
+ * (acq.h's lock) are marked interrupted. */
+int sl_lab_runs_refresh(struct sl_store *st, struct sl_err *err);
+
+/* A reduction into the store, with the processing that made it. */
+int sl_lab_reduction_save(struct sl_store *st, int64_t run_id, const struct sl_reduce_opts *o,
+                          const struct sl_reduction *red, struct sl_err *err);
+/* One run reduced again: its file streamed through the reducer that
+ * record runs live, chunk by chunk, and the reduction stored. */
+int sl_lab_reduce(struct sl_store *st, int64_t run_id, const struct sl_reduce_opts *o,
+                  struct sl_err *err);
+/* Runs reduced again in one transaction: the n given, or (ids NULL) every
+ * run that has a file and is not being recorded. A run that cannot be
+ * reduced is passed to failed() and skipped; *done counts the others.
+ * -1 only when the transaction itself fails (then nothing is kept). */
+int sl_lab_reduce_runs(struct sl_store *st, const int64_t *ids, size_t n,
+                       const struct sl_reduce_opts *o,
+                       void (*failed)(void *user, int64_t run_id, const char *msg), void *user,
+                       size_t *done, struct sl_err *err);
+
+/* The permanent markers' readings (m; NAN: leave it) stored, and the run
+ * reduced again with the defaults. 1 done, 0 no such run, -1. */
+int sl_lab_set_markers(struct sl_store *st, int64_t run_id, double left_m, double right_m,
+                       struct sl_err *err);
+
+/* An interrupted run finalised: the frames its file holds counted, the
+ * file hashed, the run marked aborted, and what it holds reduced. */
+struct sl_lab_recovered {
+    uint64_t frames;
+    char *path; /* malloc'd */
+    char sha256[65];
+    int reducible, reduced; /* as in record.h */
+    struct sl_err reduce_err;
+};
+/* -1 with the reason when there is no such run, it is still being
+ * recorded, or it is not interrupted. Free r either way. */
+int sl_lab_recover(struct sl_store *st, int64_t run_id, struct sl_lab_recovered *r,
+                   struct sl_err *err);
+void sl_lab_recovered_free(struct sl_lab_recovered *r);
+
+#endif
