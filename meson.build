@@ -73,8 +73,10 @@ reduce_lib = static_library('sl_reduce', 'src/reduce/signal.c', 'src/reduce/redu
   include_directories: inc, dependencies: [formats_dep])
 reduce_dep = declare_dependency(link_with: reduce_lib, dependencies: [formats_dep])
 
-# report/ — figures (PLplot) and the HTML report
-report_lib = static_library('sl_report', 'src/report/plot.c', include_directories: inc,
+# report/ — what shakelab shows: the terminal and CSV tables, the HTML report
+# and its figures (PLplot), rendered from plain data; no store inside
+report_lib = static_library('sl_report', 'src/report/plot.c', 'src/report/tables.c',
+  'src/report/html.c', include_directories: inc,
   dependencies: [model_dep, plplot_dep])
 report_dep = declare_dependency(link_with: report_lib, dependencies: [model_dep, plplot_dep])
 
@@ -88,7 +90,8 @@ store_dep = declare_dependency(link_with: store_lib, dependencies: [formats_dep,
 # lab/ — what a lab does with the parts: a run from driver to store, runs
 # reduced again and recovered, motion sets, campaigns, the demo
 lab_lib = static_library('sl_lab', 'src/lab/runfile.c', 'src/lab/record.c', 'src/lab/runs.c',
-  'src/lab/motions.c', 'src/lab/campaign.c',
+  'src/lab/motions.c', 'src/lab/campaign.c', 'src/lab/compare.c', 'src/lab/report.c',
+  'src/lab/demo.c',
   include_directories: inc, dependencies: [acq_dep, reduce_dep, store_dep, report_dep])
 lab_dep = declare_dependency(link_with: lab_lib,
   dependencies: [acq_dep, reduce_dep, store_dep, report_dep])

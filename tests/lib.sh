@@ -1,5 +1,6 @@
 # lib.sh — what the shell tests share: a scratch folder, counted checks, and
-# `expect CODE SUBSTRING CMD...` for an exit code and a message on stderr.
+# `expect CODE SUBSTRING CMD...` for an exit code and a message on stderr,
+# and the sqlite3 shell with a busy timeout.
 # Sourced by a test after it sets SL; ends with `finish NAME`.
 set -u
 T=$(mktemp -d)
@@ -16,6 +17,9 @@ expect() {
     if ! grep -qF -- "$msg" err.txt; then no "stderr lacks '$msg': $*"; cat err.txt >&2; return; fi
     ok
 }
+# the sqlite3 shell waits for shakelab's locks like shakelab waits for its
+# (a pipeline runs both at once: `$SL runs | grep "$(q ...)"`)
+sqlite3() { command sqlite3 -cmd ".timeout 10000" "$@"; }
 finish() {
     echo "$1: $checks checks, $fails failed"
     [ "$fails" -eq 0 ] && [ "$checks" -gt 0 ]

@@ -174,16 +174,3 @@ int cli_is_tty(FILE *f)
 {
     return isatty(fileno(f));
 }
-
-const char *cli_k_label(double k, char *buf, size_t len)
-{
-    static const struct {
-        double v;
-        const char *s;
-    } frac[] = {{0.0, "0"}, {0.25, "1/4"}, {1.0 / 3.0, "1/3"}, {0.5, "1/2"}};
-    for (size_t i = 0; i < sizeof frac / sizeof frac[0]; i++)
-        if (fabs(k - frac[i].v) < 1e-9)
-            return frac[i].s;
-    snprintf(buf, len, "%.6f", k);
-    return buf;
-}

@@ -42,9 +42,6 @@ struct sl_store *cli_open_store(const struct cli *c, const char *cmd);
 int cli_threads_default(void);
 int cli_is_tty(FILE *f);
 
-/* k for people: 1/4, 1/3, 1/2 or a decimal */
-const char *cli_k_label(double k, char *buf, size_t len);
-
 int cmd_motion(const struct cli *c, int argc, char **argv);
 int cmd_slide(const struct cli *c, int argc, char **argv);
 int cmd_predict(const struct cli *c, int argc, char **argv);
@@ -56,13 +53,4 @@ int cmd_reduce(const struct cli *c, int argc, char **argv);
 int cmd_friction(const struct cli *c, int argc, char **argv);
 int cmd_compare(const struct cli *c, int argc, char **argv);
 int cmd_report(const struct cli *c, int argc, char **argv);
-int report_write(struct sl_store *st, int64_t campaign_id, const char *path, struct sl_err *e);
-/* compare's tables (or fits) for one campaign; mu_d NULL: its only value */
-int compare_print(struct sl_store *st, int64_t campaign_id, const char *mu_d,
-                  const double *thresholds, size_t nthr, int fits, int boot, int csv, FILE *out,
-                  struct sl_err *e);
-/* the tables of one campaign, from the cell_prediction view (csv: the
- * contract's CSV) */
-int predict_print(struct sl_store *st, int64_t campaign_id, int csv, FILE *out, struct sl_err *e);
-
 #endif

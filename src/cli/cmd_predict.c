@@ -10,6 +10,7 @@
 #include "model/err.h"
 #include "model/paper.h"
 #include "lab/campaign.h"
+#include "report/tables.h"
 #include "store/campaigns.h"
 #include "store/store.h"
 
@@ -30,87 +31,6 @@ static const char help[] =
     "hpga_g,k,mu_d,n,mean_peak_disp_in,\n"
     "mean_acc_at_peak_g,\n"
     "threshold_in,p_exceed.\n";
-
-/* The tables of one campaign, from the cell_prediction view. */
-int predict_print(struct sl_store *st, int64_t campaign_id, int csv, FILE *out, struct sl_err *e)
-{
-    struct sl_cell_model *rows;
-    size_t n;
-    if (sl_store_cells_model(st, campaign_id, &rows, &n, e) < 0)
-        return -1;
-    if (csv) {
-        fprintf(out, "hpga_g,k,mu_d,n,mean_peak_disp_in,mean_acc_at_peak_g,threshold_in,"
-                     "p_exceed\n");
-        for (size_t i = 0; i < n; i++)
-            fprintf(out, "%g,%.6f,%g,%d,%.6f,%.6f,%g,%.6f\n", rows[i].hpga_g, rows[i].k,
-                    rows[i].mu_d, rows[i].n, rows[i].mean_peak_disp_in, rows[i].mean_acc_at_peak_g,
-                    rows[i].threshold_in, rows[i].p_exceed);
-        free(rows);
-        return 0;
-    }
-    /* distinct values, in order */
-    double mus[64], hs[256], ks[64], ts[64];
-    size_t nmu = 0, nh = 0, nk = 0, nt = 0;
-#define ADD(arr, cnt, v)                                                                           \
-    do {                                                                                           \
-        size_t j_ = 0;                                                                             \
-        while (j_ < cnt && arr[j_] != (v))                                                         \
-            j_++;                                                                                  \
-        if (j_ == cnt && cnt < sizeof arr / sizeof arr[0])                                         \
-            arr[cnt++] = (v);                                                                      \
-    } while (0)
-    for (size_t i = 0; i < n; i++) {
-        ADD(mus, nmu, rows[i].mu_d);
-        ADD(hs, nh, rows[i].hpga_g);
-        ADD(ks, nk, rows[i].k);
-        ADD(ts, nt, rows[i].threshold_in);
-    }
-#undef ADD
-    char kb[32];
-    for (size_t u = 0; u < nmu; u++) {
-        for (int q = 0; q < 2; q++) {
-            fprintf(out, "\nmu_d = %g: %s\n%-6s", mus[u],
-                    q ? "mean acceleration at the peak, g"
-                      : "mean peak displacement, in (rows k, columns HPGA g)",
-                    "k");
-            for (size_t h = 0; h < nh; h++)
-                fprintf(out, " %9g", hs[h]);
-            fputc('\n', out);
-            for (size_t k = 0; k < nk; k++) {
-                fprintf(out, "%-6s", cli_k_label(ks[k], kb, sizeof kb));
-                for (size_t h = 0; h < nh; h++)
-                    for (size_t i = 0; i < n; i++)
-                        if (rows[i].mu_d == mus[u] && rows[i].hpga_g == hs[h] &&
-                            rows[i].k == ks[k] && rows[i].threshold_in == ts[0]) {
-                            fprintf(out, " %9.6f",
-                                    q ? rows[i].mean_acc_at_peak_g : rows[i].mean_peak_disp_in);
-                            break;
-                        }
-                fputc('\n', out);
-            }
-        }
-        for (size_t k = 0; k < nk; k++) {
-            fprintf(out, "\nmu_d = %g, k = %s: P(peak > threshold)\n%-6s", mus[u],
-                    cli_k_label(ks[k], kb, sizeof kb), "HPGA");
-            for (size_t t = 0; t < nt; t++)
-                fprintf(out, " %6g in", ts[t]);
-            fputc('\n', out);
-            for (size_t h = 0; h < nh; h++) {
-                fprintf(out, "%-6g", hs[h]);
-                for (size_t t = 0; t < nt; t++)
-                    for (size_t i = 0; i < n; i++)
-                        if (rows[i].mu_d == mus[u] && rows[i].hpga_g == hs[h] &&
-                            rows[i].k == ks[k] && rows[i].threshold_in == ts[t]) {
-                            fprintf(out, " %9.6f", rows[i].p_exceed);
-                            break;
-                        }
-                fputc('\n', out);
-            }
-        }
-    }
-    free(rows);
-    return 0;
-}
 
 int cmd_predict(const struct cli *c, int argc, char **argv)
 {
@@ -244,14 +164,20 @@ int cmd_predict(const struct cli *c, int argc, char **argv)
                                  .threads = (int)threads,
                                  .friction = from_friction ? &fe : NULL};
     int64_t id;
-    if (sl_lab_predict(st, &req, &id, &e) < 0 || predict_print(st, id, csv, stdout, &e) < 0) {
+    struct sl_cell_model *cells = NULL;
+    size_t ncells = 0;
+    if (sl_lab_predict(st, &req, &id, &e) < 0 ||
+        sl_store_cells_model(st, id, &cells, &ncells, &e) < 0) {
         cli_fail("predict", &e);
+    } else if (sl_report_model_cells(stdout, cells, ncells, csv) < 0) {
+        cli_error("predict", "out of memory");
     } else {
         if (!csv)
             printf("\ncampaign %lld stored in %s%s\n", (long long)id, sl_store_path(st),
                    from_friction ? " (mu_d from the friction tests)" : "");
         rc = CLI_OK;
     }
+    free(cells);
     sl_store_close(st);
 out:
     free(hpga);

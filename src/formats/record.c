@@ -1,4 +1,4 @@
-/* record.c — reading earthquake records (see record.h). */
+/* record.c — reading and writing earthquake records (see record.h). */
 #include "record.h"
 
 #include <ctype.h>
@@ -279,4 +279,21 @@ void sl_record_free(struct sl_record *r)
     free(r->acc_ms2);
     r->acc_ms2 = NULL;
     r->n = 0;
+}
+
+int sl_record_write(const char *path, const char *comment, double dt_s, const double *acc_ms2,
+                    size_t n, struct sl_err *err)
+{
+    FILE *f = fopen(path, "w");
+    if (!f)
+        return sl_err_set(err, "%s: cannot write: %s", path, strerror(errno));
+    if (comment)
+        fprintf(f, "# %s\n", comment);
+    fprintf(f, "# time_s,acc_g\n");
+    for (size_t k = 0; k < n; k++)
+        fprintf(f, "%.10g,%.17g\n", k * dt_s, acc_ms2[k] / SL_G);
+    int bad = ferror(f);
+    if (fclose(f) != 0 || bad)
+        return sl_err_set(err, "%s: write failed: %s", path, strerror(errno));
+    return 0;
 }

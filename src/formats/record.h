@@ -8,7 +8,8 @@
  *    comma; the step must be uniform.
  * Blank lines and lines starting with '#' are ignored in the last two.
  * Values are converted to m/s² from `unit` ("g" or "m/s2"). A malformed file
- * is refused with its name and the line number. */
+ * is refused with its name and the line number. shakelab writes records in
+ * the two-column layout, in g. */
 #ifndef SL_RECORD_H
 #define SL_RECORD_H
 
@@ -28,5 +29,10 @@ struct sl_record {
 int sl_record_read(const char *path, double dt_s, const char *unit, struct sl_record *r,
                    struct sl_err *err);
 void sl_record_free(struct sl_record *r);
+
+/* A record as two columns, time_s,acc_g (the layout read above), after a
+ * '#' line of comment (NULL: none) and a '#' line naming the columns. */
+int sl_record_write(const char *path, const char *comment, double dt_s, const double *acc_ms2,
+                    size_t n, struct sl_err *err);
 
 #endif

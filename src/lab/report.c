@@ -1,0 +1,216 @@
+/* report.c — a campaign's report, assembled (see report.h). */
+#include "report.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "lab/runfile.h"
+#include "model/nehrp.h"
+#include "model/paper.h"
+#include "model/spectrum.h"
+#include "model/units.h"
+#include "report/html.h"
+#include "store/campaigns.h"
+#include "store/motions.h"
+#include "store/runs.h"
+#include "store/store.h"
+
+/* the figures' choices: the report's thresholds of Figs 3.25-3.26, its k of
+ * Figs 3.16-3.20, a record each, bootstrap samples per fit, and the
+ * spectrum's periods */
+static const double figure_thresholds_in[] = {1.0, 2.0};
+#define HISTORY_K (1.0 / 3.0)
+#define HISTORY_RUNS 5
+#define FIGURE_BOOT 200
+enum { SPECTRUM_PERIODS = 40 };
+#define SPECTRUM_T0_S 0.05
+#define SPECTRUM_T1_S 2.5
+
+struct assembly {
+    struct sl_campaign_info ci;
+    struct sl_cell_compare *cells;
+    size_t ncells;
+    struct sl_report_fragility frag[2 * 8];
+    size_t nfrag;
+    struct sl_report_history hist[HISTORY_RUNS];
+    struct sl_run_ref *runs;
+    size_t nhist, nruns;
+    double *spec; /* periods, mean, target */
+    struct sl_report_spectrum spectrum;
+    int has_spectrum;
+};
+
+static void assembly_free(struct assembly *a)
+{
+    sl_campaign_info_free(&a->ci);
+    free(a->cells);
+    for (size_t i = 0; i < a->nfrag; i++) {
+        sl_stripes_free(&a->frag[i].experiment);
+        sl_stripes_free(&a->frag[i].model);
+    }
+    for (size_t i = 0; i < a->nhist; i++)
+        free((double *)a->hist[i].t_s);
+    sl_run_refs_free(a->runs, a->nruns);
+    free(a->spec);
+}
+
+static int fragility(struct sl_store *st, struct assembly *a, double k, double thr,
+                     struct sl_err *err)
+{
+    if (a->nfrag == sizeof a->frag / sizeof a->frag[0])
+        return sl_err_set(err, "the report has room for %zu fragility figures", a->nfrag);
+    struct sl_report_fragility *f = &a->frag[a->nfrag];
+    *f = (struct sl_report_fragility){
+        .k = k,
+        .threshold_in = thr,
+        .fit_experiment = {.theta = NAN, .beta = NAN},
+        .fit_model = {.theta = NAN, .beta = NAN},
+    };
+    if (sl_store_stripes_experiment(st, k, thr, &f->experiment, err) < 0)
+        return -1;
+    a->nfrag++;
+    if (sl_store_stripes_model(st, a->ci.campaign_id, a->ci.mu_d[0], k, thr, &f->model, err) < 0)
+        return -1;
+    const struct sl_stripes *se = &f->experiment, *sm = &f->model;
+    if (se->m && sl_fragility_fit_boot(se->hpga_g, se->n, se->n_exceed, se->m, FIGURE_BOOT,
+                                       SL_FIT_SEED_EXPERIMENT, &f->fit_experiment, err) < 0)
+        return -1;
+    if (sm->m && sl_fragility_fit_boot(sm->hpga_g, sm->n, sm->n_exceed, sm->m, FIGURE_BOOT,
+                                       SL_FIT_SEED_MODEL, &f->fit_model, err) < 0)
+        return -1;
+    return 0;
+}
+
+/* table and block acceleration (g) and the LVDT from its first sample (in)
+ * of a run that has the three */
+static int history(struct sl_store *st, struct assembly *a, const struct sl_run_ref *run,
+                   struct sl_err *err)
+{
+    struct sl_lab_series rs;
+    if (sl_lab_series_load(st, run->run_id, &rs, err) < 0)
+        return -1;
+    const double *th = NULL, *bh = NULL, *lv = NULL;
+    for (size_t c = 0; c < rs.nchan; c++) {
+        if (rs.ch[c].role == SL_ROLE_TABLE_H && !th)
+            th = rs.ch[c].x;
+        if (rs.ch[c].role == SL_ROLE_BLOCK_H && !bh)
+            bh = rs.ch[c].x;
+        if (rs.ch[c].role == SL_ROLE_LVDT && !lv)
+            lv = rs.ch[c].x;
+    }
+    int rc = 0;
+    double *t = th && bh && lv && rs.n > 1 ? malloc(rs.n * 4 * sizeof *t) : NULL;
+    if (t) {
+        double *ag = t + rs.n, *ab = ag + rs.n, *x = ab + rs.n;
+        for (size_t i = 0; i < rs.n; i++) {
+            t[i] = i / rs.rate_hz;
+            ag[i] = th[i] / SL_G;
+            ab[i] = bh[i] / SL_G;
+            x[i] = (lv[i] - lv[0]) / SL_M_PER_IN;
+        }
+        a->hist[a->nhist++] =
+            (struct sl_report_history){run->run_id, run->record_name, rs.n, t, ag, ab, x};
+    } else if (th && bh && lv && rs.n > 1) {
+        rc = sl_err_set(err, "out of memory");
+    }
+    sl_lab_series_free(&rs);
+    return rc;
+}
+
+/* the mean spectrum of the set's motions (each scaled to 1 g) and the
+ * NEHRP target it was generated against; none for an imported set */
+static int spectrum(struct sl_store *st, struct assembly *a, struct sl_err *err)
+{
+    struct sl_motion_list ml;
+    if (sl_store_motions_load(st, a->ci.set_id, &ml, err) < 0 || !ml.count)
+        return 0;
+    enum { NP = SPECTRUM_PERIODS };
+    double *T = a->spec = calloc(3 * NP, sizeof *a->spec), psa[NP];
+    int rc = T ? 0 : sl_err_set(err, "out of memory");
+    double *mean = T + NP, *target = mean + NP;
+    for (int i = 0; rc == 0 && i < NP; i++)
+        T[i] = SPECTRUM_T0_S * pow(SPECTRUM_T1_S / SPECTRUM_T0_S, i / (NP - 1.0));
+    for (size_t m = 0; m < ml.count && rc == 0; m++) {
+        if (sl_response_spectrum(ml.m[m].acc_ms2, ml.m[m].n, ml.m[m].dt_s, T, NP, 0.05, 0.0, psa,
+                                 NULL, err) < 0)
+            rc = -1;
+        for (int i = 0; rc == 0 && i < NP; i++)
+            mean[i] += psa[i] / SL_G / ml.count;
+    }
+    char site;
+    double ss, s1;
+    struct sl_nehrp d;
+    int found = rc == 0 ? sl_store_set_target(st, a->ci.set_id, &site, &ss, &s1, err) : 0;
+    if (found < 0)
+        rc = -1;
+    if (found == 1 && sl_nehrp_init(&d, site, ss, s1, err) == 0) {
+        for (int i = 0; i < NP; i++)
+            target[i] = sl_nehrp_sa_g(&d, T[i]);
+        a->spectrum = (struct sl_report_spectrum){NP, ml.count, T, mean, target, d.site};
+        a->has_spectrum = 1;
+    }
+    sl_motion_list_free(&ml);
+    return rc;
+}
+
+static int assemble(struct sl_store *st, int64_t id, struct assembly *a, struct sl_err *err)
+{
+    int found = sl_store_campaign_get(st, id, &a->ci, err);
+    if (found <= 0)
+        return found < 0
+                   ? -1
+                   : sl_err_set(err, "%s: no campaign %lld", sl_store_path(st), (long long)id);
+    if (!a->ci.nmu)
+        return sl_err_set(err, "campaign %lld has no mu_d", (long long)id);
+    if (sl_store_cells_compare(st, id, a->ci.mu_d[0], &a->cells, &a->ncells, err) < 0)
+        return -1;
+    if (a->ncells == 0)
+        return sl_err_set(err, "campaign %lld has no cell with runs to compare", (long long)id);
+    for (size_t t = 0; t < sizeof figure_thresholds_in / sizeof figure_thresholds_in[0]; t++)
+        for (size_t ik = 0; ik < sl_paper_nk; ik++)
+            if (fragility(st, a, sl_paper_k[ik], figure_thresholds_in[t], err) < 0)
+                return -1;
+    if (sl_store_runs_strongest(st, HISTORY_K, HISTORY_RUNS, &a->runs, &a->nruns, err) < 0)
+        return -1;
+    for (size_t r = 0; r < a->nruns; r++)
+        if (history(st, a, &a->runs[r], err) < 0)
+            return -1;
+    return spectrum(st, a, err);
+}
+
+int sl_lab_report(struct sl_store *st, int64_t campaign_id, const char *path, struct sl_err *err)
+{
+    struct assembly a;
+    memset(&a, 0, sizeof a);
+    int rc = assemble(st, campaign_id, &a, err);
+    if (rc == 0) {
+        const struct sl_campaign_info *ci = &a.ci;
+        struct sl_report_page p = {
+            .campaign = {.id = ci->campaign_id,
+                         .name = ci->name,
+                         .set_name = ci->set_name,
+                         .mu_d_source = ci->mu_d_source,
+                         .software_version = ci->software_version,
+                         .mu_d = ci->mu_d[0],
+                         .hpga_g = ci->hpga_g,
+                         .k = ci->k,
+                         .nh = ci->nh,
+                         .nk = ci->nk,
+                         .has_friction = ci->has_friction,
+                         .friction_surface = ci->friction_surface,
+                         .scale_source = ci->scale_source,
+                         .friction = ci->friction},
+            .cells = a.cells,
+            .ncells = a.ncells,
+            .fragility = a.frag,
+            .nfragility = a.nfrag,
+            .histories = a.hist,
+            .nhistories = a.nhist,
+            .spectrum = a.has_spectrum ? &a.spectrum : NULL,
+        };
+        rc = sl_report_html_write(path, &p, err);
+    }
+    assembly_free(&a);
+    return rc;
+}

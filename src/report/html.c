@@ -1,0 +1,288 @@
+/* html.c — the report's page (see html.h). */
+#include "html.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "model/err.h"
+#include "report/plot.h"
+#include "report/tables.h"
+
+static void esc(FILE *o, const char *s)
+{
+    for (; s && *s; s++)
+        if (*s == '<')
+            fputs("&lt;", o);
+        else if (*s == '>')
+            fputs("&gt;", o);
+        else if (*s == '&')
+            fputs("&amp;", o);
+        else if (*s == '"')
+            fputs("&quot;", o);
+        else
+            fputc(*s, o);
+}
+
+/* the SVG file inline, from its <svg ...> on */
+static int inline_svg(FILE *o, const char *path, const char *caption)
+{
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return -1;
+    fseek(f, 0, SEEK_END);
+    long len = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *b = len >= 0 ? malloc((size_t)len + 1) : NULL;
+    size_t got = b ? fread(b, 1, (size_t)len, f) : 0;
+    fclose(f);
+    unlink(path);
+    if (!b)
+        return -1;
+    b[got] = 0;
+    char *svg = strstr(b, "<svg");
+    fputs("<figure>", o);
+    fputs(svg ? svg : "", o);
+    fprintf(o, "<figcaption>");
+    esc(o, caption);
+    fprintf(o, "</figcaption></figure>\n");
+    free(b);
+    return svg ? 0 : -1;
+}
+
+static void header(FILE *o, const struct sl_report_campaign *c)
+{
+    fprintf(o,
+            "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
+            "<title>shakelab report: campaign %lld</title><style>body{font-family:sans-"
+            "serif;max-width:900px;margin:2em auto;color:#111}table{border-collapse:"
+            "collapse;font-size:11px}td,th{border:1px solid #bbb;padding:2px 4px;text-align:"
+            "right}.wide{overflow-x:auto}figure{margin:1em "
+            "0}svg{max-width:100%%;height:auto}</style></head><body>\n",
+            (long long)c->id);
+    fprintf(o,
+            "<h1>Sliding of unrestrained equipment: experiment and model</h1>\n<p>Campaign "
+            "%lld (",
+            (long long)c->id);
+    esc(o, c->name);
+    fprintf(o, "), motion set ");
+    esc(o, c->set_name);
+    fprintf(o, ", mu_d %.4f from ", c->mu_d);
+    esc(o, c->mu_d_source);
+    fprintf(o, ", grid HPGA ");
+    for (size_t i = 0; i < c->nh; i++)
+        fprintf(o, "%s%g", i ? ", " : "", c->hpga_g[i]);
+    fprintf(o, " g; k ");
+    for (size_t i = 0; i < c->nk; i++)
+        fprintf(o, "%s%.4g", i ? ", " : "", c->k[i]);
+    fprintf(o, "; shakelab ");
+    esc(o, c->software_version);
+    fprintf(o, ".</p>\n");
+}
+
+/* the friction estimate the campaign's mu_d came from, as a table */
+static void friction_table(FILE *o, const struct sl_report_campaign *c)
+{
+    const struct sl_friction_estimate *f = &c->friction;
+    fprintf(o, "<h2>Friction estimate</h2>\n<p>Surface ");
+    esc(o, c->friction_surface);
+    fprintf(o, ".</p><table id=\"friction\"><tr><th>test</th><th>n</th><th>mu_s</th></tr>\n");
+    static const char *const m[SL_FRICTION_METHODS] = {"pulling (F/N)", "tilting (tan theta)"};
+    for (int i = 0; i < SL_FRICTION_METHODS; i++)
+        if (f->n[i] > 0)
+            fprintf(o, "<tr><td>%s</td><td>%d</td><td>%.4f</td></tr>\n", m[i], f->n[i],
+                    f->mu_s_method[i]);
+    fprintf(o,
+            "<tr><td>mean of the methods</td><td></td><td>%.4f</td></tr></table>\n<p>mu_d = "
+            "%.4g mu_s = %.4f (the scale from ",
+            f->mu_s, f->scale, f->mu_d);
+    esc(o, c->scale_source);
+    fprintf(o, ").</p>\n");
+}
+
+/* experiment beside model: a table per k, a row per HPGA, the mean peak
+ * and the fraction beyond each threshold side by side */
+static int compare_tables(FILE *o, const struct sl_cell_compare *c, size_t n)
+{
+    /* the thresholds, ascending */
+    double *thr = malloc((n ? n : 1) * sizeof *thr);
+    if (!thr)
+        return -1;
+    size_t nt = 0;
+    for (size_t i = 0; i < n; i++) {
+        size_t j = 0;
+        while (j < nt && thr[j] < c[i].threshold_in)
+            j++;
+        if (j < nt && thr[j] == c[i].threshold_in)
+            continue;
+        memmove(thr + j + 1, thr + j, (nt - j) * sizeof *thr);
+        thr[j] = c[i].threshold_in;
+        nt++;
+    }
+    fprintf(o, "<h2>Experiment beside model</h2>\n<p>Runs binned by target HPGA and k: their "
+               "number, the mean peak sliding and the fraction sliding beyond each threshold, "
+               "the experiment's (exp) beside the model's.</p>\n");
+    double k_at = NAN, h_at = NAN;
+    char kb[32];
+    for (size_t i = 0; i < n; i++) {
+        double h = c[i].hpga_g, k = c[i].k;
+        if (k != k_at) {
+            if (!isnan(k_at))
+                fprintf(o, "</tr></table></div>\n");
+            fprintf(o,
+                    "<h3>k = %s</h3>\n<div class=\"wide\"><table class=\"compare\" "
+                    "data-k=\"%.17g\"><tr><th "
+                    "rowspan=\"2\">HPGA, g</th><th rowspan=\"2\">runs</th><th colspan=\"2\">mean "
+                    "peak, in</th>",
+                    sl_report_k_label(k, kb, sizeof kb), k);
+            for (size_t t = 0; t < nt; t++)
+                fprintf(o, "<th colspan=\"2\">P &gt; %g in</th>", thr[t]);
+            fprintf(o, "</tr>\n<tr>");
+            for (size_t t = 0; t <= nt; t++)
+                fprintf(o, "<th>exp</th><th>model</th>");
+            fprintf(o, "</tr>");
+            k_at = k;
+            h_at = NAN;
+        }
+        if (h != h_at) {
+            fprintf(o, "%s<tr><td>%g</td><td>%d</td><td>%.3f</td><td>%.3f</td>",
+                    isnan(h_at) ? "\n" : "</tr>\n", h, c[i].n_runs, c[i].exp_mean_peak_disp_in,
+                    c[i].model_mean_peak_disp_in);
+            h_at = h;
+        }
+        fprintf(o, "<td>%.3f</td><td>%.3f</td>", c[i].exp_p, c[i].model_p);
+    }
+    if (!isnan(k_at))
+        fprintf(o, "</tr></table></div>\n");
+    free(thr);
+    return 0;
+}
+
+static int fragility_figure(FILE *o, const struct sl_report_fragility *f, double mu,
+                            const char *tmp, struct sl_err *err)
+{
+    const struct sl_stripes *se = &f->experiment, *sm = &f->model;
+    if (!se->m && !sm->m)
+        return 0;
+    struct sl_plot_stripes pe = {se->hpga_g, se->n, se->n_exceed, se->m},
+                           pm = {sm->hpga_g, sm->n, sm->n_exceed, sm->m};
+    char kb[32], title[160], path[4200], cap[400];
+    snprintf(title, sizeof title, "threshold %g in, k = %s, mu_d = %.4f", f->threshold_in,
+             sl_report_k_label(f->k, kb, sizeof kb), mu);
+    snprintf(path, sizeof path, "%s/frag.svg", tmp);
+    if (sl_plot_fragility(path, title, se->m ? &pe : NULL, se->m ? &f->fit_experiment : NULL,
+                          sm->m ? &pm : NULL, sm->m ? &f->fit_model : NULL, err) < 0)
+        return -1;
+    snprintf(cap, sizeof cap,
+             "Fragility, %s. Experiment: theta %.3f g, beta %.3f; model: theta %.3f g, beta %.3f "
+             "(maximum likelihood, Baker 2015; NaN where the data have no transition).",
+             title, f->fit_experiment.theta, f->fit_experiment.beta, f->fit_model.theta,
+             f->fit_model.beta);
+    return inline_svg(o, path, cap) < 0 ? sl_err_set(err, "%s: no SVG drawn", path) : 0;
+}
+
+static int history_figure(FILE *o, const struct sl_report_history *h, const char *tmp,
+                          struct sl_err *err)
+{
+    char title[200], path[4200];
+    snprintf(title, sizeof title, "run %lld: %.127s", (long long)h->run_id, h->record_name);
+    snprintf(path, sizeof path, "%s/run.svg", tmp);
+    if (sl_plot_history(path, title, h->t_s, h->table_g, h->block_g, h->disp_in, h->n, err) < 0)
+        return -1;
+    return inline_svg(o, path, title) < 0 ? sl_err_set(err, "%s: no SVG drawn", path) : 0;
+}
+
+static int spectrum_figure(FILE *o, const struct sl_report_spectrum *s, const char *set,
+                           const char *tmp, struct sl_err *err)
+{
+    char path[4200], cap[512];
+    snprintf(path, sizeof path, "%s/spec.svg", tmp);
+    snprintf(cap, sizeof cap,
+             "Mean 5 %%-damped spectrum of the %zu motions of '%.255s' (each scaled to "
+             "1 g) and the NEHRP 1997 target, class %c.",
+             s->motions, set, s->site);
+    fprintf(o, "<h2>The motions</h2>\n");
+    if (sl_plot_spectrum(path, "mean response spectrum", s->period_s, s->mean_g, s->target_g, s->n,
+                         err) < 0)
+        return -1;
+    return inline_svg(o, path, cap) < 0 ? sl_err_set(err, "%s: no SVG drawn", path) : 0;
+}
+
+static int page(FILE *o, const struct sl_report_page *p, const char *tmp, struct sl_err *err)
+{
+    header(o, &p->campaign);
+    if (p->campaign.has_friction)
+        friction_table(o, &p->campaign);
+    if (compare_tables(o, p->cells, p->ncells) < 0)
+        return sl_err_set(err, "out of memory");
+    /* fragility curves (Figs 3.25-3.26) */
+    fprintf(o, "<h2>Fragility curves</h2>\n");
+    for (size_t i = 0; i < p->nfragility; i++)
+        if (fragility_figure(o, &p->fragility[i], p->campaign.mu_d, tmp, err) < 0)
+            return -1;
+    fprintf(o, "<h2>Runs: table and block acceleration, relative displacement</h2>\n");
+    for (size_t i = 0; i < p->nhistories; i++)
+        if (history_figure(o, &p->histories[i], tmp, err) < 0)
+            return -1;
+    /* the motion set's mean spectrum against its target (Fig. 2.4) */
+    if (p->spectrum && spectrum_figure(o, p->spectrum, p->campaign.set_name, tmp, err) < 0)
+        return -1;
+    fprintf(o, "</body></html>\n");
+    return 0;
+}
+
+/* a temporary file beside path, with the permissions a new file gets */
+static FILE *temp_beside(const char *path, char **tmp_path)
+{
+    size_t len = strlen(path);
+    char *t = malloc(len + 16);
+    if (!t)
+        return NULL;
+    snprintf(t, len + 16, "%s.XXXXXX", path);
+    int fd = mkstemp(t);
+    if (fd < 0) {
+        free(t);
+        return NULL;
+    }
+    mode_t mask = umask(0);
+    umask(mask);
+    fchmod(fd, 0666 & ~mask);
+    FILE *f = fdopen(fd, "w");
+    if (!f) {
+        close(fd);
+        unlink(t);
+        free(t);
+        return NULL;
+    }
+    *tmp_path = t;
+    return f;
+}
+
+int sl_report_html_write(const char *path, const struct sl_report_page *p, struct sl_err *err)
+{
+    char tmp[] = "/tmp/shakelab-report-XXXXXX";
+    if (!mkdtemp(tmp))
+        return sl_err_set(err, "cannot make a temporary folder: %s", strerror(errno));
+    char *part = NULL;
+    FILE *o = temp_beside(path, &part);
+    if (!o) {
+        int e = errno;
+        rmdir(tmp);
+        return sl_err_set(err, "%s: cannot write: %s", path, strerror(e));
+    }
+    int rc = page(o, p, tmp, err);
+    if (fclose(o) != 0 && rc == 0)
+        rc = sl_err_set(err, "%s: write failed: %s", path, strerror(errno));
+    rmdir(tmp);
+    if (rc == 0 && rename(part, path) != 0)
+        rc = sl_err_set(err, "%s: cannot write: %s", path, strerror(errno));
+    if (rc < 0)
+        unlink(part);
+    free(part);
+    return rc;
+}

@@ -1,0 +1,71 @@
+/* html.h — the report: one self-contained HTML page with the campaign, the
+ * friction estimate its mu_d came from, experiment beside model per HPGA/k
+ * cell, the fragility curves of both with their fits, a run's time
+ * histories per record, and the motion set's mean spectrum against its
+ * target; the figures drawn by plot.h and inlined as SVG.
+ *
+ * It renders what it is handed (plain data, nothing read from a store) and
+ * writes the page through a temporary file in the target's folder renamed
+ * over it, so a failed report leaves no page behind. Every text from the
+ * data is escaped. */
+#ifndef SL_REPORT_HTML_H
+#define SL_REPORT_HTML_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "model/cells.h"
+#include "model/fragility.h"
+#include "model/friction.h"
+
+struct sl_err;
+
+struct sl_report_campaign {
+    int64_t id;
+    const char *name, *set_name, *mu_d_source, *software_version;
+    double mu_d; /* the mu_d shown */
+    const double *hpga_g, *k;
+    size_t nh, nk;
+    /* the friction estimate mu_d came from, when it did */
+    int has_friction;
+    const char *friction_surface, *scale_source;
+    struct sl_friction_estimate friction;
+};
+
+/* a fragility figure at one k and threshold: the experiment's stripes with
+ * their fit, the model's with theirs (m = 0: none) */
+struct sl_report_fragility {
+    double k, threshold_in;
+    struct sl_stripes experiment, model;
+    struct sl_fragility fit_experiment, fit_model;
+};
+
+/* a run's time histories */
+struct sl_report_history {
+    int64_t run_id;
+    const char *record_name;
+    size_t n;
+    const double *t_s, *table_g, *block_g, *disp_in;
+};
+
+/* the motion set's mean spectrum and its target */
+struct sl_report_spectrum {
+    size_t n, motions;
+    const double *period_s, *mean_g, *target_g;
+    char site;
+};
+
+struct sl_report_page {
+    struct sl_report_campaign campaign;
+    const struct sl_cell_compare *cells; /* ordered by k, HPGA, threshold */
+    size_t ncells;
+    const struct sl_report_fragility *fragility;
+    size_t nfragility;
+    const struct sl_report_history *histories;
+    size_t nhistories;
+    const struct sl_report_spectrum *spectrum; /* NULL: none */
+};
+
+int sl_report_html_write(const char *path, const struct sl_report_page *p, struct sl_err *err);
+
+#endif

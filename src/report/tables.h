@@ -1,0 +1,43 @@
+/* tables.h — the tables shakelab prints, on a terminal and as CSV: the
+ * model's cells (predict), experiment beside model per HPGA/k cell and the
+ * lognormal fits of both (compare). They render the plain structs of
+ * model/cells.h and model/fragility.h; the CSV columns are the interface
+ * users script against. */
+#ifndef SL_REPORT_TABLES_H
+#define SL_REPORT_TABLES_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include "model/cells.h"
+#include "model/fragility.h"
+
+/* k for people: 0, 1/4, 1/3, 1/2 or a decimal (in buf) */
+const char *sl_report_k_label(double k, char *buf, size_t len);
+
+/* A campaign's cells, ordered by mu_d, HPGA, k and threshold: per mu_d the
+ * mean peak and the mean acceleration at the peak (rows k, columns HPGA),
+ * then per k P(peak > threshold) (rows HPGA, columns thresholds). CSV:
+ * hpga_g,k,mu_d,n,mean_peak_disp_in,mean_acc_at_peak_g,threshold_in,p_exceed */
+int sl_report_model_cells(FILE *out, const struct sl_cell_model *c, size_t n, int csv);
+
+/* Experiment beside model, ordered by k, HPGA and threshold: a table per k,
+ * a row per HPGA. CSV: hpga_g,k,n_runs,exp_mean_peak_disp_in,
+ * model_mean_peak_disp_in,threshold_in,exp_p,model_p */
+void sl_report_compare(FILE *out, int64_t campaign_id, double mu_d, const struct sl_cell_compare *c,
+                       size_t n, int csv);
+
+/* the fits at one k and threshold: the experiment's, and the model's when
+ * it has stripes there */
+struct sl_report_fit {
+    double k, threshold_in;
+    struct sl_fragility experiment, model;
+    int have_model;
+};
+/* CSV: source,k,threshold_in,status,theta_g,beta,theta_lo_g,theta_hi_g,
+ * beta_lo,beta_hi,nll */
+void sl_report_fits(FILE *out, int64_t campaign_id, double mu_d, const struct sl_report_fit *f,
+                    size_t n, int csv);
+
+#endif
