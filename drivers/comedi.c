@@ -60,38 +60,40 @@ static void cdev_close(void *ctx)
     free(d);
 }
 
-static void *cdev_open(const char *options, const struct sl_channel *ch, size_t nchan, double rate,
-                       struct sl_stream_info *info, struct sl_err *err)
+/* DEVICE[,cal=FILE] */
+static int parse_options(const char *options, char *path, size_t plen, char *calfile, size_t clen,
+                         struct sl_err *err)
 {
-    /* DEVICE[,cal=FILE] */
-    char path[256], calfile[4096] = "";
-    size_t plen = strcspn(options, ",");
-    if (plen >= sizeof path)
-        return sl_err_set(err, "comedi: the device name is too long"), NULL;
-    memcpy(path, options, plen);
-    path[plen] = 0;
-    for (const char *o = options + plen; *o == ',';) {
+    size_t n = strcspn(options, ",");
+    if (n >= plen)
+        return sl_err_set(err, "comedi: the device name is too long");
+    memcpy(path, options, n);
+    path[n] = 0;
+    calfile[0] = 0;
+    for (const char *o = options + n; *o == ',';) {
         o++;
-        size_t n = strcspn(o, ",");
-        if (n > 4 && !strncmp(o, "cal=", 4) && n - 4 < sizeof calfile) {
-            memcpy(calfile, o + 4, n - 4);
-            calfile[n - 4] = 0;
+        size_t k = strcspn(o, ",");
+        if (k > 4 && !strncmp(o, "cal=", 4) && k - 4 < clen) {
+            memcpy(calfile, o + 4, k - 4);
+            calfile[k - 4] = 0;
         } else {
             return sl_err_set(err, "comedi: unknown option '%.*s' (comedi:DEVICE[,cal=FILE])",
-                              (int)n, o),
-                   NULL;
+                              (int)k, o);
         }
-        o += n;
+        o += k;
     }
     if (*calfile && access(calfile, R_OK) != 0)
-        return sl_err_set(err, "comedi: cal=%s: cannot read it: %s", calfile, strerror(errno)),
-               NULL;
+        return sl_err_set(err, "comedi: cal=%s: cannot read it: %s", calfile, strerror(errno));
     if (!*path)
-        return sl_err_set(err, "comedi: give a device (comedi:/dev/comedi0)"), NULL;
-    if (nchan > SL_MAX_CHANNELS)
-        return sl_err_set(err, "comedi: at most %d channels", SL_MAX_CHANNELS), NULL;
+        return sl_err_set(err, "comedi: give a device (comedi:/dev/comedi0)");
     if (access(path, F_OK) != 0)
-        return sl_err_set(err, "comedi: %s: no such device", path), NULL;
+        return sl_err_set(err, "comedi: %s: no such device", path);
+    return 0;
+}
+
+/* the device and its streaming analog input */
+static struct cdev *open_device(const char *path, struct sl_err *err)
+{
     struct cdev *d = calloc(1, sizeof *d);
     if (!d)
         return sl_err_set(err, "out of memory"), NULL;
@@ -107,101 +109,109 @@ static void *cdev_open(const char *options, const struct sl_channel *ch, size_t 
     if (d->subdev < 0) {
         sl_err_set(err, "comedi: %s (%s) has no analog input that streams", path,
                    comedi_get_board_name(d->dev));
-        goto fail;
+        cdev_close(d);
+        return NULL;
     }
-    unsigned sd = (unsigned)d->subdev;
-    int flags = comedi_get_subdevice_flags(d->dev, sd);
-    d->lsampl = (flags & SDF_LSAMPL) != 0;
+    d->lsampl = (comedi_get_subdevice_flags(d->dev, (unsigned)d->subdev) & SDF_LSAMPL) != 0;
     d->sample_size = d->lsampl ? sizeof(lsampl_t) : sizeof(sampl_t);
-    int nboard = comedi_get_n_channels(d->dev, sd);
-    comedi_set_global_oor_behavior(COMEDI_OOR_NUMBER);
+    return d;
+}
+
+/* the soft calibration: the file given (which must then cover every
+ * channel), else a soft-calibrated board's default file when there is one
+ * (NULL: none, or an error when err is set; calpath says which) */
+static comedi_calibration_t *calibration(struct cdev *d, const char *calfile, char *calpath,
+                                         size_t len, int *failed, struct sl_err *err)
+{
     comedi_calibration_t *cal = NULL;
-    char calpath[4096] = "";
+    calpath[0] = 0;
+    *failed = 0;
     if (*calfile) {
-        snprintf(calpath, sizeof calpath, "%s", calfile);
+        snprintf(calpath, len, "%s", calfile);
         if (!(cal = comedi_parse_calibration_file(calfile))) {
             sl_err_set(err, "comedi: cal=%s: not a comedi calibration file", calfile);
-            goto fail;
+            *failed = 1;
         }
-    } else if (flags & SDF_SOFT_CALIBRATED) {
+    } else if (comedi_get_subdevice_flags(d->dev, (unsigned)d->subdev) & SDF_SOFT_CALIBRATED) {
         char *cp = comedi_get_default_calibration_path(d->dev);
         if (cp && access(cp, R_OK) == 0 && (cal = comedi_parse_calibration_file(cp)))
-            snprintf(calpath, sizeof calpath, "%s", cp);
+            snprintf(calpath, len, "%s", cp);
         free(cp);
     }
-    lsampl_t maxdata = 0;
-    size_t at = 0;
-    memset(info, 0, sizeof *info);
-    for (size_t c = 0; c < nchan; c++) {
-        int in = ch[c].input, range = ch[c].range >= 0 ? ch[c].range : 0;
-        if (in >= nboard) {
-            sl_err_set(err, "comedi: %s has %d channels; channel '%s' asks for input %d", path,
-                       nboard, ch[c].name, in);
-            goto fail_cal;
-        }
-        if (range >= comedi_get_n_ranges(d->dev, sd, (unsigned)in)) {
-            sl_err_set(err, "comedi: channel '%s': range %d does not exist (the board has %d)",
-                       ch[c].name, range, comedi_get_n_ranges(d->dev, sd, (unsigned)in));
-            goto fail_cal;
-        }
-        static const int arefs[] = {AREF_GROUND, AREF_COMMON, AREF_DIFF, AREF_OTHER};
-        int aref = ch[c].aref >= 0 ? arefs[ch[c].aref] : AREF_GROUND;
-        d->chanlist[c] = CR_PACK((unsigned)in, (unsigned)range, (unsigned)aref);
-        maxdata = comedi_get_maxdata(d->dev, sd, (unsigned)in);
-        comedi_polynomial_t poly;
-        int soft = cal && comedi_get_softcal_converter(sd, (unsigned)in, (unsigned)range,
-                                                       COMEDI_TO_PHYSICAL, cal, &poly) == 0;
-        if (soft && poly.order > 3) {
-            sl_err_set(err, "comedi: %s: input %d range %d: a polynomial of order %u (at most 3)",
-                       calpath, in, range, poly.order);
-            goto fail_cal;
-        }
-        if (!soft && *calfile) {
-            sl_err_set(err, "comedi: cal=%s has no calibration of subdevice %u input %d range %d",
-                       calfile, sd, in, range);
-            goto fail_cal;
-        }
-        if (soft) {
-            for (unsigned k = 0; k <= poly.order; k++)
-                info->phys[c][k] = poly.coefficients[k];
-            info->phys_origin[c] = poly.expansion_origin;
-        } else {
-            comedi_range *r = comedi_get_range(d->dev, sd, (unsigned)in, (unsigned)range);
-            if (!r) {
-                sl_err_set(err, "comedi: channel '%s': no range %d: %s", ch[c].name, range, cerr());
-                goto fail_cal;
-            }
-            /* comedi_to_phys: min + (max - min) * count / maxdata */
-            info->phys[c][0] = r->min;
-            info->phys[c][1] = (r->max - r->min) / maxdata;
-        }
-        at += (size_t)snprintf(info->calibration + at, sizeof info->calibration - at,
-                               "comedi_range%d = %d\ncomedi_conversion%d = %s\n", in, range, in,
-                               soft ? "soft calibration" : "range");
-        if (at >= sizeof info->calibration)
-            at = sizeof info->calibration - 1;
+    return cal;
+}
+
+/* Channel c's scan entry and its conversion, stored count -> volts: the soft
+ * calibration's polynomial, else comedi_to_phys's linear map of the range. */
+static int channel(struct cdev *d, const struct sl_channel *ch, size_t c, comedi_calibration_t *cal,
+                   const char *calfile, const char *calpath, struct sl_stream_info *info,
+                   size_t *at, lsampl_t *maxdata, struct sl_err *err)
+{
+    unsigned sd = (unsigned)d->subdev;
+    int in = ch->input, range = ch->range >= 0 ? ch->range : 0;
+    int nboard = comedi_get_n_channels(d->dev, sd);
+    if (in >= nboard)
+        return sl_err_set(err, "comedi: %s has %d channels; channel '%s' asks for input %d",
+                          d->path, nboard, ch->name, in);
+    if (range >= comedi_get_n_ranges(d->dev, sd, (unsigned)in))
+        return sl_err_set(err, "comedi: channel '%s': range %d does not exist (the board has %d)",
+                          ch->name, range, comedi_get_n_ranges(d->dev, sd, (unsigned)in));
+    static const int arefs[] = {AREF_GROUND, AREF_COMMON, AREF_DIFF, AREF_OTHER};
+    int aref = ch->aref >= 0 ? arefs[ch->aref] : AREF_GROUND;
+    d->chanlist[c] = CR_PACK((unsigned)in, (unsigned)range, (unsigned)aref);
+    *maxdata = comedi_get_maxdata(d->dev, sd, (unsigned)in);
+    comedi_polynomial_t poly;
+    int soft = cal && comedi_get_softcal_converter(sd, (unsigned)in, (unsigned)range,
+                                                   COMEDI_TO_PHYSICAL, cal, &poly) == 0;
+    if (soft && poly.order > 3)
+        return sl_err_set(err,
+                          "comedi: %s: input %d range %d: a polynomial of order %u (at most 3)",
+                          calpath, in, range, poly.order);
+    if (!soft && *calfile)
+        return sl_err_set(err,
+                          "comedi: cal=%s has no calibration of subdevice %u input %d range %d",
+                          calfile, sd, in, range);
+    if (soft) {
+        for (unsigned k = 0; k <= poly.order; k++)
+            info->phys[c][k] = poly.coefficients[k];
+        info->phys_origin[c] = poly.expansion_origin;
+    } else {
+        comedi_range *r = comedi_get_range(d->dev, sd, (unsigned)in, (unsigned)range);
+        if (!r)
+            return sl_err_set(err, "comedi: channel '%s': no range %d: %s", ch->name, range,
+                              cerr());
+        /* comedi_to_phys: min + (max - min) * count / maxdata */
+        info->phys[c][0] = r->min;
+        info->phys[c][1] = (r->max - r->min) / *maxdata;
     }
-    if (cal)
-        comedi_cleanup_calibration(cal);
-    /* 16-bit boards: counts 0..65535 stored as signed 16-bit */
-    d->offset = !d->lsampl && maxdata == 65535 ? 32768 : 0;
-    for (size_t c = 0; c < nchan; c++) /* the conversion applies to the stored value */
-        info->phys_origin[c] -= d->offset;
-    d->nchan = nchan;
+    *at += (size_t)snprintf(info->calibration + *at, sizeof info->calibration - *at,
+                            "comedi_range%d = %d\ncomedi_conversion%d = %s\n", in, range, in,
+                            soft ? "soft calibration" : "range");
+    if (*at >= sizeof info->calibration)
+        *at = sizeof info->calibration - 1;
+    return 0;
+}
+
+/* The streaming command: scans on a timer at the rate, conversions at the
+ * shortest the board allows, tested until it settles and refused unless the
+ * board grants the rate exactly. */
+static int command(struct cdev *d, double rate, struct sl_err *err)
+{
     comedi_cmd *cmd = &d->cmd;
-    memset(cmd, 0, sizeof *cmd);
-    cmd->subdev = sd;
-    cmd->flags = TRIG_WAKE_EOS;
-    cmd->start_src = TRIG_NOW;
-    cmd->scan_begin_src = TRIG_TIMER;
-    cmd->scan_begin_arg = (unsigned)llround(1e9 / rate);
-    cmd->convert_src = TRIG_TIMER;
-    cmd->convert_arg = 1; /* the shortest the board allows: command_test raises it */
-    cmd->scan_end_src = TRIG_COUNT;
-    cmd->scan_end_arg = (unsigned)nchan;
-    cmd->stop_src = TRIG_NONE;
-    cmd->chanlist = d->chanlist;
-    cmd->chanlist_len = (unsigned)nchan;
+    *cmd = (comedi_cmd){
+        .subdev = (unsigned)d->subdev,
+        .flags = TRIG_WAKE_EOS,
+        .start_src = TRIG_NOW,
+        .scan_begin_src = TRIG_TIMER,
+        .scan_begin_arg = (unsigned)llround(1e9 / rate),
+        .convert_src = TRIG_TIMER,
+        .convert_arg = 1, /* the shortest the board allows: command_test raises it */
+        .scan_end_src = TRIG_COUNT,
+        .scan_end_arg = (unsigned)d->nchan,
+        .stop_src = TRIG_NONE,
+        .chanlist = d->chanlist,
+        .chanlist_len = (unsigned)d->nchan,
+    };
     /* 1-4: sources or arguments were adjusted; test again until it settles */
     int rc = 0;
     for (int pass = 0; pass < 8; pass++) {
@@ -209,20 +219,47 @@ static void *cdev_open(const char *options, const struct sl_channel *ch, size_t 
         if (rc <= 0 || rc > 4)
             break;
     }
-    if (rc < 0) {
-        sl_err_set(err, "comedi: %s: the command is refused: %s", path, cerr());
-        goto fail;
+    if (rc < 0)
+        return sl_err_set(err, "comedi: %s: the command is refused: %s", d->path, cerr());
+    if (rc != 0)
+        return sl_err_set(err, "comedi: %s cannot stream these channels this way (command test %d)",
+                          d->path, rc);
+    if (cmd->scan_begin_arg != (unsigned)llround(1e9 / rate))
+        return sl_err_set(err, "comedi: %s cannot sample at %g samples/s; it grants %.9g samples/s",
+                          d->path, rate, 1e9 / cmd->scan_begin_arg);
+    return 0;
+}
+
+static void *cdev_open(const char *options, const struct sl_channel *ch, size_t nchan, double rate,
+                       struct sl_stream_info *info, struct sl_err *err)
+{
+    char path[256], calfile[4096], calpath[4096];
+    if (parse_options(options, path, sizeof path, calfile, sizeof calfile, err) < 0)
+        return NULL;
+    if (nchan > SL_MAX_CHANNELS)
+        return sl_err_set(err, "comedi: at most %d channels", SL_MAX_CHANNELS), NULL;
+    struct cdev *d = open_device(path, err);
+    if (!d)
+        return NULL;
+    comedi_set_global_oor_behavior(COMEDI_OOR_NUMBER);
+    int failed;
+    comedi_calibration_t *cal = calibration(d, calfile, calpath, sizeof calpath, &failed, err);
+    lsampl_t maxdata = 0;
+    size_t at = 0;
+    memset(info, 0, sizeof *info);
+    for (size_t c = 0; c < nchan && !failed; c++)
+        failed = channel(d, &ch[c], c, cal, calfile, calpath, info, &at, &maxdata, err) < 0;
+    if (cal)
+        comedi_cleanup_calibration(cal);
+    d->nchan = nchan;
+    if (failed || command(d, rate, err) < 0) {
+        cdev_close(d);
+        return NULL;
     }
-    if (rc != 0) {
-        sl_err_set(err, "comedi: %s cannot stream these channels this way (command test %d)", path,
-                   rc);
-        goto fail;
-    }
-    if (cmd->scan_begin_arg != (unsigned)llround(1e9 / rate)) {
-        sl_err_set(err, "comedi: %s cannot sample at %g samples/s; it grants %.9g samples/s", path,
-                   rate, 1e9 / cmd->scan_begin_arg);
-        goto fail;
-    }
+    /* 16-bit boards: counts 0..65535 stored as signed 16-bit */
+    d->offset = !d->lsampl && maxdata == 65535 ? 32768 : 0;
+    for (size_t c = 0; c < nchan; c++) /* the conversion applies to the stored value */
+        info->phys_origin[c] -= d->offset;
     d->fd = comedi_fileno(d->dev);
     fcntl(d->fd, F_SETFL, fcntl(d->fd, F_GETFL) | O_NONBLOCK);
     info->rate_hz = rate;
@@ -231,23 +268,18 @@ static void *cdev_open(const char *options, const struct sl_channel *ch, size_t 
     info->bits = maxdata <= 65535 ? 16 : 32;
     info->realtime = 1;
     info->count_offset = d->offset;
+    int flags = comedi_get_subdevice_flags(d->dev, (unsigned)d->subdev);
     at = strlen(info->calibration);
     snprintf(info->calibration + at, sizeof info->calibration - at,
              "comedi_board = %s\ncomedi_driver = %s\ncomedi_maxdata = %u\n"
              "comedi_convert_ns = %u\ncomedi_calibration_file = %s\n",
              comedi_get_board_name(d->dev), comedi_get_driver_name(d->dev), (unsigned)maxdata,
-             cmd->convert_arg,
+             d->cmd.convert_arg,
              *calpath ? calpath
              : flags & SDF_SOFT_CALIBRATED
                  ? "none (soft-calibrated board: run comedi_soft_calibrate)"
                  : "none");
     return d;
-fail_cal:
-    if (cal)
-        comedi_cleanup_calibration(cal);
-fail:
-    cdev_close(d);
-    return NULL;
 }
 
 static int cdev_start(void *ctx, struct sl_err *err)

@@ -1,4 +1,4 @@
--- 003: experiment against model, per HPGA/k cell (issue 5).
+-- 003: experiment against model, per HPGA/k cell.
 --
 -- Runs are binned by their target HPGA and k (the achieved values stand
 -- beside); a run counts when it is complete or aborted and its reduction has

@@ -52,165 +52,191 @@ static void live_status(const struct sl_acq_opts *o, const struct sl_stream_info
     fputs(line, stderr);
 }
 
-int sl_acq_run(const struct sl_acq_opts *o, struct sl_acq_result *res, struct sl_err *err)
-{
-    memset(res, 0, sizeof *res);
-    const char *opts;
-    const struct sl_driver *d = sl_driver_find(o->uri, &opts);
-    if (!d)
-        return sl_err_set(err, "unknown driver '%s' (see 'shakelab record --driver list')", o->uri);
-    if (d->version != SL_DRIVER_VERSION || !d->open || !d->read)
-        return sl_err_set(err, "driver '%s' is not usable by this shakelab", d->prefix);
+/* an acquisition under way */
+struct acq {
+    const struct sl_acq_opts *o;
+    const struct sl_driver *d;
+    void *ctx;
     struct sl_stream_info si;
-    memset(&si, 0, sizeof si);
-    void *ctx = d->open(opts, o->map->ch, o->map->n, o->rate_hz, &si, err);
-    if (!ctx)
-        return -1;
+    struct sl_chanfile *f;
+    int lockfd;
+    void *buf;
+    size_t block;
+    double peak[SL_MAX_CHANNELS];
+    double t0, last_sync, last_live;
+};
+
+static int open_driver(struct acq *a, struct sl_err *err)
+{
+    const char *opts;
+    a->d = sl_driver_find(a->o->uri, &opts);
+    if (!a->d)
+        return sl_err_set(err, "unknown driver '%s' (see 'shakelab record --driver list')",
+                          a->o->uri);
+    if (a->d->version != SL_DRIVER_VERSION || !a->d->open || !a->d->read)
+        return sl_err_set(err, "driver '%s' is not usable by this shakelab", a->d->prefix);
+    a->ctx = a->d->open(opts, a->o->map->ch, a->o->map->n, a->o->rate_hz, &a->si, err);
+    return a->ctx ? 0 : -1;
+}
+
+/* The file, with the run's metadata and the driver's conversion of each
+ * channel (so a replay converts exactly as this run did) and the map as the
+ * file holds it (channel c is the map's channel c), locked while it is
+ * written. */
+static int create_file(struct acq *a, struct sl_err *err)
+{
+    const struct sl_acq_opts *o = a->o;
+    const struct sl_stream_info *si = &a->si;
     /* integer counts keep their width, so other readers see the same values */
-    enum sl_cf_kind kind = si.kind == SL_RAW_DOUBLE   ? SL_CF_DOUBLE
-                           : si.bits && si.bits <= 16 ? SL_CF_INT16
-                           : si.bits && si.bits <= 24 ? SL_CF_INT24
-                                                      : SL_CF_INT32;
-    /* the run's metadata, with the driver's conversion of each channel, so a
-     * replay converts exactly as this run did */
+    enum sl_cf_kind kind = si->kind == SL_RAW_DOUBLE    ? SL_CF_DOUBLE
+                           : si->bits && si->bits <= 16 ? SL_CF_INT16
+                           : si->bits && si->bits <= 24 ? SL_CF_INT24
+                                                        : SL_CF_INT32;
     int inputs[SL_MAX_CHANNELS];
-    for (size_t c = 0; c < si.nchan; c++)
+    for (size_t c = 0; c < si->nchan; c++)
         inputs[c] = o->map->ch[c].input;
-    struct sl_run_stream rs = {.count_offset = si.count_offset,
-                               .bits = si.bits,
-                               .driver_lines = si.calibration,
-                               .nchan = si.nchan,
-                               .phys = (const double(*)[4])si.phys,
-                               .origin = si.phys_origin,
+    struct sl_run_stream rs = {.count_offset = si->count_offset,
+                               .bits = si->bits,
+                               .driver_lines = si->calibration,
+                               .nchan = si->nchan,
+                               .phys = (const double(*)[4])si->phys,
+                               .origin = si->phys_origin,
                                .driver_input = inputs};
-    char *run_ini = sl_runmeta_append_stream(o->run_ini, &rs);
-    if (!run_ini) {
-        d->close(ctx);
-        return sl_err_set(err, "out of memory");
-    }
-    /* in the file, channel c is the map's channel c: the stored map says so */
+    char *run_ini = sl_runmeta_append_stream(o->run_ini, &rs), *map_ini = NULL;
     struct sl_chanmap *fmap = malloc(sizeof *fmap);
-    char map_ini[16384];
     if (fmap) {
         *fmap = *o->map;
         fmap->rate_hz = o->rate_hz;
         for (size_t c = 0; c < fmap->n; c++)
             fmap->ch[c].input = (int)c;
+        map_ini = sl_chanmap_format_alloc(fmap);
+        free(fmap);
     }
-    int fmt = fmap ? sl_chanmap_format(fmap, map_ini, sizeof map_ini) : -1;
-    free(fmap);
-    if (fmt < 0) {
-        free(run_ini);
-        d->close(ctx);
-        return sl_err_set(err, "the channel map is too large to store");
-    }
-    struct sl_chanfile *f =
-        sl_chanfile_create(o->path, (int)si.nchan, o->rate_hz, kind, run_ini, map_ini, err);
+    if (run_ini && map_ini)
+        a->f = sl_chanfile_create(o->path, (int)si->nchan, o->rate_hz, kind, run_ini, map_ini, err);
+    else
+        sl_err_set(err, "out of memory");
     free(run_ini);
-    if (!f) {
-        d->close(ctx);
+    free(map_ini);
+    if (!a->f)
+        return -1;
+    a->lockfd = open(o->path, O_RDONLY);
+    if (a->lockfd >= 0)
+        flock(a->lockfd, LOCK_EX | LOCK_NB);
+    return 0;
+}
+
+/* the live status: each channel's latest value and peak, at most 4 a second */
+static void live(struct acq *a, long got, const struct sl_acq_result *res, double t)
+{
+    const struct sl_stream_info *si = &a->si;
+    for (long i = 0; i < got; i++)
+        for (size_t c = 0; c < si->nchan; c++) {
+            double raw = si->kind == SL_RAW_INT32 ? ((int32_t *)a->buf)[i * si->nchan + c]
+                                                  : ((double *)a->buf)[i * si->nchan + c];
+            double v = fabs(sl_chan_value(&a->o->map->ch[c], sl_stream_phys(si, c, raw)));
+            a->peak[c] = v > a->peak[c] ? v : a->peak[c];
+        }
+    if (t - a->last_live >= 0.25) {
+        live_status(a->o, si, a->buf, got, a->peak, res->frames, res->overruns, t - a->t0);
+        a->last_live = t;
+    }
+}
+
+/* One block from the driver into the file: 1 to go on, 0 at the end (the
+ * source ended, the duration is reached, a stop), or -1 on a failure. */
+static int block(struct acq *a, uint64_t limit, struct sl_acq_result *res, struct sl_err *err)
+{
+    const struct sl_acq_opts *o = a->o;
+    if (o->stop && *o->stop) {
+        res->stopped = 1;
+        return 0;
+    }
+    size_t want = a->block;
+    if (limit && res->frames + want > limit)
+        want = (size_t)(limit - res->frames);
+    if (want == 0)
+        return 0;
+    long got = a->d->read(a->ctx, a->buf, want, err);
+    if (got < 0) {
+        if (o->stop && *o->stop) { /* interrupted read while stopping */
+            res->stopped = 1;
+            return 0;
+        }
         return -1;
     }
-    int lockfd = open(o->path, O_RDONLY);
-    if (lockfd >= 0)
-        flock(lockfd, LOCK_EX | LOCK_NB);
-    size_t block = o->speed == 0 ? 4096 : (size_t)fmax(1.0, o->rate_hz / 10.0);
-    size_t sz = si.kind == SL_RAW_INT32 ? sizeof(int32_t) : sizeof(double);
-    void *buf = malloc(block * si.nchan * sz);
-    double peak[SL_MAX_CHANNELS] = {0};
-    uint64_t limit = o->duration_s > 0 ? (uint64_t)llround(o->duration_s * o->rate_hz) : 0;
-    double t0 = now(), last_sync = t0, last_live = 0;
-    if (!buf) {
-        sl_err_set(err, "out of memory");
-        res->failed = 1;
-        goto done;
+    if (got == 0)
+        return a->si.realtime && !(o->stop && *o->stop) ? 1 : 0;
+    size_t written = 0;
+    if (sl_chanfile_write(a->f, a->buf, (size_t)got, &written, err) < 0) {
+        res->frames += written; /* what did reach the file is kept and counted */
+        if (o->sink && written)
+            o->sink(o->sink_user, &a->si, a->buf, written);
+        return -1;
     }
-    if (d->start && d->start(ctx, err) < 0) {
-        res->failed = 1;
-        goto done;
-    }
-    for (;;) {
-        if (o->stop && *o->stop) {
-            res->stopped = 1;
-            break;
-        }
-        size_t want = block;
-        if (limit && res->frames + want > limit)
-            want = (size_t)(limit - res->frames);
-        if (want == 0)
-            break;
-        long got = d->read(ctx, buf, want, err);
-        if (got < 0) {
-            if (o->stop && *o->stop) { /* interrupted read while stopping */
-                res->stopped = 1;
-                break;
-            }
-            res->failed = 1;
-            break;
-        }
-        if (got == 0) {
-            if (si.realtime && !(o->stop && *o->stop))
-                continue;
-            break;
-        }
-        size_t written = 0;
-        if (sl_chanfile_write(f, buf, (size_t)got, &written, err) < 0) {
-            res->frames += written; /* what did reach the file is kept and counted */
-            if (o->sink && written)
-                o->sink(o->sink_user, &si, buf, written);
-            res->failed = 1;
-            break;
-        }
-        res->frames += (uint64_t)got;
-        if (o->sink)
-            o->sink(o->sink_user, &si, buf, (size_t)got);
-        double t = now();
-        if (t - last_sync >= 0.5) { /* at least once a second, with margin */
-            if (sl_chanfile_sync(f, err) < 0) {
-                res->failed = 1;
-                break;
-            }
-            last_sync = t;
-        }
-        if (o->live) {
-            for (long i = 0; i < got; i++)
-                for (size_t c = 0; c < si.nchan; c++) {
-                    double raw = si.kind == SL_RAW_INT32 ? ((int32_t *)buf)[i * si.nchan + c]
-                                                         : ((double *)buf)[i * si.nchan + c];
-                    double v = fabs(sl_chan_value(&o->map->ch[c], sl_stream_phys(&si, c, raw)));
-                    peak[c] = v > peak[c] ? v : peak[c];
-                }
-            if (t - last_live >= 0.25) {
-                live_status(o, &si, buf, got, peak, res->frames, res->overruns, t - t0);
-                last_live = t;
-            }
-        }
-        if (o->speed > 0 && !si.realtime) {
-            /* pace: frame n is due at n / (rate x speed) */
-            double due = t0 + (double)res->frames / (o->rate_hz * o->speed), wait = due - now();
-            if (wait > 0) {
-                struct timespec ts = {(time_t)wait, (long)((wait - floor(wait)) * 1e9)};
-                nanosleep(&ts, NULL);
-            }
-        }
-    }
-done:
-    if (d->stop) {
-        struct sl_err e2;
-        if (d->stop(ctx, res->failed ? &e2 : err) < 0 && !res->failed)
-            res->failed = 1;
-    }
-    d->close(ctx);
-    {
-        struct sl_err e3;
-        if (sl_chanfile_close(f, res->failed ? &e3 : err) < 0)
-            res->failed = 1;
+    res->frames += (uint64_t)got;
+    if (o->sink)
+        o->sink(o->sink_user, &a->si, a->buf, (size_t)got);
+    double t = now();
+    if (t - a->last_sync >= 0.5) { /* at least once a second, with margin */
+        if (sl_chanfile_sync(a->f, err) < 0)
+            return -1;
+        a->last_sync = t;
     }
     if (o->live)
+        live(a, got, res, t);
+    if (o->speed > 0 && !a->si.realtime) {
+        /* pace: frame n is due at n / (rate x speed) */
+        double due = a->t0 + (double)res->frames / (o->rate_hz * o->speed), wait = due - now();
+        if (wait > 0) {
+            struct timespec ts = {(time_t)wait, (long)((wait - floor(wait)) * 1e9)};
+            nanosleep(&ts, NULL);
+        }
+    }
+    return 1;
+}
+
+/* the driver stopped and closed, the file closed and unlocked; a failure
+ * here fails the run unless it already failed */
+static void finish(struct acq *a, struct sl_acq_result *res, struct sl_err *err)
+{
+    struct sl_err ignored;
+    if (a->d->stop && a->d->stop(a->ctx, res->failed ? &ignored : err) < 0)
+        res->failed = 1;
+    a->d->close(a->ctx);
+    if (sl_chanfile_close(a->f, res->failed ? &ignored : err) < 0)
+        res->failed = 1;
+    if (a->o->live)
         fputc('\n', stderr);
-    if (lockfd >= 0)
-        close(lockfd);
-    free(buf);
-    res->seconds = now() - t0;
+    if (a->lockfd >= 0)
+        close(a->lockfd);
+    free(a->buf);
+    res->seconds = now() - a->t0;
+}
+
+int sl_acq_run(const struct sl_acq_opts *o, struct sl_acq_result *res, struct sl_err *err)
+{
+    memset(res, 0, sizeof *res);
+    struct acq a = {.o = o, .lockfd = -1};
+    if (open_driver(&a, err) < 0)
+        return -1;
+    if (create_file(&a, err) < 0) {
+        a.d->close(a.ctx);
+        return -1;
+    }
+    a.block = o->speed == 0 ? 4096 : (size_t)fmax(1.0, o->rate_hz / 10.0);
+    a.buf = malloc(a.block * a.si.nchan *
+                   (a.si.kind == SL_RAW_INT32 ? sizeof(int32_t) : sizeof(double)));
+    uint64_t limit = o->duration_s > 0 ? (uint64_t)llround(o->duration_s * o->rate_hz) : 0;
+    a.t0 = a.last_sync = now();
+    if (!a.buf)
+        res->failed = sl_err_set(err, "out of memory") < 0;
+    else if (a.d->start && a.d->start(a.ctx, err) < 0)
+        res->failed = 1;
+    int more = 1;
+    while (!res->failed && more > 0)
+        if ((more = block(&a, limit, res, err)) < 0)
+            res->failed = 1;
+    finish(&a, res, err);
     return 0;
 }

@@ -1,5 +1,6 @@
 /* args.c — shared command-line helpers (see cli.h). */
 #include <errno.h>
+#include <getopt.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
@@ -153,6 +154,90 @@ int cli_list(const char *s, const char *what, double **out, size_t *n, struct sl
 out:
     free(copy);
     return rc;
+}
+
+int cli_parse(const char *cmd, const char *help, const struct cli_opt *opts, int argc, char **argv,
+              int first, int *next)
+{
+    size_t n = 0;
+    while (opts[n].name)
+        n++;
+    struct option *lo = calloc(n + 2, sizeof *lo);
+    if (!lo)
+        return cli_error(cmd, "out of memory");
+    for (size_t i = 0; i < n; i++)
+        lo[i] = (struct option){opts[i].name,
+                                opts[i].kind == CLI_FLAG ? no_argument : required_argument, NULL,
+                                256 + (int)i};
+    lo[n] = (struct option){"help", no_argument, NULL, 'h'};
+    optind = first;
+    int o, rc = CLI_GO_ON;
+    while (rc == CLI_GO_ON && (o = getopt_long(argc, argv, "h", lo, NULL)) != -1) {
+        if (o == 'h') {
+            fputs(help, stdout);
+            rc = CLI_OK;
+            break;
+        }
+        if (o < 256 || o >= 256 + (int)n) {
+            rc = cli_usage(cmd, "bad option");
+            break;
+        }
+        const struct cli_opt *q = &opts[o - 256];
+        char what[64];
+        snprintf(what, sizeof what, "--%s", q->name);
+        struct sl_err e;
+        int bad = 0;
+        switch (q->kind) {
+        case CLI_FLAG:
+            *(int *)q->dst = 1;
+            break;
+        case CLI_STRING:
+            *(const char **)q->dst = optarg;
+            break;
+        case CLI_DOUBLE:
+            bad = cli_double(optarg, what, q->dst, &e);
+            break;
+        case CLI_FRACTION:
+            bad = cli_fraction(optarg, what, q->dst, &e);
+            break;
+        case CLI_INT:
+            bad = cli_int(optarg, what, q->lo, q->hi, q->dst, &e);
+            break;
+        case CLI_LIST: {
+            struct cli_list *l = q->dst;
+            free(l->v);
+            bad = cli_list(optarg, what, &l->v, &l->n, &e);
+            break;
+        }
+        case CLI_CALL:
+            bad = q->call(optarg, q->dst, &e);
+            break;
+        }
+        if (bad)
+            rc = cli_usage(cmd, "%s", e.msg);
+    }
+    free(lo);
+    *next = optind;
+    return rc;
+}
+
+void cli_opts_free(const struct cli_opt *opts)
+{
+    for (; opts->name; opts++)
+        if (opts->kind == CLI_LIST) {
+            struct cli_list *l = opts->dst;
+            free(l->v);
+            *l = (struct cli_list){0};
+        }
+}
+
+int cli_list_copy(const double *v, size_t n, struct cli_list *out, struct sl_err *e)
+{
+    if (!(out->v = malloc((n ? n : 1) * sizeof *out->v)))
+        return sl_err_set(e, "out of memory");
+    memcpy(out->v, v, n * sizeof *v);
+    out->n = n;
+    return 0;
 }
 
 struct sl_store *cli_open_store(const struct cli *c, const char *cmd)

@@ -38,6 +38,53 @@ int cli_fraction(const char *s, const char *what, double *out, struct sl_err *e)
 /* "a,b,c" (fractions allowed) or "lo:hi:step"; *out malloc'd */
 int cli_list(const char *s, const char *what, double **out, size_t *n, struct sl_err *e);
 
+/* One table per command describes its options; cli_parse reads them with
+ * getopt_long (so --name=value, abbreviations and any order work) and
+ * stores each value where dst points, checked as its kind says:
+ *   CLI_FLAG      int, set to 1
+ *   CLI_STRING    const char *
+ *   CLI_DOUBLE    double, finite
+ *   CLI_FRACTION  double, a decimal or p/q
+ *   CLI_INT       long in [lo, hi]
+ *   CLI_LIST      struct cli_list: "a,b,c" (fractions) or "lo:hi:step"; a
+ *                 repeated option replaces the list
+ *   CLI_CALL      call(arg, dst, err): whatever the option needs
+ * --help prints help. A bad value is a usage error naming the option. */
+enum cli_kind { CLI_FLAG, CLI_STRING, CLI_DOUBLE, CLI_FRACTION, CLI_INT, CLI_LIST, CLI_CALL };
+struct cli_list {
+    double *v;
+    size_t n;
+};
+struct cli_opt {
+    const char *name; /* without the leading -- */
+    enum cli_kind kind;
+    void *dst;
+    long lo, hi;                                               /* CLI_INT */
+    int (*call)(const char *arg, void *dst, struct sl_err *e); /* CLI_CALL */
+};
+#define CLI_OPT(n, k, d)                                                                           \
+    {                                                                                              \
+        .name = (n), .kind = (k), .dst = (d)                                                       \
+    }
+#define CLI_OPT_INT(n, d, l, h)                                                                    \
+    {                                                                                              \
+        .name = (n), .kind = CLI_INT, .dst = (d), .lo = (l), .hi = (h)                             \
+    }
+#define CLI_OPT_CALL(n, d, f)                                                                      \
+    {                                                                                              \
+        .name = (n), .kind = CLI_CALL, .dst = (d), .call = (f)                                     \
+    }
+/* CLI_GO_ON: parsed, the operands start at *next; otherwise the exit code
+ * (CLI_OK after --help, CLI_USAGE after a bad option), already said. The
+ * table ends with a {0} entry; parsing starts at argv[first]. */
+enum { CLI_GO_ON = -1 };
+int cli_parse(const char *cmd, const char *help, const struct cli_opt *opts, int argc, char **argv,
+              int first, int *next);
+/* the CLI_LIST values a table holds, freed */
+void cli_opts_free(const struct cli_opt *opts);
+/* a copy of n values as a list (for defaults); 0 or -1 */
+int cli_list_copy(const double *v, size_t n, struct cli_list *out, struct sl_err *e);
+
 struct sl_store *cli_open_store(const struct cli *c, const char *cmd);
 int cli_threads_default(void);
 int cli_is_tty(FILE *f);

@@ -1,7 +1,6 @@
 /* cmd_compare.c — `shakelab compare`: the experiments beside the model for
  * every HPGA/k cell (the report's Tables 3.1-3.5 side by side), from the
  * store's cell_compare view, and lognormal fragility fits of both. */
-#include <getopt.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -30,71 +29,37 @@ static const char help[] =
 
 int cmd_compare(const struct cli *c, int argc, char **argv)
 {
-    static const struct option opts[] = {
-        {"campaign", 1, 0, 'c'},   {"surface", 1, 0, 's'}, {"mu-d", 1, 0, 'm'},
-        {"thresholds", 1, 0, 't'}, {"fits", 0, 0, 'f'},    {"boot", 1, 0, 'b'},
-        {"csv", 0, 0, 'v'},        {"help", 0, 0, 'h'},    {0, 0, 0, 0},
-    };
     const char *camp = NULL, *surface = NULL, *mu = NULL;
-    double *thr = NULL;
-    size_t nthr = 0;
+    struct cli_list thr = {0};
     long boot = 1000;
-    int fits = 0, csv = 0, o;
+    int fits = 0, csv = 0;
+    const struct cli_opt opts[] = {
+        CLI_OPT("campaign", CLI_STRING, &camp), CLI_OPT("surface", CLI_STRING, &surface),
+        CLI_OPT("mu-d", CLI_STRING, &mu),       CLI_OPT("thresholds", CLI_LIST, &thr),
+        CLI_OPT("fits", CLI_FLAG, &fits),       CLI_OPT_INT("boot", &boot, 0, 100000),
+        CLI_OPT("csv", CLI_FLAG, &csv),         {0},
+    };
+    int next, rc = cli_parse("compare", help, opts, argc, argv, 1, &next);
+    if (rc == CLI_GO_ON && next != argc)
+        rc = cli_usage("compare", "unexpected argument '%s'", argv[next]);
+    if (rc != CLI_GO_ON) {
+        cli_opts_free(opts);
+        return rc;
+    }
     struct sl_err e;
-    while ((o = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
-        int bad = 0;
-        switch (o) {
-        case 'c':
-            camp = optarg;
-            break;
-        case 's':
-            surface = optarg;
-            break;
-        case 'm':
-            mu = optarg;
-            break;
-        case 't':
-            free(thr);
-            bad = cli_list(optarg, "--thresholds", &thr, &nthr, &e);
-            break;
-        case 'f':
-            fits = 1;
-            break;
-        case 'b':
-            bad = cli_int(optarg, "--boot", 0, 100000, &boot, &e);
-            break;
-        case 'v':
-            csv = 1;
-            break;
-        case 'h':
-            free(thr);
-            fputs(help, stdout);
-            return CLI_OK;
-        default:
-            free(thr);
-            return cli_usage("compare", "bad option");
-        }
-        if (bad) {
-            free(thr);
-            return cli_usage("compare", "%s", e.msg);
-        }
-    }
-    if (optind != argc) {
-        free(thr);
-        return cli_usage("compare", "unexpected argument '%s'", argv[optind]);
-    }
     struct sl_store *st = cli_open_store(c, "compare");
     if (!st) {
-        free(thr);
+        cli_opts_free(opts);
         return CLI_FAIL;
     }
     int64_t id = 0;
-    int rc = CLI_OK;
+    rc = CLI_OK;
     double muv;
     struct sl_lab_compare cmp;
     if ((mu && cli_double(mu, "--mu-d", &muv, &e) < 0) ||
         sl_lab_campaign(st, camp, surface, &id, &e) < 0 ||
-        sl_lab_compare(st, id, mu ? &muv : NULL, thr, nthr, fits ? (int)boot : -1, &cmp, &e) < 0) {
+        sl_lab_compare(st, id, mu ? &muv : NULL, thr.v, thr.n, fits ? (int)boot : -1, &cmp, &e) <
+            0) {
         rc = cli_fail("compare", &e);
     } else {
         if (fits)
@@ -103,7 +68,7 @@ int cmd_compare(const struct cli *c, int argc, char **argv)
             sl_report_compare(stdout, cmp.campaign_id, cmp.mu_d, cmp.cells, cmp.ncells, csv);
         sl_lab_compare_free(&cmp);
     }
-    free(thr);
+    cli_opts_free(opts);
     sl_store_close(st);
     return rc;
 }

@@ -1,5 +1,4 @@
 /* cmd_demo.c — `shakelab demo`: the whole pipeline from nothing (lab/demo.h). */
-#include <getopt.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -26,39 +25,21 @@ static const char help[] =
 
 int cmd_demo(const struct cli *c, int argc, char **argv)
 {
-    static const struct option opts[] = {{"seed", 1, 0, 's'}, {"threads", 1, 0, 'j'},
-                                         {"out", 1, 0, 'o'},  {"records", 1, 0, 'r'},
-                                         {"help", 0, 0, 'h'}, {0, 0, 0, 0}};
     const char *out = "shakelab-demo", *recdir = NULL;
     long seed = 1997, threads = cli_threads_default();
+    const struct cli_opt opts[] = {
+        CLI_OPT_INT("seed", &seed, 0, 2147483647L),
+        CLI_OPT_INT("threads", &threads, 1, 64),
+        CLI_OPT("out", CLI_STRING, &out),
+        CLI_OPT("records", CLI_STRING, &recdir),
+        {0},
+    };
+    int next, rc = cli_parse("demo", help, opts, argc, argv, 1, &next);
+    if (rc != CLI_GO_ON)
+        return rc;
+    if (next != argc)
+        return cli_usage("demo", "unexpected argument '%s'", argv[next]);
     struct sl_err e;
-    int o;
-    while ((o = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
-        int bad = 0;
-        switch (o) {
-        case 's':
-            bad = cli_int(optarg, "--seed", 0, 2147483647L, &seed, &e);
-            break;
-        case 'j':
-            bad = cli_int(optarg, "--threads", 1, 64, &threads, &e);
-            break;
-        case 'o':
-            out = optarg;
-            break;
-        case 'r':
-            recdir = optarg;
-            break;
-        case 'h':
-            fputs(help, stdout);
-            return CLI_OK;
-        default:
-            return cli_usage("demo", "bad option");
-        }
-        if (bad)
-            return cli_usage("demo", "%s", e.msg);
-    }
-    if (optind != argc)
-        return cli_usage("demo", "unexpected argument '%s'", argv[optind]);
     /* SLAMMER's records in ../shared (or $SHAKELAB_SHARED), unless given */
     const char *shared = getenv("SHAKELAB_SHARED");
     char *dflt = NULL;
@@ -80,7 +61,7 @@ int cmd_demo(const struct cli *c, int argc, char **argv)
                             .out = stdout,
                             .progress = cli_is_tty(stderr),
                             .stop = c->stop};
-    int rc = sl_lab_demo(st, &d, &e) < 0 ? cli_fail("demo", &e) : CLI_OK;
+    rc = sl_lab_demo(st, &d, &e) < 0 ? cli_fail("demo", &e) : CLI_OK;
     sl_store_close(st);
     free(dflt);
     return rc;

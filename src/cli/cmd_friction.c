@@ -3,7 +3,6 @@
  * (mu_s = tan theta, eq. 3.2), averaged as the report does (the mean of the
  * method means, §3.2.3) and scaled to dynamic friction (mu_d = 0.7 mu_s by
  * default, the report's reading of Table C1). */
-#include <getopt.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -35,43 +34,19 @@ static int add(const struct cli *c, int argc, char **argv)
     const char *method = argv[1];
     if (strcmp(method, "pull") && strcmp(method, "tilt"))
         return cli_usage("friction add", "the method is pull or tilt (got '%s')", method);
-    static const struct option opts[] = {
-        {"force", 1, 0, 'f'}, {"normal", 1, 0, 'n'}, {"angle", 1, 0, 'a'}, {"surface", 1, 0, 's'},
-        {"note", 1, 0, 'o'},  {"help", 0, 0, 'h'},   {0, 0, 0, 0}};
     double force = NAN, normal = NAN, angle = NAN;
     const char *surface = "default", *note = NULL;
+    const struct cli_opt opts[] = {
+        CLI_OPT("force", CLI_DOUBLE, &force), CLI_OPT("normal", CLI_DOUBLE, &normal),
+        CLI_OPT("angle", CLI_DOUBLE, &angle), CLI_OPT("surface", CLI_STRING, &surface),
+        CLI_OPT("note", CLI_STRING, &note),   {0},
+    };
+    int next, rc = cli_parse("friction add", help, opts, argc, argv, 2, &next);
+    if (rc != CLI_GO_ON)
+        return rc;
+    if (next != argc)
+        return cli_usage("friction add", "unexpected argument '%s'", argv[next]);
     struct sl_err e;
-    int o;
-    optind = 2;
-    while ((o = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
-        int bad = 0;
-        switch (o) {
-        case 'f':
-            bad = cli_double(optarg, "--force", &force, &e);
-            break;
-        case 'n':
-            bad = cli_double(optarg, "--normal", &normal, &e);
-            break;
-        case 'a':
-            bad = cli_double(optarg, "--angle", &angle, &e);
-            break;
-        case 's':
-            surface = optarg;
-            break;
-        case 'o':
-            note = optarg;
-            break;
-        case 'h':
-            fputs(help, stdout);
-            return CLI_OK;
-        default:
-            return cli_usage("friction add", "bad option");
-        }
-        if (bad)
-            return cli_usage("friction add", "%s", e.msg);
-    }
-    if (optind != argc)
-        return cli_usage("friction add", "unexpected argument '%s'", argv[optind]);
     int pull = !strcmp(method, "pull");
     struct sl_friction_test t = {.method = pull ? SL_FRICTION_PULL : SL_FRICTION_TILT,
                                  .force_n = force,
@@ -92,7 +67,7 @@ static int add(const struct cli *c, int argc, char **argv)
     struct sl_store *st = cli_open_store(c, "friction add");
     if (!st)
         return CLI_FAIL;
-    int rc = sl_store_friction_add(st, surface, NULL, &t, 1, &e);
+    rc = sl_store_friction_add(st, surface, NULL, &t, 1, &e);
     sl_store_close(st);
     if (rc < 0)
         return cli_fail("friction add", &e);
@@ -102,43 +77,28 @@ static int add(const struct cli *c, int argc, char **argv)
 
 static int summary(const struct cli *c, int argc, char **argv)
 {
-    static const struct option opts[] = {{"surface", 1, 0, 's'},
-                                         {"scale", 1, 0, 'k'},
-                                         {"csv", 0, 0, 'c'},
-                                         {"help", 0, 0, 'h'},
-                                         {0, 0, 0, 0}};
     const char *surface = NULL;
     double scale = SL_PAPER_MU_D_OVER_MU_S;
-    int csv = 0, o;
+    int csv = 0;
+    const struct cli_opt opts[] = {
+        CLI_OPT("surface", CLI_STRING, &surface),
+        CLI_OPT("scale", CLI_DOUBLE, &scale),
+        CLI_OPT("csv", CLI_FLAG, &csv),
+        {0},
+    };
+    int next, rc = cli_parse("friction summary", help, opts, argc, argv, 1, &next);
+    if (rc != CLI_GO_ON)
+        return rc;
+    if (!(scale > 0 && scale <= 1))
+        return cli_usage("friction summary", "--scale must be in (0, 1] (got %g)", scale);
+    if (next != argc)
+        return cli_usage("friction summary", "unexpected argument '%s'", argv[next]);
     struct sl_err e;
-    while ((o = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
-        switch (o) {
-        case 's':
-            surface = optarg;
-            break;
-        case 'k':
-            if (cli_double(optarg, "--scale", &scale, &e) < 0)
-                return cli_usage("friction summary", "%s", e.msg);
-            if (!(scale > 0 && scale <= 1))
-                return cli_usage("friction summary", "--scale must be in (0, 1] (got %g)", scale);
-            break;
-        case 'c':
-            csv = 1;
-            break;
-        case 'h':
-            fputs(help, stdout);
-            return CLI_OK;
-        default:
-            return cli_usage("friction summary", "bad option");
-        }
-    }
-    if (optind != argc)
-        return cli_usage("friction summary", "unexpected argument '%s'", argv[optind]);
     struct sl_store *st = cli_open_store(c, "friction summary");
     if (!st)
         return CLI_FAIL;
     struct sl_surface_friction sf;
-    int rc = sl_lab_friction(st, surface, scale, &sf, &e);
+    rc = sl_lab_friction(st, surface, scale, &sf, &e);
     sl_store_close(st);
     if (rc < 0)
         return cli_fail("friction summary", &e);

@@ -1,6 +1,5 @@
 /* cmd_motion.c — `shakelab motion generate|import|list|export`. */
 #include <errno.h>
-#include <getopt.h>
 #include <inttypes.h>
 #include <math.h>
 #include <stdlib.h>
@@ -14,6 +13,7 @@
 #include "model/err.h"
 #include "model/nehrp.h"
 #include "model/simqke.h"
+#include "model/paper.h"
 #include "model/units.h"
 #include "store/motions.h"
 #include "store/store.h"
@@ -37,160 +37,93 @@ static const char help[] =
     "time,acceleration; values in g unless --unit m/s2. All files or none.\n"
     "export: each motion as DIR/NNN_NAME.txt, two columns time_s,acc_g.\n";
 
+/* the seed: 0 .. 2^63-1, as SQLite keeps it */
+struct seed_arg {
+    uint64_t seed;
+    int given;
+};
+
+static int seed_of(const char *arg, void *dst, struct sl_err *e)
+{
+    struct seed_arg *s = dst;
+    char *end;
+    errno = 0;
+    unsigned long long v = strtoull(arg, &end, 10);
+    s->given = 1;
+    if (!*arg || *end || errno || v > INT64_MAX || arg[0] == '-')
+        return sl_err_set(e, "--seed: '%s' is not a seed (0 .. 2^63-1)", arg);
+    s->seed = v;
+    return 0;
+}
+
+static int site_of(const char *arg, void *dst, struct sl_err *e)
+{
+    if (strlen(arg) != 1)
+        return sl_err_set(e, "--site: one letter A-E (got '%s')", arg);
+    *(char *)dst = arg[0];
+    return 0;
+}
+
+static int envelope_of(const char *arg, void *dst, struct sl_err *e)
+{
+    if (!(*(int *)dst = sl_simqke_envelope_of(arg)))
+        return sl_err_set(
+            e, "--envelope: stationary, trapezoid, exponential or compound (got '%s')", arg);
+    return 0;
+}
+
+static int peak_adjust_of(const char *arg, void *dst, struct sl_err *e)
+{
+    if (strcmp(arg, "each") && strcmp(arg, "last"))
+        return sl_err_set(e, "--peak-adjust: each or last (got '%s')", arg);
+    *(int *)dst = !strcmp(arg, "each");
+    return 0;
+}
+
 static int generate(const struct cli *c, int argc, char **argv)
 {
-    enum {
-        O_NAME = 256,
-        O_COUNT,
-        O_SEED,
-        O_SITE,
-        O_SS,
-        O_S1,
-        O_DUR,
-        O_DT,
-        O_ENV,
-        O_TRISE,
-        O_TLVL,
-        O_A0,
-        O_ALFA0,
-        O_BETA0,
-        O_IPOW,
-        O_TS,
-        O_TL,
-        O_PERIODS,
-        O_CYCLES,
-        O_DAMP,
-        O_P,
-        O_AGMX,
-        O_FLOOR,
-        O_PADJ,
-        O_THREADS
-    };
-    static const struct option opts[] = {
-        {"name", 1, 0, O_NAME},       {"count", 1, 0, O_COUNT},     {"seed", 1, 0, O_SEED},
-        {"site", 1, 0, O_SITE},       {"ss", 1, 0, O_SS},           {"s1", 1, 0, O_S1},
-        {"duration", 1, 0, O_DUR},    {"dt", 1, 0, O_DT},           {"envelope", 1, 0, O_ENV},
-        {"trise", 1, 0, O_TRISE},     {"tlvl", 1, 0, O_TLVL},       {"a0", 1, 0, O_A0},
-        {"alfa0", 1, 0, O_ALFA0},     {"beta0", 1, 0, O_BETA0},     {"ipow", 1, 0, O_IPOW},
-        {"ts", 1, 0, O_TS},           {"tl", 1, 0, O_TL},           {"periods", 1, 0, O_PERIODS},
-        {"cycles", 1, 0, O_CYCLES},   {"damping", 1, 0, O_DAMP},    {"p", 1, 0, O_P},
-        {"agmx", 1, 0, O_AGMX},       {"psd-floor", 1, 0, O_FLOOR}, {"peak-adjust", 1, 0, O_PADJ},
-        {"threads", 1, 0, O_THREADS}, {"help", 0, 0, 'h'},          {0, 0, 0, 0},
-    };
     struct sl_simqke_opts so;
     sl_simqke_defaults(&so);
     const char *name = NULL;
-    long count = 90, periods = so.nkk, cycles = so.ncycle, ipow = so.ipow;
+    long count = SL_PAPER_MOTIONS, periods = so.nkk, cycles = so.ncycle, ipow = so.ipow;
     long threads = cli_threads_default();
-    double ss = 3.0, s1 = 1.0, agmx_g = so.agmx_ms2 / SL_G;
-    unsigned long long seed = 0;
-    int have_seed = 0;
-    char site = 'D';
+    double ss = SL_PAPER_SS_G, s1 = SL_PAPER_S1_G, agmx_g = so.agmx_ms2 / SL_G;
+    struct seed_arg seed = {0, 0};
+    char site = SL_PAPER_SITE;
+    const struct cli_opt opts[] = {
+        CLI_OPT("name", CLI_STRING, &name),
+        CLI_OPT_INT("count", &count, 1, 1000000),
+        CLI_OPT_CALL("seed", &seed, seed_of),
+        CLI_OPT_CALL("site", &site, site_of),
+        CLI_OPT("ss", CLI_DOUBLE, &ss),
+        CLI_OPT("s1", CLI_DOUBLE, &s1),
+        CLI_OPT("duration", CLI_DOUBLE, &so.duration_s),
+        CLI_OPT("dt", CLI_DOUBLE, &so.dt_s),
+        CLI_OPT_CALL("envelope", &so.envelope, envelope_of),
+        CLI_OPT("trise", CLI_DOUBLE, &so.trise_s),
+        CLI_OPT("tlvl", CLI_DOUBLE, &so.tlvl_s),
+        CLI_OPT("a0", CLI_DOUBLE, &so.a0),
+        CLI_OPT("alfa0", CLI_DOUBLE, &so.alfa0),
+        CLI_OPT("beta0", CLI_DOUBLE, &so.beta0),
+        CLI_OPT_INT("ipow", &ipow, 1, 10),
+        CLI_OPT("ts", CLI_DOUBLE, &so.ts_s),
+        CLI_OPT("tl", CLI_DOUBLE, &so.tl_s),
+        CLI_OPT_INT("periods", &periods, 2, 1000),
+        CLI_OPT_INT("cycles", &cycles, 1, 100),
+        CLI_OPT("damping", CLI_DOUBLE, &so.damping),
+        CLI_OPT("p", CLI_DOUBLE, &so.p),
+        CLI_OPT("agmx", CLI_DOUBLE, &agmx_g),
+        CLI_OPT("psd-floor", CLI_DOUBLE, &so.psd_floor),
+        CLI_OPT_CALL("peak-adjust", &so.peak_adjust_each_cycle, peak_adjust_of),
+        CLI_OPT_INT("threads", &threads, 1, 64),
+        {0},
+    };
+    int next, rc = cli_parse("motion generate", help, opts, argc, argv, 1, &next);
+    if (rc != CLI_GO_ON)
+        return rc;
+    if (next != argc)
+        return cli_usage("motion generate", "unexpected argument '%s'", argv[next]);
     struct sl_err e;
-    int o;
-    while ((o = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
-        int bad = 0;
-        char *end;
-        switch (o) {
-        case O_NAME:
-            name = optarg;
-            break;
-        case O_COUNT:
-            bad = cli_int(optarg, "--count", 1, 1000000, &count, &e);
-            break;
-        case O_SEED:
-            errno = 0;
-            seed = strtoull(optarg, &end, 10);
-            if (!*optarg || *end || errno || seed > INT64_MAX || optarg[0] == '-')
-                bad = sl_err_set(&e, "--seed: '%s' is not a seed (0 .. 2^63-1)", optarg);
-            have_seed = 1;
-            break;
-        case O_SITE:
-            if (strlen(optarg) != 1)
-                bad = sl_err_set(&e, "--site: one letter A-E (got '%s')", optarg);
-            site = optarg[0];
-            break;
-        case O_SS:
-            bad = cli_double(optarg, "--ss", &ss, &e);
-            break;
-        case O_S1:
-            bad = cli_double(optarg, "--s1", &s1, &e);
-            break;
-        case O_DUR:
-            bad = cli_double(optarg, "--duration", &so.duration_s, &e);
-            break;
-        case O_DT:
-            bad = cli_double(optarg, "--dt", &so.dt_s, &e);
-            break;
-        case O_ENV:
-            so.envelope = sl_simqke_envelope_of(optarg);
-            if (!so.envelope)
-                bad = sl_err_set(&e,
-                                 "--envelope: stationary, trapezoid, exponential or "
-                                 "compound (got '%s')",
-                                 optarg);
-            break;
-        case O_TRISE:
-            bad = cli_double(optarg, "--trise", &so.trise_s, &e);
-            break;
-        case O_TLVL:
-            bad = cli_double(optarg, "--tlvl", &so.tlvl_s, &e);
-            break;
-        case O_A0:
-            bad = cli_double(optarg, "--a0", &so.a0, &e);
-            break;
-        case O_ALFA0:
-            bad = cli_double(optarg, "--alfa0", &so.alfa0, &e);
-            break;
-        case O_BETA0:
-            bad = cli_double(optarg, "--beta0", &so.beta0, &e);
-            break;
-        case O_IPOW:
-            bad = cli_int(optarg, "--ipow", 1, 10, &ipow, &e);
-            break;
-        case O_TS:
-            bad = cli_double(optarg, "--ts", &so.ts_s, &e);
-            break;
-        case O_TL:
-            bad = cli_double(optarg, "--tl", &so.tl_s, &e);
-            break;
-        case O_PERIODS:
-            bad = cli_int(optarg, "--periods", 2, 1000, &periods, &e);
-            break;
-        case O_CYCLES:
-            bad = cli_int(optarg, "--cycles", 1, 100, &cycles, &e);
-            break;
-        case O_DAMP:
-            bad = cli_double(optarg, "--damping", &so.damping, &e);
-            break;
-        case O_P:
-            bad = cli_double(optarg, "--p", &so.p, &e);
-            break;
-        case O_AGMX:
-            bad = cli_double(optarg, "--agmx", &agmx_g, &e);
-            break;
-        case O_FLOOR:
-            bad = cli_double(optarg, "--psd-floor", &so.psd_floor, &e);
-            break;
-        case O_PADJ:
-            if (strcmp(optarg, "each") && strcmp(optarg, "last"))
-                bad = sl_err_set(&e, "--peak-adjust: each or last (got '%s')", optarg);
-            so.peak_adjust_each_cycle = !strcmp(optarg, "each");
-            break;
-        case O_THREADS:
-            bad = cli_int(optarg, "--threads", 1, 64, &threads, &e);
-            break;
-        case 'h':
-            fputs(help, stdout);
-            return CLI_OK;
-        default:
-            return cli_usage("motion generate", "bad option");
-        }
-        if (bad)
-            return cli_usage("motion generate", "%s", e.msg);
-    }
-    if (optind != argc)
-        return cli_usage("motion generate", "unexpected argument '%s'", argv[optind]);
     if (!name || !*name)
         return cli_usage("motion generate", "--name is required");
     so.nkk = (int)periods;
@@ -200,57 +133,41 @@ static int generate(const struct cli *c, int argc, char **argv)
     struct sl_nehrp d;
     if (sl_nehrp_init(&d, site, ss, s1, &e) < 0 || sl_simqke_check(&so, &e) < 0)
         return cli_usage("motion generate", "%s", e.msg);
-    if (!have_seed)
-        seed = ((unsigned long long)time(NULL) * 2654435761ull ^ (unsigned long long)getpid()) &
-               INT64_MAX;
+    if (!seed.given)
+        seed.seed = ((uint64_t)time(NULL) * 2654435761ull ^ (uint64_t)getpid()) & INT64_MAX;
     struct sl_store *st = cli_open_store(c, "motion generate");
     if (!st)
         return CLI_FAIL;
     int64_t id;
-    if (sl_lab_generate(st, name, seed, (size_t)count, &so, &d, (int)threads, &id, &e) < 0) {
+    if (sl_lab_generate(st, name, seed.seed, (size_t)count, &so, &d, (int)threads, &id, &e) < 0) {
         sl_store_close(st);
         return cli_fail("motion generate", &e);
     }
     printf("motion set '%s' (id %lld): %ld SIMQKE motions, seed %llu, NEHRP 1997 class %c "
            "(SDS %.3g g, SD1 %.3g g)\n",
-           name, (long long)id, count, seed, d.site, d.sds, d.sd1);
+           name, (long long)id, count, (unsigned long long)seed.seed, d.site, d.sds, d.sd1);
     sl_store_close(st);
     return CLI_OK;
 }
 
 static int import(const struct cli *c, int argc, char **argv)
 {
-    static const struct option opts[] = {
-        {"name", 1, 0, 'n'}, {"dt", 1, 0, 't'}, {"unit", 1, 0, 'u'},
-        {"help", 0, 0, 'h'}, {0, 0, 0, 0},
-    };
     const char *name = NULL, *unit = "g";
-    double dt = -1;
+    double dt = NAN;
+    const struct cli_opt opts[] = {
+        CLI_OPT("name", CLI_STRING, &name),
+        CLI_OPT("dt", CLI_DOUBLE, &dt),
+        CLI_OPT("unit", CLI_STRING, &unit),
+        {0},
+    };
+    int optind, rc = cli_parse("motion import", help, opts, argc, argv, 1, &optind);
+    if (rc != CLI_GO_ON)
+        return rc;
+    if (!isnan(dt) && !(dt > 0))
+        return cli_usage("motion import", "--dt must be > 0 (got %g)", dt);
+    if (strcmp(unit, "g") && strcmp(unit, "m/s2"))
+        return cli_usage("motion import", "--unit: g or m/s2 (got '%s')", unit);
     struct sl_err e;
-    int o;
-    while ((o = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
-        switch (o) {
-        case 'n':
-            name = optarg;
-            break;
-        case 't':
-            if (cli_double(optarg, "--dt", &dt, &e) < 0)
-                return cli_usage("motion import", "%s", e.msg);
-            if (!(dt > 0))
-                return cli_usage("motion import", "--dt must be > 0 (got %g)", dt);
-            break;
-        case 'u':
-            if (strcmp(optarg, "g") && strcmp(optarg, "m/s2"))
-                return cli_usage("motion import", "--unit: g or m/s2 (got '%s')", optarg);
-            unit = optarg;
-            break;
-        case 'h':
-            fputs(help, stdout);
-            return CLI_OK;
-        default:
-            return cli_usage("motion import", "bad option");
-        }
-    }
     if (!name || !*name)
         return cli_usage("motion import", "--name is required");
     if (optind >= argc)
@@ -259,9 +176,9 @@ static int import(const struct cli *c, int argc, char **argv)
     const char *const *files = (const char *const *)argv + optind;
     struct sl_record *r;
     /* read every file before touching the store: all or nothing */
-    if (sl_lab_import_read(files, nf, dt, unit, &r, &e) < 0)
+    if (sl_lab_import_read(files, nf, isnan(dt) ? -1 : dt, unit, &r, &e) < 0)
         return cli_fail("motion import", &e);
-    int rc = CLI_FAIL;
+    rc = CLI_FAIL;
     struct sl_store *st = cli_open_store(c, "motion import");
     if (!st)
         goto out;

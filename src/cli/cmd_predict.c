@@ -1,6 +1,5 @@
 /* cmd_predict.c — `shakelab predict`: a Monte-Carlo campaign into the store,
  * its per-cell tables read back from the store's cell_prediction view. */
-#include <getopt.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -32,141 +31,44 @@ static const char help[] =
     "mean_acc_at_peak_g,\n"
     "threshold_in,p_exceed.\n";
 
-int cmd_predict(const struct cli *c, int argc, char **argv)
+/* --mu-d: a list, or "friction" */
+struct mu_d_arg {
+    struct cli_list list;
+    int friction;
+};
+
+static int mu_d_of(const char *arg, void *dst, struct sl_err *e)
 {
-    static const struct option opts[] = {
-        {"motions", 1, 0, 'm'}, {"mu-d", 1, 0, 'd'},    {"mu-s", 1, 0, 's'},
-        {"hpga", 1, 0, 'H'},    {"k", 1, 0, 'k'},       {"thresholds", 1, 0, 't'},
-        {"name", 1, 0, 'n'},    {"threads", 1, 0, 'j'}, {"csv", 0, 0, 'c'},
-        {"surface", 1, 0, 'S'}, {"help", 0, 0, 'h'},    {0, 0, 0, 0},
-    };
-    double *hpga = NULL, *k = NULL, *mu = NULL, *thr = NULL, mu_s = 0;
-    size_t nh = 0, nk = 0, nmu = 0, nthr = 0;
-    const char *set = NULL, *name = NULL, *surface = NULL;
-    int from_friction = 0;
-    struct sl_surface_friction fe = {0};
-    long threads = cli_threads_default();
-    int csv = 0, o, rc = CLI_USAGE;
+    struct mu_d_arg *m = dst;
+    free(m->list.v);
+    m->list = (struct cli_list){0};
+    m->friction = !strcmp(arg, "friction");
+    return m->friction ? 0 : cli_list(arg, "--mu-d", &m->list.v, &m->list.n, e);
+}
+
+/* the grid's checks, which a usage error reports */
+static int check(const struct sl_grid *g, const struct cli_list *thr)
+{
     struct sl_err e;
-    while ((o = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
-        int bad = 0;
-        switch (o) {
-        case 'm':
-            set = optarg;
-            break;
-        case 'd':
-            free(mu);
-            mu = NULL;
-            from_friction = !strcmp(optarg, "friction");
-            if (!from_friction)
-                bad = cli_list(optarg, "--mu-d", &mu, &nmu, &e);
-            break;
-        case 'S':
-            surface = optarg;
-            break;
-        case 's':
-            bad = cli_double(optarg, "--mu-s", &mu_s, &e);
-            break;
-        case 'H':
-            free(hpga);
-            bad = cli_list(optarg, "--hpga", &hpga, &nh, &e);
-            break;
-        case 'k':
-            free(k);
-            bad = cli_list(optarg, "--k", &k, &nk, &e);
-            break;
-        case 't':
-            free(thr);
-            bad = cli_list(optarg, "--thresholds", &thr, &nthr, &e);
-            break;
-        case 'n':
-            name = optarg;
-            break;
-        case 'j':
-            bad = cli_int(optarg, "--threads", 1, 64, &threads, &e);
-            break;
-        case 'c':
-            csv = 1;
-            break;
-        case 'h':
-            fputs(help, stdout);
-            rc = CLI_OK;
-            goto out;
-        default:
-            cli_usage("predict", "bad option");
-            goto out;
-        }
-        if (bad) {
-            cli_usage("predict", "%s", e.msg);
-            goto out;
-        }
-    }
-    if (optind != argc) {
-        cli_usage("predict", "unexpected argument '%s'", argv[optind]);
-        goto out;
-    }
-    if (!set) {
-        cli_usage("predict", "--motions SET is required");
-        goto out;
-    }
-    if (!mu && !from_friction) {
-        cli_usage("predict", "--mu-d is required");
-        goto out;
-    }
-    struct sl_store *st = NULL;
-    if (from_friction) {
-        /* the store is needed now to know mu_d */
-        rc = CLI_FAIL;
-        if (!(st = cli_open_store(c, "predict")))
-            goto out;
-        if (sl_lab_friction(st, surface, SL_PAPER_MU_D_OVER_MU_S, &fe, &e) < 0) {
-            cli_fail("predict", &e);
-            sl_store_close(st);
-            goto out;
-        }
-        if (!(mu = malloc(sizeof *mu))) {
-            sl_store_close(st);
-            goto out;
-        }
-        mu[0] = fe.est.mu_d;
-        nmu = 1;
-        rc = CLI_USAGE;
-    }
-    if (!hpga && cli_list("0.3:1.0:0.1", "--hpga", &hpga, &nh, &e) < 0)
-        goto out;
-    if (!k && cli_list("0,1/4,1/3,1/2", "--k", &k, &nk, &e) < 0)
-        goto out;
-    if (!thr && cli_list("0.1,0.2,0.5,0.75,1,2,2.5,3", "--thresholds", &thr, &nthr, &e) < 0)
-        goto out;
-    if (mu_s != 0 && !(mu_s > 0)) {
-        cli_usage("predict", "--mu-s must be > 0 (got %g)", mu_s);
-        goto out;
-    }
-    for (size_t i = 0; i < nthr; i++)
-        if (!(thr[i] > 0)) {
-            cli_usage("predict", "thresholds must be > 0 (got %g)", thr[i]);
-            goto out;
-        }
-    struct sl_grid g = {hpga, nh, k, nk, mu, nmu, mu_s};
-    if (sl_grid_check(&g, &e) < 0) {
-        cli_usage("predict", "%s", e.msg);
-        sl_store_close(st);
-        goto out;
-    }
-    rc = CLI_FAIL;
-    if (!st && !(st = cli_open_store(c, "predict")))
-        goto out;
-    struct sl_lab_predict req = {.set_name = set,
-                                 .campaign_name = name,
-                                 .grid = g,
-                                 .thresholds_in = thr,
-                                 .nthr = nthr,
-                                 .threads = (int)threads,
-                                 .friction = from_friction ? &fe : NULL};
+    if (g->mu_s != 0 && !(g->mu_s > 0))
+        return cli_usage("predict", "--mu-s must be > 0 (got %g)", g->mu_s);
+    for (size_t i = 0; i < thr->n; i++)
+        if (!(thr->v[i] > 0))
+            return cli_usage("predict", "thresholds must be > 0 (got %g)", thr->v[i]);
+    if (sl_grid_check(g, &e) < 0)
+        return cli_usage("predict", "%s", e.msg);
+    return CLI_GO_ON;
+}
+
+/* the campaign, its tables */
+static int run(struct sl_store *st, const struct sl_lab_predict *req, int csv)
+{
+    struct sl_err e;
     int64_t id;
     struct sl_cell_model *cells = NULL;
     size_t ncells = 0;
-    if (sl_lab_predict(st, &req, &id, &e) < 0 ||
+    int rc = CLI_FAIL;
+    if (sl_lab_predict(st, req, &id, &e) < 0 ||
         sl_store_cells_model(st, id, &cells, &ncells, &e) < 0) {
         cli_fail("predict", &e);
     } else if (sl_report_model_cells(stdout, cells, ncells, csv) < 0) {
@@ -174,16 +76,89 @@ int cmd_predict(const struct cli *c, int argc, char **argv)
     } else {
         if (!csv)
             printf("\ncampaign %lld stored in %s%s\n", (long long)id, sl_store_path(st),
-                   from_friction ? " (mu_d from the friction tests)" : "");
+                   req->friction ? " (mu_d from the friction tests)" : "");
         rc = CLI_OK;
     }
     free(cells);
-    sl_store_close(st);
+    return rc;
+}
+
+int cmd_predict(const struct cli *c, int argc, char **argv)
+{
+    struct cli_list hpga = {0}, k = {0}, thr = {0};
+    struct mu_d_arg mu = {{0}, 0};
+    double mu_s = 0;
+    const char *set = NULL, *name = NULL, *surface = NULL;
+    long threads = cli_threads_default();
+    int csv = 0;
+    const struct cli_opt opts[] = {
+        CLI_OPT("motions", CLI_STRING, &set),
+        CLI_OPT_CALL("mu-d", &mu, mu_d_of),
+        CLI_OPT("mu-s", CLI_DOUBLE, &mu_s),
+        CLI_OPT("hpga", CLI_LIST, &hpga),
+        CLI_OPT("k", CLI_LIST, &k),
+        CLI_OPT("thresholds", CLI_LIST, &thr),
+        CLI_OPT("name", CLI_STRING, &name),
+        CLI_OPT_INT("threads", &threads, 1, 64),
+        CLI_OPT("csv", CLI_FLAG, &csv),
+        CLI_OPT("surface", CLI_STRING, &surface),
+        {0},
+    };
+    struct sl_surface_friction fe = {0};
+    struct sl_store *st = NULL;
+    struct sl_err e;
+    int next, rc = cli_parse("predict", help, opts, argc, argv, 1, &next);
+    if (rc != CLI_GO_ON)
+        goto out;
+    rc = CLI_USAGE;
+    if (next != argc) {
+        cli_usage("predict", "unexpected argument '%s'", argv[next]);
+        goto out;
+    }
+    if (!set) {
+        cli_usage("predict", "--motions SET is required");
+        goto out;
+    }
+    if (!mu.list.v && !mu.friction) {
+        cli_usage("predict", "--mu-d is required");
+        goto out;
+    }
+    if (mu.friction) {
+        /* the store is needed now to know mu_d */
+        rc = CLI_FAIL;
+        if (!(st = cli_open_store(c, "predict")))
+            goto out;
+        if (sl_lab_friction(st, surface, SL_PAPER_MU_D_OVER_MU_S, &fe, &e) < 0 ||
+            cli_list_copy(&fe.est.mu_d, 1, &mu.list, &e) < 0) {
+            cli_fail("predict", &e);
+            goto out;
+        }
+    }
+    /* the report's grid where none is given */
+    if ((!hpga.v && cli_list_copy(sl_paper_hpga_g, sl_paper_nhpga, &hpga, &e) < 0) ||
+        (!k.v && cli_list_copy(sl_paper_k, sl_paper_nk, &k, &e) < 0) ||
+        (!thr.v && cli_list_copy(sl_paper_thresholds_in, sl_paper_nthresholds, &thr, &e) < 0)) {
+        rc = cli_fail("predict", &e);
+        goto out;
+    }
+    struct sl_grid g = {hpga.v, hpga.n, k.v, k.n, mu.list.v, mu.list.n, mu_s};
+    if ((rc = check(&g, &thr)) != CLI_GO_ON)
+        goto out;
+    rc = CLI_FAIL;
+    if (!st && !(st = cli_open_store(c, "predict")))
+        goto out;
+    struct sl_lab_predict req = {.set_name = set,
+                                 .campaign_name = name,
+                                 .grid = g,
+                                 .thresholds_in = thr.v,
+                                 .nthr = thr.n,
+                                 .threads = (int)threads,
+                                 .friction = mu.friction ? &fe : NULL};
+    rc = run(st, &req, csv);
 out:
-    free(hpga);
-    free(k);
-    free(mu);
-    free(thr);
+    sl_store_close(st);
+    cli_opts_free(opts);
+    free(mu.list.v);
     sl_surface_friction_free(&fe);
     return rc;
 }

@@ -1,6 +1,5 @@
 /* cmd_record.c — `shakelab record`: a run from a driver into a channel file
  * and the store. */
-#include <getopt.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -27,181 +26,148 @@ static const char help[] =
     "defaults to max for replay and sim. SIGINT/SIGTERM end the run cleanly;\n"
     "after a kill, 'shakelab recover RUN' finalises it.\n";
 
+/* the options, as given */
+struct record_args {
+    const char *uri, *mapfile, *name, *label, *out, *speed;
+    double rate_hz, duration_s, hpga_g, k;
+    long rep;
+    int quiet;
+};
+
+/* "max" | "realtime" | a factor; the default: real time for hardware */
+static int speed_of(const char *s, const struct sl_driver *drv, double *speed)
+{
+    if (!s) {
+        *speed = strcmp(drv->prefix, "comedi") ? 0 : 1;
+        return 0;
+    }
+    struct sl_err e;
+    if (!strcmp(s, "max"))
+        *speed = 0;
+    else if (!strcmp(s, "realtime"))
+        *speed = 1;
+    else if (cli_double(s, "--speed", speed, &e) < 0 || !(*speed > 0))
+        return -1;
+    return 0;
+}
+
+/* the driver for the URI, or the message naming those this build has */
+static const struct sl_driver *driver_for(const char *uri)
+{
+    const char *dopts;
+    const struct sl_driver *drv = sl_driver_find(uri, &dopts);
+    if (drv)
+        return drv;
+    char have[256] = "";
+    size_t at = 0;
+    for (const struct sl_driver *const *d = sl_drivers(); *d && at < sizeof have; d++)
+        at += (size_t)snprintf(have + at, sizeof have - at, "%s%s", at ? ", " : "", (*d)->prefix);
+    cli_error("record", "unknown driver '%.*s' in '%s' (this build has: %s%s)",
+              (int)strcspn(uri, ":"), uri, uri, have,
+#ifdef SL_HAVE_COMEDI
+              ""
+#else
+              "; comedi was not built"
+#endif
+    );
+    return NULL;
+}
+
+static int report(const struct record_args *a, const struct sl_lab_recorded *res)
+{
+    int rc = CLI_OK;
+    if (!res->logged)
+        rc = cli_fail("record", &res->log_err);
+    if (res->reducible && !res->reduced)
+        fprintf(stderr, "shakelab: record: run %lld was recorded but not reduced: %s\n",
+                (long long)res->run_id, res->reduce_err.msg);
+    if (res->acq.failed)
+        return cli_error("record", "run %lld failed after %llu frames: %s (%s keeps them)",
+                         (long long)res->run_id, (unsigned long long)res->acq.frames,
+                         res->acq_err.msg, res->path);
+    if (!a->quiet)
+        printf("run %lld %s: %llu frames (%.2f s at %g samples/s) in %s, sha256 %s\n",
+               (long long)res->run_id, res->acq.stopped ? "stopped" : "complete",
+               (unsigned long long)res->acq.frames, res->acq.frames / a->rate_hz, a->rate_hz,
+               res->path, res->sha256);
+    return rc;
+}
+
 int cmd_record(const struct cli *c, int argc, char **argv)
 {
-    enum {
-        O_DRIVER = 256,
-        O_CHANNELS,
-        O_RATE,
-        O_DURATION,
-        O_SPEED,
-        O_NAME,
-        O_HPGA,
-        O_K,
-        O_REP,
-        O_LABEL,
-        O_OUT,
-        O_QUIET
+    struct record_args a = {.out = "runs", .hpga_g = NAN, .k = NAN, .rep = -1};
+    const struct cli_opt opts[] = {
+        CLI_OPT("driver", CLI_STRING, &a.uri),
+        CLI_OPT("channels", CLI_STRING, &a.mapfile),
+        CLI_OPT("rate", CLI_DOUBLE, &a.rate_hz),
+        CLI_OPT("duration", CLI_DOUBLE, &a.duration_s),
+        CLI_OPT("speed", CLI_STRING, &a.speed),
+        CLI_OPT("record-name", CLI_STRING, &a.name),
+        CLI_OPT("hpga", CLI_DOUBLE, &a.hpga_g),
+        CLI_OPT("k", CLI_FRACTION, &a.k),
+        CLI_OPT_INT("rep", &a.rep, 0, 1000000),
+        CLI_OPT("label", CLI_STRING, &a.label),
+        CLI_OPT("out", CLI_STRING, &a.out),
+        CLI_OPT("quiet", CLI_FLAG, &a.quiet),
+        {0},
     };
-    static const struct option opts[] = {
-        {"driver", 1, 0, O_DRIVER}, {"channels", 1, 0, O_CHANNELS},
-        {"rate", 1, 0, O_RATE},     {"duration", 1, 0, O_DURATION},
-        {"speed", 1, 0, O_SPEED},   {"record-name", 1, 0, O_NAME},
-        {"hpga", 1, 0, O_HPGA},     {"k", 1, 0, O_K},
-        {"rep", 1, 0, O_REP},       {"label", 1, 0, O_LABEL},
-        {"out", 1, 0, O_OUT},       {"quiet", 0, 0, O_QUIET},
-        {"help", 0, 0, 'h'},        {0, 0, 0, 0},
-    };
-    const char *uri = NULL, *mapfile = NULL, *name = NULL, *label = NULL, *out = "runs";
-    const char *speed_s = NULL;
-    double rate = 0, duration = 0, hpga = NAN, k = NAN, speed = 0;
-    long rep = -1;
-    int quiet = 0, o;
-    struct sl_err e;
-    while ((o = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
-        int bad = 0;
-        switch (o) {
-        case O_DRIVER:
-            uri = optarg;
-            break;
-        case O_CHANNELS:
-            mapfile = optarg;
-            break;
-        case O_RATE:
-            bad = cli_double(optarg, "--rate", &rate, &e);
-            break;
-        case O_DURATION:
-            bad = cli_double(optarg, "--duration", &duration, &e);
-            break;
-        case O_SPEED:
-            speed_s = optarg;
-            break;
-        case O_NAME:
-            name = optarg;
-            break;
-        case O_HPGA:
-            bad = cli_double(optarg, "--hpga", &hpga, &e);
-            break;
-        case O_K:
-            bad = cli_fraction(optarg, "--k", &k, &e);
-            break;
-        case O_REP:
-            bad = cli_int(optarg, "--rep", 0, 1000000, &rep, &e);
-            break;
-        case O_LABEL:
-            label = optarg;
-            break;
-        case O_OUT:
-            out = optarg;
-            break;
-        case O_QUIET:
-            quiet = 1;
-            break;
-        case 'h':
-            fputs(help, stdout);
-            return CLI_OK;
-        default:
-            return cli_usage("record", "bad option");
-        }
-        if (bad)
-            return cli_usage("record", "%s", e.msg);
-    }
-    if (optind != argc)
-        return cli_usage("record", "unexpected argument '%s'", argv[optind]);
-    if (!uri)
+    int next, rc = cli_parse("record", help, opts, argc, argv, 1, &next);
+    if (rc != CLI_GO_ON)
+        return rc;
+    if (next != argc)
+        return cli_usage("record", "unexpected argument '%s'", argv[next]);
+    if (!a.uri)
         return cli_usage("record", "--driver URI is required");
-    if (!strcmp(uri, "list")) {
+    if (!strcmp(a.uri, "list")) {
         for (const struct sl_driver *const *d = sl_drivers(); *d; d++)
             printf("%-8s %s\n", (*d)->prefix, (*d)->description);
         return CLI_OK;
     }
-    const char *dopts;
-    const struct sl_driver *drv = sl_driver_find(uri, &dopts);
-    if (!drv) {
-        char have[256] = "";
-        size_t at = 0;
-        for (const struct sl_driver *const *d = sl_drivers(); *d && at < sizeof have; d++)
-            at +=
-                (size_t)snprintf(have + at, sizeof have - at, "%s%s", at ? ", " : "", (*d)->prefix);
-        return cli_error("record", "unknown driver '%.*s' in '%s' (this build has: %s%s)",
-                         (int)strcspn(uri, ":"), uri, uri, have,
-#ifdef SL_HAVE_COMEDI
-                         ""
-#else
-                         "; comedi was not built"
-#endif
-        );
-    }
-    if (!mapfile)
+    const struct sl_driver *drv = driver_for(a.uri);
+    if (!drv)
+        return CLI_FAIL;
+    if (!a.mapfile)
         return cli_usage("record", "--channels MAP is required");
-    if (speed_s) {
-        if (!strcmp(speed_s, "max"))
-            speed = 0;
-        else if (!strcmp(speed_s, "realtime"))
-            speed = 1;
-        else if (cli_double(speed_s, "--speed", &speed, &e) < 0 || !(speed > 0))
-            return cli_usage("record", "--speed: max, realtime or a factor > 0 (got '%s')",
-                             speed_s);
-    } else {
-        speed = strcmp(drv->prefix, "comedi") ? 0 : 1;
-    }
-    if (rate != 0 && !(rate > 0))
-        return cli_usage("record", "--rate must be > 0 (got %g)", rate);
-    if (duration < 0)
-        return cli_usage("record", "--duration must be >= 0 (got %g)", duration);
-    if (!isnan(hpga) && !(hpga > 0))
-        return cli_usage("record", "--hpga must be > 0 (got %g)", hpga);
-    if (!isnan(k) && !(k >= 0 && k < 1))
-        return cli_usage("record", "--k must be in [0, 1) (got %g)", k);
+    double speed;
+    if (speed_of(a.speed, drv, &speed) < 0)
+        return cli_usage("record", "--speed: max, realtime or a factor > 0 (got '%s')", a.speed);
+    if (a.rate_hz != 0 && !(a.rate_hz > 0))
+        return cli_usage("record", "--rate must be > 0 (got %g)", a.rate_hz);
+    if (a.duration_s < 0)
+        return cli_usage("record", "--duration must be >= 0 (got %g)", a.duration_s);
+    if (!isnan(a.hpga_g) && !(a.hpga_g > 0))
+        return cli_usage("record", "--hpga must be > 0 (got %g)", a.hpga_g);
+    if (!isnan(a.k) && !(a.k >= 0 && a.k < 1))
+        return cli_usage("record", "--k must be in [0, 1) (got %g)", a.k);
     struct sl_chanmap map;
-    if (sl_chanmap_load(mapfile, &map, &e) < 0)
+    struct sl_err e;
+    if (sl_chanmap_load(a.mapfile, &map, &e) < 0)
         return cli_fail("record", &e);
-    if (rate == 0)
-        rate = map.rate_hz > 0 ? map.rate_hz : 100.0;
-    if (sl_lab_out_dir(out, &e) < 0)
+    if (a.rate_hz == 0)
+        a.rate_hz = map.rate_hz > 0 ? map.rate_hz : 100.0;
+    if (sl_lab_out_dir(a.out, &e) < 0)
         return cli_fail("record", &e);
     struct sl_store *st = cli_open_store(c, "record");
     if (!st)
         return CLI_FAIL;
-    struct sl_lab_record r = {.uri = uri,
+    struct sl_lab_record r = {.uri = a.uri,
                               .map = &map,
-                              .rate_hz = rate,
-                              .duration_s = duration,
+                              .rate_hz = a.rate_hz,
+                              .duration_s = a.duration_s,
                               .speed = speed,
-                              .out_dir = out,
-                              .label = label,
-                              .record_name = name,
-                              .target_hpga_g = hpga,
-                              .target_k = k,
-                              .rep = rep,
+                              .out_dir = a.out,
+                              .label = a.label,
+                              .record_name = a.name,
+                              .target_hpga_g = a.hpga_g,
+                              .target_k = a.k,
+                              .rep = a.rep,
                               .stop = c->stop,
-                              .live = !quiet && cli_is_tty(stderr)};
+                              .live = !a.quiet && cli_is_tty(stderr)};
     struct sl_lab_recorded res;
-    int rc = CLI_OK;
-    if (sl_lab_record(st, &r, &res, &e) < 0) {
-        /* the source could not be opened: nothing was recorded, no file made */
-        cli_fail("record", &e);
-        rc = CLI_FAIL;
-    } else {
-        if (!res.logged) {
-            cli_fail("record", &res.log_err);
-            rc = CLI_FAIL;
-        }
-        if (res.reducible && !res.reduced)
-            fprintf(stderr, "shakelab: record: run %lld was recorded but not reduced: %s\n",
-                    (long long)res.run_id, res.reduce_err.msg);
-        if (res.acq.failed) {
-            cli_error("record", "run %lld failed after %llu frames: %s (%s keeps them)",
-                      (long long)res.run_id, (unsigned long long)res.acq.frames, res.acq_err.msg,
-                      res.path);
-            rc = CLI_FAIL;
-        } else if (!quiet) {
-            printf("run %lld %s: %llu frames (%.2f s at %g samples/s) in %s, sha256 %s\n",
-                   (long long)res.run_id, res.acq.stopped ? "stopped" : "complete",
-                   (unsigned long long)res.acq.frames, res.acq.frames / rate, rate, res.path,
-                   res.sha256);
-        }
-    }
+    if (sl_lab_record(st, &r, &res, &e) < 0) /* nothing was recorded, no file made */
+        rc = cli_fail("record", &e);
+    else
+        rc = report(&a, &res);
     sl_lab_recorded_free(&res);
     sl_store_close(st);
     return rc;

@@ -1,6 +1,5 @@
 /* cmd_reduce.c — `shakelab reduce RUN...|--all`: runs to their numbers.
  * Each run's file is streamed through the reducer that record runs live. */
-#include <getopt.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -34,48 +33,22 @@ static void failed(void *user, int64_t run_id, const char *msg)
 
 int cmd_reduce(const struct cli *c, int argc, char **argv)
 {
-    enum { O_ALL = 256, O_LP, O_LPO, O_PRE, O_SPIKE };
-    static const struct option opts[] = {
-        {"all", 0, 0, O_ALL},
-        {"lowpass", 1, 0, O_LP},
-        {"lowpass-order", 1, 0, O_LPO},
-        {"pre-event", 1, 0, O_PRE},
-        {"spike-fraction", 1, 0, O_SPIKE},
-        {"help", 0, 0, 'h'},
-        {0, 0, 0, 0},
-    };
     struct sl_reduce_opts ro;
     sl_reduce_defaults(&ro);
-    int all = 0, o;
+    int all = 0;
     long order = ro.lowpass_order;
+    const struct cli_opt opts[] = {
+        CLI_OPT("all", CLI_FLAG, &all),
+        CLI_OPT("lowpass", CLI_DOUBLE, &ro.lowpass_hz),
+        CLI_OPT_INT("lowpass-order", &order, 2, 8),
+        CLI_OPT("pre-event", CLI_DOUBLE, &ro.pre_event_s),
+        CLI_OPT("spike-fraction", CLI_DOUBLE, &ro.spike_fraction),
+        {0},
+    };
+    int optind, rc = cli_parse("reduce", help, opts, argc, argv, 1, &optind);
+    if (rc != CLI_GO_ON)
+        return rc;
     struct sl_err e;
-    while ((o = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
-        int bad = 0;
-        switch (o) {
-        case O_ALL:
-            all = 1;
-            break;
-        case O_LP:
-            bad = cli_double(optarg, "--lowpass", &ro.lowpass_hz, &e);
-            break;
-        case O_LPO:
-            bad = cli_int(optarg, "--lowpass-order", 2, 8, &order, &e);
-            break;
-        case O_PRE:
-            bad = cli_double(optarg, "--pre-event", &ro.pre_event_s, &e);
-            break;
-        case O_SPIKE:
-            bad = cli_double(optarg, "--spike-fraction", &ro.spike_fraction, &e);
-            break;
-        case 'h':
-            fputs(help, stdout);
-            return CLI_OK;
-        default:
-            return cli_usage("reduce", "bad option");
-        }
-        if (bad)
-            return cli_usage("reduce", "%s", e.msg);
-    }
     ro.lowpass_order = (int)order;
     if (ro.lowpass_hz < 0 || ro.pre_event_s < 0 || !(ro.spike_fraction > 0) || order % 2)
         return cli_usage("reduce", "bad processing option (lowpass >= 0, an even order, "
@@ -103,7 +76,8 @@ int cmd_reduce(const struct cli *c, int argc, char **argv)
             return cli_error("reduce", "out of memory");
         }
     }
-    int any_failed = 0, rc = CLI_OK;
+    int any_failed = 0;
+    rc = CLI_OK;
     if (sl_lab_reduce_runs(st, ids, nids, &ro, failed, &any_failed, &done, &e) < 0)
         rc = cli_fail("reduce", &e);
     else

@@ -2,7 +2,6 @@
  * with the campaign, the friction estimate, experiment beside model, the
  * fragility curves, run time histories and the motion set's spectrum, the
  * figures inline as SVG (drawn with PLplot). */
-#include <getopt.h>
 #include <stdio.h>
 
 #include "cli.h"
@@ -22,33 +21,18 @@ static const char help[] =
 
 int cmd_report(const struct cli *c, int argc, char **argv)
 {
-    static const struct option opts[] = {{"campaign", 1, 0, 'c'},
-                                         {"surface", 1, 0, 's'},
-                                         {"out", 1, 0, 'o'},
-                                         {"help", 0, 0, 'h'},
-                                         {0, 0, 0, 0}};
     const char *camp = NULL, *surface = NULL, *out = NULL;
-    int o;
-    while ((o = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
-        switch (o) {
-        case 'c':
-            camp = optarg;
-            break;
-        case 's':
-            surface = optarg;
-            break;
-        case 'o':
-            out = optarg;
-            break;
-        case 'h':
-            fputs(help, stdout);
-            return CLI_OK;
-        default:
-            return cli_usage("report", "bad option");
-        }
-    }
-    if (optind != argc)
-        return cli_usage("report", "unexpected argument '%s'", argv[optind]);
+    const struct cli_opt opts[] = {
+        CLI_OPT("campaign", CLI_STRING, &camp),
+        CLI_OPT("surface", CLI_STRING, &surface),
+        CLI_OPT("out", CLI_STRING, &out),
+        {0},
+    };
+    int next, rc = cli_parse("report", help, opts, argc, argv, 1, &next);
+    if (rc != CLI_GO_ON)
+        return rc;
+    if (next != argc)
+        return cli_usage("report", "unexpected argument '%s'", argv[next]);
     if (!out)
         return cli_usage("report", "--out FILE.html is required");
     struct sl_store *st = cli_open_store(c, "report");
@@ -56,7 +40,7 @@ int cmd_report(const struct cli *c, int argc, char **argv)
         return CLI_FAIL;
     struct sl_err e;
     int64_t id = 0;
-    int rc = CLI_OK;
+    rc = CLI_OK;
     if (sl_lab_campaign(st, camp, surface, &id, &e) < 0 || sl_lab_report(st, id, out, &e) < 0)
         rc = cli_fail("report", &e);
     else

@@ -1,5 +1,4 @@
 /* main.c — shakelab's entry point: global options, then one command, git-style. */
-#include <getopt.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -90,10 +89,8 @@ int main(int argc, char **argv)
         {"compare", cmd_compare}, {"report", cmd_report},
     };
     for (size_t k = 0; k < sizeof cmds / sizeof cmds[0]; k++)
-        if (!strcmp(argv[i], cmds[k].name)) {
-            optind = 0; /* each command parses its own options */
-            return cmds[k].fn(&c, argc - i, argv + i);
-        }
+        if (!strcmp(argv[i], cmds[k].name))
+            return cmds[k].fn(&c, argc - i, argv + i); /* it parses its own options */
     fprintf(stderr, "shakelab: unknown command '%s' (see 'shakelab --help')\n", argv[i]);
     return CLI_USAGE;
 }

@@ -103,6 +103,8 @@ int sl_chanfile_write(struct sl_chanfile *f, const void *frames, size_t n, size_
     sf_count_t done;
     if (written)
         *written = 0;
+    if (SL_NEVER(!f->writing))
+        return sl_err_set(err, "%s: not open for writing", f->path);
     size_t ns = n * (size_t)f->nchan;
     switch (f->kind) {
     case SL_CF_INT16: {
@@ -157,6 +159,8 @@ int sl_chanfile_write(struct sl_chanfile *f, const void *frames, size_t n, size_
 
 int sl_chanfile_sync(struct sl_chanfile *f, struct sl_err *err)
 {
+    if (SL_NEVER(!f->writing))
+        return sl_err_set(err, "%s: not open for writing", f->path);
     sf_write_sync(f->sf);
     int e = sf_error(f->sf);
     if (e)
@@ -238,6 +242,8 @@ struct sl_chanfile *sl_chanfile_open(const char *path, struct sl_chanfile_info *
 
 long sl_chanfile_read(struct sl_chanfile *f, void *frames, size_t max, struct sl_err *err)
 {
+    if (SL_NEVER(f->writing))
+        return sl_err_set(err, "%s: not open for reading", f->path);
     sf_count_t got;
     if (f->kind == SL_CF_INT16 || f->kind == SL_CF_INT24 || f->kind == SL_CF_INT32) {
         int32_t *out = frames;

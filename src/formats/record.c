@@ -116,6 +116,91 @@ static int parse_at2_header(struct reader *rd, long *npts, double *dt, struct sl
     return 0;
 }
 
+/* AT2: the NPTS line (the fourth, now in rd->line), then the values */
+static int read_at2(struct reader *rd, struct vec *a, double *file_dt, struct sl_err *err)
+{
+    long npts = -1;
+    double v[3];
+    char *bad;
+    if (parse_at2_header(rd, &npts, file_dt, err) < 0)
+        return -1;
+    while (next_line(rd)) {
+        int k = numbers(rd->line, v, 0, &bad);
+        if (k < 0)
+            return sl_err_set(err, "%s:%ld: '%s' is not a number", rd->path, rd->lineno, bad);
+        /* parse again, storing, now that the line is known good */
+        char *p = rd->line;
+        for (int i = 0; i < k; i++) {
+            while (isspace((unsigned char)*p) || *p == ',')
+                p++;
+            char *end;
+            if (push(a, strtod(p, &end)) < 0)
+                return sl_err_set(err, "%s: out of memory", rd->path);
+            p = end;
+        }
+    }
+    if ((long)a->n != npts)
+        return sl_err_set(err, "%s:%ld: AT2 file %s: NPTS says %ld values, found %zu", rd->path,
+                          rd->lineno, (long)a->n < npts ? "truncated" : "too long", npts, a->n);
+    return 0;
+}
+
+/* one value per line, or time and acceleration: the head lines already
+ * read, then the rest; *cols says which */
+static int read_columns(struct reader *rd, char *const *head, int nhead, struct vec *a,
+                        double *file_dt, int *cols, struct sl_err *err)
+{
+    int hi = 0;
+    double v[3], t0 = 0;
+    char *bad;
+    *cols = 0;
+    rd->lineno = 0;
+    for (;;) {
+        char *s;
+        if (hi < nhead) {
+            s = head[hi++];
+            rd->lineno++;
+        } else if (next_line(rd)) {
+            s = rd->line;
+        } else {
+            break;
+        }
+        if (blank_or_comment(s))
+            continue;
+        int k = numbers(s, v, 3, &bad);
+        if (k < 0)
+            return sl_err_set(err, "%s:%ld: '%s' is not a number", rd->path, rd->lineno, bad);
+        if (!*cols) {
+            if (k != 1 && k != 2)
+                return sl_err_set(err,
+                                  "%s:%ld: expected one value, or time and acceleration "
+                                  "(found %d fields)",
+                                  rd->path, rd->lineno, k);
+            *cols = k;
+        } else if (k != *cols) {
+            return sl_err_set(err, "%s:%ld: expected %d field%s, found %d", rd->path, rd->lineno,
+                              *cols, *cols > 1 ? "s" : "", k);
+        }
+        if (*cols == 2) {
+            if (a->n == 0) {
+                t0 = v[0];
+            } else if (a->n == 1) {
+                *file_dt = v[0] - t0;
+                if (!(*file_dt > 0))
+                    return sl_err_set(err, "%s:%ld: time does not increase", rd->path, rd->lineno);
+            } else if (fabs(v[0] - (t0 + *file_dt * a->n)) > 1e-3 * *file_dt) {
+                return sl_err_set(err, "%s:%ld: the time step is not uniform (t = %g, expected %g)",
+                                  rd->path, rd->lineno, v[0], t0 + *file_dt * a->n);
+            }
+        }
+        if (push(a, v[*cols == 2 ? 1 : 0]) < 0)
+            return sl_err_set(err, "%s: out of memory", rd->path);
+    }
+    if (a->n == 0)
+        return sl_err_set(err, "%s: no samples", rd->path);
+    return 0;
+}
+
 int sl_record_read(const char *path, double dt_s, const char *unit, struct sl_record *r,
                    struct sl_err *err)
 {
@@ -132,10 +217,7 @@ int sl_record_read(const char *path, double dt_s, const char *unit, struct sl_re
         return sl_err_set(err, "%s: cannot open: %s", path, strerror(errno));
     struct vec a = {0};
     int rc = -1;
-    long npts = -1;
-    double file_dt = -1, t0 = 0, t1 = 0;
-    char *bad;
-    double v[3];
+    double file_dt = -1;
     /* the first four lines decide: AT2 has NPTS on its fourth */
     char *head[4] = {0};
     int nhead = 0;
@@ -151,91 +233,13 @@ int sl_record_read(const char *path, double dt_s, const char *unit, struct sl_re
         rd.line = head[3];
         rd.cap = strlen(head[3]) + 1;
         head[3] = NULL;
-        if (parse_at2_header(&rd, &npts, &file_dt, err) < 0)
+        if (read_at2(&rd, &a, &file_dt, err) < 0)
             goto out;
-        while (next_line(&rd)) {
-            int k = numbers(rd.line, v, 0, &bad);
-            if (k < 0) {
-                sl_err_set(err, "%s:%ld: '%s' is not a number", path, rd.lineno, bad);
-                goto out;
-            }
-            /* parse again, storing, now that the line is known good */
-            char *p = rd.line;
-            for (int i = 0; i < k; i++) {
-                while (isspace((unsigned char)*p) || *p == ',')
-                    p++;
-                char *end;
-                if (push(&a, strtod(p, &end)) < 0)
-                    goto oom;
-                p = end;
-            }
-        }
-        if ((long)a.n != npts) {
-            sl_err_set(err, "%s:%ld: AT2 file %s: NPTS says %ld values, found %zu", path, rd.lineno,
-                       (long)a.n < npts ? "truncated" : "too long", npts, a.n);
-            goto out;
-        }
         r->format = "at2";
     } else {
-        /* replay the buffered head lines, then the rest */
-        int cols = 0, hi = 0;
-        rd.lineno = 0;
-        for (;;) {
-            char *s;
-            if (hi < nhead) {
-                s = head[hi++];
-                rd.lineno++;
-            } else if (next_line(&rd)) {
-                s = rd.line;
-            } else {
-                break;
-            }
-            if (blank_or_comment(s))
-                continue;
-            int k = numbers(s, v, 3, &bad);
-            if (k < 0) {
-                sl_err_set(err, "%s:%ld: '%s' is not a number", path, rd.lineno, bad);
-                goto out;
-            }
-            if (!cols) {
-                if (k != 1 && k != 2) {
-                    sl_err_set(err,
-                               "%s:%ld: expected one value, or time and acceleration "
-                               "(found %d fields)",
-                               path, rd.lineno, k);
-                    goto out;
-                }
-                cols = k;
-            } else if (k != cols) {
-                sl_err_set(err, "%s:%ld: expected %d field%s, found %d", path, rd.lineno, cols,
-                           cols > 1 ? "s" : "", k);
-                goto out;
-            }
-            if (cols == 2) {
-                if (a.n == 0)
-                    t0 = v[0];
-                else if (a.n == 1) {
-                    t1 = v[0];
-                    file_dt = t1 - t0;
-                    if (!(file_dt > 0)) {
-                        sl_err_set(err, "%s:%ld: time does not increase", path, rd.lineno);
-                        goto out;
-                    }
-                } else if (fabs(v[0] - (t0 + file_dt * a.n)) > 1e-3 * file_dt) {
-                    sl_err_set(err, "%s:%ld: the time step is not uniform (t = %g, expected %g)",
-                               path, rd.lineno, v[0], t0 + file_dt * a.n);
-                    goto out;
-                }
-                if (push(&a, v[1]) < 0)
-                    goto oom;
-            } else if (push(&a, v[0]) < 0) {
-                goto oom;
-            }
-        }
-        if (a.n == 0) {
-            sl_err_set(err, "%s: no samples", path);
+        int cols;
+        if (read_columns(&rd, head, nhead, &a, &file_dt, &cols, err) < 0)
             goto out;
-        }
         if (cols == 1) {
             if (!(dt_s > 0)) {
                 sl_err_set(err, "%s: one value per line: the time step must be given (--dt)", path);
@@ -262,9 +266,6 @@ int sl_record_read(const char *path, double dt_s, const char *unit, struct sl_re
     r->acc_ms2 = a.v;
     a.v = NULL;
     rc = 0;
-    goto out;
-oom:
-    sl_err_set(err, "%s: out of memory", path);
 out:
     for (int i = 0; i < 4; i++)
         free(head[i]);

@@ -10,6 +10,7 @@
 #ifndef SL_ERR_H
 #define SL_ERR_H
 
+#include <assert.h>
 #include <stdarg.h>
 #include <stdio.h>
 
@@ -19,6 +20,19 @@ struct sl_err {
 
 #if defined(__GNUC__)
 __attribute__((format(printf, 2, 3)))
+/* A condition that cannot happen when the callers keep a function's
+ * promise (SQLite's ALWAYS()/NEVER()): fatal in a debug build, so a broken
+ * promise is found, and handled like any bad input in a release build
+ * (NDEBUG), so it is never undefined behaviour:
+ *     if (SL_NEVER(n < 2)) return sl_err_set(err, "...");  */
+#ifdef NDEBUG
+#define SL_ALWAYS(x) (x)
+#define SL_NEVER(x) (x)
+#else
+#define SL_ALWAYS(x) ((x) ? 1 : (assert(!"SL_ALWAYS: " #x), 0))
+#define SL_NEVER(x) ((x) ? (assert(!"SL_NEVER: " #x), 1) : 0)
+#endif
+
 #endif
 static inline int
 sl_err_set(struct sl_err *e, const char *fmt, ...)
@@ -31,5 +45,18 @@ sl_err_set(struct sl_err *e, const char *fmt, ...)
     }
     return -1;
 }
+
+/* A condition that cannot happen when the callers keep a function's
+ * promise (SQLite's ALWAYS()/NEVER()): fatal in a debug build, so a broken
+ * promise is found, and handled like any bad input in a release build
+ * (NDEBUG), so it is never undefined behaviour:
+ *     if (SL_NEVER(n < 2)) return sl_err_set(err, "...");  */
+#ifdef NDEBUG
+#define SL_ALWAYS(x) (x)
+#define SL_NEVER(x) (x)
+#else
+#define SL_ALWAYS(x) ((x) ? 1 : (assert(!"SL_ALWAYS: " #x), 0))
+#define SL_NEVER(x) ((x) ? (assert(!"SL_NEVER: " #x), 1) : 0)
+#endif
 
 #endif

@@ -87,6 +87,8 @@ static inline void note_peak(struct state *s, const struct coef *c, double a_now
  * acceleration goes linearly from a0 to a1. */
 static void step(struct state *s, const struct coef *c, double a0, double a1, double h)
 {
+    if (SL_NEVER(!(h > 0))) /* every caller steps forward in time */
+        return;
     double tau = 0.0;
     double da = a1 - a0;
     /* Each pass handles one event; a linear input allows only a few per step,
@@ -202,6 +204,13 @@ void sl_slide_fast(const double *acc, size_t n, double dt, double scale,
                    const struct sl_record_stats *st, const struct sl_slide_params *p,
                    struct sl_slide_result *r)
 {
+    /* the promise of solver.h: a checked record, checked parameters and a
+     * finite scale; nothing slides on anything else */
+    if (SL_NEVER(n < 2 || !(dt > 0) || !isfinite(scale) || !(p->mu_s >= p->mu_d) ||
+                 !(p->mu_d >= 0) || !(p->k >= 0 && p->k < 1) || !(p->g > 0))) {
+        *r = (struct sl_slide_result){0};
+        return;
+    }
     struct coef c;
     coef_init(&c, p);
     struct state s = {0};
