@@ -113,7 +113,7 @@ static int campaign_row(struct sl_store *st, const struct sl_campaign_meta *meta
     sqlite3_bind_text(s, 10, mj, -1, SQLITE_STATIC);
     sqlite3_bind_text(s, 11, meta->version, -1, SQLITE_STATIC);
     int r = sqlite3_step(s);
-    if (r == SQLITE_CONSTRAINT)
+    if (r == SQLITE_CONSTRAINT && sqlite3_extended_errcode(st->db) == SQLITE_CONSTRAINT_UNIQUE)
         sl_err_set(err, "%s: a campaign named '%s' already exists", st->path,
                    meta->name ? meta->name : "?");
     else if (r != SQLITE_DONE)

@@ -31,7 +31,7 @@ static int set_add(struct sl_store *st, const char *name, const char *kind, int6
     sqlite3_bind_text(s, 5, SL_VERSION, -1, SQLITE_STATIC);
     int rc = sqlite3_step(s);
     sqlite3_finalize(s);
-    if (rc == SQLITE_CONSTRAINT)
+    if (rc == SQLITE_CONSTRAINT && sqlite3_extended_errcode(st->db) == SQLITE_CONSTRAINT_UNIQUE)
         return sl_err_set(err, "%s: a motion set named '%s' already exists", st->path, name);
     if (rc != SQLITE_DONE)
         return sl_db_err(st, err, "cannot add the motion set");
