@@ -9,6 +9,8 @@ q() { sqlite3 -batch -noheader "$DB" "$1"; }
 counts() { q "SELECT (SELECT count(*) FROM motion_set), (SELECT count(*) FROM motion),
                      (SELECT count(*) FROM campaign), (SELECT count(*) FROM prediction)"; }
 DB=$T/a.db
+# the schema version a store is brought to: one per migration
+SCHEMA=$(ls "${SHAKELAB_SOURCE:?}"/schema/[0-9][0-9][0-9]_*.sql | wc -l)
 
 # --- the basics
 check '$SL --version | grep -q "^shakelab [0-9]"'
@@ -19,7 +21,7 @@ for c in motion slide predict demo; do check "$SL $c --help | grep -q usage"; do
 
 # --- the store is made as promised
 $SL --db "$DB" motion generate --name s6 --count 6 --seed 42 >/dev/null || no "generate"
-check '[ "$(q "PRAGMA user_version")" = 3 ]'
+check '[ "$(q "PRAGMA user_version")" = "$SCHEMA" ]'
 check '[ "$(q "PRAGMA journal_mode")" = wal ]'
 check '[ "$(q "SELECT count(*) FROM pragma_table_list WHERE schema = '\''main'\'' AND type = '\''table'\'' AND name NOT LIKE '\''sqlite_%'\'' AND strict = 0")" = 0 ]'
 check '[ "$(q "SELECT count(*) FROM motion WHERE set_id = (SELECT set_id FROM motion_set WHERE name = '\''s6'\'')")" = 6 ]'
@@ -125,7 +127,7 @@ check '[ "$(counts)" = "$before" ]'
     sqlite3 old.db
 if [ "$(sqlite3 old.db "PRAGMA user_version")" = 1 ]; then
     $SL --db old.db motion list >/dev/null || no "migrate from 1"
-    check '[ "$(sqlite3 old.db "PRAGMA user_version")" = 3 ] && [ "$(sqlite3 old.db "SELECT name FROM surface")" = kept ]'
+    check '[ "$(sqlite3 old.db "PRAGMA user_version")" = "$SCHEMA" ] && [ "$(sqlite3 old.db "SELECT name FROM surface")" = kept ]'
     check 'sqlite3 old.db "SELECT hpga_deviation, k_deviation, mu_d_samples, pre_event_s FROM reduction" >/dev/null'
 fi
 

@@ -478,8 +478,8 @@ int sl_store_cells_compare(struct sl_store *st, int64_t id, double mu_d,
     if (sl_db_prepare(st,
                       "SELECT hpga_g, k, threshold_in, n_runs, exp_mean_peak_disp_in, "
                       "model_mean_peak_disp_in, exp_p, model_p, exp_n_exceed, model_n FROM "
-                      "cell_compare WHERE campaign_id = ? AND abs(mu_d - ?) < ? ORDER BY k, "
-                      "hpga_g, threshold_in",
+                      "cell_compare WHERE campaign_id = ?1 AND mu_d BETWEEN ?2 - ?3 AND ?2 + ?3 "
+                      "ORDER BY k, hpga_g, threshold_in",
                       &s, err) < 0)
         return -1;
     sqlite3_bind_int64(s, 1, id);
@@ -528,12 +528,13 @@ int sl_store_stripes_model(struct sl_store *st, int64_t id, double mu_d, double 
                            double threshold_in, struct sl_stripes *out, struct sl_err *err)
 {
     sqlite3_stmt *s;
-    if (sl_db_prepare(st,
-                      "SELECT c.hpga_g, c.n, x.n_exceed FROM prediction_cell c JOIN "
-                      "prediction_exceed x USING (cell_id) WHERE c.campaign_id = ?1 AND "
-                      "abs(c.mu_d - ?2) < ?5 AND abs(c.k - ?3) < ?5 AND abs(x.threshold_in - "
-                      "?4) < ?5 ORDER BY c.hpga_g",
-                      &s, err) < 0)
+    if (sl_db_prepare(
+            st,
+            "SELECT c.hpga_g, c.n, x.n_exceed FROM prediction_cell c JOIN "
+            "prediction_exceed x USING (cell_id) WHERE c.campaign_id = ?1 AND "
+            "c.mu_d BETWEEN ?2 - ?5 AND ?2 + ?5 AND abs(c.k - ?3) < ?5 AND abs(x.threshold_in - "
+            "?4) < ?5 ORDER BY c.hpga_g",
+            &s, err) < 0)
         return -1;
     sqlite3_bind_int64(s, 1, id);
     sqlite3_bind_double(s, 2, mu_d);
