@@ -30,6 +30,9 @@ test('daq', find_program('test_daq.sh'), args: [shakelab], env: test_env, suite:
   timeout: 300)
 test('reduce', find_program('test_reduce.sh'), args: [shakelab], env: test_env, suite: 'daq',
   timeout: 300)
+# a hostile user: crafted, damaged, foreign and read-only stores
+test('attack', find_program('test_attack.sh'), args: [shakelab], env: test_env, suite: 'cli',
+  timeout: 300)
 # the real comedi stack: Debian's kernel under qemu
 test('comedi-vm', find_program('comedi_vm.sh'),
   args: [shakelab, meson.project_build_root() / 'vm-cache'], suite: 'vm', timeout: 900)

@@ -17,7 +17,7 @@ view_csv() {
 # --- a small store worked by hand: four runs at HPGA 0.5, k 0 with peaks 0.05,
 # 0.15, 0.6 and 2.4 in (mean 0.8; beyond 0.1: 3/4, beyond 0.5: 2/4, beyond 2: 1/4),
 # one at HPGA 0.3 (peak 0), one failed run that must not count
-$SL --db "$DB" motion list >/dev/null
+$SL --db "$DB" reduce --all >/dev/null   # a writing command makes the store
 q "INSERT INTO run (run_id, target_hpga_g, target_k, driver_uri, rate_hz, started_at, status)
    VALUES (1, 0.5, 0, 'x', 100, 't', 'complete'), (2, 0.5, 0, 'x', 100, 't', 'complete'),
           (3, 0.5, 0, 'x', 100, 't', 'aborted'), (4, 0.5, 0, 'x', 100, 't', 'complete'),

@@ -102,7 +102,7 @@ static void from_empty(void)
 {
     const char *p = path_of("empty.db");
     struct sl_err e;
-    struct sl_store *st = sl_store_open(p, &e);
+    struct sl_store *st = sl_store_open(p, SL_STORE_WRITE, &e);
     CHECK(st != NULL);
     sl_store_close(st);
     CHECK(count(p, "PRAGMA user_version") == sl_migrations_count);
@@ -113,7 +113,7 @@ static void from_empty(void)
     CHECK(count(p, "SELECT count(*) FROM sqlite_master WHERE type = 'view' AND name IN "
                    "('cell_prediction', 'run_result', 'cell_experiment', 'cell_compare')") == 4);
     /* opening again changes nothing */
-    st = sl_store_open(p, &e);
+    st = sl_store_open(p, SL_STORE_WRITE, &e);
     CHECK(st != NULL);
     sl_store_close(st);
     CHECK(count(p, "PRAGMA user_version") == sl_migrations_count);
@@ -138,7 +138,7 @@ static void from_older(int version)
              "VALUES (1, 1, '{}', 0.0254, '')");
     sqlite3_close(db);
     struct sl_err e;
-    struct sl_store *st = sl_store_open(p, &e);
+    struct sl_store *st = sl_store_open(p, SL_STORE_WRITE, &e);
     CHECK(st != NULL);
     if (st) {
         struct sl_run_info ri;
@@ -161,7 +161,7 @@ static void refused_untouched(const char *name, const char *want)
     size_t n0, n1;
     char *before = slurp(p, &n0);
     struct sl_err e = {{0}};
-    struct sl_store *st = sl_store_open(p, &e);
+    struct sl_store *st = sl_store_open(p, SL_STORE_WRITE, &e);
     CHECK(st == NULL);
     if (st)
         sl_store_close(st);
@@ -190,6 +190,22 @@ static void migrations(void)
     exec(db, "PRAGMA user_version = 99");
     sqlite3_close(db);
     refused_untouched("newer.db", "written by a newer shakelab (schema 99");
+    db = raw(p);
+    exec(db, "PRAGMA user_version = -1");
+    sqlite3_close(db);
+    refused_untouched("newer.db", "schema version -1, which no shakelab writes");
+    db = raw(path_of("other.db"));
+    exec(db, "CREATE TABLE photo (id INTEGER PRIMARY KEY)");
+    sqlite3_close(db);
+    refused_untouched("other.db", "is not a shakelab store (an SQLite database of another");
+    /* reading never makes a store */
+    struct sl_err e;
+    CHECK(sl_store_open(path_of("none.db"), SL_STORE_READ, &e) == NULL &&
+          strstr(e.msg, "no store at"));
+    CHECK(access(path_of("none.db"), F_OK) != 0);
+    struct sl_store *st = sl_store_open(path_of("empty.db"), SL_STORE_READ, &e);
+    CHECK(st != NULL && !sl_store_readonly(st));
+    sl_store_close(st);
     FILE *f = fopen(path_of("junk.db"), "w");
     fputs("this is not a database, and it is long enough to be read as a header\n", f);
     fclose(f);
@@ -286,7 +302,7 @@ static void reads(void)
 {
     const char *p = path_of("reads.db");
     struct sl_err e;
-    struct sl_store *st = sl_store_open(p, &e);
+    struct sl_store *st = sl_store_open(p, SL_STORE_WRITE, &e);
     CHECK(st != NULL);
     if (!st)
         return;
@@ -479,7 +495,7 @@ static void errors(void)
 {
     const char *p = path_of("broken.db");
     struct sl_err e;
-    struct sl_store *st = sl_store_open(p, &e);
+    struct sl_store *st = sl_store_open(p, SL_STORE_WRITE, &e);
     CHECK(st != NULL);
     if (!st)
         return;
@@ -572,7 +588,7 @@ static void campaign_faults(void)
                                          "prediction",      NULL};
     const char *p = path_of("faults.db");
     struct sl_err e;
-    struct sl_store *st = sl_store_open(p, &e);
+    struct sl_store *st = sl_store_open(p, SL_STORE_WRITE, &e);
     CHECK(st != NULL);
     if (!st)
         return;
@@ -588,7 +604,7 @@ static void campaign_faults(void)
     int total = 1 + 2 + 2 * (1 + 2 + 2), refused = 0;
     for (int n = 1; n <= total + 1; n++) {
         arm(p, n, tables);
-        st = sl_store_open(p, &e);
+        st = sl_store_open(p, SL_STORE_WRITE, &e);
         struct sl_motion_list ml;
         CHECK(sl_store_motions_load(st, set_id, &ml, &e) == 0 && ml.count == 2);
         int64_t ids[2] = {ml.m[0].motion_id, ml.m[1].motion_id}, id;
@@ -621,7 +637,7 @@ static void other_faults(void)
 {
     const char *p = path_of("faults2.db");
     struct sl_err e;
-    struct sl_store *st = sl_store_open(p, &e);
+    struct sl_store *st = sl_store_open(p, SL_STORE_WRITE, &e);
     CHECK(st != NULL);
     sl_store_close(st);
     struct sl_chanmap map;
@@ -635,7 +651,7 @@ static void other_faults(void)
     /* a run and its two channels: 3 inserts */
     for (int n = 1; n <= 3; n++) {
         arm(p, n, run_tables);
-        st = sl_store_open(p, &e);
+        st = sl_store_open(p, SL_STORE_WRITE, &e);
         struct sl_run_new r = {.target_hpga_g = NAN,
                                .target_k = NAN,
                                .rep = -1,
@@ -654,7 +670,7 @@ static void other_faults(void)
     /* a set and its two motions: 3 inserts */
     for (int n = 1; n <= 3; n++) {
         arm(p, n, set_tables);
-        st = sl_store_open(p, &e);
+        st = sl_store_open(p, SL_STORE_WRITE, &e);
         struct sl_motion_new m[2] = {{"a", "a", 0.01, mot[0], 5}, {"b", "b", 0.01, mot[1], 5}};
         struct sl_set_new set = {.name = "s", .unit = "g"};
         int64_t id;
@@ -667,7 +683,7 @@ static void other_faults(void)
     /* a new surface and its two tests: 3 inserts */
     for (int n = 1; n <= 3; n++) {
         arm(p, n, fr_tables);
-        st = sl_store_open(p, &e);
+        st = sl_store_open(p, SL_STORE_WRITE, &e);
         struct sl_friction_test t[2] = {
             {.method = SL_FRICTION_PULL, .force_n = 1, .normal_n = 10, .mu_s = 0.1},
             {.method = SL_FRICTION_TILT, .angle_deg = 5, .mu_s = 0.087}};

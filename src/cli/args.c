@@ -240,10 +240,10 @@ int cli_list_copy(const double *v, size_t n, struct cli_list *out, struct sl_err
     return 0;
 }
 
-struct sl_store *cli_open_store(const struct cli *c, const char *cmd)
+struct sl_store *cli_open_store(const struct cli *c, const char *cmd, enum sl_store_mode mode)
 {
     struct sl_err e;
-    struct sl_store *st = sl_store_open(c->db_path, &e);
+    struct sl_store *st = sl_store_open(c->db_path, mode, &e);
     if (!st)
         cli_fail(cmd, &e);
     return st;

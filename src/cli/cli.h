@@ -10,8 +10,9 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "store/store.h"
+
 struct sl_err;
-struct sl_store;
 
 struct cli {
     const char *db_path;         /* --db, SHAKELAB_DB, or ./shakelab.db */
@@ -85,7 +86,9 @@ void cli_opts_free(const struct cli_opt *opts);
 /* a copy of n values as a list (for defaults); 0 or -1 */
 int cli_list_copy(const double *v, size_t n, struct cli_list *out, struct sl_err *e);
 
-struct sl_store *cli_open_store(const struct cli *c, const char *cmd);
+/* the store for a command that reads it (SL_STORE_READ: never made) or
+ * writes it; NULL after saying why */
+struct sl_store *cli_open_store(const struct cli *c, const char *cmd, enum sl_store_mode mode);
 int cli_threads_default(void);
 int cli_is_tty(FILE *f);
 

@@ -47,7 +47,7 @@ int cmd_compare(const struct cli *c, int argc, char **argv)
         return rc;
     }
     struct sl_err e;
-    struct sl_store *st = cli_open_store(c, "compare");
+    struct sl_store *st = cli_open_store(c, "compare", SL_STORE_READ);
     if (!st) {
         cli_opts_free(opts);
         return CLI_FAIL;

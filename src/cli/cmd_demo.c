@@ -49,7 +49,7 @@ int cmd_demo(const struct cli *c, int argc, char **argv)
             return cli_error("demo", "out of memory");
         snprintf(dflt, len, "%s/records", shared ? shared : "../shared");
     }
-    struct sl_store *st = cli_open_store(c, "demo");
+    struct sl_store *st = cli_open_store(c, "demo", SL_STORE_WRITE);
     if (!st) {
         free(dflt);
         return CLI_FAIL;

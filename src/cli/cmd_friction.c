@@ -64,7 +64,7 @@ static int add(const struct cli *c, int argc, char **argv)
         if (sl_friction_tilt(angle, &t.mu_s, &e) < 0)
             return cli_usage("friction add", "%s", e.msg);
     }
-    struct sl_store *st = cli_open_store(c, "friction add");
+    struct sl_store *st = cli_open_store(c, "friction add", SL_STORE_WRITE);
     if (!st)
         return CLI_FAIL;
     rc = sl_store_friction_add(st, surface, NULL, &t, 1, &e);
@@ -94,7 +94,7 @@ static int summary(const struct cli *c, int argc, char **argv)
     if (next != argc)
         return cli_usage("friction summary", "unexpected argument '%s'", argv[next]);
     struct sl_err e;
-    struct sl_store *st = cli_open_store(c, "friction summary");
+    struct sl_store *st = cli_open_store(c, "friction summary", SL_STORE_READ);
     if (!st)
         return CLI_FAIL;
     struct sl_surface_friction sf;

@@ -135,7 +135,7 @@ static int generate(const struct cli *c, int argc, char **argv)
         return cli_usage("motion generate", "%s", e.msg);
     if (!seed.given)
         seed.seed = ((uint64_t)time(NULL) * 2654435761ull ^ (uint64_t)getpid()) & INT64_MAX;
-    struct sl_store *st = cli_open_store(c, "motion generate");
+    struct sl_store *st = cli_open_store(c, "motion generate", SL_STORE_WRITE);
     if (!st)
         return CLI_FAIL;
     int64_t id;
@@ -179,7 +179,7 @@ static int import(const struct cli *c, int argc, char **argv)
     if (sl_lab_import_read(files, nf, isnan(dt) ? -1 : dt, unit, &r, &e) < 0)
         return cli_fail("motion import", &e);
     rc = CLI_FAIL;
-    struct sl_store *st = cli_open_store(c, "motion import");
+    struct sl_store *st = cli_open_store(c, "motion import", SL_STORE_WRITE);
     if (!st)
         goto out;
     int64_t id;
@@ -210,7 +210,7 @@ static int list(const struct cli *c, int argc, char **argv)
         } else
             return cli_usage("motion list", "unexpected argument '%s'", argv[i]);
     }
-    struct sl_store *st = cli_open_store(c, "motion list");
+    struct sl_store *st = cli_open_store(c, "motion list", SL_STORE_READ);
     if (!st)
         return CLI_FAIL;
     struct sl_err e;
@@ -248,7 +248,7 @@ static int export(const struct cli *c, int argc, char **argv)
         return cli_usage("motion export", "give SET and DIR");
     const char *set = argv[1], *dir = argv[2];
     struct sl_err e;
-    struct sl_store *st = cli_open_store(c, "motion export");
+    struct sl_store *st = cli_open_store(c, "motion export", SL_STORE_READ);
     if (!st)
         return CLI_FAIL;
     int64_t id;

@@ -126,7 +126,7 @@ int cmd_predict(const struct cli *c, int argc, char **argv)
     if (mu.friction) {
         /* the store is needed now to know mu_d */
         rc = CLI_FAIL;
-        if (!(st = cli_open_store(c, "predict")))
+        if (!(st = cli_open_store(c, "predict", SL_STORE_WRITE)))
             goto out;
         if (sl_lab_friction(st, surface, SL_PAPER_MU_D_OVER_MU_S, &fe, &e) < 0 ||
             cli_list_copy(&fe.est.mu_d, 1, &mu.list, &e) < 0) {
@@ -145,7 +145,7 @@ int cmd_predict(const struct cli *c, int argc, char **argv)
     if ((rc = check(&g, &thr)) != CLI_GO_ON)
         goto out;
     rc = CLI_FAIL;
-    if (!st && !(st = cli_open_store(c, "predict")))
+    if (!st && !(st = cli_open_store(c, "predict", SL_STORE_WRITE)))
         goto out;
     struct sl_lab_predict req = {.set_name = set,
                                  .campaign_name = name,

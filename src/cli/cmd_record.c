@@ -147,7 +147,7 @@ int cmd_record(const struct cli *c, int argc, char **argv)
         a.rate_hz = map.rate_hz > 0 ? map.rate_hz : 100.0;
     if (sl_lab_out_dir(a.out, &e) < 0)
         return cli_fail("record", &e);
-    struct sl_store *st = cli_open_store(c, "record");
+    struct sl_store *st = cli_open_store(c, "record", SL_STORE_WRITE);
     if (!st)
         return CLI_FAIL;
     struct sl_lab_record r = {.uri = a.uri,

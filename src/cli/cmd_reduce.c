@@ -55,7 +55,7 @@ int cmd_reduce(const struct cli *c, int argc, char **argv)
                                    "pre-event >= 0, spike fraction > 0)");
     if (all == (optind < argc))
         return cli_usage("reduce", "give RUN ids or --all");
-    struct sl_store *st = cli_open_store(c, "reduce");
+    struct sl_store *st = cli_open_store(c, "reduce", SL_STORE_WRITE);
     if (!st)
         return CLI_FAIL;
     int64_t *ids = NULL;

@@ -35,7 +35,7 @@ int cmd_report(const struct cli *c, int argc, char **argv)
         return cli_usage("report", "unexpected argument '%s'", argv[next]);
     if (!out)
         return cli_usage("report", "--out FILE.html is required");
-    struct sl_store *st = cli_open_store(c, "report");
+    struct sl_store *st = cli_open_store(c, "report", SL_STORE_READ);
     if (!st)
         return CLI_FAIL;
     struct sl_err e;

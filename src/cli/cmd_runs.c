@@ -58,7 +58,7 @@ static int set(const struct cli *c, int argc, char **argv)
     }
     if (isnan(ml) && isnan(mr))
         return cli_usage("runs set", "nothing to set");
-    struct sl_store *st = cli_open_store(c, "runs set");
+    struct sl_store *st = cli_open_store(c, "runs set", SL_STORE_WRITE);
     if (!st)
         return CLI_FAIL;
     int rc = CLI_FAIL;
@@ -93,17 +93,13 @@ int cmd_runs(const struct cli *c, int argc, char **argv)
         } else
             return cli_usage("runs", "unexpected argument '%s'", argv[i]);
     }
-    struct sl_store *st = cli_open_store(c, "runs");
+    struct sl_store *st = cli_open_store(c, "runs", SL_STORE_READ);
     if (!st)
         return CLI_FAIL;
     struct sl_err e;
-    if (sl_lab_runs_refresh(st, &e) < 0) {
-        sl_store_close(st);
-        return cli_fail("runs", &e);
-    }
     struct sl_run_row *rows;
     size_t n;
-    int rc = sl_store_runs_list(st, &rows, &n, &e);
+    int rc = sl_lab_runs_list(st, &rows, &n, &e);
     sl_store_close(st);
     if (rc < 0)
         return cli_fail("runs", &e);
@@ -159,7 +155,7 @@ int cmd_recover(const struct cli *c, int argc, char **argv)
     long id;
     if (cli_int(argv[1], "RUN", 1, 1L << 53, &id, &e) < 0)
         return cli_usage("recover", "%s", e.msg);
-    struct sl_store *st = cli_open_store(c, "recover");
+    struct sl_store *st = cli_open_store(c, "recover", SL_STORE_WRITE);
     if (!st)
         return CLI_FAIL;
     struct sl_lab_recovered r;

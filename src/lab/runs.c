@@ -11,18 +11,43 @@
 #include "store/runs.h"
 #include "store/store.h"
 
+/* the recorder of a run marked recording is gone: its file is not locked */
+static int recorder_gone(const char *path)
+{
+    return !*path || sl_acq_lock_free(path) != 0;
+}
+
 int sl_lab_runs_refresh(struct sl_store *st, struct sl_err *err)
 {
+    if (sl_store_readonly(st))
+        return 0;
     struct sl_run_ref *runs;
     size_t n;
     if (sl_store_runs_recording(st, &runs, &n, err) < 0)
         return -1;
     int rc = 0;
     for (size_t i = 0; i < n && rc == 0; i++)
-        if (!*runs[i].file_path || sl_acq_lock_free(runs[i].file_path) != 0)
+        if (recorder_gone(runs[i].file_path))
             rc = sl_store_run_mark_interrupted(st, runs[i].run_id, err);
     sl_run_refs_free(runs, n);
     return rc;
+}
+
+int sl_lab_runs_list(struct sl_store *st, struct sl_run_row **rows, size_t *n, struct sl_err *err)
+{
+    if (sl_lab_runs_refresh(st, err) < 0 || sl_store_runs_list(st, rows, n, err) < 0)
+        return -1;
+    for (size_t i = 0; i < *n; i++)
+        if (!strcmp((*rows)[i].status, "recording") && recorder_gone((*rows)[i].file_path)) {
+            char *s = strdup("interrupted");
+            if (!s) {
+                sl_run_rows_free(*rows, *n);
+                return sl_err_set(err, "out of memory");
+            }
+            free((*rows)[i].status);
+            (*rows)[i].status = s;
+        }
+    return 0;
 }
 
 int sl_lab_reduction_save(struct sl_store *st, int64_t run_id, const struct sl_reduce_opts *o,

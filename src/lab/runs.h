@@ -13,8 +13,13 @@
 struct sl_store;
 
 /* Runs still marked recording whose recorder no longer holds their file
- * (acq.h's lock) are marked interrupted. */
+ * (acq.h's lock) are marked interrupted (nothing, on a read-only store). */
 int sl_lab_runs_refresh(struct sl_store *st, struct sl_err *err);
+
+/* The run log (store/runs.h), refreshed first; on a read-only store the
+ * runs whose recorder is gone are shown interrupted without storing it. */
+struct sl_run_row;
+int sl_lab_runs_list(struct sl_store *st, struct sl_run_row **rows, size_t *n, struct sl_err *err);
 
 /* A reduction into the store, with the processing that made it. */
 int sl_lab_reduction_save(struct sl_store *st, int64_t run_id, const struct sl_reduce_opts *o,

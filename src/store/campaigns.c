@@ -310,7 +310,9 @@ int sl_store_campaign_get(struct sl_store *st, int64_t id, struct sl_campaign_in
     int rc = sqlite3_step(s), oom = 0;
     if (rc != SQLITE_ROW) {
         sqlite3_finalize(s);
-        return rc == SQLITE_DONE ? 0 : sl_db_err(st, err, "cannot read the campaign");
+        return rc == SQLITE_DONE ? 0
+                                 : sl_err_set(err, "%s: campaign %lld is damaged: %s", st->path,
+                                              (long long)id, sqlite3_errmsg(st->db));
     }
     ci->campaign_id = sqlite3_column_int64(s, 0);
     ci->set_id = sqlite3_column_int64(s, 1);
@@ -334,10 +336,15 @@ int sl_store_campaign_get(struct sl_store *st, int64_t id, struct sl_campaign_in
     }
     sqlite3_finalize(s);
     rc = oom ? sl_err_set(err, "out of memory") : 1;
-    if (rc == 1 && (sl_db_json_doubles(st, grids[0], &ci->hpga_g, &ci->nh, err) < 0 ||
-                    sl_db_json_doubles(st, grids[1], &ci->k, &ci->nk, err) < 0 ||
-                    sl_db_json_doubles(st, grids[2], &ci->mu_d, &ci->nmu, err) < 0))
-        rc = -1;
+    static const char *const grid_name[3] = {"HPGA", "k", "mu_d"};
+    double **grid[3] = {&ci->hpga_g, &ci->k, &ci->mu_d};
+    size_t *count[3] = {&ci->nh, &ci->nk, &ci->nmu};
+    for (int g = 0; g < 3 && rc == 1; g++) {
+        struct sl_err why;
+        if (sl_db_json_doubles(st, grids[g], grid[g], count[g], &why) < 0)
+            rc = sl_err_set(err, "%s: campaign %lld is damaged: its %s grid %s", st->path,
+                            (long long)id, grid_name[g], why.msg);
+    }
     for (int i = 0; i < 3; i++)
         free(grids[i]);
     if (rc < 0)
@@ -485,7 +492,22 @@ int sl_store_cells_compare(struct sl_store *st, int64_t id, double mu_d,
     sqlite3_bind_int64(s, 1, id);
     sqlite3_bind_double(s, 2, mu_d);
     sqlite3_bind_double(s, 3, SL_GRID_EPS);
-    return collect(st, s, sizeof **cells, compare_row, (void **)cells, n, err);
+    if (collect(st, s, sizeof **cells, compare_row, (void **)cells, n, err) < 0)
+        return -1;
+    for (size_t i = 0; i < *n; i++) {
+        const struct sl_cell_compare *c = &(*cells)[i];
+        if (!(c->model_n > 0 && c->model_p >= 0 && c->model_p <= 1)) {
+            sl_err_set(err,
+                       "%s: campaign %lld is damaged: its cell at HPGA %g, k %g has %d "
+                       "motions and P %g",
+                       st->path, (long long)id, c->hpga_g, c->k, c->model_n, c->model_p);
+            free(*cells);
+            *cells = NULL;
+            *n = 0;
+            return -1;
+        }
+    }
+    return 0;
 }
 
 struct stripe {
@@ -506,6 +528,13 @@ static int stripes(struct sl_store *st, sqlite3_stmt *s, struct sl_stripes *out,
     size_t m;
     if (collect(st, s, sizeof *v, stripe_row, (void **)&v, &m, err) < 0)
         return -1;
+    for (size_t i = 0; i < m; i++)
+        if (!(v[i].n > 0 && v[i].z >= 0 && v[i].z <= v[i].n) || !isfinite(v[i].x)) {
+            sl_err_set(err, "%s is damaged: at HPGA %g, %d of %d trials exceed", st->path, v[i].x,
+                       v[i].z, v[i].n);
+            free(v);
+            return -1;
+        }
     out->hpga_g = malloc((m ? m : 1) * sizeof *out->hpga_g);
     out->n = malloc((m ? m : 1) * sizeof *out->n);
     out->n_exceed = malloc((m ? m : 1) * sizeof *out->n_exceed);

@@ -13,7 +13,11 @@ struct sl_err;
 struct sl_store {
     sqlite3 *db;
     char *path;
+    int readonly;
 };
+
+/* PRAGMA application_id of a shakelab store ("SKLB"), set by migration 005 */
+#define SL_DB_APPLICATION_ID 0x534b4c42
 
 /* "PATH: what: sqlite's message"; returns -1 */
 int sl_db_err(struct sl_store *st, struct sl_err *err, const char *what);
@@ -31,7 +35,8 @@ char *sl_db_col_strdup(sqlite3_stmt *s, int col, int *oom);
 
 /* "[a,b,c]" with each value printed to round-trip (malloc'd) */
 char *sl_db_json_array(const double *v, size_t n);
-/* a JSON array of numbers read back (malloc'd); 0 or -1 */
+/* a JSON array of numbers read back (malloc'd); 0, or -1 saying what is
+ * not (without the store's path: the caller names what it was reading) */
 int sl_db_json_doubles(struct sl_store *st, const char *json, double **v, size_t *n,
                        struct sl_err *err);
 

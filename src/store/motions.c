@@ -2,6 +2,7 @@
 #include "motions.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -127,6 +128,9 @@ int sl_store_set_target(struct sl_store *st, int64_t set_id, char *site, double 
         return -1;
     sqlite3_bind_int64(s, 1, set_id);
     int rc = sqlite3_step(s), found = 0;
+    if (rc != SQLITE_ROW && rc != SQLITE_DONE)
+        found = sl_err_set(err, "%s: motion set %lld is damaged: its parameters: %s", st->path,
+                           (long long)set_id, sqlite3_errmsg(st->db));
     if (rc == SQLITE_ROW) {
         const char *c = (const char *)sqlite3_column_text(s, 0);
         if (c && c[0] && sqlite3_column_type(s, 1) != SQLITE_NULL &&
@@ -136,8 +140,6 @@ int sl_store_set_target(struct sl_store *st, int64_t set_id, char *site, double 
             *s1_g = sqlite3_column_double(s, 2);
             found = 1;
         }
-    } else if (rc != SQLITE_DONE) {
-        found = sl_db_err(st, err, "cannot read the motion set");
     }
     sqlite3_finalize(s);
     return found;
@@ -243,6 +245,41 @@ int sl_store_set_save(struct sl_store *st, const struct sl_set_new *set,
     return 0;
 }
 
+/* One motion row, checked before anything is copied: its sample count
+ * against its blob's real size, its step. */
+static int motion_row(struct sl_store *st, sqlite3_stmt *s, int64_t set_id, struct sl_motion *m,
+                      struct sl_err *err)
+{
+    int oom = 0;
+    m->motion_id = sqlite3_column_int64(s, 0);
+    m->idx = sqlite3_column_int(s, 1);
+    m->name = sl_db_col_strdup(s, 2, &oom);
+    m->source = sl_db_col_strdup(s, 3, &oom);
+    m->dt_s = sqlite3_column_double(s, 4);
+    sqlite3_int64 n = sqlite3_column_int64(s, 5);
+    const void *blob = sqlite3_column_blob(s, 6);
+    size_t bytes = (size_t)sqlite3_column_bytes(s, 6);
+    if (oom)
+        return sl_err_set(err, "out of memory");
+    char what[160] = "";
+    if (sqlite3_column_type(s, 6) != SQLITE_BLOB)
+        snprintf(what, sizeof what, "its samples are not a blob");
+    else if (n < 2 || (uint64_t)n > SIZE_MAX / 8 || bytes != 8 * (size_t)n)
+        snprintf(what, sizeof what, "the row says %lld samples, its blob holds %zu bytes",
+                 (long long)n, bytes);
+    else if (!(m->dt_s > 0) || !isfinite(m->dt_s))
+        snprintf(what, sizeof what, "its time step is %g s", m->dt_s);
+    if (*what)
+        return sl_err_set(err, "%s: motion %lld (%s) of set %lld is damaged: %s", st->path,
+                          (long long)m->motion_id, m->name, (long long)set_id, what);
+    m->n = (size_t)n;
+    if (!(m->acc_ms2 = malloc(bytes)))
+        return sl_err_set(err, "out of memory for motion %lld (%zu samples)",
+                          (long long)m->motion_id, m->n);
+    from_le(blob, m->acc_ms2, m->n);
+    return 0;
+}
+
 int sl_store_motions_load(struct sl_store *st, int64_t set_id, struct sl_motion_list *out,
                           struct sl_err *err)
 {
@@ -260,29 +297,20 @@ int sl_store_motions_load(struct sl_store *st, int64_t set_id, struct sl_motion_
         if (out->count == cap) {
             cap = cap ? 2 * cap : 64;
             struct sl_motion *m = realloc(out->m, cap * sizeof *m);
-            if (!m)
-                goto oom;
+            if (!m) {
+                sqlite3_finalize(s);
+                sl_motion_list_free(out);
+                return sl_err_set(err, "out of memory");
+            }
             out->m = m;
         }
-        struct sl_motion *m = &out->m[out->count];
+        struct sl_motion *m = &out->m[out->count++];
         memset(m, 0, sizeof *m);
-        out->count++;
-        m->motion_id = sqlite3_column_int64(s, 0);
-        m->idx = sqlite3_column_int(s, 1);
-        m->name = strdup((const char *)sqlite3_column_text(s, 2));
-        m->source = strdup((const char *)sqlite3_column_text(s, 3));
-        m->dt_s = sqlite3_column_double(s, 4);
-        m->n = (size_t)sqlite3_column_int64(s, 5);
-        m->acc_ms2 = malloc(m->n * sizeof(double));
-        if (!m->name || !m->source || !m->acc_ms2)
-            goto oom;
-        if ((size_t)sqlite3_column_bytes(s, 6) != 8 * m->n) {
+        if (motion_row(st, s, set_id, m, err) < 0) {
             sqlite3_finalize(s);
             sl_motion_list_free(out);
-            return sl_err_set(err, "%s: motion %lld is damaged (sample count)", st->path,
-                              (long long)m->motion_id);
+            return -1;
         }
-        from_le(sqlite3_column_blob(s, 6), m->acc_ms2, m->n);
     }
     sqlite3_finalize(s);
     if (rc != SQLITE_DONE) {
@@ -290,10 +318,6 @@ int sl_store_motions_load(struct sl_store *st, int64_t set_id, struct sl_motion_
         return sl_db_err(st, err, "cannot read motions");
     }
     return 0;
-oom:
-    sqlite3_finalize(s);
-    sl_motion_list_free(out);
-    return sl_err_set(err, "out of memory");
 }
 
 void sl_motion_list_free(struct sl_motion_list *l)

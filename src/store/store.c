@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "model/err.h"
 #include "store/db.h"
@@ -96,12 +97,20 @@ int sl_db_json_doubles(struct sl_store *st, const char *json, double **v, size_t
     *v = NULL;
     *n = 0;
     sqlite3_stmt *s;
-    if (sl_db_prepare(st, "SELECT value FROM json_each(?) ORDER BY key", &s, err) < 0)
+    if (sl_db_prepare(st, "SELECT value, type FROM json_each(?) ORDER BY key", &s, err) < 0)
         return -1;
     sqlite3_bind_text(s, 1, json, -1, SQLITE_STATIC);
     size_t cap = 0;
     int rc;
     while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
+        const char *type = (const char *)sqlite3_column_text(s, 1);
+        if (!type || (strcmp(type, "real") && strcmp(type, "integer"))) {
+            sqlite3_finalize(s);
+            free(*v);
+            *v = NULL;
+            *n = 0;
+            return sl_err_set(err, "'%.64s' is not an array of numbers", json);
+        }
         if (*n == cap) {
             cap = cap ? 2 * cap : 16;
             double *nv = realloc(*v, cap * sizeof *nv);
@@ -121,7 +130,8 @@ int sl_db_json_doubles(struct sl_store *st, const char *json, double **v, size_t
         free(*v);
         *v = NULL;
         *n = 0;
-        return sl_db_err(st, err, "cannot read a grid");
+        return sl_err_set(err, "'%.64s' is not an array of numbers: %s", json,
+                          sqlite3_errmsg(st->db));
     }
     return 0;
 }
@@ -147,19 +157,21 @@ void sl_store_rollback(struct sl_store *st)
         sqlite3_exec(st->db, "ROLLBACK", NULL, NULL, NULL);
 }
 
-static int user_version(struct sl_store *st, int *v, struct sl_err *err)
+/* an integer PRAGMA (user_version, application_id) */
+static int pragma_int(struct sl_store *st, const char *pragma, int *v, struct sl_err *err)
 {
     sqlite3_stmt *s;
-    if (sqlite3_prepare_v2(st->db, "PRAGMA user_version", -1, &s, NULL) != SQLITE_OK)
-        return sl_db_err(st, err, "cannot read the schema version");
+    char sql[64];
+    snprintf(sql, sizeof sql, "PRAGMA %s", pragma);
+    if (sqlite3_prepare_v2(st->db, sql, -1, &s, NULL) != SQLITE_OK)
+        return sl_err_set(err, "%s: not a shakelab store: %s", st->path, sqlite3_errmsg(st->db));
     int rc = sqlite3_step(s);
-    if (rc != SQLITE_ROW) {
-        sqlite3_finalize(s);
-        return sl_db_err(st, err, "cannot read the schema version");
-    }
-    *v = sqlite3_column_int(s, 0);
+    if (rc == SQLITE_ROW)
+        *v = sqlite3_column_int(s, 0);
     sqlite3_finalize(s);
-    return 0;
+    return rc == SQLITE_ROW
+               ? 0
+               : sl_err_set(err, "%s: not a shakelab store: %s", st->path, sqlite3_errmsg(st->db));
 }
 
 static int migrate(struct sl_store *st, int from, struct sl_err *err)
@@ -169,10 +181,10 @@ static int migrate(struct sl_store *st, int from, struct sl_err *err)
         snprintf(bump, sizeof bump, "PRAGMA user_version = %d", v + 1);
         if (sl_store_begin(st, err) < 0)
             return -1;
-        if (sl_db_exec(st, sl_migrations[v], err) < 0 || sl_db_exec(st, bump, err) < 0) {
+        struct sl_err why = {{0}};
+        if (sl_db_exec(st, sl_migrations[v], &why) < 0 || sl_db_exec(st, bump, &why) < 0) {
             sl_store_rollback(st);
-            return sl_err_set(err, "%s: migration %03d failed: %s", st->path, v + 1,
-                              err ? err->msg : "");
+            return sl_err_set(err, "%s: migration %03d failed: %s", st->path, v + 1, why.msg);
         }
         if (sl_store_commit(st, err) < 0)
             return -1;
@@ -180,7 +192,119 @@ static int migrate(struct sl_store *st, int from, struct sl_err *err)
     return 0;
 }
 
-struct sl_store *sl_store_open(const char *path, struct sl_err *err)
+/* 1 when the database holds shakelab's tables */
+static int has_our_tables(struct sl_store *st)
+{
+    sqlite3_stmt *s;
+    int n = 0;
+    if (sqlite3_prepare_v2(st->db,
+                           "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name IN "
+                           "('motion_set', 'motion', 'run', 'campaign', 'reduction')",
+                           -1, &s, NULL) == SQLITE_OK) {
+        if (sqlite3_step(s) == SQLITE_ROW)
+            n = sqlite3_column_int(s, 0);
+        sqlite3_finalize(s);
+    }
+    return n == 5;
+}
+
+static int objects(struct sl_store *st)
+{
+    sqlite3_stmt *s;
+    int n = -1;
+    if (sqlite3_prepare_v2(st->db, "SELECT count(*) FROM sqlite_master", -1, &s, NULL) ==
+        SQLITE_OK) {
+        if (sqlite3_step(s) == SQLITE_ROW)
+            n = sqlite3_column_int(s, 0);
+        sqlite3_finalize(s);
+    }
+    return n;
+}
+
+/* Is this a shakelab store we may use? 1 yes, 0 an empty database (a new
+ * store), -1 refused (err says why). Nothing is written. */
+static int identify(struct sl_store *st, int v, struct sl_err *err)
+{
+    if (v < 0)
+        return sl_err_set(err,
+                          "%s has schema version %d, which no shakelab writes: it is damaged or "
+                          "not a store; left untouched",
+                          st->path, v);
+    if (v > sl_migrations_count)
+        return sl_err_set(err,
+                          "%s was written by a newer shakelab (schema %d; this one knows up to "
+                          "%d); left untouched",
+                          st->path, v, sl_migrations_count);
+    int n = objects(st);
+    if (n < 0)
+        return sl_err_set(err, "%s: not a shakelab store: %s", st->path, sqlite3_errmsg(st->db));
+    if (v == 0) {
+        if (n > 0)
+            return sl_err_set(err,
+                              "%s is not a shakelab store (an SQLite database of another "
+                              "application); left untouched",
+                              st->path);
+        return 0;
+    }
+    int app = 0;
+    if (pragma_int(st, "application_id", &app, err) < 0)
+        return -1;
+    if ((app != 0 && app != SL_DB_APPLICATION_ID) || !has_our_tables(st))
+        return sl_err_set(err,
+                          "%s is not a shakelab store (an SQLite database of another "
+                          "application, schema version %d); left untouched",
+                          st->path, v);
+    return 1;
+}
+
+/* "file:PATH?immutable=1" with the path's URI characters escaped */
+static char *immutable_uri(const char *path)
+{
+    size_t n = strlen(path);
+    char *enc = sqlite3_malloc64(3 * n + 32);
+    if (!enc)
+        return NULL;
+    size_t at = (size_t)snprintf(enc, 8, "file:");
+    for (size_t i = 0; i < n; i++) {
+        unsigned char c = (unsigned char)path[i];
+        if (c == '?' || c == '#' || c == '%' || (c == '/' && i < 2 && path[1] == '/'))
+            at += (size_t)snprintf(enc + at, 4, "%%%02X", c);
+        else
+            enc[at++] = (char)c;
+    }
+    snprintf(enc + at, 16, "?immutable=1");
+    return enc;
+}
+
+/* The connection; immutable: read-only without locks, for a WAL store on a
+ * read-only filesystem, where SQLite cannot make the WAL's index. */
+static int connect(struct sl_store *st, enum sl_store_mode mode, int immutable, struct sl_err *err)
+{
+    sqlite3_close(st->db);
+    st->db = NULL;
+    int rc;
+    if (immutable) {
+        char *uri = immutable_uri(st->path);
+        if (!uri)
+            return sl_err_set(err, "out of memory");
+        rc = sqlite3_open_v2(uri, &st->db,
+                             SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX | SQLITE_OPEN_URI, NULL);
+        sqlite3_free(uri);
+    } else {
+        rc = sqlite3_open_v2(st->path, &st->db,
+                             SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX |
+                                 (mode == SL_STORE_WRITE ? SQLITE_OPEN_CREATE : 0),
+                             NULL);
+    }
+    if (rc != SQLITE_OK)
+        return sl_err_set(err, "%s: cannot open the store: %s", st->path,
+                          st->db ? sqlite3_errmsg(st->db) : "out of memory");
+    sqlite3_busy_timeout(st->db, 5000);
+    st->readonly = immutable || sqlite3_db_readonly(st->db, "main") == 1;
+    return 0;
+}
+
+struct sl_store *sl_store_open(const char *path, enum sl_store_mode mode, struct sl_err *err)
 {
     struct sl_store *st = calloc(1, sizeof *st);
     if (!st || !(st->path = strdup(path))) {
@@ -188,37 +312,56 @@ struct sl_store *sl_store_open(const char *path, struct sl_err *err)
         sl_err_set(err, "out of memory");
         return NULL;
     }
-    if (sqlite3_open_v2(path, &st->db,
-                        SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX,
-                        NULL) != SQLITE_OK) {
-        sl_err_set(err, "%s: cannot open the store: %s", path,
-                   st->db ? sqlite3_errmsg(st->db) : "out of memory");
-        sl_store_close(st);
-        return NULL;
+    if (mode == SL_STORE_READ && access(path, F_OK) != 0) {
+        sl_err_set(err, "no store at %s", path);
+        goto fail;
     }
-    sqlite3_busy_timeout(st->db, 5000);
+    if (connect(st, mode, 0, err) < 0)
+        goto fail;
+    if (st->readonly && mode == SL_STORE_WRITE) {
+        sl_err_set(err, "%s: the store is read-only, and this command writes to it", path);
+        goto fail;
+    }
     int v = 0;
-    if (user_version(st, &v, err) < 0) {
-        sl_store_close(st);
-        return NULL;
+    if (pragma_int(st, "user_version", &v, err) < 0) {
+        /* a WAL store on a read-only filesystem reads only as immutable */
+        if (mode == SL_STORE_WRITE || !st->readonly || connect(st, mode, 1, err) < 0 ||
+            pragma_int(st, "user_version", &v, err) < 0)
+            goto fail;
     }
-    if (v > sl_migrations_count) {
-        /* nothing has been written yet: the file is left as it was */
-        sl_err_set(err,
-                   "%s was written by a newer shakelab (schema %d; this one knows up to %d); "
-                   "left untouched",
-                   path, v, sl_migrations_count);
-        sl_store_close(st);
-        return NULL;
+    int ours = identify(st, v, err);
+    if (ours < 0)
+        goto fail;
+    if (ours == 0 && mode == SL_STORE_READ) {
+        sl_err_set(err, "no store at %s (an empty database)", path);
+        goto fail;
+    }
+    if (st->readonly) {
+        if (v < sl_migrations_count) {
+            sl_err_set(err,
+                       "%s is read-only and of schema %d: this shakelab reads schema %d, which a "
+                       "writing command brings it to",
+                       path, v, sl_migrations_count);
+            goto fail;
+        }
+        if (sl_db_exec(st, "PRAGMA query_only = ON", err) < 0)
+            goto fail;
+        return st;
     }
     if (sl_db_exec(st, "PRAGMA foreign_keys = ON", err) < 0 ||
         sl_db_exec(st, "PRAGMA journal_mode = WAL", err) < 0 ||
         sl_db_exec(st, "PRAGMA synchronous = NORMAL", err) < 0 ||
-        sl_db_exec(st, "PRAGMA cache_size = -131072", err) < 0 || migrate(st, v, err) < 0) {
-        sl_store_close(st);
-        return NULL;
-    }
+        sl_db_exec(st, "PRAGMA cache_size = -131072", err) < 0 || migrate(st, v, err) < 0)
+        goto fail;
     return st;
+fail:
+    sl_store_close(st);
+    return NULL;
+}
+
+int sl_store_readonly(const struct sl_store *st)
+{
+    return st->readonly;
 }
 
 void sl_store_close(struct sl_store *st)

@@ -21,8 +21,23 @@
 struct sl_err;
 struct sl_store;
 
-struct sl_store *sl_store_open(const char *path, struct sl_err *err);
+/* How a command uses the store:
+ *  - SL_STORE_READ: the store must exist ("no store at PATH" otherwise) and
+ *    is never created. A read-only file or filesystem is fine: nothing is
+ *    written (an older schema it cannot upgrade is refused). A writable
+ *    store of an older schema is brought up to date.
+ *  - SL_STORE_WRITE: made when it does not exist; a read-only store is
+ *    refused, saying so.
+ * Either way, a file that is not a shakelab store (another application's
+ * database, a file that is not SQLite) and a store of a schema this
+ * shakelab does not know (newer, or negative) are refused and left byte for
+ * byte as they were. */
+enum sl_store_mode { SL_STORE_READ, SL_STORE_WRITE };
+struct sl_store *sl_store_open(const char *path, enum sl_store_mode mode, struct sl_err *err);
 void sl_store_close(struct sl_store *st);
+/* 1 when the store was opened read-only (SL_STORE_READ on a file that
+ * cannot be written): writes fail */
+int sl_store_readonly(const struct sl_store *st);
 /* the file's path, as given */
 const char *sl_store_path(const struct sl_store *st);
 

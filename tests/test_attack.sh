@@ -1,0 +1,121 @@
+#!/usr/bin/env bash
+# test_attack.sh — shakelab against a hostile user: crafted and damaged
+# stores, foreign databases, read-only stores. Each attack gets a clear
+# message and exit 1, and the file is left byte for byte as it was (checked
+# with sha256sum); the sqlite3 shell crafts the rows.
+# usage: test_attack.sh SHAKELAB   (env SHAKELAB_SOURCE)
+SL=$(realpath "$1")
+SRC=${SHAKELAB_SOURCE:?}
+. "$(dirname "$0")/lib.sh"
+MOT=$SRC/fixtures/halfsine-0.5g-0.5s.at2
+
+# a store with a motion set, a campaign and a friction estimate, closed
+$SL --db good.db motion import --name m "$MOT" >/dev/null || no "import"
+$SL --db good.db friction add pull --force 20 --normal 100 >/dev/null || no "friction"
+$SL --db good.db predict --motions m --mu-d friction --hpga 0.3,0.5 --k 0 >/dev/null || no "predict"
+# and two runs in its cells (peaks 0.4 and 1.2 in at HPGA 0.5, k 0)
+sqlite3 good.db "INSERT INTO run (run_id, target_hpga_g, target_k, driver_uri, rate_hz, started_at, status)
+    VALUES (1, 0.5, 0, 'x', 100, 't', 'complete'), (2, 0.5, 0, 'x', 100, 't', 'complete');
+  INSERT INTO reduction (run_id, processing_version, processing, peak_disp_m, flags)
+    VALUES (1, 1, '{}', 0.4 * 0.0254, ''), (2, 1, '{}', 1.2 * 0.0254, '')"
+[ ! -e good.db-wal ] || no "the store was not checkpointed on close"
+
+# untouched CMD...: the command fails with exit 1 and MESSAGE, and the store
+# (STORE) is byte-identical afterwards, with no WAL left beside it
+untouched() {
+    local store=$1 msg=$2; shift 2
+    local before; before=$(sha256sum <"$store")
+    expect 1 "$msg" "$@"
+    check '[ "$(sha256sum <"$store")" = "$before" ] && [ ! -e "$store-wal" ]'
+}
+# craft DB SQL: a copy of the good store with SQL applied, CHECKs off
+craft() {
+    cp good.db "$1"
+    sqlite3 "$1" "PRAGMA ignore_check_constraints = ON; $2" || no "craft $1"
+}
+
+# --- item 1: stored sizes are checked against the blob before use
+craft huge.db "UPDATE motion SET n_samples = 2305843009213693953, acc_ms2 = zeroblob(8)"
+untouched huge.db "motion 1 (halfsine-0.5g-0.5s.at2) of set 1 is damaged: the row says 2305843009213693953 samples, its blob holds 8 bytes" \
+    $SL --db huge.db predict --motions m --mu-d 0.2 --hpga 0.5 --k 0
+craft empty.db "UPDATE motion SET n_samples = 0, acc_ms2 = x''"
+untouched empty.db "is damaged: the row says 0 samples, its blob holds 0 bytes" \
+    $SL --db empty.db predict --motions m --mu-d 0.2 --hpga 0.5 --k 0
+untouched empty.db "is damaged" $SL --db empty.db motion export m exp
+craft short.db "UPDATE motion SET acc_ms2 = substr(acc_ms2, 1, 100)"
+untouched short.db "its blob holds 100 bytes" $SL --db short.db predict --motions m --mu-d 0.2
+craft dt.db "UPDATE motion SET dt_s = -0.01"
+untouched dt.db "its time step is -0.01 s" $SL --db dt.db predict --motions m --mu-d 0.2
+craft grid.db "UPDATE campaign SET hpga_grid_g = '[0.3, \"x\"]'"
+untouched grid.db "campaign 1 is damaged: its HPGA grid" $SL --db grid.db report --campaign 1 --out r.html
+craft json.db "UPDATE campaign SET friction_estimate = '{not json'"
+untouched json.db "campaign 1 is damaged" $SL --db json.db report --campaign 1 --out r.html
+craft cell.db "UPDATE prediction_cell SET n = 0"
+untouched cell.db "campaign 1 is damaged: its cell at HPGA 0.5, k 0 has 0 motions" \
+    $SL --db cell.db compare --campaign 1
+craft exceed.db "UPDATE prediction_exceed SET n_exceed = 5"
+untouched exceed.db "campaign 1 is damaged: its cell at HPGA 0.5, k 0 has 1 motions and P 5" \
+    $SL --db exceed.db compare --campaign 1
+craft exceed3.db "UPDATE prediction_exceed SET n_exceed = 5 WHERE cell_id = (SELECT cell_id FROM prediction_cell WHERE hpga_g = 0.3)"
+untouched exceed3.db "is damaged: at HPGA 0.3, 5 of 1 trials exceed" \
+    $SL --db exceed3.db compare --campaign 1 --fits
+
+# --- item 2: a schema version no shakelab writes is refused, untouched
+for v in -1 -2147483648 99; do
+    cp good.db v.db
+    sqlite3 v.db "PRAGMA user_version = $v"
+    want="which no shakelab writes"
+    [ "$v" = 99 ] && want="written by a newer shakelab (schema 99"
+    untouched v.db "$want" $SL --db v.db motion list
+    untouched v.db "$want" $SL --db v.db motion generate --name x --count 1 --seed 1
+done
+
+# --- item 12: another application's database, refused untouched; empty
+# and non-SQLite files too
+sqlite3 foreign.db "CREATE TABLE photo (id INTEGER PRIMARY KEY, name TEXT); INSERT INTO photo VALUES (1, 'cat')"
+untouched foreign.db "is not a shakelab store (an SQLite database of another application)" \
+    $SL --db foreign.db motion generate --name x --count 1 --seed 1
+untouched foreign.db "is not a shakelab store" $SL --db foreign.db runs
+sqlite3 foreign2.db "CREATE TABLE run (x); PRAGMA user_version = 3"
+untouched foreign2.db "is not a shakelab store (an SQLite database of another application, schema version 3)" \
+    $SL --db foreign2.db friction add tilt --angle 10
+sqlite3 app.db "CREATE TABLE t (x); PRAGMA application_id = 42; PRAGMA user_version = 5"
+untouched app.db "is not a shakelab store" $SL --db app.db runs
+head -c 4096 /dev/urandom >random.db
+untouched random.db "random.db: not a shakelab store" $SL --db random.db runs
+untouched random.db "random.db" $SL --db random.db reduce --all
+size=$(stat -c %s good.db)
+head -c $((size / 2)) good.db >truncated.db
+untouched truncated.db "truncated.db" $SL --db truncated.db compare --campaign 1
+untouched truncated.db "truncated.db" $SL --db truncated.db motion generate --name x --count 1 --seed 1
+
+# --- item 19: a read-only command never makes a store
+expect 1 "no store at fresh.db" $SL --db fresh.db runs
+for c in "compare" "report --out r.html" "motion list" "friction summary" "motion export m d"; do
+    expect 1 "no store at fresh.db" $SL --db fresh.db $c
+done
+check '[ ! -e fresh.db ] && [ ! -e r.html ]'
+: >zero.db
+untouched zero.db "no store at zero.db (an empty database)" $SL --db zero.db runs
+
+# --- item 12: a store on a read-only filesystem: reading works, writing says so
+if mkdir -p ro && mount -t tmpfs -o size=8m tmpfs ro 2>/dev/null; then
+    cp good.db ro/s.db
+    mount -o remount,ro ro
+    before=$(sha256sum <ro/s.db)
+    check '$SL --db ro/s.db runs >/dev/null'
+    check '$SL --db ro/s.db motion list --csv | grep -q "^1,m,import,1,"'
+    check '$SL --db ro/s.db compare --campaign 1 --csv | grep -q "^0.5,0.000000,2,0.800000,"'
+    check '$SL --db ro/s.db report --campaign 1 --out ro-report.html >/dev/null && [ -s ro-report.html ]'
+    check '$SL --db ro/s.db friction summary --csv | grep -q "^all,1,0.200000,"'
+    expect 1 "ro/s.db: the store is read-only, and this command writes to it" \
+        $SL --db ro/s.db friction add tilt --angle 10
+    expect 1 "the store is read-only" $SL --db ro/s.db reduce --all
+    expect 1 "the store is read-only" $SL --db ro/s.db motion generate --name x --count 1
+    check '[ "$(sha256sum <ro/s.db)" = "$before" ]'
+    umount ro
+else
+    echo "test_attack: cannot mount a read-only filesystem here; that check is skipped"
+fi
+
+finish test_attack
