@@ -120,8 +120,9 @@ shakelab --db vm.db record --driver comedi:/dev/comedi0,cal=/map2.ini --channels
     --duration 1 --out calbad >calbad.out 2>calbad.err
 out "CALBAD_RC \$?"
 shakelab --db vm.db runs --csv >runs.csv
-for f in rec.err ovr.err bad.err cal.err cal3.err calbad.err runs.csv runs/run-000001.wav \
-    ovr/run-000002.wav cal/run-000004.wav; do
+# the run files are named run-NNNNNN-IDENTITY.wav; a source refused leaves no run
+cp runs/run-000001-*.wav rec.wav; cp ovr/run-000002-*.wav ovr.wav; cp cal/run-000003-*.wav cal.wav
+for f in rec.err ovr.err bad.err cal.err cal3.err calbad.err runs.csv rec.wav ovr.wav cal.wav; do
     out "BEGIN \$f"; base64 \$f >/dev/ttyS1; out "END \$f"
 done
 out "DONE"
@@ -141,10 +142,9 @@ echo "comedi-vm: kernel $KVER booted and ran in $(( $(date +%s) - start )) s"
 tr -d '\r' <data.raw >data.txt   # the serial line ends in CRLF
 grep -q DONE data.txt || { echo "FAIL: the VM did not finish"; tail -30 console.txt; exit 1; }
 extract() { awk -v f="$1" '$0 == "BEGIN " f { on = 1; next } $0 == "END " f { on = 0 } on' data.txt | base64 -d; }
-for f in rec.err ovr.err bad.err cal.err cal3.err calbad.err runs.csv; do extract $f >$f; done
-extract runs/run-000001.wav >rec.wav
-extract ovr/run-000002.wav >ovr.wav
-extract cal/run-000004.wav >cal.wav
+for f in rec.err ovr.err bad.err cal.err cal3.err calbad.err runs.csv rec.wav ovr.wav cal.wav; do
+    extract $f >$f
+done
 
 # 1. the recording: two channels at 100 S/s for 4 s, read back by sox
 check 'grep -q "^REC_RC 0$" data.txt'
@@ -175,24 +175,24 @@ echo "comedi-vm: sawtooth amplitude $amp_m V (set $((AMP_UV / 1000)) mV), period
 check 'awk -v a="$amp_m" -v s="$AMP_UV" "BEGIN { exit !(a > 0.99 * s / 1e6 && a < 1.01 * s / 1e6) }"'
 check 'awk -v p="$per_m" -v s="$PERIOD_US" "BEGIN { exit !(p > 0.99 * s / 1e6 && p < 1.01 * s / 1e6) }"'
 check 'awk -v r="$rate_m" "BEGIN { exit !(r > 99 && r < 101) }"'
-check 'grep -q "^1,,,,,,complete,400,runs/run-000001.wav," runs.csv'
+check 'grep -Eq "^1,,,,,,complete,400,runs/run-000001-[0-9a-f]{8}\.wav," runs.csv'
 
 # 2. the overrun: reported, the run failed, the file readable
 check 'grep -q "^OVR_RC 1$" data.txt'
 check 'grep -q "buffer overrun" ovr.err'
 check 'grep -q "^2,.*,failed," runs.csv'
 n=$(sox --i -s ovr.wav 2>/dev/null)
-check '[ "${n:-0}" -gt 500 ] && grep -q "^2,.*,failed,$n,ovr/run-000002.wav," runs.csv'
+check '[ "${n:-0}" -gt 500 ] && grep -Eq "^2,.*,failed,$n,ovr/run-000002-[0-9a-f]{8}\.wav," runs.csv'
 
 # 3. a rate the board cannot do: what it grants is said
 check 'grep -q "^BAD_RC 1$" data.txt && grep -q "cannot sample at 3 samples/s; it grants 3.0000" bad.err'
-check 'grep -q "^3,,,,,,failed,0,," runs.csv'   # no source, no file
+check '[ "$(grep -c "^[0-9]" runs.csv)" = 3 ]'   # no source: no run, no file
 
 # 4. the soft calibration: each channel's polynomial as the file has it, its
 # origin moved by the 32768 that makes counts signed; the recorded sawtooth
 # through that polynomial is 1 % above the range's 2 V; what it does not
 # cover, and a file that is not a calibration, are refused
-check 'grep -q "^CAL_RC 0$" data.txt && grep -q "^4,.*,complete,200,cal/run-000004.wav," runs.csv'
+check 'grep -q "^CAL_RC 0$" data.txt && grep -Eq "^3,.*,complete,200,cal/run-000003-[0-9a-f]{8}\.wav," runs.csv'
 for c in 0 1; do
     check 'strings cal.wav | grep -qxF "phys$c = $C0 $C1 $P2 0 @ 0"'
     check 'strings cal.wav | grep -qxF "comedi_conversion$c = soft calibration"'

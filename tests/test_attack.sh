@@ -118,4 +118,57 @@ else
     echo "test_attack: cannot mount a read-only filesystem here; that check is skipped"
 fi
 
+# --- item 4: two stores recording into one folder never share a file, and
+# a run's file must be its own
+MAP=$SRC/fixtures/rig.ini
+SIM="sim:motion=$MOT,hpga=0.5,k=0.25,mu_d=0.2,adc_bits=16"
+mkdir shared
+$SL --db A.db record --quiet --driver "$SIM,seed=1" --channels "$MAP" --out shared || no "A records"
+$SL --db B.db record --quiet --driver "$SIM,seed=2,noise=0.01" --channels "$MAP" --out shared || no "B records"
+fa=$(sqlite3 A.db "SELECT file_path FROM run WHERE run_id = 1")
+fb=$(sqlite3 B.db "SELECT file_path FROM run WHERE run_id = 1")
+check '[ -s "$fa" ] && [ -s "$fb" ] && [ "$fa" != "$fb" ] && [ "$(ls shared | wc -l)" = 2 ]'
+check '[ "$(sqlite3 A.db "SELECT sha256 FROM run")" = "$(sha256sum <"$fa" | cut -d" " -f1)" ]'
+# a store made again after rm: a new identity, a new name
+rm A.db
+$SL --db A.db record --quiet --driver "$SIM,seed=3" --channels "$MAP" --out shared || no "A again"
+check '[ "$(ls shared | wc -l)" = 3 ]'
+fa=$(sqlite3 A.db "SELECT file_path FROM run WHERE run_id = 1")
+check '$SL --db A.db reduce 1 >/dev/null'
+# another store's file put in the run's place, or the file changed, is refused
+cp "$fa" keep.wav
+cp "$fb" "$fa"
+expect 1 "is not run 1's file: it holds run 1 of another store" $SL --db A.db reduce 1
+expect 1 "is not run 1's file" $SL --db A.db runs set 1 --marker-left-in 1
+cp keep.wav "$fa"
+python3 -c "import sys; d = bytearray(open(sys.argv[1], 'rb').read()); d[-2] ^= 1; open(sys.argv[1], 'wb').write(d)" "$fa"
+expect 1 "has changed since run 1 was recorded" $SL --db A.db reduce 1
+cp keep.wav "$fa"
+check '$SL --db A.db reduce 1 >/dev/null'
+# an existing file is never written over (a run id taken again by hand)
+before=$(sha256sum <"$fa")
+sqlite3 A.db "DELETE FROM reduction; DELETE FROM channel; DELETE FROM run; DELETE FROM sqlite_sequence" 2>/dev/null
+expect 1 "the file exists" $SL --db A.db record --quiet --driver "$SIM" --channels "$MAP" --out shared
+check '[ "$(sha256sum <"$fa")" = "$before" ] && [ "$(sqlite3 A.db "SELECT count(*) FROM run")" = 0 ]'
+
+# --- item 18: runs reduce from any folder: files are kept relative to the store
+mkdir -p lab/sub
+(cd lab && $SL --db s.db record --quiet --driver "$SIM" --channels "$MAP" --out runs) || no "lab record"
+check '[ "$(sqlite3 lab/s.db "SELECT file_path FROM run")" = "$(cd lab && ls runs/*.wav)" ]'
+check '(cd lab/sub && $SL --db ../s.db reduce 1 >/dev/null) && $SL --db lab/s.db reduce 1 >/dev/null'
+check '(cd / && $SL --db "$T/lab/s.db" reduce --all >/dev/null)'
+(cd lab/sub && $SL --db ../s.db record --quiet --driver "$SIM" --channels "$MAP" --out "$T/elsewhere") || no "outside record"
+check 'sqlite3 lab/s.db "SELECT file_path FROM run WHERE run_id = 2" | grep -q "^$T/elsewhere/run-000002-"'
+check '$SL --db lab/s.db reduce 2 >/dev/null'
+
+# --- item 9: a run is never judged dead while its recorder holds it
+$SL --db live.db record --quiet --driver "$SIM,post=30" --channels "$MAP" --speed realtime --out lr & pid=$!
+for i in $(seq 50); do [ "$(sqlite3 live.db "SELECT count(*) FROM run" 2>/dev/null)" = 1 ] && break; sleep 0.1; done
+check '$SL --db live.db runs --csv | grep -q "^1,.*,recording,"'
+expect 1 "run 1 is still being recorded (its file is locked)" $SL --db live.db recover 1
+sqlite3 live.db "UPDATE run SET status = 'interrupted'"   # as an older shakelab could
+expect 1 "run 1 is still being recorded (its file is locked)" $SL --db live.db recover 1
+kill -INT $pid; wait $pid
+check '[ "$(sqlite3 live.db "SELECT status, message FROM run")" = "complete|stopped by a signal" ]'
+
 finish test_attack

@@ -51,8 +51,10 @@ check '$SL record --driver list | grep -q "^replay "'
 # --- a run from the simulated rig; sox reads it
 $SL --db "$DB" record --driver "$SIM" --channels map.ini --record-name hs --hpga 0.5 --k 1/4 \
     --rep 1 --quiet || no "sim record"
-F1=runs/run-000001.wav
-check '[ -r $F1 ]'
+# the file: runs/run-NNNNNN-IDENTITY.wav, kept relative to the store's folder
+F1=$(q "SELECT file_path FROM run WHERE run_id = 1")
+check '[ -r "$F1" ] && echo "$F1" | grep -Eqx "runs/run-000001-[0-9a-f]{8}\.wav"'
+check '[ "$(basename "$F1" .wav | cut -d- -f3)" = "$(q "SELECT substr(uuid, 1, 8) FROM store_identity")" ]'
 n1=$(frames $F1)
 check '[ "$n1" = 501 ]'                              # 1 s pre + 2 s motion + 2 s post, 100 S/s
 check '[ "$(sox --i -c $F1)" = 4 ] && [ "$(sox --i -r $F1)" = 100 ] && [ "$(sox --i -b $F1)" = 16 ]'
@@ -65,12 +67,12 @@ check '[ "$roles" = "table_h:g,table_v:g,block_h:g,lvdt:in" ]'
 peak=$(sox $F1 -n remix 1 stat 2>&1 | awk '/Maximum amplitude/ { print $3 }')
 check 'awk -v p="$peak" "BEGIN { c = p * 32768; exit !(c > 4950 && c < 5100) }"'
 check '$SL --db "$DB" runs --csv | head -1 | grep -qx "run_id,label,record_name,target_hpga_g,target_k,rep,status,frames,file,hpga_g,vpga_g,k,peak_disp_in,acc_at_peak_g,residual_disp_in,mu_d_identified,flags"'
-check '$SL --db "$DB" runs --csv | grep -q "^1,,hs,0.5,0.250000,1,complete,501,runs/run-000001.wav,"'
+check '$SL --db "$DB" runs --csv | grep -q "^1,,hs,0.5,0.250000,1,complete,501,$F1,"'
 
 # --- round trip: replay the run and record it again
 $SL --db "$DB" record --driver replay:$F1 --channels map.ini --record-name hs --hpga 0.5 --k 1/4 \
     --rep 1 --quiet || no "replay"
-F2=runs/run-000002.wav
+F2=$(q "SELECT file_path FROM run WHERE run_id = 2")
 check '[ "$(frames $F2)" = 501 ] && [ "$(rawsum $F1)" = "$(rawsum $F2)" ]'
 # same metadata apart from ids, times and the driver: the stored maps are equal
 chunk() { python3 - "$1" "$2" <<'P'
@@ -151,8 +153,10 @@ role = other
 unit = V
 M
 expect 1 "unknown driver 'nope'" $SL --db "$DB" record --driver nope:x --channels map.ini
+# a source that cannot be opened leaves nothing: no run, no id used, no file
+before=$(q "SELECT count(*), max(run_id) FROM run"); files=$(find . -name '*.wav' | wc -l)
 expect 1 "cannot open" $SL --db "$DB" record --driver replay:missing.wav --channels map.ini
-check '[ "$(q "SELECT status, frames, file_path IS NULL FROM run ORDER BY run_id DESC LIMIT 1")" = "failed|0|1" ]'
+check '[ "$(q "SELECT count(*), max(run_id) FROM run")" = "$before" ] && [ "$(find . -name "*.wav" | wc -l)" = "$files" ]'
 expect 1 "text.wav: not a readable sound file" $SL --db "$DB" record --driver replay:text.wav --channels map.ini
 expect 1 "has 4 channels; channel 'x' needs input 5" $SL --db "$DB" record --driver replay:s16.wav --channels map6.ini
 expect 1 "is at 100 samples/s, not 200 (--rate)" $SL --db "$DB" record --driver replay:s16.wav --channels map.ini --rate 200

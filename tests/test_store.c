@@ -279,8 +279,12 @@ static void runs(struct sl_store *st, int64_t *ids)
                                .channel_map = "[channel x]\n",
                                .out_dir = dir};
         char *path = NULL;
-        CHECK(sl_store_run_begin(st, &r, &map, &ids[i], &path, &e) == 0);
-        CHECK(path && strstr(path, "/run-00000"));
+        CHECK(sl_store_run_begin(st, &r, &map, NULL, NULL, &ids[i], &path, &e) == 0);
+        /* OUT_DIR/run-NNNNNN-IDENTITY.wav, absolute to open */
+        char ident[33], want[64];
+        CHECK(sl_store_identity(st, ident, &e) == 0 && strlen(ident) == 32);
+        snprintf(want, sizeof want, "/run-%06lld-%.8s.wav", (long long)ids[i], ident);
+        CHECK(path && path[0] == '/' && strstr(path, want));
         free(path);
     }
     CHECK(sl_store_run_end(st, ids[0], "complete", 500, "abc", NULL, &e) == 0);
@@ -296,6 +300,12 @@ static void runs(struct sl_store *st, int64_t *ids)
     CHECK(sl_store_reduction_save(st, ids[0], &red, "{}", &e) == 0);
     red.peak_disp_m = 1.5 * SL_M_PER_IN;
     CHECK(sl_store_reduction_save(st, ids[1], &red, "{\"v\":1}", &e) == 0);
+}
+
+static int refuse_file(void *user, int64_t id, const char *path, struct sl_err *err)
+{
+    (void)user, (void)id, (void)path;
+    return sl_err_set(err, "no file");
 }
 
 static void reads(void)
@@ -431,7 +441,7 @@ static void reads(void)
     struct sl_run_info ri;
     CHECK(sl_store_run_get(st, run[1], &ri, &e) == 1);
     CHECK(!strcmp(ri.status, "aborted") && ri.target_hpga_g == 0.4 && isnan(ri.marker_left_m));
-    CHECK(strstr(ri.file_path, "run-000002.wav") != NULL);
+    CHECK(strstr(ri.file_path, "/run-000002-") && ri.file_path[0] == '/');
     sl_run_info_free(&ri);
     CHECK(sl_store_run_get(st, 999, &ri, &e) == 0);
     struct sl_run_ref *refs;
@@ -471,6 +481,21 @@ static void reads(void)
     }
     sl_run_rows_free(rows, n);
     CHECK(sl_store_run_unstarted(st, run[2], "no source", &e) == 0);
+    /* a run whose file cannot be made is not kept; paths are kept relative
+     * to the store's folder */
+    struct sl_run_new r = {.target_hpga_g = NAN,
+                           .target_k = NAN,
+                           .rep = -1,
+                           .driver_uri = "sim:x",
+                           .rate_hz = 100,
+                           .out_dir = dir};
+    char *path = NULL;
+    struct sl_chanmap one;
+    CHECK(sl_chanmap_parse("[channel x]\ninput = 0\nrole = other\nunit = V\n", "m", &one, &e) == 0);
+    CHECK(sl_store_run_begin(st, &r, &one, refuse_file, NULL, &id, &path, &e) == -1 &&
+          !strcmp(e.msg, "no file"));
+    CHECK(count(p, "SELECT count(*) FROM run") == 3);
+    CHECK(count(p, "SELECT count(*) FROM run WHERE file_path GLOB 'run-00000?-*.wav'") == 2);
     CHECK(count(p, "SELECT count(*) FROM run WHERE status = 'failed' AND file_path IS NULL AND "
                    "message = 'no source' AND frames = 0") == 1);
 
@@ -660,7 +685,7 @@ static void other_faults(void)
                                .out_dir = dir};
         int64_t id;
         char *path = NULL;
-        refused += sl_store_run_begin(st, &r, &map, &id, &path, &e) == -1 &&
+        refused += sl_store_run_begin(st, &r, &map, NULL, NULL, &id, &path, &e) == -1 &&
                    strstr(e.msg, "injected fault");
         free(path);
         sl_store_close(st);

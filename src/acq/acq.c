@@ -53,8 +53,11 @@ static void live_status(const struct sl_acq_opts *o, const struct sl_stream_info
 }
 
 /* an acquisition under way */
-struct acq {
+struct sl_acq {
+    struct sl_acq_opts opts;
     const struct sl_acq_opts *o;
+    char *path;
+    int recorded;
     const struct sl_driver *d;
     void *ctx;
     struct sl_stream_info si;
@@ -66,7 +69,7 @@ struct acq {
     double t0, last_sync, last_live;
 };
 
-static int open_driver(struct acq *a, struct sl_err *err)
+static int open_driver(struct sl_acq *a, struct sl_err *err)
 {
     const char *opts;
     a->d = sl_driver_find(a->o->uri, &opts);
@@ -83,7 +86,7 @@ static int open_driver(struct acq *a, struct sl_err *err)
  * channel (so a replay converts exactly as this run did) and the map as the
  * file holds it (channel c is the map's channel c), locked while it is
  * written. */
-static int create_file(struct acq *a, struct sl_err *err)
+static int create_file(struct sl_acq *a, const char *run_ini_in, struct sl_err *err)
 {
     const struct sl_acq_opts *o = a->o;
     const struct sl_stream_info *si = &a->si;
@@ -102,7 +105,7 @@ static int create_file(struct acq *a, struct sl_err *err)
                                .phys = (const double(*)[4])si->phys,
                                .origin = si->phys_origin,
                                .driver_input = inputs};
-    char *run_ini = sl_runmeta_append_stream(o->run_ini, &rs), *map_ini = NULL;
+    char *run_ini = sl_runmeta_append_stream(run_ini_in, &rs), *map_ini = NULL;
     struct sl_chanmap *fmap = malloc(sizeof *fmap);
     if (fmap) {
         *fmap = *o->map;
@@ -113,21 +116,21 @@ static int create_file(struct acq *a, struct sl_err *err)
         free(fmap);
     }
     if (run_ini && map_ini)
-        a->f = sl_chanfile_create(o->path, (int)si->nchan, o->rate_hz, kind, run_ini, map_ini, err);
+        a->f = sl_chanfile_create(a->path, (int)si->nchan, o->rate_hz, kind, run_ini, map_ini, err);
     else
         sl_err_set(err, "out of memory");
     free(run_ini);
     free(map_ini);
     if (!a->f)
         return -1;
-    a->lockfd = open(o->path, O_RDONLY);
+    a->lockfd = open(a->path, O_RDONLY | O_CLOEXEC);
     if (a->lockfd >= 0)
         flock(a->lockfd, LOCK_EX | LOCK_NB);
     return 0;
 }
 
 /* the live status: each channel's latest value and peak, at most 4 a second */
-static void live(struct acq *a, long got, const struct sl_acq_result *res, double t)
+static void live(struct sl_acq *a, long got, const struct sl_acq_result *res, double t)
 {
     const struct sl_stream_info *si = &a->si;
     for (long i = 0; i < got; i++)
@@ -145,7 +148,7 @@ static void live(struct acq *a, long got, const struct sl_acq_result *res, doubl
 
 /* One block from the driver into the file: 1 to go on, 0 at the end (the
  * source ended, the duration is reached, a stop), or -1 on a failure. */
-static int block(struct acq *a, uint64_t limit, struct sl_acq_result *res, struct sl_err *err)
+static int block(struct sl_acq *a, uint64_t limit, struct sl_acq_result *res, struct sl_err *err)
 {
     const struct sl_acq_opts *o = a->o;
     if (o->stop && *o->stop) {
@@ -196,47 +199,106 @@ static int block(struct acq *a, uint64_t limit, struct sl_acq_result *res, struc
     return 1;
 }
 
-/* the driver stopped and closed, the file closed and unlocked; a failure
- * here fails the run unless it already failed */
-static void finish(struct acq *a, struct sl_acq_result *res, struct sl_err *err)
+/* the driver stopped, the file closed and unlocked; a failure here fails
+ * the run unless it already failed */
+static void finish(struct sl_acq *a, struct sl_acq_result *res, struct sl_err *err)
 {
     struct sl_err ignored;
     if (a->d->stop && a->d->stop(a->ctx, res->failed ? &ignored : err) < 0)
         res->failed = 1;
-    a->d->close(a->ctx);
     if (sl_chanfile_close(a->f, res->failed ? &ignored : err) < 0)
         res->failed = 1;
+    a->f = NULL;
     if (a->o->live)
         fputc('\n', stderr);
     if (a->lockfd >= 0)
         close(a->lockfd);
-    free(a->buf);
+    a->lockfd = -1;
     res->seconds = now() - a->t0;
+}
+
+struct sl_acq *sl_acq_open(const struct sl_acq_opts *o, struct sl_err *err)
+{
+    struct sl_acq *a = calloc(1, sizeof *a);
+    if (!a)
+        return sl_err_set(err, "out of memory"), NULL;
+    a->opts = *o;
+    a->o = &a->opts;
+    a->lockfd = -1;
+    if (open_driver(a, err) < 0) {
+        free(a);
+        return NULL;
+    }
+    return a;
+}
+
+const struct sl_stream_info *sl_acq_info(const struct sl_acq *a)
+{
+    return &a->si;
+}
+
+int sl_acq_create(struct sl_acq *a, const char *path, const char *run_ini, struct sl_err *err)
+{
+    if (SL_NEVER(a->f != NULL))
+        return sl_err_set(err, "%s: the run's file is made already", path);
+    free(a->path);
+    if (!(a->path = strdup(path)))
+        return sl_err_set(err, "out of memory");
+    return create_file(a, run_ini ? run_ini : "", err);
+}
+
+int sl_acq_record(struct sl_acq *a, struct sl_acq_result *res, struct sl_err *err)
+{
+    memset(res, 0, sizeof *res);
+    if (SL_NEVER(!a->f))
+        return sl_err_set(err, "no file to record into");
+    const struct sl_acq_opts *o = a->o;
+    a->recorded = 1;
+    a->block = o->speed == 0 ? 4096 : (size_t)fmax(1.0, o->rate_hz / 10.0);
+    a->buf = malloc(a->block * a->si.nchan *
+                    (a->si.kind == SL_RAW_INT32 ? sizeof(int32_t) : sizeof(double)));
+    uint64_t limit = o->duration_s > 0 ? (uint64_t)llround(o->duration_s * o->rate_hz) : 0;
+    a->t0 = a->last_sync = now();
+    if (!a->buf)
+        res->failed = sl_err_set(err, "out of memory") < 0;
+    else if (a->d->start && a->d->start(a->ctx, err) < 0)
+        res->failed = 1;
+    int more = 1;
+    while (!res->failed && more > 0)
+        if ((more = block(a, limit, res, err)) < 0)
+            res->failed = 1;
+    finish(a, res, err);
+    return 0;
+}
+
+void sl_acq_close(struct sl_acq *a)
+{
+    if (!a)
+        return;
+    if (a->f) { /* made, never recorded into: nothing refers to it */
+        sl_chanfile_close(a->f, NULL);
+        if (!a->recorded)
+            unlink(a->path);
+    }
+    if (a->lockfd >= 0)
+        close(a->lockfd);
+    a->d->close(a->ctx);
+    free(a->buf);
+    free(a->path);
+    free(a);
 }
 
 int sl_acq_run(const struct sl_acq_opts *o, struct sl_acq_result *res, struct sl_err *err)
 {
     memset(res, 0, sizeof *res);
-    struct acq a = {.o = o, .lockfd = -1};
-    if (open_driver(&a, err) < 0)
+    struct sl_acq *a = sl_acq_open(o, err);
+    if (!a)
         return -1;
-    if (create_file(&a, err) < 0) {
-        a.d->close(a.ctx);
+    if (sl_acq_create(a, o->path, o->run_ini, err) < 0) {
+        sl_acq_close(a);
         return -1;
     }
-    a.block = o->speed == 0 ? 4096 : (size_t)fmax(1.0, o->rate_hz / 10.0);
-    a.buf = malloc(a.block * a.si.nchan *
-                   (a.si.kind == SL_RAW_INT32 ? sizeof(int32_t) : sizeof(double)));
-    uint64_t limit = o->duration_s > 0 ? (uint64_t)llround(o->duration_s * o->rate_hz) : 0;
-    a.t0 = a.last_sync = now();
-    if (!a.buf)
-        res->failed = sl_err_set(err, "out of memory") < 0;
-    else if (a.d->start && a.d->start(a.ctx, err) < 0)
-        res->failed = 1;
-    int more = 1;
-    while (!res->failed && more > 0)
-        if ((more = block(&a, limit, res, err)) < 0)
-            res->failed = 1;
-    finish(&a, res, err);
-    return 0;
+    int rc = sl_acq_record(a, res, err);
+    sl_acq_close(a);
+    return rc;
 }

@@ -42,10 +42,27 @@ struct sl_acq_result {
     int failed;  /* ended by an error (message in err) */
 };
 
-/* Opens the driver first (bad devices, rates and files fail here, before
- * any file exists: returns -1). Once the file exists, returns 0 and reports
- * a later failure in res->failed with err set; the file keeps every frame
- * that reached the loop. */
+/* A recording in three steps, so that nothing exists before the source is
+ * known to work:
+ *  - sl_acq_open: the driver opened (bad devices, rates and files fail
+ *    here, with nothing written; o->path and o->run_ini are not used);
+ *  - sl_acq_create: the channel file made (never over an existing file),
+ *    with the run's metadata and the driver's conversions inside, and
+ *    locked (acq.h's recorder lock);
+ *  - sl_acq_record: the frames streamed into it; 0, a failure after the
+ *    file exists in res->failed with err set (the file keeps every frame
+ *    that reached the loop);
+ * and sl_acq_close, which also removes a file that was made but never
+ * recorded into. */
+struct sl_acq;
+struct sl_acq *sl_acq_open(const struct sl_acq_opts *o, struct sl_err *err);
+const struct sl_stream_info *sl_acq_info(const struct sl_acq *a);
+int sl_acq_create(struct sl_acq *a, const char *path, const char *run_ini, struct sl_err *err);
+int sl_acq_record(struct sl_acq *a, struct sl_acq_result *res, struct sl_err *err);
+void sl_acq_close(struct sl_acq *a);
+
+/* All four, into o->path with o->run_ini: -1 when the driver or the file
+ * fails (nothing recorded), else 0 with res as sl_acq_record's. */
 int sl_acq_run(const struct sl_acq_opts *o, struct sl_acq_result *res, struct sl_err *err);
 
 /* 1: the recorder holding path is gone (lock free), 0: still held, -1 error */

@@ -85,11 +85,13 @@ static int report(const struct record_args *a, const struct sl_lab_recorded *res
         return cli_error("record", "run %lld failed after %llu frames: %s (%s keeps them)",
                          (long long)res->run_id, (unsigned long long)res->acq.frames,
                          res->acq_err.msg, res->path);
+    /* the file as the user named its folder */
+    const char *base = strrchr(res->path, '/');
     if (!a->quiet)
-        printf("run %lld %s: %llu frames (%.2f s at %g samples/s) in %s, sha256 %s\n",
+        printf("run %lld %s: %llu frames (%.2f s at %g samples/s) in %s/%s, sha256 %s\n",
                (long long)res->run_id, res->acq.stopped ? "stopped" : "complete",
                (unsigned long long)res->acq.frames, res->acq.frames / a->rate_hz, a->rate_hz,
-               res->path, res->sha256);
+               a->out, base ? base + 1 : res->path, res->sha256);
     return rc;
 }
 

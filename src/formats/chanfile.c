@@ -2,6 +2,8 @@
 #include "chanfile.h"
 
 #include <errno.h>
+#include <fcntl.h>
+#include <unistd.h>
 #include <math.h>
 #include <sndfile.h>
 #include <stdlib.h>
@@ -73,9 +75,22 @@ struct sl_chanfile *sl_chanfile_create(const char *path, int nchan, double rate_
     }
     SF_INFO info = {
         .samplerate = (int)rate_hz, .channels = nchan, .format = SF_FORMAT_WAV | sub[kind]};
-    f->sf = sf_open(path, SFM_WRITE, &info);
+    /* a new file, never one that is there: it may be another run's */
+    int fd = open(path, O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0) {
+        sl_err_set(err,
+                   errno == EEXIST ? "%s: cannot create: the file exists (another run's?); it is "
+                                     "left as it is"
+                                   : "%s: cannot create: %s",
+                   path, strerror(errno));
+        cf_free(f);
+        return NULL;
+    }
+    f->sf = sf_open_fd(fd, SFM_WRITE, &info, SF_TRUE);
     if (!f->sf) {
         sl_err_set(err, "%s: cannot create: %s", path, sf_strerror(NULL));
+        close(fd);
+        unlink(path);
         cf_free(f);
         return NULL;
     }
@@ -91,6 +106,7 @@ struct sl_chanfile *sl_chanfile_create(const char *path, int nchan, double rate_
     if (rc) {
         sl_err_set(err, "%s: cannot write the metadata: %s", path, sf_error_number(rc));
         sf_close(f->sf);
+        unlink(path);
         cf_free(f);
         return NULL;
     }

@@ -29,6 +29,7 @@ enum sl_cf_kind {
 
 struct sl_chanfile;
 
+/* A new file: one that exists already is refused, untouched. */
 struct sl_chanfile *sl_chanfile_create(const char *path, int nchan, double rate_hz,
                                        enum sl_cf_kind kind, const char *run_ini,
                                        const char *map_ini, struct sl_err *err);

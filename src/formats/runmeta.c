@@ -68,10 +68,11 @@ char *sl_runmeta_format(const struct sl_run_meta *m)
 {
     struct text t = text_new();
     put(&t,
-        "[run]\nrun_id = %lld\nshakelab = %s\ndriver = %s\nrate = %.17g\nlabel = %s\n"
-        "record_name = %s\ntarget_hpga_g = %.17g\ntarget_k = %.17g\nrep = %ld\n",
-        (long long)m->run_id, SL_VERSION, m->driver, m->rate_hz, m->label ? m->label : "",
-        m->record_name ? m->record_name : "", m->target_hpga_g, m->target_k, m->rep);
+        "[run]\nrun_id = %lld\nstore = %s\nshakelab = %s\ndriver = %s\nrate = %.17g\n"
+        "label = %s\nrecord_name = %s\ntarget_hpga_g = %.17g\ntarget_k = %.17g\nrep = %ld\n",
+        (long long)m->run_id, m->store ? m->store : "", SL_VERSION, m->driver, m->rate_hz,
+        m->label ? m->label : "", m->record_name ? m->record_name : "", m->target_hpga_g,
+        m->target_k, m->rep);
     return text_done(&t);
 }
 

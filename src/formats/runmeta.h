@@ -5,6 +5,7 @@
  *
  *   [run]
  *   run_id = 7                    ; the store's id
+ *   store = 3f2a...               ; and the store's identity (32 hex digits)
  *   shakelab = 0.1.0              ; the version that recorded it
  *   driver = sim:motion=...       ; the URI it was recorded from
  *   rate = 100                    ; samples/s
@@ -32,6 +33,7 @@ struct sl_err;
 /* What the run is: the lines written before the acquisition starts. */
 struct sl_run_meta {
     int64_t run_id;
+    const char *store;  /* the store's identity (store.h) */
     const char *driver; /* the URI */
     double rate_hz;
     const char *label, *record_name; /* NULL: none */

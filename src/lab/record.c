@@ -15,6 +15,7 @@
 #include "formats/runmeta.h"
 #include "lab/runs.h"
 #include "store/runs.h"
+#include "store/store.h"
 
 int sl_lab_out_dir(const char *dir, struct sl_err *err)
 {
@@ -74,24 +75,43 @@ static void stream_reduce_block(void *user, const struct sl_stream_info *si, con
         s->failed = 1;
 }
 
-/* the acquisition with the reducer as its sink; returns what sl_acq_run
- * does, *reduced saying whether red holds the reduction (else rerr why) */
-static int acquire_reduced(const struct sl_acq_opts *ao, const struct sl_reduce_opts *ro,
-                           const struct sl_reduce_targets *t, struct sl_acq_result *res,
-                           struct sl_reduction *red, int *reduced, struct sl_err *e,
-                           struct sl_err *rerr)
+/* the run's file, made inside the transaction that logs the run */
+struct make_file {
+    struct sl_acq *acq;
+    struct sl_run_meta meta;
+};
+
+static int make_file(void *user, int64_t run_id, const char *path, struct sl_err *err)
 {
-    struct stream_reduce sr = {.map = ao->map, .o = ro, .err = rerr};
-    struct sl_acq_opts o = *ao;
-    o.sink = stream_reduce_block;
-    o.sink_user = &sr;
-    *reduced = 0;
-    sl_err_set(rerr, "nothing was recorded");
-    int rc = sl_acq_run(&o, res, e);
-    if (rc == 0 && sr.r && !sr.failed && sl_reducer_finish(sr.r, t, red, rerr) == 0)
-        *reduced = 1;
-    sl_reducer_free(sr.r);
+    struct make_file *m = user;
+    m->meta.run_id = run_id;
+    char *run_ini = sl_runmeta_format(&m->meta);
+    if (!run_ini)
+        return sl_err_set(err, "out of memory");
+    int rc = sl_acq_create(m->acq, path, run_ini, err);
+    free(run_ini);
     return rc;
+}
+
+/* the run's end and its reduction, made as it streamed by, into the store */
+static void log_end(struct sl_store *st, const struct sl_reduce_opts *ro, struct stream_reduce *sr,
+                    const struct sl_reduce_targets *t, struct sl_lab_recorded *res)
+{
+    struct sl_err he;
+    res->hashed = sl_sha256_file(res->path, res->sha256, &he) == 0;
+    if (!res->hashed)
+        res->sha256[0] = 0;
+    const char *message = res->acq.failed    ? res->acq_err.msg
+                          : res->acq.stopped ? "stopped by a signal"
+                                             : NULL;
+    res->logged =
+        sl_store_run_end(st, res->run_id, res->acq.failed ? "failed" : "complete", res->acq.frames,
+                         res->hashed ? res->sha256 : NULL, message, &res->log_err) == 0;
+    res->reducible = res->acq.frames >= 3;
+    struct sl_reduction red;
+    if (res->reducible && sr->r && !sr->failed &&
+        sl_reducer_finish(sr->r, t, &red, &res->reduce_err) == 0)
+        res->reduced = sl_lab_reduction_save(st, res->run_id, ro, &red, &res->reduce_err) == 0;
 }
 
 int sl_lab_record(struct sl_store *st, const struct sl_lab_record *r, struct sl_lab_recorded *res,
@@ -103,9 +123,38 @@ int sl_lab_record(struct sl_store *st, const struct sl_lab_record *r, struct sl_
         ro = *r->reduce;
     else
         sl_reduce_defaults(&ro);
+    /* the source first: a driver that cannot be opened leaves nothing */
+    struct stream_reduce sr = {.map = r->map, .o = &ro, .err = &res->reduce_err};
+    sl_err_set(&res->reduce_err, "nothing was recorded");
+    struct sl_acq_opts ao = {.uri = r->uri,
+                             .map = r->map,
+                             .rate_hz = r->rate_hz,
+                             .duration_s = r->duration_s,
+                             .speed = r->speed,
+                             .stop = r->stop,
+                             .live = r->live,
+                             .sink = stream_reduce_block,
+                             .sink_user = &sr};
+    struct make_file mf = {.acq = sl_acq_open(&ao, err)};
+    if (!mf.acq)
+        return -1;
+    char ident[33];
     char *map_text = sl_chanmap_format_alloc(r->map);
-    if (!map_text)
-        return sl_err_set(err, "out of memory");
+    if (!map_text || sl_store_identity(st, ident, err) < 0) {
+        if (!map_text)
+            sl_err_set(err, "out of memory");
+        free(map_text);
+        sl_acq_close(mf.acq);
+        return -1;
+    }
+    mf.meta = (struct sl_run_meta){.store = ident,
+                                   .driver = r->uri,
+                                   .rate_hz = r->rate_hz,
+                                   .label = r->label,
+                                   .record_name = r->record_name,
+                                   .target_hpga_g = r->target_hpga_g,
+                                   .target_k = r->target_k,
+                                   .rep = r->rep};
     struct sl_run_new rn = {.label = r->label,
                             .record_name = r->record_name,
                             .target_hpga_g = r->target_hpga_g,
@@ -115,58 +164,19 @@ int sl_lab_record(struct sl_store *st, const struct sl_lab_record *r, struct sl_
                             .rate_hz = r->rate_hz,
                             .channel_map = map_text,
                             .out_dir = r->out_dir};
-    int rc = sl_store_run_begin(st, &rn, r->map, &res->run_id, &res->path, err);
+    /* the run is logged and its file made and locked in one transaction:
+     * once the run is seen, its recorder holds its file */
+    int rc = sl_store_run_begin(st, &rn, r->map, make_file, &mf, &res->run_id, &res->path, err);
     free(map_text);
-    if (rc < 0)
-        return -1;
-    struct sl_run_meta meta = {.run_id = res->run_id,
-                               .driver = r->uri,
-                               .rate_hz = r->rate_hz,
-                               .label = r->label,
-                               .record_name = r->record_name,
-                               .target_hpga_g = r->target_hpga_g,
-                               .target_k = r->target_k,
-                               .rep = r->rep};
-    char *run_ini = sl_runmeta_format(&meta);
-    if (!run_ini) {
-        sl_err_set(err, "out of memory");
-        sl_store_run_unstarted(st, res->run_id, err->msg, NULL);
-        return -1;
-    }
-    struct sl_acq_opts ao = {.uri = r->uri,
-                             .map = r->map,
-                             .rate_hz = r->rate_hz,
-                             .duration_s = r->duration_s,
-                             .speed = r->speed,
-                             .path = res->path,
-                             .run_ini = run_ini,
-                             .stop = r->stop,
-                             .live = r->live};
-    struct sl_reduce_targets t = {r->target_hpga_g, r->target_k, NAN, NAN};
-    struct sl_reduction red;
-    int reduced;
-    rc = acquire_reduced(&ao, &ro, &t, &res->acq, &red, &reduced, &res->acq_err, &res->reduce_err);
-    free(run_ini);
     if (rc < 0) {
-        /* the source could not be opened: nothing was recorded, no file made */
-        sl_store_run_unstarted(st, res->run_id, res->acq_err.msg, NULL);
-        *err = res->acq_err;
+        sl_acq_close(mf.acq);
         return -1;
     }
-    struct sl_err he;
-    res->hashed = sl_sha256_file(res->path, res->sha256, &he) == 0;
-    if (!res->hashed)
-        res->sha256[0] = 0;
-    const char *message = res->acq.failed    ? res->acq_err.msg
-                          : res->acq.stopped ? "stopped by a signal"
-                                             : NULL;
-    res->logged =
-        sl_store_run_end(st, res->run_id, res->acq.failed ? "failed" : "complete", res->acq.frames,
-                         res->hashed ? res->sha256 : NULL, message, &res->log_err) == 0;
-    /* the reduction, made as the run streamed by */
-    res->reducible = res->acq.frames >= 3;
-    if (res->reducible && reduced)
-        res->reduced = sl_lab_reduction_save(st, res->run_id, &ro, &red, &res->reduce_err) == 0;
+    sl_acq_record(mf.acq, &res->acq, &res->acq_err);
+    sl_acq_close(mf.acq);
+    struct sl_reduce_targets t = {r->target_hpga_g, r->target_k, NAN, NAN};
+    log_end(st, &ro, &sr, &t, res);
+    sl_reducer_free(sr.r);
     return 0;
 }
 

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "formats/hash.h"
 #include "formats/runmeta.h"
 #include "model/err.h"
 #include "store/runs.h"
@@ -36,6 +37,38 @@ static int conversions(struct sl_lab_runfile *rf, struct sl_err *err)
     return 0;
 }
 
+int sl_lab_runfile_own(struct sl_store *st, int64_t run_id, const char *path, const char *run_ini,
+                       const char *sha256, struct sl_err *err)
+{
+    char v[64], ident[33];
+    if (sl_store_identity(st, ident, err) < 0)
+        return -1;
+    long long id = sl_runmeta_get(run_ini, "run_id", v, sizeof v) == 0 ? atoll(v) : -1;
+    if (id != run_id)
+        return sl_err_set(err,
+                          "%s is not run %lld's file: it holds %s%s (another store's, or a "
+                          "file put in its place)",
+                          path, (long long)run_id, id >= 0 ? "run " : "no run id",
+                          id >= 0 ? v : "");
+    /* the store's identity, in every file written since stores had one */
+    if (sl_runmeta_get(run_ini, "store", v, sizeof v) == 0 && *v && strcmp(v, ident))
+        return sl_err_set(err,
+                          "%s is not run %lld's file: it holds run %lld of another store (%s; "
+                          "this one is %s)",
+                          path, (long long)run_id, id, v, ident);
+    if (sha256 && *sha256) {
+        char hex[65];
+        if (sl_sha256_file(path, hex, err) < 0)
+            return -1;
+        if (strcmp(hex, sha256))
+            return sl_err_set(err,
+                              "%s has changed since run %lld was recorded (SHA-256 %.12s..., "
+                              "recorded %.12s...)",
+                              path, (long long)run_id, hex, sha256);
+    }
+    return 0;
+}
+
 int sl_lab_runfile_open(struct sl_store *st, int64_t run_id, struct sl_lab_runfile *rf,
                         struct sl_err *err)
 {
@@ -50,13 +83,20 @@ int sl_lab_runfile_open(struct sl_store *st, int64_t run_id, struct sl_lab_runfi
     ri.file_path = NULL;
     rf->targets = (struct sl_reduce_targets){ri.target_hpga_g, ri.target_k, ri.marker_left_m,
                                              ri.marker_right_m};
+    char *sha = ri.sha256;
+    ri.sha256 = NULL;
     sl_run_info_free(&ri);
     if (!*rf->path) {
+        free(sha);
         sl_lab_runfile_close(rf);
         return sl_err_set(err, "run %lld has no file", (long long)run_id);
     }
     if (!(rf->f = sl_chanfile_open(rf->path, &rf->info, err)))
         goto fail;
+    if (sl_lab_runfile_own(st, run_id, rf->path, rf->info.run_ini, sha, err) < 0)
+        goto fail;
+    free(sha);
+    sha = NULL;
     if (!(rf->map = malloc(sizeof *rf->map))) {
         sl_err_set(err, "out of memory");
         goto fail;
@@ -69,6 +109,7 @@ int sl_lab_runfile_open(struct sl_store *st, int64_t run_id, struct sl_lab_runfi
         goto fail;
     return 0;
 fail:
+    free(sha);
     sl_lab_runfile_close(rf);
     return -1;
 }

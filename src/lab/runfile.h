@@ -25,9 +25,15 @@ struct sl_lab_runfile {
     struct sl_si_conv conv[SL_MAX_CHANNELS];
     size_t col[SL_MAX_CHANNELS]; /* map channel c is file channel col[c] */
 };
+/* Is the file at path run_id's own? Its metadata names the run and (in files
+ * written since stores had an identity) this store, and its SHA-256 is the
+ * one stored when the run ended (sha256 NULL or "": not checked). 0, or -1
+ * saying whose it is. */
+int sl_lab_runfile_own(struct sl_store *st, int64_t run_id, const char *path, const char *run_ini,
+                       const char *sha256, struct sl_err *err);
 /* The run's file, positioned at its first frame; -1 with the reason when the
- * run is not in the store, has no file, or the file is not one of
- * shakelab's. */
+ * run is not in the store, has no file, the file is not one of shakelab's
+ * or not the run's own (sl_lab_runfile_own). */
 int sl_lab_runfile_open(struct sl_store *st, int64_t run_id, struct sl_lab_runfile *rf,
                         struct sl_err *err);
 void sl_lab_runfile_close(struct sl_lab_runfile *rf);

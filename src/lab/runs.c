@@ -160,13 +160,21 @@ int sl_lab_recover(struct sl_store *st, int64_t run_id, struct sl_lab_recovered 
     sl_run_info_free(&ri);
     if (rc < 0)
         return -1;
+    /* a run marked interrupted while its recorder was starting, by an older
+     * shakelab: still held, it is not dead */
+    if (sl_acq_lock_free(r->path) == 0)
+        return sl_err_set(err, "run %lld is still being recorded (its file is locked)",
+                          (long long)run_id);
     struct sl_chanfile_info info;
     struct sl_chanfile *f = sl_chanfile_open(r->path, &info, err);
     if (!f)
         return -1;
     r->frames = info.frames;
+    int own = sl_lab_runfile_own(st, run_id, r->path, info.run_ini, NULL, err);
     sl_chanfile_close(f, NULL);
     sl_chanfile_info_free(&info);
+    if (own < 0)
+        return -1;
     if (sl_sha256_file(r->path, r->sha256, err) < 0 ||
         sl_store_run_end(st, run_id, "aborted", r->frames, r->sha256,
                          "recovered after the recorder died", err) < 0)

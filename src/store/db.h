@@ -19,6 +19,9 @@ struct sl_store {
 /* PRAGMA application_id of a shakelab store ("SKLB"), set by migration 005 */
 #define SL_DB_APPLICATION_ID 0x534b4c42
 
+/* the store's folder (malloc'd) */
+char *sl_db_dir(const struct sl_store *st);
+
 /* "PATH: what: sqlite's message"; returns -1 */
 int sl_db_err(struct sl_store *st, struct sl_err *err, const char *what);
 int sl_db_exec(struct sl_store *st, const char *sql, struct sl_err *err);

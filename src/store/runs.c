@@ -4,7 +4,9 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <errno.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "formats/chanmap.h"
 #include "model/err.h"
@@ -91,30 +93,72 @@ static int channel_rows(struct sl_store *st, int64_t id, const struct sl_chanmap
     return rc;
 }
 
+/* The run's file: the path to open (absolute), and the one kept, relative
+ * to the store's folder when the file is inside it. */
+static int file_paths(struct sl_store *st, const char *out_dir, int64_t id, char **open_path,
+                      char **kept, struct sl_err *err)
+{
+    char ident[33], name[64];
+    if (sl_store_identity(st, ident, err) < 0)
+        return -1;
+    snprintf(name, sizeof name, "run-%06lld-%.8s.wav", (long long)id, ident);
+    char *out = realpath(out_dir, NULL), *dir = sl_db_dir(st);
+    char *sdir = dir ? realpath(dir, NULL) : NULL;
+    free(dir);
+    int rc = -1;
+    if (!out) {
+        sl_err_set(err, "%s: %s", out_dir, strerror(errno));
+        goto done;
+    }
+    size_t lo = strlen(out), ld = sdir ? strlen(sdir) : 0, len = lo + strlen(name) + 2;
+    *open_path = malloc(len);
+    *kept = malloc(len);
+    if (!*open_path || !*kept) {
+        free(*open_path);
+        free(*kept);
+        sl_err_set(err, "out of memory");
+        goto done;
+    }
+    snprintf(*open_path, len, "%s/%s", out, name);
+    if (sdir && !strncmp(out, sdir, ld) && (out[ld] == 0 || out[ld] == '/' || ld == 1)) {
+        const char *rel = ld == 1 ? out + 1 : out + ld + (out[ld] == '/');
+        snprintf(*kept, len, "%s%s%s", rel, *rel ? "/" : "", name);
+    } else {
+        snprintf(*kept, len, "%s", *open_path);
+    }
+    rc = 0;
+done:
+    free(out);
+    free(sdir);
+    return rc;
+}
+
 int sl_store_run_begin(struct sl_store *st, const struct sl_run_new *r,
-                       const struct sl_chanmap *map, int64_t *run_id, char **path,
-                       struct sl_err *err)
+                       const struct sl_chanmap *map,
+                       int (*create)(void *user, int64_t run_id, const char *path,
+                                     struct sl_err *err),
+                       void *user, int64_t *run_id, char **path, struct sl_err *err)
 {
     if (sl_store_begin(st, err) < 0)
         return -1;
     int64_t id = 0;
-    char *file = NULL;
-    if (run_row(st, r, &id, err) < 0)
+    char *file = NULL, *kept = NULL;
+    if (run_row(st, r, &id, err) < 0 || file_paths(st, r->out_dir, id, &file, &kept, err) < 0 ||
+        set_file(st, id, kept, err) < 0 || channel_rows(st, id, map, err) < 0 ||
+        (create && create(user, id, file, err) < 0))
         goto fail;
-    size_t len = strlen(r->out_dir) + 32;
-    if (!(file = malloc(len))) {
-        sl_err_set(err, "out of memory");
+    if (sl_store_commit(st, err) < 0) {
+        if (create)
+            unlink(file); /* nothing refers to it */
         goto fail;
     }
-    snprintf(file, len, "%s/run-%06lld.wav", r->out_dir, (long long)id);
-    if (set_file(st, id, file, err) < 0 || channel_rows(st, id, map, err) < 0 ||
-        sl_store_commit(st, err) < 0)
-        goto fail;
+    free(kept);
     *run_id = id;
     *path = file;
     return 0;
 fail:
     free(file);
+    free(kept);
     sl_store_rollback(st);
     return -1;
 }
@@ -159,7 +203,7 @@ int sl_store_run_get(struct sl_store *st, int64_t run_id, struct sl_run_info *ri
     sqlite3_stmt *s;
     if (sl_db_prepare(st,
                       "SELECT status, file_path, target_hpga_g, target_k, marker_left_m, "
-                      "marker_right_m FROM run WHERE run_id = ?",
+                      "marker_right_m, sha256 FROM run WHERE run_id = ?",
                       &s, err) < 0)
         return -1;
     sqlite3_bind_int64(s, 1, run_id);
@@ -170,7 +214,11 @@ int sl_store_run_get(struct sl_store *st, int64_t run_id, struct sl_run_info *ri
     }
     ri->run_id = run_id;
     ri->status = sl_db_col_strdup(s, 0, &oom);
-    ri->file_path = sl_db_col_strdup(s, 1, &oom);
+    char *kept = sl_db_col_strdup(s, 1, &oom);
+    ri->file_path = kept ? sl_store_resolve(st, kept) : NULL;
+    oom |= !ri->file_path;
+    free(kept);
+    ri->sha256 = sl_db_col_strdup(s, 6, &oom);
     ri->target_hpga_g = sl_db_col_opt_double(s, 2);
     ri->target_k = sl_db_col_opt_double(s, 3);
     ri->marker_left_m = sl_db_col_opt_double(s, 4);
@@ -187,6 +235,7 @@ void sl_run_info_free(struct sl_run_info *ri)
 {
     free(ri->status);
     free(ri->file_path);
+    free(ri->sha256);
     memset(ri, 0, sizeof *ri);
 }
 
@@ -217,8 +266,12 @@ static int refs(struct sl_store *st, sqlite3_stmt *s, struct sl_run_ref **runs, 
             }
             *runs = nr;
         }
-        (*runs)[(*n)++] = (struct sl_run_ref){
-            sqlite3_column_int64(s, 0), sl_db_col_strdup(s, 1, &oom), sl_db_col_strdup(s, 2, &oom)};
+        char *kept = sl_db_col_strdup(s, 1, &oom);
+        char *path = kept ? sl_store_resolve(st, kept) : NULL;
+        oom |= !path;
+        free(kept);
+        (*runs)[(*n)++] =
+            (struct sl_run_ref){sqlite3_column_int64(s, 0), path, sl_db_col_strdup(s, 2, &oom)};
     }
     sqlite3_finalize(s);
     if (oom || rc != SQLITE_DONE) {

@@ -20,14 +20,20 @@ struct sl_run_new {
     const char *driver_uri;
     double rate_hz;
     const char *channel_map; /* INI text */
-    const char *out_dir;     /* the file is OUT_DIR/run-NNNNNN.wav */
+    const char *out_dir;     /* an existing folder */
 };
 
-/* The run (status "recording") and its channels in one transaction; the
- * file's path (malloc'd) in *path. */
+/* The run (status "recording") and its channels in one transaction, inside
+ * which create() makes the run's file OUT_DIR/run-NNNNNN-IDENTITY.wav (the
+ * run id, the store's identity's first 8 digits), so that once the run is
+ * seen its file exists; when create() fails nothing is kept. The path is
+ * kept relative to the store's folder when the file is inside it, else
+ * absolute. *path (malloc'd) is the path to open. */
 int sl_store_run_begin(struct sl_store *st, const struct sl_run_new *r,
-                       const struct sl_chanmap *map, int64_t *run_id, char **path,
-                       struct sl_err *err);
+                       const struct sl_chanmap *map,
+                       int (*create)(void *user, int64_t run_id, const char *path,
+                                     struct sl_err *err),
+                       void *user, int64_t *run_id, char **path, struct sl_err *err);
 /* status: complete | interrupted | aborted | failed; sha256 and message may
  * be NULL */
 int sl_store_run_end(struct sl_store *st, int64_t run_id, const char *status,
@@ -41,7 +47,8 @@ int sl_store_run_unstarted(struct sl_store *st, int64_t run_id, const char *mess
 struct sl_run_info {
     int64_t run_id;
     char *status;
-    char *file_path; /* "" when it has none */
+    char *file_path; /* to open (sl_store_resolve); "" when it has none */
+    char *sha256;    /* its file's, when it ended; "" otherwise */
     double target_hpga_g, target_k, marker_left_m, marker_right_m;
 };
 int sl_store_run_get(struct sl_store *st, int64_t run_id, struct sl_run_info *ri,
@@ -50,7 +57,7 @@ void sl_run_info_free(struct sl_run_info *ri);
 
 struct sl_run_ref {
     int64_t run_id;
-    char *file_path;   /* "" when it has none */
+    char *file_path;   /* to open (sl_store_resolve); "" when it has none */
     char *record_name; /* "" when not given */
 };
 void sl_run_refs_free(struct sl_run_ref *runs, size_t n);

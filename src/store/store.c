@@ -359,6 +359,58 @@ fail:
     return NULL;
 }
 
+int sl_store_identity(struct sl_store *st, char *buf, struct sl_err *err)
+{
+    sqlite3_stmt *s;
+    snprintf(buf, 33, "%032d", 0);
+    if (sqlite3_prepare_v2(st->db, "SELECT uuid FROM store_identity", -1, &s, NULL) != SQLITE_OK)
+        return 0; /* an older schema, read-only */
+    int rc = sqlite3_step(s);
+    if (rc == SQLITE_ROW && sqlite3_column_bytes(s, 0) == 32)
+        snprintf(buf, 33, "%s", sqlite3_column_text(s, 0));
+    sqlite3_finalize(s);
+    return rc == SQLITE_ROW || rc == SQLITE_DONE ? 0
+                                                 : sl_db_err(st, err, "cannot read the identity");
+}
+
+char *sl_db_dir(const struct sl_store *st)
+{
+    const char *slash = strrchr(st->path, '/');
+    size_t n = slash ? (size_t)(slash - st->path) : 1;
+    char *d = malloc(n + 1);
+    if (!d)
+        return NULL;
+    if (slash && n == 0) /* /store.db */
+        n = 1, d[0] = '/';
+    else if (slash)
+        memcpy(d, st->path, n);
+    else
+        d[0] = '.';
+    d[n] = 0;
+    return d;
+}
+
+char *sl_store_resolve(const struct sl_store *st, const char *stored)
+{
+    if (stored[0] == '/' || !stored[0])
+        return strdup(stored);
+    char *dir = sl_db_dir(st);
+    if (!dir)
+        return NULL;
+    size_t len = strlen(dir) + strlen(stored) + 2;
+    char *p = malloc(len);
+    if (p)
+        snprintf(p, len, "%s/%s", dir, stored);
+    free(dir);
+    /* a run logged before paths were kept relative to the store: relative
+     * to the folder its recorder ran in, most often the store's */
+    if (p && access(p, F_OK) != 0 && access(stored, F_OK) == 0) {
+        free(p);
+        return strdup(stored);
+    }
+    return p;
+}
+
 int sl_store_readonly(const struct sl_store *st)
 {
     return st->readonly;

@@ -41,6 +41,14 @@ int sl_store_readonly(const struct sl_store *st);
 /* the file's path, as given */
 const char *sl_store_path(const struct sl_store *st);
 
+/* The store's identity (32 hex digits, made with the store), in buf[33]:
+ * its run files carry it. 0, or -1 (a store of schema < 5 has none until a
+ * writing command upgrades it: "0000...") */
+int sl_store_identity(struct sl_store *st, char *buf, struct sl_err *err);
+/* A path kept in the store (a run's file) as a path to open: relative ones
+ * are relative to the store's own folder (malloc'd, NULL out of memory). */
+char *sl_store_resolve(const struct sl_store *st, const char *stored);
+
 /* A write transaction around several calls (BEGIN IMMEDIATE): a call that
  * fails inside it leaves the rest for the caller to roll back. */
 int sl_store_begin(struct sl_store *st, struct sl_err *err);
