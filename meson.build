@@ -46,7 +46,7 @@ subdir('schema')
 # formats/ — every file format (records; later channel maps and files)
 formats_lib = static_library('sl_formats',
   'src/formats/record.c', 'src/formats/chanmap.c', 'src/formats/chanfile.c',
-  'src/formats/hash.c', 'src/formats/runmeta.c',
+  'src/formats/hash.c', 'src/formats/runmeta.c', 'src/formats/ini.c',
   include_directories: inc, dependencies: [model_dep, inih_dep, sndfile_dep, nettle_dep])
 formats_dep = declare_dependency(link_with: formats_lib,
   dependencies: [model_dep, inih_dep, sndfile_dep, nettle_dep])
@@ -91,7 +91,7 @@ store_dep = declare_dependency(link_with: store_lib, dependencies: [formats_dep,
 # reduced again and recovered, motion sets, campaigns, the demo
 lab_lib = static_library('sl_lab', 'src/lab/runfile.c', 'src/lab/record.c', 'src/lab/runs.c',
   'src/lab/motions.c', 'src/lab/campaign.c', 'src/lab/compare.c', 'src/lab/report.c',
-  'src/lab/demo.c', 'src/lab/slide.c',
+  'src/lab/demo.c', 'src/lab/slide.c', 'src/lab/replay.c',
   include_directories: inc, dependencies: [acq_dep, reduce_dep, store_dep, report_dep])
 lab_dep = declare_dependency(link_with: lab_lib,
   dependencies: [acq_dep, reduce_dep, store_dep, report_dep])

@@ -73,7 +73,10 @@ static int parse_options(const char *options, char *path, size_t plen, char *cal
     for (const char *o = options + n; *o == ',';) {
         o++;
         size_t k = strcspn(o, ",");
-        if (k > 4 && !strncmp(o, "cal=", 4) && k - 4 < clen) {
+        if (k > 4 && !strncmp(o, "cal=", 4)) {
+            if (k - 4 >= clen)
+                return sl_err_set(err, "comedi: cal=FILE: the path is longer than %zu bytes",
+                                  clen - 1);
             memcpy(calfile, o + 4, k - 4);
             calfile[k - 4] = 0;
         } else {
@@ -187,8 +190,8 @@ static int channel(struct cdev *d, const struct sl_channel *ch, size_t c, comedi
     *at += (size_t)snprintf(info->calibration + *at, sizeof info->calibration - *at,
                             "comedi_range%d = %d\ncomedi_conversion%d = %s\n", in, range, in,
                             soft ? "soft calibration" : "range");
-    if (*at >= sizeof info->calibration)
-        *at = sizeof info->calibration - 1;
+    if (SL_NEVER(*at >= sizeof info->calibration)) /* 64 short lines fit, by its size */
+        return sl_err_set(err, "comedi: the conversion lines do not fit");
     return 0;
 }
 

@@ -39,7 +39,9 @@ struct sl_stream_info {
      * for replay and sim): sum of phys[c][k] (x - phys_origin[c])^k */
     double phys[SL_DRIVER_MAX_CHANNELS][4];
     double phys_origin[SL_DRIVER_MAX_CHANNELS];
-    char calibration[4096]; /* INI lines the driver adds about its conversion */
+    /* INI lines the driver adds about its conversion: two short lines for
+     * each of 64 channels and a few of its own, a path among them */
+    char calibration[16384];
 };
 
 /* The physical value of a stored sample of channel c. */

@@ -29,15 +29,16 @@ struct sim {
 };
 
 struct sim_opts {
-    char motion[1024];
-    char unit[16];
-    double dt, hpga, k, mu_s, mu_d, noise, adc_volts, pre, post;
-    long seed, adc_bits;
+    char *copy;                /* the options, cut into their values */
+    const char *motion, *unit; /* point into copy */
+    double dt, hpga, k, mu_s, mu_d, noise, adc_volts, pre, post, seed, adc_bits;
 };
 
 static int parse_opts(const char *s, struct sim_opts *o, struct sl_err *err)
 {
-    *o = (struct sim_opts){.dt = -1,
+    *o = (struct sim_opts){.motion = "",
+                           .unit = "g",
+                           .dt = -1,
                            .hpga = NAN,
                            .k = 0,
                            .mu_s = NAN,
@@ -47,53 +48,45 @@ static int parse_opts(const char *s, struct sim_opts *o, struct sl_err *err)
                            .pre = 1,
                            .post = 2,
                            .seed = 1};
-    snprintf(o->unit, sizeof o->unit, "g");
-    char buf[2048];
-    snprintf(buf, sizeof buf, "%s", s);
+    const struct {
+        const char *name;
+        double *v;
+    } numbers[] = {{"dt", &o->dt},     {"hpga", &o->hpga},         {"k", &o->k},
+                   {"mu_s", &o->mu_s}, {"mu_d", &o->mu_d},         {"noise", &o->noise},
+                   {"seed", &o->seed}, {"adc_bits", &o->adc_bits}, {"adc_volts", &o->adc_volts},
+                   {"pre", &o->pre},   {"post", &o->post}};
+    if (!(o->copy = strdup(s)))
+        return sl_err_set(err, "out of memory");
     char *save = NULL;
-    for (char *kv = strtok_r(buf, ",", &save); kv; kv = strtok_r(NULL, ",", &save)) {
+    for (char *kv = strtok_r(o->copy, ",", &save); kv; kv = strtok_r(NULL, ",", &save)) {
         char *eq = strchr(kv, '=');
         if (!eq)
             return sl_err_set(err, "sim: option '%s' is not key=value", kv);
         *eq = 0;
         const char *k = kv, *v = eq + 1;
         if (!strcmp(k, "motion")) {
-            snprintf(o->motion, sizeof o->motion, "%s", v);
+            o->motion = v;
             continue;
         }
         if (!strcmp(k, "unit")) {
-            snprintf(o->unit, sizeof o->unit, "%s", v);
+            o->unit = v;
             continue;
         }
+        double *dst = NULL;
+        for (size_t i = 0; i < sizeof numbers / sizeof numbers[0]; i++)
+            if (!strcmp(k, numbers[i].name))
+                dst = numbers[i].v;
+        if (!dst)
+            return sl_err_set(err, "sim: unknown option '%s'", k);
         char *end;
         double x = strtod(v, &end);
         if (!*v || *end || !isfinite(x))
             return sl_err_set(err, "sim: %s: '%s' is not a number", k, v);
-        if (!strcmp(k, "dt"))
-            o->dt = x;
-        else if (!strcmp(k, "hpga"))
-            o->hpga = x;
-        else if (!strcmp(k, "k"))
-            o->k = x;
-        else if (!strcmp(k, "mu_s"))
-            o->mu_s = x;
-        else if (!strcmp(k, "mu_d"))
-            o->mu_d = x;
-        else if (!strcmp(k, "noise"))
-            o->noise = x;
-        else if (!strcmp(k, "seed"))
-            o->seed = (long)x;
-        else if (!strcmp(k, "adc_bits"))
-            o->adc_bits = (long)x;
-        else if (!strcmp(k, "adc_volts"))
-            o->adc_volts = x;
-        else if (!strcmp(k, "pre"))
-            o->pre = x;
-        else if (!strcmp(k, "post"))
-            o->post = x;
-        else
-            return sl_err_set(err, "sim: unknown option '%s'", k);
+        *dst = x;
     }
+    if (o->seed != floor(o->seed) || !(fabs(o->seed) < 9007199254740992.0) ||
+        o->adc_bits != floor(o->adc_bits))
+        return sl_err_set(err, "sim: seed and adc_bits are whole numbers");
     if (!*o->motion)
         return sl_err_set(err, "sim: motion=FILE is required");
     if (!(o->hpga > 0))
@@ -105,7 +98,7 @@ static int parse_opts(const char *s, struct sim_opts *o, struct sl_err *err)
     if (!(o->noise >= 0) || !(o->pre >= 0) || !(o->post >= 0))
         return sl_err_set(err, "sim: noise, pre and post must be >= 0");
     if (o->adc_bits && (o->adc_bits < 8 || o->adc_bits > 24))
-        return sl_err_set(err, "sim: adc_bits must be 8-24 (got %ld)", o->adc_bits);
+        return sl_err_set(err, "sim: adc_bits must be 8-24 (got %g)", o->adc_bits);
     if (!(o->adc_volts > 0))
         return sl_err_set(err, "sim: adc_volts must be > 0");
     return 0;
@@ -117,20 +110,43 @@ static double gauss(struct sl_prng *r)
     return sqrt(-2.0 * log(1.0 - u1)) * cos(2.0 * SL_PI * u2);
 }
 
-static void *sim_open(const char *options, const struct sl_channel *ch, size_t nchan, double rate,
-                      struct sl_stream_info *info, struct sl_err *err)
+/* the raw value RAW that the channel's calibration turns into U: exact for
+ * a line, else Newton's iteration on the polynomial from the linear guess;
+ * -1 when it does not converge */
+static int raw_for(const struct sl_channel *q, double u, double *raw)
 {
-    struct sim_opts o;
-    if (parse_opts(options, &o, err) < 0)
-        return NULL;
+    double c0 = q->npoly ? q->poly[0] : q->offset, c1 = q->npoly ? q->poly[1] : q->scale;
+    double x = (u - c0) / c1;
+    for (int it = 0; q->npoly > 2 && it < 100; it++) {
+        double v = 0.0, d = 0.0;
+        for (int i = q->npoly - 1; i >= 0; i--) {
+            d = d * x + v;
+            v = v * x + q->poly[i];
+        }
+        double step = (v - u) / d;
+        if (!isfinite(step))
+            return -1;
+        x -= step;
+        if (fabs(step) <= 1e-12 * (1.0 + fabs(x)))
+            return *raw = x, 0;
+    }
+    *raw = x;
+    return q->npoly > 2 ? -1 : 0;
+}
+
+/* the rig's samples for the options (the channels' raw values) */
+static void *rig(const struct sim_opts *op, const struct sl_channel *ch, size_t nchan, double rate,
+                 struct sl_stream_info *info, struct sl_err *err)
+{
+    const struct sim_opts o = *op;
     struct sl_slide_params sp = {.mu_s = o.mu_s, .mu_d = o.mu_d, .k = o.k, .g = SL_G};
     if (sl_slide_params_check(&sp, err) < 0)
         return NULL;
     for (size_t c = 0; c < nchan; c++)
-        if (ch[c].npoly > 2 || (ch[c].npoly == 2 ? ch[c].poly[1] : ch[c].scale) == 0)
+        if (ch[c].npoly == 1 || (ch[c].npoly ? ch[c].poly[1] : ch[c].scale) == 0)
             return sl_err_set(err,
-                              "sim: channel '%s': the rig needs a linear, invertible "
-                              "calibration",
+                              "sim: channel '%s': the rig needs a calibration with a "
+                              "non-zero linear term",
                               ch[c].name),
                    NULL;
     struct sl_record rec;
@@ -212,9 +228,12 @@ static void *sim_open(const char *options, const struct sl_channel *ch, size_t n
                 u = fmax(-q->full_scale, fmin(q->full_scale, u)); /* the stroke */
             if (q->unit == SL_UNIT_V)
                 u = fmax(-o.adc_volts, fmin(o.adc_volts, u));
-            double c0 = q->npoly ? q->poly[0] : q->offset;
-            double c1 = q->npoly == 2 ? q->poly[1] : q->scale;
-            double raw = (u - c0) / c1;
+            double raw;
+            if (raw_for(q, u, &raw) < 0) {
+                sl_err_set(err, "sim: channel '%s': its calibration gives %g %s for no raw value",
+                           q->name, u, sl_unit_name(q->unit));
+                goto fail;
+            }
             if (s->is_int) {
                 raw = fmax(-cmax, fmin(cmax - 1, round(raw)));
                 ((int32_t *)s->data)[i * nchan + c] = (int32_t)raw;
@@ -245,6 +264,15 @@ fail:
     free(s);
     sl_record_free(&rec);
     return NULL;
+}
+
+static void *sim_open(const char *options, const struct sl_channel *ch, size_t nchan, double rate,
+                      struct sl_stream_info *info, struct sl_err *err)
+{
+    struct sim_opts o;
+    void *s = parse_opts(options, &o, err) < 0 ? NULL : rig(&o, ch, nchan, rate, info, err);
+    free(o.copy);
+    return s;
 }
 
 static long sim_read(void *ctx, void *buf, size_t max, struct sl_err *err)

@@ -171,4 +171,99 @@ expect 1 "run 1 is still being recorded (its file is locked)" $SL --db live.db r
 kill -INT $pid; wait $pid
 check '[ "$(sqlite3 live.db "SELECT status, message FROM run")" = "complete|stopped by a signal" ]'
 
+# --- item 5: what is written into the file's metadata reads back as written
+LBL=$'lab\nphys0 = 0 3 0 0 @ 0\n[run]\ntarget_hpga_g = 9'
+NAME=$'kobe ; # 100%\n'
+$SL --db inj.db record --quiet --driver "$SIM" --channels "$MAP" --out inj \
+    --label "$LBL" --record-name "$NAME" --hpga 0.5 --k 0.25 --rep 1 || no "injection record"
+live=$(sqlite3 inj.db "SELECT hpga_ms2, k, peak_disp_m FROM reduction")
+check '$SL --db inj.db reduce 1 >/dev/null'
+check '[ "$(sqlite3 inj.db "SELECT hpga_ms2, k, peak_disp_m FROM reduction")" = "$live" ]'
+check '[ "$(sqlite3 inj.db "SELECT label FROM run")" = "$LBL" ]'
+check '[ "$(sqlite3 inj.db "SELECT record_name || \"|\" FROM run")" = "$NAME|" ]'
+# and a replay carries them exactly
+check '$SL --db inj.db record --quiet --driver "replay:$(sqlite3 inj.db "SELECT file_path FROM run")" --out inj >/dev/null'
+check '[ "$(sqlite3 inj.db "SELECT record_name || \"|\" FROM run WHERE run_id = 2")" = "$NAME|" ]'
+check '[ "$(sqlite3 inj.db "SELECT hpga_ms2, k, peak_disp_m FROM reduction WHERE run_id = 2")" = "$live" ]'
+
+# --- item 6: every map record accepts reads back from the file it wrote
+sed 's/^scale = 0.0001$/poly = 0x1p-1074,0.0001/' "$MAP" >sub.ini
+# (the LVDT's 1e-3 in a count and seven terms of 17 digits: a 201-character line)
+poly8=$(python3 -c "print(','.join('%.17g' % x for x in [-1.2345678901234567e-5, 0.0010000000000000002, -1.2345678901234567e-15, -2.2250738585072014e-308, -5e-324, -3.3333333333333335e-127, -1.1111111111111111e-135, -5e-324]))")
+[ ${#poly8} -gt 193 ] || no "the poly line is not longer than 200"
+sed "s/^scale = 0.001$/poly = $poly8/" "$MAP" >poly8.ini
+for m in sub poly8; do
+    check '$SL --db $m.db record --quiet --driver "$SIM" --channels $m.ini --out $m >/dev/null'
+    check '$SL --db $m.db reduce 1 >/dev/null'
+done
+check '[ "$(sqlite3 sub.db "SELECT poly FROM channel WHERE name = \"table_h\"")" = "4.9406564584124654e-324,0.0001" ]'
+check '[ "$(sqlite3 poly8.db "SELECT poly FROM channel WHERE name = \"lvdt\"")" = "$poly8" ]'
+# an indented map, and a long comment whose tail looks like a key
+sed 's/^/    /' "$MAP" >indent.ini
+check '$SL --db indent.db record --quiet --driver "$SIM" --channels indent.ini --out indent >/dev/null'
+{ printf '; %0300d full_scale = 0.01\n' 0; cat "$MAP"; } >comment.ini
+check '$SL --db comment.db record --quiet --driver "$SIM" --channels comment.ini --out comment >/dev/null'
+check '[ "$(sqlite3 comment.db "SELECT full_scale FROM channel WHERE name = \"table_h\"")" = 2.0 ]'
+{ cat "$MAP"; printf 'x%0300d\n' 0; } >tail.ini
+expect 1 "tail.ini:33: not a valid INI line" $SL --db tail.db record --quiet --driver "$SIM" --channels tail.ini --out tail
+
+# --- item 8: the documented worst case, 64 channels with 63-character names
+# and 8-term polynomials, records, reduces and reads back
+python3 - "$poly8" >wide.ini <<'PY'
+import sys
+roles = ["table_h", "table_v", "block_h", "lvdt"]
+print("[acquisition]\nrate = 100")
+for i in range(64):
+    name = ("%02d" % i) + "n" * 61
+    role = roles[i] if i < 4 else "other"
+    unit = "in" if role == "lvdt" else "g"
+    poly = sys.argv[1] if role == "lvdt" else "0,0.0001,0,0,0,0,0,1e-300"
+    print(f"[channel {name}]\ninput = {i}\nrole = {role}\nunit = {unit}\npoly = {poly}\nfull_scale = 20")
+PY
+check '$SL --db wide.db record --quiet --driver "$SIM" --channels wide.ini --out wide >/dev/null'
+check '[ "$(sqlite3 wide.db "SELECT count(*), sum(length(name)) FROM channel")" = "64|4032" ]'
+check '$SL --db wide.db reduce 1 >/dev/null'
+check '$SL --db wide.db record --quiet --driver "replay:$(sqlite3 wide.db "SELECT file_path FROM run")" --out wide >/dev/null'
+check '[ "$(sqlite3 wide.db "SELECT count(DISTINCT hpga_ms2) FROM reduction")" = 1 ]'
+
+# --- item 11: a failing command keeps nothing
+check '[ "$(sqlite3 A.db "SELECT count(*) FROM run")" = 0 ]'
+expect 1 "replay: missing.wav: cannot open" $SL --db A.db record --quiet --driver replay:missing.wav --channels "$MAP"
+expect 1 "sim: unknown option 'motoin'" $SL --db A.db record --quiet --driver "sim:motoin=$MOT" --channels "$MAP"
+check '[ "$(sqlite3 A.db "SELECT count(*) FROM run")" = 0 ]'
+before=$(sqlite3 lab/s.db "SELECT run_id, reduced_at FROM reduction ORDER BY run_id")
+expect 1 "run 999" $SL --db lab/s.db reduce 1 999
+check '[ "$(sqlite3 lab/s.db "SELECT run_id, reduced_at FROM reduction ORDER BY run_id")" = "$before" ]'
+mv lab/runs lab/gone
+expect 1 "lab/runs/run-000001-" $SL --db lab/s.db runs set 1 --marker-left-in 1
+mv lab/gone lab/runs
+check '[ -z "$(sqlite3 lab/s.db "SELECT marker_left_m FROM run WHERE run_id = 1")" ]'
+expect 1 "campaign 1 is damaged" $SL --db grid.db report --campaign 1 --out failed.html
+check '[ ! -e failed.html ] && [ -z "$(ls -a | grep "failed.html")" ]'
+
+# --- item 17: replay reads a file through the map stored inside it
+python3 - "$MAP" >lvdt-first.ini <<'PY'
+import sys
+text = open(sys.argv[1]).read()
+head, *secs = text.split("\n[channel ")
+secs = ["[channel " + s for s in secs]
+print(head.rstrip() + "\n\n" + secs[3].rstrip() + "\n\n" + "\n\n".join(s.rstrip() for s in secs[:3]))
+PY
+$SL --db lin.db record --quiet --driver "$SIM" --channels lvdt-first.ini --out lin \
+    --record-name kobe --hpga 0.5 --k 0.25 --rep 3 || no "lvdt-first record"
+src=$(sqlite3 lin.db "SELECT file_path FROM run")
+check '$SL --db lin.db record --quiet --driver "replay:$src" --out lin >/dev/null'
+check '$SL --db lin.db record --quiet --driver "replay:$src" --channels lvdt-first.ini --out lin >/dev/null'
+check '[ "$(sqlite3 lin.db "SELECT count(DISTINCT printf(\"%.12g %.12g %.12g\", hpga_ms2, k, peak_disp_m)) FROM reduction")" = 1 ]'
+check '[ "$(sqlite3 lin.db "SELECT record_name, target_hpga_g, target_k, rep FROM run WHERE run_id = 2")" = "kobe|0.5|0.25|3" ]'
+sha=$(sha256sum <"$T/lin/$(basename "$src")" | cut -d" " -f1)
+id=$(sqlite3 lin.db "SELECT uuid FROM store_identity")
+check '[ "$(sqlite3 lin.db "SELECT source_run_id, source_store, source_sha256 FROM run WHERE run_id = 2")" = "1|$id|$sha" ]'
+# a map that disagrees is refused, naming the first difference
+expect 1 "the map given disagrees with the one lin/run-000001-$(cut -c1-8 <<<"$id").wav was recorded with: file channel 0 is 'table_h' in it, 'lvdt' in the file" \
+    $SL --db lin.db record --quiet --driver "replay:$src" --channels "$MAP" --out lin
+sed 's/^scale = 0.001$/scale = 0.002/' lvdt-first.ini >lin2.ini
+expect 1 "channel 'lvdt' converts its counts otherwise than the file's" $SL --db lin.db record --quiet --driver "replay:$src" --channels lin2.ini --out lin
+check '[ "$(sqlite3 lin.db "SELECT count(*) FROM run")" = 3 ]'
+
 finish test_attack

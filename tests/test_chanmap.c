@@ -1,5 +1,7 @@
 /* test_chanmap.c — the channel map format of the DAQ issue, and every error
  * it promises to name (file, line, key). */
+#include <stdint.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "check.h"
@@ -59,9 +61,141 @@ static void refused(const char *text, const char *want)
     CHECK(strstr(e.msg, want) != NULL);
 }
 
+/* a double from random bits, finite (subnormals, extremes, signed zeros) */
+static double any_double(uint64_t *x)
+{
+    for (;;) {
+        *x ^= *x << 13, *x ^= *x >> 7, *x ^= *x << 17;
+        double d;
+        uint64_t u = *x;
+        if (u % 5 == 0) /* a subnormal, often */
+            u &= 0x800fffffffffffffull;
+        memcpy(&d, &u, sizeof d);
+        if (isfinite(d))
+            return d;
+    }
+}
+
+static int same(double a, double b)
+{
+    return !memcmp(&a, &b, sizeof a);
+}
+
+/* Every map the parser accepts comes back from sl_chanmap_format as the
+ * same map, bit for bit: 64 channels, 63-byte names of every allowed byte,
+ * 8-term polynomials of any double. */
+static void round_trip(void)
+{
+    uint64_t x = 0x9e3779b97f4a7c15ull;
+    for (int trial = 0; trial < 200; trial++) {
+        struct sl_chanmap m = {.rate_hz = fabs(any_double(&x)) + 1, .n = SL_MAX_CHANNELS};
+        for (size_t c = 0; c < m.n; c++) {
+            struct sl_channel *q = &m.ch[c];
+            *q = (struct sl_channel){.input = (int)c,
+                                     .role = (enum sl_role)(c % SL_ROLE_COUNT),
+                                     .unit = (enum sl_unit)(c % SL_UNIT_COUNT),
+                                     .range = -1,
+                                     .aref = SL_AREF_NONE,
+                                     .scale = 1};
+            size_t len = 63;
+            for (size_t i = 0; i < len; i++) { /* printable and UTF-8 bytes, not []; */
+                unsigned char b = (unsigned char)(0x21 + (x >> (i % 50)) % 0xde);
+                if (b == '[' || b == ']' || b == ';' || b == 0x7f)
+                    b = 'a';
+                q->name[i] = (char)b;
+            }
+            q->name[0] = (char)('A' + c % 26), q->name[1] = (char)('A' + c / 26);
+            q->name[len] = 0;
+            if (c % 2) {
+                q->npoly = SL_MAX_POLY;
+                for (int k = 0; k < q->npoly; k++)
+                    q->poly[k] = any_double(&x);
+            } else {
+                q->scale = any_double(&x);
+                q->offset = any_double(&x);
+            }
+            if (c % 3 == 0)
+                q->full_scale = fabs(any_double(&x)) + 1e-300;
+            if (c % 4 == 0)
+                q->range = (int)(c % 7), q->aref = (int)(c % 4);
+        }
+        char *text = sl_chanmap_format_alloc(&m);
+        struct sl_chanmap back;
+        struct sl_err e;
+        int ok = text && sl_chanmap_parse(text, "formatted", &back, &e) == 0;
+        if (!ok)
+            fprintf(stderr, "round trip %d: %s\n", trial, text ? e.msg : "no text");
+        CHECK(ok);
+        for (size_t c = 0; ok && c < m.n; c++) {
+            const struct sl_channel *a = &m.ch[c], *b = &back.ch[c];
+            int eq = !strcmp(a->name, b->name) && a->input == b->input && a->role == b->role &&
+                     a->unit == b->unit && a->npoly == b->npoly &&
+                     same(a->full_scale, b->full_scale) && a->range == b->range &&
+                     a->aref == b->aref;
+            if (a->npoly)
+                for (int k = 0; k < a->npoly; k++)
+                    eq &= same(a->poly[k], b->poly[k]);
+            else
+                eq &= same(a->scale, b->scale) && same(a->offset, b->offset);
+            if (!eq)
+                fprintf(stderr, "round trip %d: channel %zu differs\n", trial, c);
+            CHECK(eq);
+        }
+        CHECK(!ok || (back.n == m.n && same(back.rate_hz, m.rate_hz)));
+        free(text);
+    }
+}
+
+/* libinih's limits taken out: indentation, comments and lines of any
+ * length, each line numbered as the file numbers it */
+static void lines(void)
+{
+    struct sl_chanmap m, flat;
+    struct sl_err e;
+    const char *plain = "[channel a]\ninput = 0\nrole = lvdt\nunit = in\nscale = 0.001\n";
+    CHECK(sl_chanmap_parse(plain, "plain", &flat, &e) == 0);
+    CHECK(sl_chanmap_parse("  [channel a]\n    input = 0\n\trole = lvdt\n    unit = in\n    "
+                           "scale = 0.001\n",
+                           "indented", &m, &e) == 0);
+    CHECK(m.n == 1 && m.ch[0].input == 0 && m.ch[0].unit == SL_UNIT_IN && m.ch[0].scale == 0.001);
+    /* a comment longer than libinih's line, ending in what looks like a key */
+    char text[2048] = "[channel a]\ninput = 0\nrole = lvdt\nunit = in\n; ";
+    for (int i = 0; i < 300; i++)
+        strcat(text, "x");
+    strcat(text, " full_scale = 0.01\n");
+    CHECK(sl_chanmap_parse(text, "comment", &m, &e) == 0 && m.ch[0].full_scale == 0);
+    /* a long key line is read whole; a long line that is not one is refused at its line */
+    char longpoly[1024] = "[channel a]\ninput = 0\nrole = lvdt\nunit = in\npoly = ";
+    for (int k = 0; k < 8; k++)
+        strcat(longpoly, k ? ",-2.2250738585072014e-308" : "-2.2250738585072014e-308");
+    strcat(longpoly, "   ; a comment\n");
+    CHECK(sl_chanmap_parse(longpoly, "poly", &m, &e) == 0 && m.ch[0].npoly == 8 &&
+          m.ch[0].poly[7] == -2.2250738585072014e-308);
+    char tail[1024] = "[channel a]\ninput = 0\nrole = lvdt\nunit = in\n\n";
+    for (int i = 0; i < 250; i++)
+        strcat(tail, "y");
+    strcat(tail, "\n");
+    CHECK(sl_chanmap_parse(tail, "tail", &m, &e) < 0 &&
+          strstr(e.msg, "tail:6: not a valid INI line"));
+    /* the subnormal a map may hold, and what %.17g makes of it */
+    CHECK(sl_chanmap_parse("[channel a]\ninput = 0\nrole = lvdt\nunit = in\npoly = 0x1p-1074,"
+                           "0.0001\n",
+                           "sub", &m, &e) == 0 &&
+          m.ch[0].poly[0] == 0x1p-1074);
+    CHECK(sl_chanmap_parse(
+              "[channel a]\ninput = 0\nrole = lvdt\nunit = in\npoly = 4.9406564584124654e-324\n",
+              "sub", &m, &e) == 0 &&
+          m.ch[0].poly[0] == 0x1p-1074);
+    refused("[channel a]\ninput = 0\nrole = lvdt\nunit = in\nscale = 1e999\n",
+            "'1e999' is not a number");
+    refused("[channel a;b]\ninput = 0\nrole = lvdt\nunit = in\n", "channel name 'a;b': it holds");
+}
+
 int main(void)
 {
     parses();
+    round_trip();
+    lines();
     const char *ch0 = "[channel a]\ninput = 0\nrole = table_h\nunit = g\n";
     char buf[1024];
     refused("[channel a]\ninput = 0\nrole = table_h\nunit = g\ncolour = red\n",

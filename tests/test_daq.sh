@@ -86,7 +86,10 @@ P
 }
 check '[ -n "$(chunk $F1 slmp)" ] && [ "$(chunk $F1 slmp)" = "$(chunk $F2 slmp)" ]'
 # (the sim driver's own provenance, like its URI, is the source's, not the run's)
-check '[ "$(chunk $F1 slrn | grep -vE "^(run_id|driver|sim_[a-z_]*) =")" = "$(chunk $F2 slrn | grep -vE "^(run_id|driver) =")" ]'
+check '[ "$(chunk $F1 slrn | grep -vE "^(run_id|driver|sim_[a-z_]*) =")" = "$(chunk $F2 slrn | grep -vE "^(run_id|driver|source_[a-z0-9_]*) =")" ]'
+# and the replay says where it came from: the run, its store, its file's hash
+check '[ "$(chunk $F2 slrn | grep -E "^source_")" = "$(printf "source_run_id = 1\nsource_store = %s\nsource_sha256 = %s" "$(q "SELECT uuid FROM store_identity")" "$(sha256sum <$F1 | cut -d" " -f1)")" ]'
+check '[ "$(q "SELECT source_run_id, source_sha256 = (SELECT sha256 FROM run WHERE run_id = 1) FROM run WHERE run_id = 2")" = "1|1" ]'
 
 # --- sox writes, shakelab replays: integer PCM, 24-bit PCM, float, FLAC
 sox -n -r 100 -c 4 -b 16 s16.wav synth 3 sine 1 sine 2 sine 3 sine 4 vol 0.5

@@ -145,6 +145,23 @@ int main(void)
     CHECK(read_all(sl_driver_find("sim:", NULL), sim, &rig, &si, &peak) == 201);
     CHECK(si.kind == SL_RAW_INT32 && si.bits == 16);
     CHECK_ABS(peak, 0.5, 0.5e-4); /* 1e-4 g a count, rounded */
+    /* a nonlinear calibration (g = 1e-4 raw + 1e-12 raw^3): the rig's raw
+     * values are the ones it turns back into the table's motion */
+    struct sl_chanmap cubic = rig;
+    cubic.ch[0].npoly = 4;
+    memcpy(cubic.ch[0].poly, (double[]){0.0, 1e-4, 0.0, 1e-12}, 4 * sizeof(double));
+    snprintf(sim, sizeof sim, "motion=%s,hpga=0.5,k=0.25,mu_d=0.2",
+             fixture("halfsine-0.5g-0.5s.at2"));
+    CHECK(read_all(sl_driver_find("sim:", NULL), sim, &cubic, &si, &peak) == 501);
+    CHECK_REL(peak, 0.5, 1e-12);
+    /* one that never reaches 0.5 g (its largest value is 0.385 g), and one
+     * without a linear term, are refused */
+    cubic.ch[0].poly[3] = -1e-12;
+    CHECK(sl_driver_find("sim:", NULL)->open(sim, cubic.ch, cubic.n, 100.0, &si, &e) == NULL &&
+          strstr(e.msg, "channel 'table_h': its calibration gives"));
+    cubic.ch[0].poly[1] = 0;
+    CHECK(sl_driver_find("sim:", NULL)->open(sim, cubic.ch, cubic.n, 100.0, &si, &e) == NULL &&
+          strstr(e.msg, "non-zero linear term"));
     /* replay: the recorded run, every frame, its table peak at 0.5 g */
     CHECK(read_all(sl_driver_find("replay:", NULL), fixture("halfsine-run.wav"), &rig, &si,
                    &peak) == 501);

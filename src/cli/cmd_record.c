@@ -2,23 +2,28 @@
  * and the store. */
 #include <math.h>
 #include <stdlib.h>
+#include <errno.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli.h"
 #include "drivers/driver.h"
 #include "formats/chanmap.h"
 #include "lab/record.h"
+#include "lab/replay.h"
 #include "model/err.h"
 #include "store/store.h"
 
 static const char help[] =
-    "usage: shakelab record --driver URI --channels MAP [--rate R] [--duration S]\n"
+    "usage: shakelab record --driver URI [--channels MAP] [--rate R] [--duration S]\n"
     "                       [--speed max|realtime|FACTOR] [--record-name NAME --hpga G\n"
     "                       --k K --rep N] [--label TEXT] [--out DIR] [--quiet]\n"
     "       shakelab record --driver list\n"
     "\n"
-    "Streams a run from the driver into DIR/run-NNNNNN.wav (default DIR runs/)\n"
-    "with the run's metadata inside the file, and logs it in the store. URIs:\n"
+    "Streams a run from the driver into DIR/run-NNNNNN-ID.wav (default DIR runs/;\n"
+    "ID names the store) with the run's metadata inside the file, and logs it in\n"
+    "the store. --channels is required except when replaying a shakelab file,\n"
+    "which is read through the map stored inside it. URIs:\n"
     "comedi:/dev/comedi0[,cal=FILE] (FILE: a soft calibration, as\n"
     "comedi_soft_calibrate writes), replay:FILE, sim:motion=FILE,dt=S,hpga=G,k=K,\n"
     "mu_s=M,mu_d=M[,noise=G][,seed=N][,adc_bits=16,adc_volts=10][,pre=1][,post=2].\n"
@@ -71,6 +76,31 @@ static const struct sl_driver *driver_for(const char *uri)
 #endif
     );
     return NULL;
+}
+
+/* A file to replay: a file shakelab wrote replays through the map inside
+ * it (a map given must agree) and keeps its run's metadata unless given
+ * its own. */
+static int replay_source(struct record_args *a, const char *path, struct sl_chanmap *map,
+                         struct sl_lab_source *src)
+{
+    struct sl_err e;
+    if (access(path, R_OK) != 0)
+        return cli_error("record", "replay: %s: cannot open: %s", path, strerror(errno));
+    if (sl_lab_replay_source(path, a->mapfile ? map : NULL, src, &e) < 0)
+        return cli_fail("record", &e);
+    *map = src->map;
+    if (!src->shakelab)
+        return 0;
+    if (!a->name)
+        a->name = src->record_name;
+    if (isnan(a->hpga_g))
+        a->hpga_g = src->target_hpga_g;
+    if (isnan(a->k))
+        a->k = src->target_k;
+    if (a->rep < 0)
+        a->rep = src->rep;
+    return 0;
 }
 
 static int report(const struct record_args *a, const struct sl_lab_recorded *res)
@@ -128,7 +158,10 @@ int cmd_record(const struct cli *c, int argc, char **argv)
     const struct sl_driver *drv = driver_for(a.uri);
     if (!drv)
         return CLI_FAIL;
-    if (!a.mapfile)
+    const char *replay = NULL; /* a file to replay */
+    if (!strcmp(drv->prefix, "replay"))
+        sl_driver_find(a.uri, &replay);
+    if (!a.mapfile && !replay)
         return cli_usage("record", "--channels MAP is required");
     double speed;
     if (speed_of(a.speed, drv, &speed) < 0)
@@ -143,8 +176,11 @@ int cmd_record(const struct cli *c, int argc, char **argv)
         return cli_usage("record", "--k must be in [0, 1) (got %g)", a.k);
     struct sl_chanmap map;
     struct sl_err e;
-    if (sl_chanmap_load(a.mapfile, &map, &e) < 0)
+    if (a.mapfile && sl_chanmap_load(a.mapfile, &map, &e) < 0)
         return cli_fail("record", &e);
+    struct sl_lab_source src = {0};
+    if (replay && *replay && replay_source(&a, replay, &map, &src) != CLI_OK)
+        return CLI_FAIL;
     if (a.rate_hz == 0)
         a.rate_hz = map.rate_hz > 0 ? map.rate_hz : 100.0;
     if (sl_lab_out_dir(a.out, &e) < 0)
@@ -164,13 +200,17 @@ int cmd_record(const struct cli *c, int argc, char **argv)
                               .target_k = a.k,
                               .rep = a.rep,
                               .stop = c->stop,
-                              .live = !a.quiet && cli_is_tty(stderr)};
+                              .live = !a.quiet && cli_is_tty(stderr),
+                              .source_run_id = src.run_id,
+                              .source_store = src.store,
+                              .source_sha256 = src.shakelab ? src.sha256 : NULL};
     struct sl_lab_recorded res;
     if (sl_lab_record(st, &r, &res, &e) < 0) /* nothing was recorded, no file made */
         rc = cli_fail("record", &e);
     else
         rc = report(&a, &res);
     sl_lab_recorded_free(&res);
+    sl_lab_source_free(&src);
     sl_store_close(st);
     return rc;
 }

@@ -27,7 +27,7 @@ static const char help[] =
 /* a run that could not be reduced: said, and the others go on */
 static void failed(void *user, int64_t run_id, const char *msg)
 {
-    *(int *)user = 1;
+    (void)user;
     fprintf(stderr, "shakelab: reduce: run %lld: %s\n", (long long)run_id, msg);
 }
 
@@ -76,13 +76,12 @@ int cmd_reduce(const struct cli *c, int argc, char **argv)
             return cli_error("reduce", "out of memory");
         }
     }
-    int any_failed = 0;
     rc = CLI_OK;
-    if (sl_lab_reduce_runs(st, ids, nids, &ro, failed, &any_failed, &done, &e) < 0)
+    if (sl_lab_reduce_runs(st, ids, nids, &ro, failed, NULL, &done, &e) < 0)
         rc = cli_fail("reduce", &e);
     else
         printf("%zu run%s reduced\n", done, done == 1 ? "" : "s");
     free(ids);
     sl_store_close(st);
-    return rc != CLI_OK || any_failed ? CLI_FAIL : CLI_OK;
+    return rc;
 }

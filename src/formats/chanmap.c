@@ -4,12 +4,13 @@
 #include <errno.h>
 #include <stdarg.h>
 #include <stdint.h>
-#include <ini.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "formats/ini.h"
 #include "model/err.h"
 #include "model/units.h"
 
@@ -114,14 +115,12 @@ double sl_unit_from_si(enum sl_unit u, double si)
 
 struct parse {
     const char *name; /* file name for messages */
-    const char *text; /* remaining input */
-    int line;         /* the line inih is on */
-    int headers;      /* section headers read so far */
-    int header_line;  /* the line of the latest one */
+    int line;         /* the line of the key being read */
+    int headers;      /* which section header the key is under */
+    int header_line;  /* and where that header is */
     int cur_header;   /* the header the current channel came from */
     struct sl_chanmap *m;
     struct sl_channel *cur;
-    char cur_section[128];
     unsigned seen[SL_MAX_CHANNELS]; /* which keys each channel had */
     int acq_seen;
     struct sl_err *err;
@@ -139,35 +138,6 @@ enum {
     K_RANGE = 128,
     K_AREF = 256
 };
-
-/* inih reads through this, so the handler knows the line */
-static char *reader(char *str, int num, void *stream)
-{
-    struct parse *p = stream;
-    if (!*p->text)
-        return NULL;
-    int i = 0;
-    while (i < num - 1 && p->text[i] && p->text[i] != '\n')
-        i++;
-    if (p->text[i] == '\n' && i < num - 1)
-        i++;
-    memcpy(str, p->text, (size_t)i);
-    str[i] = 0;
-    p->text += i;
-    p->line++;
-    const char *t = str;
-    while (*t == ' ' || *t == '\t')
-        t++;
-    if (*t == '[') {
-        p->headers++;
-        p->header_line = p->line;
-        if (!strchr(t, ']') && !p->failed) {
-            sl_err_set(p->err, "%s:%d: not a valid section header", p->name, p->line);
-            p->failed = 1;
-        }
-    }
-    return str;
-}
 
 static int fail(struct parse *p, const char *fmt, const char *a, const char *b)
 {
@@ -187,7 +157,10 @@ static int number(struct parse *p, const char *key, const char *v, double *out)
     double x = strtod(v, &end);
     while (*end == ' ' || *end == '\t')
         end++;
-    if (!*v || *end || errno == ERANGE || !isfinite(x))
+    /* an underflow is a number: strtod gives the nearest double (a
+     * subnormal, or 0), as %.17g wrote it; an overflow is not */
+    int overflow = errno == ERANGE && !(fabs(x) <= DBL_MIN);
+    if (!*v || *end || overflow || !isfinite(x))
         return fail(p, "key '%s': '%s' is not a number", key, v);
     *out = x;
     return 1;
@@ -204,18 +177,35 @@ static int integer(struct parse *p, const char *key, const char *v, int *out)
     return 1;
 }
 
-static int handler(void *user, const char *section, const char *key, const char *value)
+/* a channel's name: what a section header can hold and give back */
+static const char *bad_name(const char *n)
+{
+    if (!*n)
+        return "it is empty";
+    if (strlen(n) >= sizeof((struct sl_channel *)0)->name)
+        return "it is longer than 63 bytes";
+    for (const unsigned char *c = (const unsigned char *)n; *c; c++)
+        if (*c < 0x20 || *c == 0x7f || *c == '[' || *c == ']' || *c == ';')
+            return "it holds a control character, '[', ']' or ';'";
+    return NULL;
+}
+
+static int handler(void *user, const struct sl_ini_pos *at, const char *key, const char *value)
 {
     struct parse *p = user;
     if (p->failed)
         return 1;
+    p->line = at->line;
+    p->headers = at->section_no;
+    p->header_line = at->section_line;
+    const char *section = at->section;
     if (!strcmp(section, "acquisition")) {
-        if (strcmp(p->cur_section, section) || p->cur_header != p->headers) {
+        if (p->cur_header != p->headers) {
             p->cur_header = p->headers;
+            p->cur = NULL;
             if (p->acq_seen)
                 return fail(p, "section [%s] given twice%s", section, "");
             p->acq_seen = 1;
-            snprintf(p->cur_section, sizeof p->cur_section, "%s", section);
         }
         if (!strcmp(key, "rate")) {
             if (!number(p, key, value, &p->m->rate_hz))
@@ -230,8 +220,13 @@ static int handler(void *user, const char *section, const char *key, const char 
         return fail(p, "unknown section [%s] (expected [acquisition] or [channel NAME])%s", section,
                     "");
     const char *cname = section + 8;
-    if (strcmp(p->cur_section, section) || p->cur_header != p->headers) {
+    if (p->cur_header != p->headers || !p->cur) {
         /* a new section: its name must be new too */
+        const char *why = bad_name(cname);
+        if (why) {
+            p->line = p->header_line;
+            return fail(p, "channel name '%s': %s", cname, why);
+        }
         for (size_t i = 0; i < p->m->n; i++)
             if (!strcmp(p->m->ch[i].name, cname)) {
                 p->line = p->header_line;
@@ -239,8 +234,6 @@ static int handler(void *user, const char *section, const char *key, const char 
             }
         if (p->m->n == SL_MAX_CHANNELS)
             return fail(p, "too many channels (at most 64)%s%s", "", "");
-        if (strlen(cname) >= sizeof p->m->ch[0].name)
-            return fail(p, "channel name '%s' is too long%s", cname, "");
         struct sl_channel *c = &p->m->ch[p->m->n];
         memset(c, 0, sizeof *c);
         snprintf(c->name, sizeof c->name, "%s", cname);
@@ -252,7 +245,6 @@ static int handler(void *user, const char *section, const char *key, const char 
         p->cur = c;
         p->cur_header = p->headers;
         p->m->n++;
-        snprintf(p->cur_section, sizeof p->cur_section, "%s", section);
     }
     struct sl_channel *c = p->cur;
     unsigned *seen = &p->seen[c - p->m->ch];
@@ -318,38 +310,55 @@ static int handler(void *user, const char *section, const char *key, const char 
         return fail(p, "key 'aref': unknown reference '%s' (ground, common, diff, other)%s", value,
                     "");
     case K_POLY: {
-        char buf[256];
-        snprintf(buf, sizeof buf, "%s", value);
+        char *buf = strdup(value);
+        if (!buf)
+            return fail(p, "out of memory%s%s", "", "");
         char *save = NULL;
+        int ok = 1;
         c->npoly = 0;
-        for (char *t = strtok_r(buf, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
+        for (char *t = strtok_r(buf, ",", &save); t && ok; t = strtok_r(NULL, ",", &save)) {
             while (*t == ' ')
                 t++;
             if (c->npoly == SL_MAX_POLY)
-                return fail(p, "key 'poly': at most 8 coefficients%s%s", "", "");
-            if (!number(p, key, t, &c->poly[c->npoly]))
-                return 0;
-            c->npoly++;
+                ok = fail(p, "key 'poly': at most 8 coefficients%s%s", "", "");
+            else if ((ok = number(p, key, t, &c->poly[c->npoly])))
+                c->npoly++;
         }
-        if (!c->npoly)
-            return fail(p, "key 'poly': no coefficients%s%s", "", "");
-        return 1;
+        free(buf);
+        if (ok && !c->npoly)
+            ok = fail(p, "key 'poly': no coefficients%s%s", "", "");
+        return ok;
     }
     }
     return 1;
 }
 
+/* line L of a text, for saying what is wrong with it */
+static int starts_header(const char *text, int line)
+{
+    for (int l = 1; l < line && text; l++)
+        if ((text = strchr(text, '\n')))
+            text++;
+    if (!text)
+        return 0;
+    while (*text == ' ' || *text == '\t')
+        text++;
+    return *text == '[';
+}
+
 int sl_chanmap_parse(const char *text, const char *name, struct sl_chanmap *m, struct sl_err *err)
 {
     memset(m, 0, sizeof *m);
-    struct parse p = {.name = name, .text = text, .m = m, .err = err};
-    int rc = ini_parse_stream(reader, &p, handler, &p);
+    struct parse p = {.name = name, .m = m, .err = err, .cur_header = -1};
+    int rc = sl_ini_parse(text, handler, &p);
     if (p.failed)
         return -1;
     if (rc > 0)
-        return sl_err_set(err, "%s:%d: not a valid INI line", name, rc);
+        return sl_err_set(err, "%s:%d: %s", name, rc,
+                          starts_header(text, rc) ? "not a valid section header"
+                                                  : "not a valid INI line");
     if (rc < 0)
-        return sl_err_set(err, "%s: cannot read", name);
+        return sl_err_set(err, "%s: out of memory", name);
     if (m->n == 0)
         return sl_err_set(err, "%s: no [channel NAME] sections", name);
     for (size_t i = 0; i < m->n; i++) {

@@ -1,12 +1,12 @@
 /* runmeta.c — the run's metadata in its file (see runmeta.h). */
 #include "runmeta.h"
 
-#include <ini.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "formats/ini.h"
 #include "model/err.h"
 
 /* a growing string */
@@ -64,15 +64,39 @@ static struct text text_new(void)
     return t;
 }
 
+/* A text value as it must stand in an INI line to be read back exactly:
+ * control characters, '%', ';', '#' and spaces at either end as %XX. */
+static void put_text(struct text *t, const char *key, const char *v)
+{
+    put(t, "%s = ", key);
+    size_t n = v ? strlen(v) : 0;
+    for (size_t i = 0; i < n; i++) {
+        unsigned char c = (unsigned char)v[i];
+        int edge = c == ' ' && (i == 0 || i + 1 == n);
+        if (c < 0x20 || c == 0x7f || c == '%' || c == ';' || c == '#' || edge)
+            put(t, "%%%02X", c);
+        else
+            put(t, "%c", c);
+    }
+    put(t, "\n");
+}
+
 char *sl_runmeta_format(const struct sl_run_meta *m)
 {
     struct text t = text_new();
-    put(&t,
-        "[run]\nrun_id = %lld\nstore = %s\nshakelab = %s\ndriver = %s\nrate = %.17g\n"
-        "label = %s\nrecord_name = %s\ntarget_hpga_g = %.17g\ntarget_k = %.17g\nrep = %ld\n",
-        (long long)m->run_id, m->store ? m->store : "", SL_VERSION, m->driver, m->rate_hz,
-        m->label ? m->label : "", m->record_name ? m->record_name : "", m->target_hpga_g,
-        m->target_k, m->rep);
+    put(&t, "[run]\nrun_id = %lld\nstore = %s\nshakelab = %s\n", (long long)m->run_id,
+        m->store ? m->store : "", SL_VERSION);
+    put_text(&t, "driver", m->driver);
+    put(&t, "rate = %.17g\n", m->rate_hz);
+    put_text(&t, "label", m->label);
+    put_text(&t, "record_name", m->record_name);
+    put(&t, "target_hpga_g = %.17g\ntarget_k = %.17g\nrep = %ld\n", m->target_hpga_g, m->target_k,
+        m->rep);
+    if (m->source_run_id > 0) {
+        put(&t, "source_run_id = %lld\n", (long long)m->source_run_id);
+        put_text(&t, "source_store", m->source_store);
+        put_text(&t, "source_sha256", m->source_sha256);
+    }
     return text_done(&t);
 }
 
@@ -92,27 +116,66 @@ char *sl_runmeta_append_stream(const char *run_ini, const struct sl_run_stream *
 
 struct get {
     const char *key;
-    char *buf;
-    size_t len;
-    int found;
+    char *value; /* the first one, malloc'd */
+    int oom;
 };
 
-static int get_handler(void *user, const char *section, const char *key, const char *value)
+static int get_handler(void *user, const struct sl_ini_pos *at, const char *key, const char *value)
 {
     struct get *g = user;
-    if (!g->found && !strcmp(section, "run") && !strcmp(key, g->key)) {
-        snprintf(g->buf, g->len, "%s", value);
-        g->found = 1;
-    }
+    if (!g->value && !strcmp(at->section, "run") && !strcmp(key, g->key))
+        g->oom = !(g->value = strdup(value));
     return 1;
+}
+
+/* the raw value (malloc'd), or NULL */
+static char *get(const char *run_ini, const char *key)
+{
+    struct get g = {key, NULL, 0};
+    if (!run_ini || sl_ini_parse(run_ini, get_handler, &g) < 0) {
+        free(g.value);
+        return NULL;
+    }
+    return g.value;
 }
 
 int sl_runmeta_get(const char *run_ini, const char *key, char *buf, size_t len)
 {
-    struct get g = {key, buf, len, 0};
-    if (!run_ini || ini_parse_string(run_ini, get_handler, &g) < 0 || !g.found)
+    char *v = get(run_ini, key);
+    if (!v)
         return -1;
-    return 0;
+    int fits = strlen(v) < len;
+    if (fits)
+        memcpy(buf, v, strlen(v) + 1);
+    free(v);
+    return fits ? 0 : -1;
+}
+
+static int hexval(char c)
+{
+    return c >= '0' && c <= '9'   ? c - '0'
+           : c >= 'A' && c <= 'F' ? c - 'A' + 10
+           : c >= 'a' && c <= 'f' ? c - 'a' + 10
+                                  : -1;
+}
+
+char *sl_runmeta_text(const char *run_ini, const char *key)
+{
+    char *v = get(run_ini, key);
+    if (!v)
+        return NULL;
+    char *o = v;
+    for (const char *i = v; *i; i++) {
+        int h, l;
+        if (*i == '%' && (h = hexval(i[1])) >= 0 && (l = hexval(i[2])) >= 0) {
+            *o++ = (char)(h * 16 + l);
+            i += 2;
+        } else {
+            *o++ = *i;
+        }
+    }
+    *o = 0;
+    return v;
 }
 
 int32_t sl_runmeta_count_offset(const char *run_ini)

@@ -21,7 +21,14 @@
  *                                 ; value sum c_k (x - origin)^k
  *   driver_input0 = 3             ; the driver channel it came from
  *
- * Numbers are written to round-trip (%.17g). */
+ *   source_run_id = 3             ; a replay: the run it replays,
+ *   source_store = 9c1d...        ; that run's store
+ *   source_sha256 = ...           ; and the SHA-256 of that run's file
+ *
+ * Numbers are written to round-trip (%.17g); text values (driver, label,
+ * record_name, source_*) with control characters, '%', ';', '#' and
+ * spaces at either end as %XX, so that whatever was given reads back
+ * exactly and can never add a key. Lines may be of any length (ini.h). */
 #ifndef SL_RUNMETA_H
 #define SL_RUNMETA_H
 
@@ -39,6 +46,10 @@ struct sl_run_meta {
     const char *label, *record_name; /* NULL: none */
     double target_hpga_g, target_k;  /* NAN: not given */
     long rep;                        /* < 0: not given */
+    /* a replay's lineage: the run it replays (0: none), its store, the
+     * SHA-256 of its file */
+    int64_t source_run_id;
+    const char *source_store, *source_sha256;
 };
 /* the [run] section's opening lines (malloc'd), NULL out of memory */
 char *sl_runmeta_format(const struct sl_run_meta *m);
@@ -58,8 +69,11 @@ struct sl_run_stream {
 char *sl_runmeta_append_stream(const char *run_ini, const struct sl_run_stream *s);
 
 /* A key's value in the [run] section, copied into buf: 0, or -1 when the
- * text, the section or the key is missing. */
+ * text, the section or the key is missing, or the value is longer than buf. */
 int sl_runmeta_get(const char *run_ini, const char *key, char *buf, size_t len);
+/* A text value (driver, label, record_name, source_*) as it was written
+ * (malloc'd), or NULL when it is missing. */
+char *sl_runmeta_text(const char *run_ini, const char *key);
 /* the count offset; 0 when not given */
 int32_t sl_runmeta_count_offset(const char *run_ini);
 /* File channel c's conversion, the identity (0 1 0 0 @ 0) when the file has

@@ -154,7 +154,10 @@ int sl_lab_record(struct sl_store *st, const struct sl_lab_record *r, struct sl_
                                    .record_name = r->record_name,
                                    .target_hpga_g = r->target_hpga_g,
                                    .target_k = r->target_k,
-                                   .rep = r->rep};
+                                   .rep = r->rep,
+                                   .source_run_id = r->source_run_id,
+                                   .source_store = r->source_store,
+                                   .source_sha256 = r->source_sha256};
     struct sl_run_new rn = {.label = r->label,
                             .record_name = r->record_name,
                             .target_hpga_g = r->target_hpga_g,
@@ -163,7 +166,10 @@ int sl_lab_record(struct sl_store *st, const struct sl_lab_record *r, struct sl_
                             .driver_uri = r->uri,
                             .rate_hz = r->rate_hz,
                             .channel_map = map_text,
-                            .out_dir = r->out_dir};
+                            .out_dir = r->out_dir,
+                            .source_run_id = r->source_run_id,
+                            .source_store = r->source_store,
+                            .source_sha256 = r->source_sha256};
     /* the run is logged and its file made and locked in one transaction:
      * once the run is seen, its recorder holds its file */
     int rc = sl_store_run_begin(st, &rn, r->map, make_file, &mf, &res->run_id, &res->path, err);

@@ -27,13 +27,17 @@ struct sl_lab_record {
     double rate_hz;
     double duration_s;                   /* 0: until the source ends or a stop */
     double speed;                        /* 0: as fast as possible; 1: real time; else factor */
-    const char *out_dir;                 /* the file is OUT_DIR/run-NNNNNN.wav */
+    const char *out_dir;                 /* the file is OUT_DIR/run-NNNNNN-ID.wav */
     const char *label, *record_name;     /* NULL: none */
     double target_hpga_g, target_k;      /* NAN: not given */
     long rep;                            /* < 0: not given */
     const struct sl_reduce_opts *reduce; /* NULL: the defaults */
-    volatile sig_atomic_t *stop;         /* set by a signal handler */
-    int live;                            /* live status on stderr */
+    /* a replay of a run shakelab recorded: that run, its store, the
+     * SHA-256 of its file (0: not a replay) */
+    int64_t source_run_id;
+    const char *source_store, *source_sha256;
+    volatile sig_atomic_t *stop; /* set by a signal handler */
+    int live;                    /* live status on stderr */
 };
 
 struct sl_lab_recorded {

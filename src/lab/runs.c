@@ -108,16 +108,22 @@ int sl_lab_reduce_runs(struct sl_store *st, const int64_t *ids, size_t n,
         ids = all;
     }
     int rc = sl_store_begin(st, err);
+    size_t bad = 0;
     for (size_t i = 0; i < n && rc == 0; i++) {
         struct sl_err why;
         if (sl_lab_reduce(st, ids[i], o, &why) < 0) {
             if (failed)
                 failed(user, ids[i], why.msg);
+            bad++;
             continue;
         }
         (*done)++;
     }
-    if (rc == 0 && sl_store_commit(st, err) < 0) {
+    if (rc == 0 && bad) {
+        sl_store_rollback(st);
+        rc = sl_err_set(err, "%zu of %zu runs could not be reduced: nothing was stored", bad, n);
+        *done = 0;
+    } else if (rc == 0 && sl_store_commit(st, err) < 0) {
         sl_store_rollback(st);
         rc = -1;
     }
@@ -128,12 +134,16 @@ int sl_lab_reduce_runs(struct sl_store *st, const int64_t *ids, size_t n,
 int sl_lab_set_markers(struct sl_store *st, int64_t run_id, double left_m, double right_m,
                        struct sl_err *err)
 {
+    if (sl_store_begin(st, err) < 0)
+        return -1;
     int found = sl_store_run_set_markers(st, run_id, left_m, right_m, err);
-    if (found <= 0)
-        return found;
     struct sl_reduce_opts ro;
     sl_reduce_defaults(&ro);
-    return sl_lab_reduce(st, run_id, &ro, err) < 0 ? -1 : 1;
+    if (found == 1 && (sl_lab_reduce(st, run_id, &ro, err) < 0 || sl_store_commit(st, err) < 0))
+        found = -1;
+    if (found != 1)
+        sl_store_rollback(st); /* the markers are not kept without their reduction */
+    return found;
 }
 
 int sl_lab_recover(struct sl_store *st, int64_t run_id, struct sl_lab_recovered *r,

@@ -29,16 +29,17 @@ int sl_lab_reduction_save(struct sl_store *st, int64_t run_id, const struct sl_r
 int sl_lab_reduce(struct sl_store *st, int64_t run_id, const struct sl_reduce_opts *o,
                   struct sl_err *err);
 /* Runs reduced again in one transaction: the n given, or (ids NULL) every
- * run that has a file and is not being recorded. A run that cannot be
- * reduced is passed to failed() and skipped; *done counts the others.
- * -1 only when the transaction itself fails (then nothing is kept). */
+ * run that has a file and is not being recorded. Each run that cannot be
+ * reduced is passed to failed(); then nothing is stored and -1 says how
+ * many failed. *done counts the runs reduced. */
 int sl_lab_reduce_runs(struct sl_store *st, const int64_t *ids, size_t n,
                        const struct sl_reduce_opts *o,
                        void (*failed)(void *user, int64_t run_id, const char *msg), void *user,
                        size_t *done, struct sl_err *err);
 
 /* The permanent markers' readings (m; NAN: leave it) stored, and the run
- * reduced again with the defaults. 1 done, 0 no such run, -1. */
+ * reduced again with the defaults, in one transaction: when the reduction
+ * fails the markers are not kept. 1 done, 0 no such run, -1. */
 int sl_lab_set_markers(struct sl_store *st, int64_t run_id, double left_m, double right_m,
                        struct sl_err *err);
 

@@ -60,12 +60,19 @@ void sl_reduce_channels(const struct sl_chanmap *map, struct sl_reduce_channel *
     }
 }
 
+/* a flag, once: "what" or "what:CHANNEL" */
 static void flag(struct sl_reduction *r, const char *what, const char *chan)
 {
-    size_t at = strlen(r->flags);
-    char tok[96];
+    char tok[128];
     snprintf(tok, sizeof tok, "%s%s%s", what, chan ? ":" : "", chan ? chan : "");
-    if (strstr(r->flags, tok)) /* once each */
+    size_t n = strlen(tok), at = strlen(r->flags);
+    for (const char *f = r->flags; *f;) { /* whole flags only: flat:a is not flat:ab */
+        size_t k = strcspn(f, ",");
+        if (k == n && !strncmp(f, tok, n))
+            return;
+        f += k + (f[k] == ',');
+    }
+    if (SL_NEVER(at + n + 2 > sizeof r->flags))
         return;
     snprintf(r->flags + at, sizeof r->flags - at, "%s%s", at ? "," : "", tok);
 }

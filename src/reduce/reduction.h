@@ -10,6 +10,11 @@
  * same file and options would give other numbers */
 #define SL_REDUCE_VERSION 1
 
+/* room for every flag of a 64-channel run with 63-byte names: five flags a
+ * channel ("nonfinite:" and the like, 10 bytes, the name and a comma) and
+ * the run's own */
+#define SL_REDUCE_FLAGS_LEN (64 * 5 * (10 + 63 + 1) + 512)
+
 struct sl_reduction {
     double hpga_ms2, hpga_time_s, vpga_ms2, vpga_time_s, k;
     double hpga_deviation, k_deviation; /* (HPGA - target) / target, k - target */
@@ -18,7 +23,7 @@ struct sl_reduction {
     double mu_d, mu_d_scatter;
     size_t mu_d_samples;
     double pre_event_used_s;
-    char flags[1024];
+    char flags[SL_REDUCE_FLAGS_LEN];
 };
 
 #endif

@@ -19,8 +19,9 @@ static int run_row(struct sl_store *st, const struct sl_run_new *r, int64_t *id,
     sqlite3_stmt *s;
     if (sl_db_prepare(st,
                       "INSERT INTO run (label, record_name, target_hpga_g, target_k, rep, "
-                      "driver_uri, rate_hz, channel_map, started_at, status) VALUES (?, ?, ?, ?, "
-                      "?, ?, ?, ?, strftime('%Y-%m-%dT%H:%M:%fZ', 'now'), 'recording')",
+                      "driver_uri, rate_hz, channel_map, started_at, status, source_run_id, "
+                      "source_store, source_sha256) VALUES (?, ?, ?, ?, ?, ?, ?, ?, "
+                      "strftime('%Y-%m-%dT%H:%M:%fZ', 'now'), 'recording', ?, ?, ?)",
                       &s, err) < 0)
         return -1;
     sl_db_bind_opt_text(s, 1, r->label);
@@ -32,6 +33,11 @@ static int run_row(struct sl_store *st, const struct sl_run_new *r, int64_t *id,
     sqlite3_bind_text(s, 6, r->driver_uri, -1, SQLITE_STATIC);
     sqlite3_bind_double(s, 7, r->rate_hz);
     sl_db_bind_opt_text(s, 8, r->channel_map);
+    if (r->source_run_id > 0) {
+        sqlite3_bind_int64(s, 9, r->source_run_id);
+        sl_db_bind_opt_text(s, 10, r->source_store);
+        sl_db_bind_opt_text(s, 11, r->source_sha256);
+    }
     int rc = sl_db_step_done(st, s, err, "cannot add the run");
     sqlite3_finalize(s);
     if (rc == 0)

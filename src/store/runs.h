@@ -21,6 +21,9 @@ struct sl_run_new {
     double rate_hz;
     const char *channel_map; /* INI text */
     const char *out_dir;     /* an existing folder */
+    /* a replay: the run it replays (0: none), its store, its file's SHA-256 */
+    int64_t source_run_id;
+    const char *source_store, *source_sha256;
 };
 
 /* The run (status "recording") and its channels in one transaction, inside
