@@ -83,7 +83,8 @@ report_dep = declare_dependency(link_with: report_lib, dependencies: [model_dep,
 # store/ — SQLite access, one file per entity, and the embedded migrations;
 # it keeps reductions (reduce/reduction.h, a type) without the reducer
 store_lib = static_library('sl_store', 'src/store/store.c', 'src/store/motions.c',
-  'src/store/campaigns.c', 'src/store/runs.c', 'src/store/friction.c', migrations_c,
+  'src/store/campaigns.c', 'src/store/runs.c', 'src/store/friction.c', 'src/store/turns.c',
+  migrations_c,
   include_directories: inc, dependencies: [formats_dep, sqlite_dep])
 store_dep = declare_dependency(link_with: store_lib, dependencies: [formats_dep, sqlite_dep])
 

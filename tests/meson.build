@@ -33,6 +33,9 @@ test('reduce', find_program('test_reduce.sh'), args: [shakelab], env: test_env, 
 # a hostile user: crafted, damaged, foreign and read-only stores
 test('attack', find_program('test_attack.sh'), args: [shakelab], env: test_env, suite: 'cli',
   timeout: 300)
+# the store shared: a run while a large campaign is written, a killed writer
+test('concurrent', find_program('test_concurrent.sh'), args: [shakelab], env: test_env,
+  suite: 'cli', timeout: 300)
 # the real comedi stack: Debian's kernel under qemu
 test('comedi-vm', find_program('comedi_vm.sh'),
   args: [shakelab, meson.project_build_root() / 'vm-cache'], suite: 'vm', timeout: 900)

@@ -129,6 +129,31 @@ static void campaign(unsigned seed)
     struct sl_grid g = {hpga, NH, kv, NK, mus, NMU, 0.0};
     struct sl_prediction *out = malloc(sl_grid_size(&g, NM) * sizeof *out);
     CHECK(sl_campaign_run(m, NM, &g, 2, out, &e) == 0);
+    /* the same bits with one thread, and with five in the background read
+     * cell by cell as they come (as the store writes them) */
+    size_t size = sl_grid_size(&g, NM) * sizeof *out;
+    struct sl_prediction *one = malloc(size), *bg = calloc(1, size);
+    CHECK(sl_campaign_run(m, NM, &g, 1, one, &e) == 0);
+    CHECK(memcmp(one, out, size) == 0);
+    struct sl_campaign_solve *c = sl_campaign_solve_start(m, NM, &g, 5, bg, &e);
+    CHECK(c != NULL);
+    size_t ncell = NMU * NH * NK, have = 0, calls = 0;
+    while (c && have < ncell) {
+        size_t got = sl_campaign_solve_wait(c, have + 1);
+        CHECK(got > have && got <= ncell);
+        for (; have < got; have++) /* cell `have` is complete: every motion */
+            for (int im = 0; im < NM; im++)
+                CHECK(memcmp(&bg[im * ncell + have], &out[im * ncell + have], sizeof *bg) == 0);
+        calls++;
+    }
+    CHECK(have == ncell && calls >= 1);
+    sl_campaign_solve_end(c);
+    /* stopped early, it leaves what it had not begun */
+    c = sl_campaign_solve_start(m, NM, &g, 2, bg, &e);
+    CHECK(c != NULL && sl_campaign_solve_wait(c, 1) >= 1);
+    sl_campaign_solve_end(c);
+    free(one);
+    free(bg);
     double thr_m[NT];
     for (int t = 0; t < NT; t++)
         thr_m[t] = thr_in[t] * SL_M_PER_IN;

@@ -24,6 +24,7 @@
 #include "model/simqke.h"
 #include "model/units.h"
 #include "store/campaigns.h"
+#include "store/db.h"
 #include "store/friction.h"
 #include "store/migrations.h"
 #include "store/motions.h"
@@ -238,7 +239,7 @@ static void fill(struct sl_store *st, int64_t *set_id, int64_t *sim_id, int64_t 
     sl_motion_list_free(&ml);
     static const double thr[] = {0.1, 1.0};
     struct sl_campaign_meta meta = {.name = "c", .set_id = *set_id, .seed = -1, .version = "test"};
-    CHECK(sl_store_campaign_save(st, &meta, g, ids, 2, pred, thr, 2, cid, &e) == 0);
+    CHECK(sl_store_campaign_save(st, &meta, g, ids, 2, pred, NULL, thr, 2, cid, &e) == 0);
     /* friction: 2 pulls and a tilt on 'floor' */
     struct sl_friction_test t[3] = {
         {.method = SL_FRICTION_PULL, .force_n = 10, .normal_n = 100, .mu_s = 0.1},
@@ -255,7 +256,7 @@ static void fill(struct sl_store *st, int64_t *set_id, int64_t *sim_id, int64_t 
     fg.nmu = 1;
     struct sl_prediction *fp = calloc(sl_grid_size(&fg, 2), sizeof *fp);
     CHECK(sl_campaign_run(refs, 2, &fg, 1, fp, &e) == 0);
-    CHECK(sl_store_campaign_save(st, &fmeta, &fg, ids, 2, fp, thr, 2, fcid, &e) == 0);
+    CHECK(sl_store_campaign_save(st, &fmeta, &fg, ids, 2, fp, NULL, thr, 2, fcid, &e) == 0);
     free(fp);
     sl_surface_friction_free(&sf);
 }
@@ -627,9 +628,14 @@ static void campaign_faults(void)
     /* one campaign: 1 row, 2 thresholds, 2 cells each with 2 exceedance
      * counts and 2 predictions: 11 inserts */
     int total = 1 + 2 + 2 * (1 + 2 + 2), refused = 0;
-    for (int n = 1; n <= total + 1; n++) {
-        arm(p, n, tables);
+    /* in one turn, then with a turn per statement: a fault after turns have
+     * committed takes them out again */
+    for (int n = 1; n <= 2 * (total + 1); n++) {
+        int turns = n > total + 1;
+        arm(p, turns ? n - total - 1 : n, tables);
         st = sl_store_open(p, SL_STORE_WRITE, &e);
+        if (turns)
+            st->turn_s = 0;
         struct sl_motion_list ml;
         CHECK(sl_store_motions_load(st, set_id, &ml, &e) == 0 && ml.count == 2);
         int64_t ids[2] = {ml.m[0].motion_id, ml.m[1].motion_id}, id;
@@ -637,11 +643,11 @@ static void campaign_faults(void)
         static const double thr[] = {0.1, 1.0};
         struct sl_campaign_meta meta = {
             .name = "faulty", .set_id = set_id, .seed = -1, .version = "test"};
-        int rc = sl_store_campaign_save(st, &meta, &g, ids, 2, pred, thr, 2, &id, &e);
+        int rc = sl_store_campaign_save(st, &meta, &g, ids, 2, pred, NULL, thr, 2, &id, &e);
         sl_store_close(st);
         long long camp = count(p, "SELECT count(*) FROM campaign WHERE name = 'faulty'");
         long long rows = count(p, "SELECT count(*) FROM prediction");
-        if (n <= total) {
+        if (n != total + 1 && n != 2 * (total + 1)) {
             if (!strstr(e.msg, "injected fault"))
                 fprintf(stderr, "fault at insert %d: '%s'\n", n, e.msg);
             refused += rc == -1 && strstr(e.msg, "injected fault") && camp == 0 && rows == rows0 &&
@@ -649,9 +655,16 @@ static void campaign_faults(void)
                                 "(SELECT campaign_id FROM campaign)") == 0;
         } else { /* past the last insert: it goes through whole */
             CHECK(rc == 0 && camp == 1 && rows == rows0 + 4);
+            CHECK(count(p, "SELECT count(*) FROM campaign WHERE status = 'writing'") == 0);
+            if (!turns) { /* written again with turns */
+                struct sl_store *s2 = sl_store_open(p, SL_STORE_WRITE, &e);
+                sqlite3_exec(s2->db, "DELETE FROM campaign WHERE name = 'faulty'", NULL, NULL,
+                             NULL);
+                sl_store_close(s2);
+            }
         }
     }
-    CHECK(refused == total);
+    CHECK(refused == 2 * total);
     /* the campaigns written before are intact */
     CHECK(count(p, "SELECT count(*) FROM campaign WHERE name IN ('c', 'cf')") == 2);
     CHECK(count(p, "SELECT count(*) FROM prediction p JOIN prediction_cell c USING (cell_id) "

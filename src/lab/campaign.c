@@ -66,7 +66,10 @@ int sl_lab_predict(struct sl_store *st, const struct sl_lab_predict *r, int64_t 
         sl_err_set(err, "out of memory");
         goto out;
     }
-    if (sl_campaign_run(refs, ml.count, &g, r->threads, pred, err) < 0)
+    /* the store writes each cell while the next ones are solved */
+    struct sl_campaign_solve *solving =
+        sl_campaign_solve_start(refs, ml.count, &g, r->threads, pred, err);
+    if (!solving)
         goto out;
     struct sl_campaign_meta meta = {
         .name = r->campaign_name,
@@ -76,8 +79,9 @@ int sl_lab_predict(struct sl_store *st, const struct sl_lab_predict *r, int64_t 
         .friction = r->friction,
         .version = SL_VERSION,
     };
-    rc = sl_store_campaign_save(st, &meta, &g, ids, ml.count, pred, r->thresholds_in, r->nthr,
-                                campaign_id, err);
+    rc = sl_store_campaign_save(st, &meta, &g, ids, ml.count, pred, solving, r->thresholds_in,
+                                r->nthr, campaign_id, err);
+    sl_campaign_solve_end(solving);
 out:
     free(pred);
     free(refs);

@@ -42,120 +42,193 @@ int sl_grid_check(const struct sl_grid *g, struct sl_err *err)
     return 0;
 }
 
-struct job {
+/* A campaign being solved. A stripe is the nk cells of one mu_d and one
+ * HPGA (cells s * nk ... s * nk + nk - 1, consecutive in the store's
+ * order); a unit of work is one motion through one stripe, so a motion's
+ * samples stay in cache for its nk solutions. Units are taken in order,
+ * stripe by stripe; left[s] counts a stripe's units not yet done, and
+ * `ready` the leading stripes that are complete. */
+struct sl_campaign_solve {
     const struct sl_motion_ref *m;
-    size_t nm;
+    size_t nm, nstripe, band; /* stripes to a unit */
     const struct sl_grid *g;
     struct sl_prediction *out;
-    atomic_size_t next;
-    atomic_int failed;
-    struct sl_err err; /* written by the first failing thread only */
+    struct sl_record_stats *stats; /* per motion */
+    atomic_size_t next;            /* the next unit: band next / nm, motion next % nm */
+    atomic_size_t *left;           /* per stripe */
+    pthread_mutex_t lock;
+    pthread_cond_t more;
+    size_t ready; /* under lock */
+    pthread_t *tid;
+    int nthreads;
 };
 
-static int solve_motion(struct job *j, size_t im, struct sl_err *err)
+static void solve_stripe(struct sl_campaign_solve *c, size_t stripe, size_t im)
 {
-    const struct sl_motion_ref *m = &j->m[im];
-    const struct sl_grid *g = j->g;
-    struct sl_record_stats st;
-    struct sl_err why;
-    if (sl_record_check(m->acc, m->n, m->dt_s, &st, &why) < 0)
-        return sl_err_set(err, "motion %zu: %s", im, why.msg);
-    double peak = st.peak_abs;
-    if (!(peak > 0.0))
-        return sl_err_set(err, "motion %zu has no amplitude", im);
-    for (size_t iu = 0; iu < g->nmu; iu++)
-        for (size_t ih = 0; ih < g->nh; ih++) {
-            double scale = g->hpga_g[ih] * SL_G / peak; /* max |xg''| = HPGA */
-            for (size_t ik = 0; ik < g->nk; ik++) {
-                struct sl_slide_params p = {
-                    .mu_s = g->mu_s > 0.0 ? g->mu_s : g->mu_d[iu],
-                    .mu_d = g->mu_d[iu],
-                    .k = g->k[ik],
-                    .g = SL_G,
-                };
-                struct sl_slide_result r;
-                sl_slide_fast(m->acc, m->n, m->dt_s, scale, &st, &p, &r); /* grid checked */
-                struct sl_prediction *o = &j->out[sl_grid_slot(g, im, iu, ih, ik)];
-                o->peak_disp_m = r.peak_disp_m;
-                o->acc_at_peak_ms2 = r.acc_at_peak_ms2;
-                o->residual_disp_m = r.residual_disp_m;
-                o->slide_time_s = r.slide_time_s;
-            }
-        }
-    return 0;
+    const struct sl_grid *g = c->g;
+    const struct sl_motion_ref *m = &c->m[im];
+    size_t ih = stripe % g->nh, iu = stripe / g->nh;
+    double scale = g->hpga_g[ih] * SL_G / c->stats[im].peak_abs; /* max |xg''| = HPGA */
+    for (size_t ik = 0; ik < g->nk; ik++) {
+        struct sl_slide_params p = {
+            .mu_s = g->mu_s > 0.0 ? g->mu_s : g->mu_d[iu],
+            .mu_d = g->mu_d[iu],
+            .k = g->k[ik],
+            .g = SL_G,
+        };
+        struct sl_slide_result r;
+        sl_slide_fast(m->acc, m->n, m->dt_s, scale, &c->stats[im], &p, &r); /* grid checked */
+        struct sl_prediction *o = &c->out[sl_grid_slot(g, im, iu, ih, ik)];
+        o->peak_disp_m = r.peak_disp_m;
+        o->acc_at_peak_ms2 = r.acc_at_peak_ms2;
+        o->residual_disp_m = r.residual_disp_m;
+        o->slide_time_s = r.slide_time_s;
+    }
 }
 
 static void *worker(void *arg)
 {
-    struct job *j = arg;
+    struct sl_campaign_solve *c = arg;
     for (;;) {
-        size_t im = atomic_fetch_add(&j->next, 1);
-        if (im >= j->nm || atomic_load(&j->failed))
+        size_t u = atomic_fetch_add(&c->next, 1), first = u / c->nm * c->band;
+        if (first >= c->nstripe)
             break;
-        struct sl_err e;
-        if (solve_motion(j, im, &e) < 0) {
-            if (atomic_exchange(&j->failed, 1) == 0)
-                j->err = e;
-            break;
+        size_t end = first + c->band < c->nstripe ? first + c->band : c->nstripe;
+        for (size_t stripe = first; stripe < end; stripe++)
+            solve_stripe(c, stripe, u % c->nm);
+        if (atomic_fetch_sub(&c->left[first / c->band], 1) == 1) { /* the band's last */
+            pthread_mutex_lock(&c->lock);
+            size_t was = c->ready;
+            while (c->ready < c->nstripe && atomic_load(&c->left[c->ready / c->band]) == 0)
+                c->ready = c->ready + c->band < c->nstripe ? c->ready + c->band : c->nstripe;
+            if (c->ready != was)
+                pthread_cond_broadcast(&c->more);
+            pthread_mutex_unlock(&c->lock);
         }
     }
     return NULL;
 }
 
+static void solve_free(struct sl_campaign_solve *c)
+{
+    free(c->stats);
+    free(c->left);
+    free(c->tid);
+    free(c);
+}
+
+struct sl_campaign_solve *sl_campaign_solve_start(const struct sl_motion_ref *m, size_t nm,
+                                                  const struct sl_grid *g, int threads,
+                                                  struct sl_prediction *out, struct sl_err *err)
+{
+    if (sl_grid_check(g, err) < 0)
+        return NULL;
+    if (nm == 0)
+        return sl_err_set(err, "no motions"), NULL;
+    struct sl_campaign_solve *c = calloc(1, sizeof *c);
+    if (!c)
+        return sl_err_set(err, "out of memory"), NULL;
+    c->m = m;
+    c->nm = nm;
+    c->nstripe = g->nmu * g->nh;
+    c->g = g;
+    c->out = out;
+    c->nthreads = threads < 1 ? 1 : threads;
+    c->stats = calloc(nm, sizeof *c->stats);
+    c->left = calloc(c->nstripe, sizeof *c->left);
+    c->tid = calloc((size_t)c->nthreads, sizeof *c->tid);
+    if (!c->stats || !c->left || !c->tid) {
+        solve_free(c);
+        return sl_err_set(err, "out of memory"), NULL;
+    }
+    for (size_t im = 0; im < nm; im++) {
+        struct sl_err why;
+        if (sl_record_check(m[im].acc, m[im].n, m[im].dt_s, &c->stats[im], &why) < 0) {
+            sl_err_set(err, "motion %zu: %s", im, why.msg);
+            solve_free(c);
+            return NULL;
+        }
+        if (!(c->stats[im].peak_abs > 0.0)) {
+            sl_err_set(err, "motion %zu has no amplitude", im);
+            solve_free(c);
+            return NULL;
+        }
+    }
+    /* a unit solves 32 or more predictions of one motion, which stays in
+     * cache for them */
+    c->band = (32 + g->nk - 1) / g->nk;
+    for (size_t b = 0; b < c->nstripe; b++)
+        atomic_init(&c->left[b], nm);
+    atomic_init(&c->next, 0);
+    pthread_mutex_init(&c->lock, NULL);
+    pthread_cond_init(&c->more, NULL);
+    int started = 0;
+    while (started < c->nthreads && pthread_create(&c->tid[started], NULL, worker, c) == 0)
+        started++;
+    c->nthreads = started;
+    if (started == 0)
+        worker(c); /* no thread to be had: solved here, now */
+    return c;
+}
+
+size_t sl_campaign_solve_wait(struct sl_campaign_solve *c, size_t cells)
+{
+    size_t nk = c->g->nk, want = (cells + nk - 1) / nk; /* stripes */
+    if (want > c->nstripe)
+        want = c->nstripe;
+    pthread_mutex_lock(&c->lock);
+    while (c->ready < want)
+        pthread_cond_wait(&c->more, &c->lock);
+    size_t ready = c->ready;
+    pthread_mutex_unlock(&c->lock);
+    return ready * nk;
+}
+
+void sl_campaign_solve_end(struct sl_campaign_solve *c)
+{
+    if (!c)
+        return;
+    atomic_store(&c->next, c->nstripe * c->nm); /* the units not taken yet are left */
+    for (int t = 0; t < c->nthreads; t++)
+        pthread_join(c->tid[t], NULL);
+    pthread_mutex_destroy(&c->lock);
+    pthread_cond_destroy(&c->more);
+    solve_free(c);
+}
+
 int sl_campaign_run(const struct sl_motion_ref *m, size_t nm, const struct sl_grid *g, int threads,
                     struct sl_prediction *out, struct sl_err *err)
 {
-    if (sl_grid_check(g, err) < 0)
+    struct sl_campaign_solve *c = sl_campaign_solve_start(m, nm, g, threads, out, err);
+    if (!c)
         return -1;
-    if (nm == 0)
-        return sl_err_set(err, "no motions");
-    if (threads < 1)
-        threads = 1;
-    if ((size_t)threads > nm)
-        threads = (int)nm;
-    struct job j = {.m = m, .nm = nm, .g = g, .out = out};
-    atomic_init(&j.next, 0);
-    atomic_init(&j.failed, 0);
-    pthread_t *tid = calloc((size_t)threads, sizeof *tid);
-    if (!tid)
-        return sl_err_set(err, "out of memory");
-    int started = 0;
-    for (int t = 1; t < threads; t++) {
-        if (pthread_create(&tid[t], NULL, worker, &j) != 0)
-            break;
-        started++;
-    }
-    worker(&j); /* the calling thread works too */
-    for (int t = 1; t <= started; t++)
-        pthread_join(tid[t], NULL);
-    free(tid);
-    if (atomic_load(&j.failed)) {
-        if (err)
-            *err = j.err;
-        return -1;
-    }
+    sl_campaign_solve_wait(c, c->nstripe * g->nk);
+    sl_campaign_solve_end(c);
     return 0;
+}
+
+void sl_campaign_cell(const struct sl_prediction *out, size_t nm, const struct sl_grid *g,
+                      size_t ic, const double *thresholds_m, size_t nthr, struct sl_cell *c)
+{
+    size_t ik = ic % g->nk, ih = ic / g->nk % g->nh, iu = ic / g->nk / g->nh;
+    double sp = 0.0, sa = 0.0;
+    for (size_t t = 0; t < nthr; t++)
+        c->n_exceed[t] = 0;
+    for (size_t im = 0; im < nm; im++) {
+        const struct sl_prediction *p = &out[sl_grid_slot(g, im, iu, ih, ik)];
+        sp += p->peak_disp_m;
+        sa += p->acc_at_peak_ms2;
+        for (size_t t = 0; t < nthr; t++)
+            c->n_exceed[t] += p->peak_disp_m > thresholds_m[t];
+    }
+    c->n = nm;
+    c->mean_peak_disp_m = nm ? sp / nm : 0.0;
+    c->mean_acc_at_peak_ms2 = nm ? sa / nm : 0.0;
 }
 
 void sl_campaign_cells(const struct sl_prediction *out, size_t nm, const struct sl_grid *g,
                        const double *thresholds_m, size_t nthr, struct sl_cell *cells)
 {
-    for (size_t iu = 0; iu < g->nmu; iu++)
-        for (size_t ih = 0; ih < g->nh; ih++)
-            for (size_t ik = 0; ik < g->nk; ik++) {
-                struct sl_cell *c = &cells[(iu * g->nh + ih) * g->nk + ik];
-                double sp = 0.0, sa = 0.0;
-                for (size_t t = 0; t < nthr; t++)
-                    c->n_exceed[t] = 0;
-                for (size_t im = 0; im < nm; im++) {
-                    const struct sl_prediction *p = &out[sl_grid_slot(g, im, iu, ih, ik)];
-                    sp += p->peak_disp_m;
-                    sa += p->acc_at_peak_ms2;
-                    for (size_t t = 0; t < nthr; t++)
-                        c->n_exceed[t] += p->peak_disp_m > thresholds_m[t];
-                }
-                c->n = nm;
-                c->mean_peak_disp_m = nm ? sp / nm : 0.0;
-                c->mean_acc_at_peak_ms2 = nm ? sa / nm : 0.0;
-            }
+    for (size_t ic = 0; ic < g->nmu * g->nh * g->nk; ic++)
+        sl_campaign_cell(out, nm, g, ic, thresholds_m, nthr, &cells[ic]);
 }

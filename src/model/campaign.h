@@ -2,11 +2,10 @@
  *
  * Each motion is scaled so that max |xg''| = HPGA, the vertical is k times the
  * horizontal (eq. 2.13-2.14), and the exact solver (solver.h) gives one
- * prediction per combination. Work is shared among threads motion by motion,
- * and every result has a fixed slot, so results are bit-identical whatever
- * the thread count. Per-cell statistics (mean peak, mean acceleration at the
- * peak, exceedance counts) are reduced afterwards in a fixed order.
- * Pure numerics: no I/O. */
+ * prediction per combination. Work is shared among threads a motion and
+ * a (mu_d, HPGA) at a time, and every result has a fixed slot, so results are bit-identical
+ * whatever the thread count. Per-cell statistics (mean peak, mean acceleration at the peak,
+ * exceedance counts) are reduced afterwards in a fixed order. Pure numerics: no I/O. */
 #ifndef SL_CAMPAIGN_H
 #define SL_CAMPAIGN_H
 
@@ -56,6 +55,21 @@ int sl_grid_check(const struct sl_grid *g, struct sl_err *err);
 int sl_campaign_run(const struct sl_motion_ref *m, size_t nm, const struct sl_grid *g, int threads,
                     struct sl_prediction *out, struct sl_err *err);
 
+/* The same in the background, for a caller that uses cells as they come
+ * (the store writes them while the next are solved). Cell
+ * ic = (iu * nh + ih) * nk + ik; the cells are solved about in that order,
+ * nk at a time. start checks the grid and the motions (NULL with the
+ * message) and starts `threads` threads; wait blocks until the first
+ * `cells` cells are in out and returns how many leading cells are (at least
+ * that many, at most all); end stops the threads, leaving unsolved what they
+ * had not begun, and frees. m, g and out must outlive it. */
+struct sl_campaign_solve;
+struct sl_campaign_solve *sl_campaign_solve_start(const struct sl_motion_ref *m, size_t nm,
+                                                  const struct sl_grid *g, int threads,
+                                                  struct sl_prediction *out, struct sl_err *err);
+size_t sl_campaign_solve_wait(struct sl_campaign_solve *c, size_t cells);
+void sl_campaign_solve_end(struct sl_campaign_solve *c);
+
 struct sl_cell {
     size_t n;
     double mean_peak_disp_m;
@@ -63,8 +77,11 @@ struct sl_cell {
     size_t *n_exceed; /* one count per threshold: peak > threshold */
 };
 
-/* Cells indexed (iu * nh + ih) * nk + ik; each n_exceed array (nthr long)
- * must be provided by the caller. */
+/* Cell ic = (iu * nh + ih) * nk + ik from its predictions (motions in
+ * order); its n_exceed array (nthr long) is the caller's.
+ * sl_campaign_cells: every cell. */
+void sl_campaign_cell(const struct sl_prediction *out, size_t nm, const struct sl_grid *g,
+                      size_t ic, const double *thresholds_m, size_t nthr, struct sl_cell *c);
 void sl_campaign_cells(const struct sl_prediction *out, size_t nm, const struct sl_grid *g,
                        const double *thresholds_m, size_t nthr, struct sl_cell *cells);
 

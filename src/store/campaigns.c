@@ -79,6 +79,20 @@ static char *friction_json(const struct sl_surface_friction *f)
     return out;
 }
 
+/* 1 when the campaign of that name is being written */
+static int name_writing(struct sl_store *st, const char *name)
+{
+    sqlite3_stmt *s;
+    if (!name ||
+        sqlite3_prepare_v2(st->db, "SELECT 1 FROM campaign WHERE name = ? AND status = 'writing'",
+                           -1, &s, NULL) != SQLITE_OK)
+        return 0;
+    sqlite3_bind_text(s, 1, name, -1, SQLITE_STATIC);
+    int found = sqlite3_step(s) == SQLITE_ROW;
+    sqlite3_finalize(s);
+    return found;
+}
+
 static int campaign_row(struct sl_store *st, const struct sl_campaign_meta *meta,
                         const struct sl_grid *g, int64_t *id, struct sl_err *err)
 {
@@ -94,8 +108,9 @@ static int campaign_row(struct sl_store *st, const struct sl_campaign_meta *meta
     if (sl_db_prepare(st,
                       "INSERT INTO campaign (name, set_id, seed, mu_s, mu_d_source, "
                       "friction_surface_id, friction_estimate, hpga_grid_g, k_grid, mu_d_grid, "
-                      "software_version) VALUES (coalesce(?, 'campaign-' || (SELECT coalesce(max("
-                      "campaign_id), 0) + 1 FROM campaign)), ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                      "software_version, status) VALUES (coalesce(?, 'campaign-' || (SELECT "
+                      "coalesce(max(campaign_id), 0) + 1 FROM campaign)), ?, ?, ?, ?, ?, ?, ?, ?, "
+                      "?, ?, 'writing')",
                       &s, err) < 0)
         goto out;
     sl_db_bind_opt_text(s, 1, meta->name);
@@ -114,8 +129,9 @@ static int campaign_row(struct sl_store *st, const struct sl_campaign_meta *meta
     sqlite3_bind_text(s, 11, meta->version, -1, SQLITE_STATIC);
     int r = sqlite3_step(s);
     if (r == SQLITE_CONSTRAINT && sqlite3_extended_errcode(st->db) == SQLITE_CONSTRAINT_UNIQUE)
-        sl_err_set(err, "%s: a campaign named '%s' already exists", st->path,
-                   meta->name ? meta->name : "?");
+        sl_err_set(err, "%s: a campaign named '%s' %s", st->path, meta->name ? meta->name : "?",
+                   name_writing(st, meta->name) ? "is being written by another predict"
+                                                : "already exists");
     else if (r != SQLITE_DONE)
         sl_db_err(st, err, "cannot add the campaign");
     else {
@@ -144,104 +160,287 @@ static void bind_pred(sqlite3_stmt *s, int base, sqlite3_int64 cell, int64_t mot
     sqlite3_bind_double(s, base + 6, p->slide_time_s);
 }
 
+/* the next turn when this one is over; 0 or -1 */
+static int turn(struct sl_store *st, int *turns, struct sl_err *err)
+{
+    if (!sl_db_turn_over(st))
+        return 0;
+    ++*turns;
+    if (sl_store_commit(st, err) < 0)
+        return -1;
+    sl_db_yield(st); /* a command waiting for the lock goes first */
+    return sl_store_begin(st, err);
+}
+
+/* Removes campaign ID, which was being written (its lock held by the
+ * caller), a cell's predictions at a time in turns. 0 or -1. */
+static int remove_writing(struct sl_store *st, int64_t id, struct sl_err *err)
+{
+    sqlite3_stmt *cells = NULL, *del = NULL, *row = NULL;
+    int turns = 0, rc = -1, r;
+    if (sl_store_begin(st, err) < 0)
+        return -1;
+    if (sl_db_prepare(st,
+                      "SELECT cell_id FROM prediction_cell WHERE campaign_id = ? AND cell_id > ? "
+                      "ORDER BY cell_id",
+                      &cells, err) < 0 ||
+        sl_db_prepare(st, "DELETE FROM prediction WHERE cell_id = ?", &del, err) < 0 ||
+        sl_db_prepare(st, "DELETE FROM campaign WHERE campaign_id = ? AND status = 'writing'", &row,
+                      err) < 0)
+        goto out;
+    int64_t cell = 0;
+    for (;;) {
+        /* a cell at a time: the query starts again, after the last cell
+         * done, after each turn */
+        sqlite3_bind_int64(cells, 1, id);
+        sqlite3_bind_int64(cells, 2, cell);
+        int more = 0;
+        while ((r = sqlite3_step(cells)) == SQLITE_ROW) {
+            cell = sqlite3_column_int64(cells, 0);
+            sqlite3_bind_int64(del, 1, cell);
+            if (sl_db_step_done(st, del, err, "cannot remove an abandoned campaign") < 0)
+                goto out;
+            if (sl_db_turn_over(st)) {
+                more = 1;
+                break;
+            }
+        }
+        sqlite3_reset(cells);
+        if (r != SQLITE_ROW && r != SQLITE_DONE) {
+            sl_db_err(st, err, "cannot remove an abandoned campaign");
+            goto out;
+        }
+        if (!more)
+            break;
+        if (turn(st, &turns, err) < 0)
+            goto out;
+    }
+    sqlite3_bind_int64(row, 1, id);
+    if (sl_db_step_done(st, row, err, "cannot remove an abandoned campaign") < 0 ||
+        sl_store_commit(st, err) < 0)
+        goto out;
+    rc = 0;
+out:
+    if (rc < 0)
+        sl_store_rollback(st);
+    sqlite3_finalize(cells);
+    sqlite3_finalize(del);
+    sqlite3_finalize(row);
+    return rc;
+}
+
+/* Campaigns left 'writing' by a writer that died (no one holds their lock)
+ * are removed. 0 or -1. */
+static int remove_abandoned(struct sl_store *st, struct sl_err *err)
+{
+    sqlite3_stmt *s;
+    if (sl_db_prepare(st,
+                      "SELECT campaign_id FROM campaign WHERE status = 'writing' AND campaign_id > "
+                      "? ORDER BY campaign_id LIMIT 1",
+                      &s, err) < 0)
+        return -1;
+    int64_t id = 0;
+    int rc = 0, r;
+    for (;;) {
+        sqlite3_bind_int64(s, 1, id);
+        r = sqlite3_step(s);
+        if (r != SQLITE_ROW)
+            break;
+        id = sqlite3_column_int64(s, 0);
+        sqlite3_reset(s);
+        int held = sl_db_hold_campaign(st, id, err);
+        if (held < 0 || (held && remove_writing(st, id, err) < 0))
+            rc = -1;
+        if (held)
+            sl_db_release_campaign(st, id);
+        if (rc < 0)
+            break;
+    }
+    if (rc == 0 && r != SQLITE_DONE)
+        rc = sl_db_err(st, err, "cannot look for abandoned campaigns");
+    sqlite3_finalize(s);
+    return rc;
+}
+
+/* the campaign's rows: its thresholds, then cell by cell (each once it is
+ * solved) the cell, its exceedance counts and its predictions */
+struct writer {
+    struct sl_store *st;
+    const struct sl_grid *g;
+    const int64_t *motion_ids;
+    size_t nm, ncell, nthr;
+    const struct sl_prediction *pred;
+    struct sl_campaign_solve *solving; /* NULL: pred is complete */
+    const double *thresholds_in;
+    double *thr_m;
+    struct sl_cell cell;
+    sqlite3_stmt *thr, *cell_row, *exceed, *many, *one;
+    size_t cells_in, solved;
+    int turns;
+};
+
+static int add_cell(struct writer *w, int64_t id, size_t ic, sqlite3_int64 *cell_id,
+                    struct sl_err *err)
+{
+    const struct sl_grid *g = w->g;
+    size_t ik = ic % g->nk, ih = ic / g->nk % g->nh, iu = ic / g->nk / g->nh;
+    sl_campaign_cell(w->pred, w->nm, g, ic, w->thr_m, w->nthr, &w->cell);
+    sqlite3_stmt *sc = w->cell_row;
+    sqlite3_bind_int64(sc, 1, id);
+    sqlite3_bind_double(sc, 2, g->mu_d[iu]);
+    sqlite3_bind_double(sc, 3, g->hpga_g[ih]);
+    sqlite3_bind_double(sc, 4, g->k[ik]);
+    sqlite3_bind_int64(sc, 5, (sqlite3_int64)w->cell.n);
+    sqlite3_bind_double(sc, 6, w->cell.mean_peak_disp_m);
+    sqlite3_bind_double(sc, 7, w->cell.mean_acc_at_peak_ms2);
+    if (sl_db_step_done(w->st, sc, err, "cannot add a cell") < 0)
+        return -1;
+    *cell_id = sqlite3_last_insert_rowid(w->st->db);
+    for (size_t t = 0; t < w->nthr; t++) {
+        sqlite3_bind_int64(w->exceed, 1, *cell_id);
+        sqlite3_bind_double(w->exceed, 2, w->thresholds_in[t]);
+        sqlite3_bind_int64(w->exceed, 3, (sqlite3_int64)w->cell.n_exceed[t]);
+        if (sl_db_step_done(w->st, w->exceed, err, "cannot add an exceedance count") < 0)
+            return -1;
+    }
+    return 0;
+}
+
+/* row j of the predictions is motion j % nm of cell j / nm: PRED_ROWS of
+ * them to a statement (SQLite's cost is mostly per statement), across cells */
+static int add_rows(struct writer *w, int64_t id, sqlite3_int64 *cell_ids, struct sl_err *err)
+{
+    const struct sl_grid *g = w->g;
+    size_t total = w->nm * w->ncell, done = 0;
+    while (done < total) {
+        size_t rows = total - done >= PRED_ROWS ? PRED_ROWS : 1;
+        size_t last = (done + rows - 1) / w->nm;
+        if (w->solving && w->solved <= last)
+            w->solved = sl_campaign_solve_wait(w->solving, last + 1);
+        for (; w->cells_in <= last; w->cells_in++)
+            if (add_cell(w, id, w->cells_in, &cell_ids[w->cells_in], err) < 0)
+                return -1;
+        sqlite3_stmt *s = rows == PRED_ROWS ? w->many : w->one;
+        for (size_t r = 0; r < rows; r++) {
+            size_t j = done + r, ic = j / w->nm, im = j % w->nm;
+            size_t ik = ic % g->nk, ih = ic / g->nk % g->nh, iu = ic / g->nk / g->nh;
+            bind_pred(s, 6 * (int)r, cell_ids[ic], w->motion_ids[im],
+                      &w->pred[sl_grid_slot(g, im, iu, ih, ik)]);
+        }
+        if (sl_db_step_done(w->st, s, err, "cannot add predictions") < 0)
+            return -1;
+        done += rows;
+        if (turn(w->st, &w->turns, err) < 0)
+            return -1;
+    }
+    return 0;
+}
+
+static int write_rows(struct writer *w, int64_t id, struct sl_err *err)
+{
+    static const char one_sql[] = "INSERT INTO prediction VALUES (?, ?, ?, ?, ?, ?)";
+    char many_sql[sizeof one_sql + PRED_ROWS * 22];
+    int len = snprintf(many_sql, sizeof many_sql, "%s", one_sql);
+    for (int r = 1; r < PRED_ROWS; r++)
+        len += snprintf(many_sql + len, sizeof many_sql - len, ", (?, ?, ?, ?, ?, ?)");
+    struct sl_store *st = w->st;
+    if (sl_db_prepare(st, "INSERT INTO campaign_threshold VALUES (?, ?)", &w->thr, err) < 0 ||
+        sl_db_prepare(st,
+                      "INSERT INTO prediction_cell (campaign_id, mu_d, hpga_g, k, n, "
+                      "mean_peak_disp_m, mean_acc_at_peak_ms2) VALUES (?, ?, ?, ?, ?, ?, ?)",
+                      &w->cell_row, err) < 0 ||
+        sl_db_prepare(st, "INSERT INTO prediction_exceed VALUES (?, ?, ?)", &w->exceed, err) < 0 ||
+        sl_db_prepare(st, many_sql, &w->many, err) < 0 ||
+        sl_db_prepare(st, one_sql, &w->one, err) < 0)
+        return -1;
+    for (size_t t = 0; t < w->nthr; t++) {
+        sqlite3_bind_int64(w->thr, 1, id);
+        sqlite3_bind_double(w->thr, 2, w->thresholds_in[t]);
+        if (sl_db_step_done(st, w->thr, err, "cannot add a threshold") < 0)
+            return -1;
+    }
+    sqlite3_int64 *cell_ids = calloc(w->ncell, sizeof *cell_ids);
+    if (!cell_ids)
+        return sl_err_set(err, "out of memory");
+    int rc = add_rows(w, id, cell_ids, err);
+    free(cell_ids);
+    return rc;
+}
+
 int sl_store_campaign_save(struct sl_store *st, const struct sl_campaign_meta *meta,
                            const struct sl_grid *g, const int64_t *motion_ids, size_t nm,
-                           const struct sl_prediction *pred, const double *thresholds_in,
-                           size_t nthr, int64_t *campaign_id, struct sl_err *err)
+                           const struct sl_prediction *pred, struct sl_campaign_solve *solving,
+                           const double *thresholds_in, size_t nthr, int64_t *campaign_id,
+                           struct sl_err *err)
 {
-    size_t ncell = g->nmu * g->nh * g->nk;
-    struct sl_cell *cells = calloc(ncell, sizeof *cells);
-    size_t *counts = calloc(ncell * (nthr ? nthr : 1), sizeof *counts);
-    double *thr_m = calloc(nthr ? nthr : 1, sizeof *thr_m);
-    sqlite3_stmt *sp = NULL, *sp1 = NULL, *sc = NULL, *se = NULL, *st_thr = NULL;
-    int rc = -1;
-    /* predictions go in PRED_ROWS at a time: SQLite's cost is mostly per
-     * statement (cursors, halting, constraint bookkeeping) */
-    static const char one_sql[] = "INSERT INTO prediction VALUES (?, ?, ?, ?, ?, ?)";
-    char pred_sql[sizeof one_sql + PRED_ROWS * 22];
-    int len = snprintf(pred_sql, sizeof pred_sql, "%s", one_sql);
-    for (int r = 1; r < PRED_ROWS; r++)
-        len += snprintf(pred_sql + len, sizeof pred_sql - len, ", (?, ?, ?, ?, ?, ?)");
-    if (!cells || !counts || !thr_m) {
+    struct writer w = {.st = st,
+                       .g = g,
+                       .motion_ids = motion_ids,
+                       .nm = nm,
+                       .ncell = g->nmu * g->nh * g->nk,
+                       .nthr = nthr,
+                       .pred = pred,
+                       .solving = solving,
+                       .thresholds_in = thresholds_in};
+    size_t *counts = calloc(nthr ? nthr : 1, sizeof *counts);
+    w.thr_m = calloc(nthr ? nthr : 1, sizeof *w.thr_m);
+    w.cell.n_exceed = counts;
+    sqlite3_stmt *done = NULL;
+    int rc = -1, held = 0, fk_off = 0;
+    int64_t id = 0;
+    if (!counts || !w.thr_m) {
         sl_err_set(err, "out of memory");
         goto out;
     }
     for (size_t t = 0; t < nthr; t++)
-        thr_m[t] = thresholds_in[t] * SL_M_PER_IN;
-    for (size_t c = 0; c < ncell; c++)
-        cells[c].n_exceed = counts + c * nthr;
-    sl_campaign_cells(pred, nm, g, thr_m, nthr, cells);
-
+        w.thr_m[t] = thresholds_in[t] * SL_M_PER_IN;
+    if (remove_abandoned(st, err) < 0)
+        goto out;
+    /* The rows refer to cells this campaign makes and motions of the store
+     * (which no command deletes): checking each row's two references would
+     * cost a third of the write, so foreign keys are off while it lasts. */
+    if (sl_db_exec(st, "PRAGMA foreign_keys = OFF", err) < 0)
+        goto out;
+    fk_off = 1;
     if (sl_store_begin(st, err) < 0)
         goto out;
-    int64_t id;
-    if (campaign_row(st, meta, g, &id, err) < 0)
+    if (campaign_row(st, meta, g, &id, err) < 0 || (held = sl_db_hold_campaign(st, id, err)) < 0)
         goto fail;
-    if (sl_db_prepare(st, "INSERT INTO campaign_threshold VALUES (?, ?)", &st_thr, err) < 0 ||
-        sl_db_prepare(st, pred_sql, &sp, err) < 0 || sl_db_prepare(st, one_sql, &sp1, err) < 0 ||
-        sl_db_prepare(st,
-                      "INSERT INTO prediction_cell (campaign_id, mu_d, hpga_g, k, n, "
-                      "mean_peak_disp_m, mean_acc_at_peak_ms2) VALUES (?, ?, ?, ?, ?, ?, ?)",
-                      &sc, err) < 0 ||
-        sl_db_prepare(st, "INSERT INTO prediction_exceed VALUES (?, ?, ?)", &se, err) < 0)
+    if (!held) {
+        sl_err_set(err, "%s: campaign %lld is locked by another writer", st->path, (long long)id);
         goto fail;
-    for (size_t t = 0; t < nthr; t++) {
-        sqlite3_bind_int64(st_thr, 1, id);
-        sqlite3_bind_double(st_thr, 2, thresholds_in[t]);
-        if (sl_db_step_done(st, st_thr, err, "cannot add a threshold") < 0)
-            goto fail;
     }
-    for (size_t iu = 0; iu < g->nmu; iu++)
-        for (size_t ih = 0; ih < g->nh; ih++)
-            for (size_t ik = 0; ik < g->nk; ik++) {
-                const struct sl_cell *c = &cells[(iu * g->nh + ih) * g->nk + ik];
-                sqlite3_bind_int64(sc, 1, id);
-                sqlite3_bind_double(sc, 2, g->mu_d[iu]);
-                sqlite3_bind_double(sc, 3, g->hpga_g[ih]);
-                sqlite3_bind_double(sc, 4, g->k[ik]);
-                sqlite3_bind_int64(sc, 5, (sqlite3_int64)c->n);
-                sqlite3_bind_double(sc, 6, c->mean_peak_disp_m);
-                sqlite3_bind_double(sc, 7, c->mean_acc_at_peak_ms2);
-                if (sl_db_step_done(st, sc, err, "cannot add a cell") < 0)
-                    goto fail;
-                sqlite3_int64 cell = sqlite3_last_insert_rowid(st->db);
-                for (size_t t = 0; t < nthr; t++) {
-                    sqlite3_bind_int64(se, 1, cell);
-                    sqlite3_bind_double(se, 2, thresholds_in[t]);
-                    sqlite3_bind_int64(se, 3, (sqlite3_int64)c->n_exceed[t]);
-                    if (sl_db_step_done(st, se, err, "cannot add an exceedance count") < 0)
-                        goto fail;
-                }
-                size_t im = 0;
-                for (; im + PRED_ROWS <= nm; im += PRED_ROWS) {
-                    for (int r = 0; r < PRED_ROWS; r++)
-                        bind_pred(sp, 6 * r, cell, motion_ids[im + r],
-                                  &pred[sl_grid_slot(g, im + r, iu, ih, ik)]);
-                    if (sl_db_step_done(st, sp, err, "cannot add predictions") < 0)
-                        goto fail;
-                }
-                for (; im < nm; im++) {
-                    bind_pred(sp1, 0, cell, motion_ids[im], &pred[sl_grid_slot(g, im, iu, ih, ik)]);
-                    if (sl_db_step_done(st, sp1, err, "cannot add a prediction") < 0)
-                        goto fail;
-                }
-            }
-    if (sl_store_commit(st, err) < 0)
+    if (write_rows(&w, id, err) < 0 ||
+        sl_db_prepare(st, "UPDATE campaign SET status = 'complete' WHERE campaign_id = ?", &done,
+                      err) < 0)
+        goto fail;
+    sqlite3_bind_int64(done, 1, id);
+    if (sl_db_step_done(st, done, err, "cannot complete the campaign") < 0 ||
+        sl_store_commit(st, err) < 0)
         goto fail;
     *campaign_id = id;
     rc = 0;
     goto out;
 fail:
     sl_store_rollback(st);
+    if (sl_db_exec(st, "PRAGMA foreign_keys = ON", &(struct sl_err){{0}}) == 0)
+        fk_off = 0;
+    if (!fk_off && w.turns > 0 && held > 0) /* its first turns are in: out again */
+        remove_writing(st, id, &(struct sl_err){{0}});
 out:
-    sqlite3_finalize(sp);
-    sqlite3_finalize(sp1);
-    sqlite3_finalize(sc);
-    sqlite3_finalize(se);
-    sqlite3_finalize(st_thr);
-    free(cells);
+    if (fk_off &&
+        sl_db_exec(st, "PRAGMA foreign_keys = ON", rc == 0 ? err : &(struct sl_err){{0}}) < 0)
+        rc = -1;
+    if (held > 0)
+        sl_db_release_campaign(st, id);
+    sqlite3_finalize(done);
+    sqlite3_finalize(w.thr);
+    sqlite3_finalize(w.cell_row);
+    sqlite3_finalize(w.exceed);
+    sqlite3_finalize(w.many);
+    sqlite3_finalize(w.one);
     free(counts);
-    free(thr_m);
+    free(w.thr_m);
     return rc;
 }
 
@@ -264,8 +463,8 @@ int sl_store_campaign_find(struct sl_store *st, const char *name_or_id, int64_t 
 {
     sqlite3_stmt *s;
     if (sl_db_prepare(st,
-                      "SELECT campaign_id FROM campaign WHERE name = ?1 OR "
-                      "CAST(campaign_id AS TEXT) = ?1",
+                      "SELECT campaign_id FROM campaign WHERE status = 'complete' AND (name = ?1 "
+                      "OR CAST(campaign_id AS TEXT) = ?1)",
                       &s, err) < 0)
         return -1;
     sqlite3_bind_text(s, 1, name_or_id, -1, SQLITE_STATIC);
@@ -277,7 +476,8 @@ int sl_store_campaign_latest_friction(struct sl_store *st, int64_t surface_id, d
 {
     sqlite3_stmt *s;
     if (sl_db_prepare(st,
-                      "SELECT campaign_id FROM campaign WHERE mu_d_source = 'friction' AND "
+                      "SELECT campaign_id FROM campaign WHERE status = 'complete' AND "
+                      "mu_d_source = 'friction' AND "
                       "friction_surface_id = ? AND abs(json_extract(friction_estimate, "
                       "'$.mu_d') - ?) < ? ORDER BY campaign_id DESC LIMIT 1",
                       &s, err) < 0)
@@ -303,7 +503,8 @@ int sl_store_campaign_get(struct sl_store *st, int64_t id, struct sl_campaign_in
                       "'$.tilt.n'), json_extract(friction_estimate, '$.tilt.mu_s'), "
                       "json_extract(friction_estimate, '$.mu_s'), json_extract("
                       "friction_estimate, '$.scale'), json_extract(friction_estimate, '$.mu_d') "
-                      "FROM campaign c JOIN motion_set s USING (set_id) WHERE campaign_id = ?",
+                      "FROM campaign c JOIN motion_set s USING (set_id) WHERE campaign_id = ? AND "
+                      "c.status = 'complete'",
                       &s, err) < 0)
         return -1;
     sqlite3_bind_int64(s, 1, id);

@@ -29,14 +29,23 @@ struct sl_campaign_meta {
     const char *version;
 };
 
-/* Writes the campaign, every prediction and the per-cell aggregates in one
- * transaction. motion_ids[i] is the id of motion i of the grid; pred has
- * sl_grid_size(g, nm) slots. A campaign of that name already there is an
+/* Writes the campaign, every prediction and the per-cell aggregates.
+ * motion_ids[i] is the id of motion i of the grid; pred has
+ * sl_grid_size(g, nm) slots, which `solving` fills while the cells already
+ * solved are written (NULL: pred is complete).
+ *
+ * A campaign is written in turns: the write lock is let go every
+ * SL_DB_TURN_S or so (a quarter of a second) so that a run can always
+ * start, and a command waiting for it goes first. Until its last turn
+ * commits the campaign is 'writing' and no query or view shows it; if the
+ * writer dies, the next predict removes it. On an error nothing of it is
+ * left. A campaign of that name already there (or being written) is an
  * error that says so. */
 int sl_store_campaign_save(struct sl_store *st, const struct sl_campaign_meta *meta,
                            const struct sl_grid *g, const int64_t *motion_ids, size_t nm,
-                           const struct sl_prediction *pred, const double *thresholds_in,
-                           size_t nthr, int64_t *campaign_id, struct sl_err *err);
+                           const struct sl_prediction *pred, struct sl_campaign_solve *solving,
+                           const double *thresholds_in, size_t nthr, int64_t *campaign_id,
+                           struct sl_err *err);
 
 /* 1 and its id: the campaign named so, or with that id written in decimal */
 int sl_store_campaign_find(struct sl_store *st, const char *name_or_id, int64_t *id,

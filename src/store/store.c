@@ -11,16 +11,30 @@
 #include "store/db.h"
 #include "store/migrations.h"
 
+/* SQLite's message, or what a busy store means for the user */
+static const char *why(struct sl_store *st)
+{
+    int rc = sqlite3_errcode(st->db);
+    return rc == SQLITE_BUSY || rc == SQLITE_LOCKED
+               ? "another command has been writing to the store for 5 s; try again when it is done"
+               : sqlite3_errmsg(st->db);
+}
+
 int sl_db_err(struct sl_store *st, struct sl_err *err, const char *what)
 {
-    return sl_err_set(err, "%s: %s: %s", st->path, what, sqlite3_errmsg(st->db));
+    return sl_err_set(err, "%s: %s: %s", st->path, what, why(st));
 }
 
 int sl_db_exec(struct sl_store *st, const char *sql, struct sl_err *err)
 {
     char *msg = NULL;
-    if (sqlite3_exec(st->db, sql, NULL, NULL, &msg) != SQLITE_OK) {
-        sl_err_set(err, "%s: %s", st->path, msg ? msg : sqlite3_errmsg(st->db));
+    int rc = sqlite3_exec(st->db, sql, NULL, NULL, &msg);
+    sl_db_unwait(st);
+    if (rc != SQLITE_OK) {
+        sl_err_set(err, "%s: %s", st->path,
+                   rc == SQLITE_BUSY || rc == SQLITE_LOCKED ? why(st)
+                   : msg                                    ? msg
+                                                            : why(st));
         sqlite3_free(msg);
         return -1;
     }
@@ -39,6 +53,7 @@ int sl_db_prepare(struct sl_store *st, const char *sql, sqlite3_stmt **s, struct
 int sl_db_step_done(struct sl_store *st, sqlite3_stmt *s, struct sl_err *err, const char *what)
 {
     int rc = sqlite3_step(s);
+    sl_db_unwait(st);
     if (rc != SQLITE_DONE) {
         sl_db_err(st, err, what);
         sqlite3_reset(s);
@@ -143,7 +158,10 @@ const char *sl_store_path(const struct sl_store *st)
 
 int sl_store_begin(struct sl_store *st, struct sl_err *err)
 {
-    return sl_db_exec(st, "BEGIN IMMEDIATE", err);
+    if (sl_db_exec(st, "BEGIN IMMEDIATE", err) < 0)
+        return -1;
+    sl_db_turn_begun(st);
+    return 0;
 }
 
 int sl_store_commit(struct sl_store *st, struct sl_err *err)
@@ -299,7 +317,7 @@ static int connect(struct sl_store *st, enum sl_store_mode mode, int immutable, 
     if (rc != SQLITE_OK)
         return sl_err_set(err, "%s: cannot open the store: %s", st->path,
                           st->db ? sqlite3_errmsg(st->db) : "out of memory");
-    sqlite3_busy_timeout(st->db, 5000);
+    sqlite3_busy_handler(st->db, sl_db_busy, st);
     st->readonly = immutable || sqlite3_db_readonly(st->db, "main") == 1;
     return 0;
 }
@@ -307,6 +325,10 @@ static int connect(struct sl_store *st, enum sl_store_mode mode, int immutable, 
 struct sl_store *sl_store_open(const char *path, enum sl_store_mode mode, struct sl_err *err)
 {
     struct sl_store *st = calloc(1, sizeof *st);
+    if (st) {
+        st->lock_fd = -1;
+        st->turn_s = SL_DB_TURN_S;
+    }
     if (!st || !(st->path = strdup(path))) {
         free(st);
         sl_err_set(err, "out of memory");
@@ -348,7 +370,7 @@ struct sl_store *sl_store_open(const char *path, enum sl_store_mode mode, struct
             goto fail;
         return st;
     }
-    if (sl_db_exec(st, "PRAGMA foreign_keys = ON", err) < 0 ||
+    if (sl_db_locks_open(st, err) < 0 || sl_db_exec(st, "PRAGMA foreign_keys = ON", err) < 0 ||
         sl_db_exec(st, "PRAGMA journal_mode = WAL", err) < 0 ||
         sl_db_exec(st, "PRAGMA synchronous = NORMAL", err) < 0 ||
         sl_db_exec(st, "PRAGMA cache_size = -131072", err) < 0 || migrate(st, v, err) < 0)
@@ -421,6 +443,7 @@ void sl_store_close(struct sl_store *st)
     if (!st)
         return;
     sqlite3_close(st->db);
+    sl_db_locks_close(st);
     free(st->path);
     free(st);
 }
