@@ -46,7 +46,7 @@ subdir('schema')
 # formats/ — every file format (records; later channel maps and files)
 formats_lib = static_library('sl_formats',
   'src/formats/record.c', 'src/formats/chanmap.c', 'src/formats/chanfile.c',
-  'src/formats/hash.c', 'src/formats/runmeta.c', 'src/formats/ini.c',
+  'src/formats/hash.c', 'src/formats/runmeta.c', 'src/formats/ini.c', 'src/formats/escape.c',
   include_directories: inc, dependencies: [model_dep, inih_dep, sndfile_dep, nettle_dep])
 formats_dep = declare_dependency(link_with: formats_lib,
   dependencies: [model_dep, inih_dep, sndfile_dep, nettle_dep])
@@ -76,6 +76,7 @@ reduce_dep = declare_dependency(link_with: reduce_lib, dependencies: [formats_de
 # report/ — what shakelab shows: the terminal and CSV tables, the HTML report
 # and its figures (PLplot), rendered from plain data; no store inside
 report_lib = static_library('sl_report', 'src/report/plot.c', 'src/report/tables.c',
+  'src/report/text.c',
   'src/report/html.c', include_directories: inc,
   dependencies: [model_dep, plplot_dep])
 report_dep = declare_dependency(link_with: report_lib, dependencies: [model_dep, plplot_dep])

@@ -37,7 +37,7 @@ struct sim_opts {
 static int parse_opts(const char *s, struct sim_opts *o, struct sl_err *err)
 {
     *o = (struct sim_opts){.motion = "",
-                           .unit = "g",
+                           .unit = NULL,
                            .dt = -1,
                            .hpga = NAN,
                            .k = 0,

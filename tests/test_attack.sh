@@ -266,4 +266,48 @@ sed 's/^scale = 0.001$/scale = 0.002/' lvdt-first.ini >lin2.ini
 expect 1 "channel 'lvdt' converts its counts otherwise than the file's" $SL --db lin.db record --quiet --driver "replay:$src" --channels lin2.ini --out lin
 check '[ "$(sqlite3 lin.db "SELECT count(*) FROM run")" = 3 ]'
 
+# --- item 13: --csv is RFC 4180 (python's csv module reads every field back);
+# the terminal's tables keep one line a row
+LBL2=$'a,b "c"\nd'
+$SL --db csv.db record --quiet --driver "$SIM" --channels "$MAP" --out csvruns --label "$LBL2" \
+    --record-name 'x,y' --hpga 0.5 --k 0 --rep 1 || no "csv record"
+$SL --db csv.db motion import --name 'set, "one"' "$MOT" >/dev/null || no "csv import"
+check '$SL --db csv.db runs --csv >runs.csv && $SL --db csv.db motion list --csv >sets.csv'
+check 'python3 - "$LBL2" <<PY
+import csv, sys
+runs = list(csv.reader(open("runs.csv", newline="")))
+sets = list(csv.reader(open("sets.csv", newline="")))
+assert len(runs) == 2 and len(runs[1]) == len(runs[0]) == 17, runs
+assert runs[1][1] == sys.argv[1] and runs[1][2] == "x,y" and runs[1][6] == "complete", runs
+assert len(sets) == 2 and len(sets[1]) == len(sets[0]) and sets[1][1] == "set, \"one\"", sets
+PY'
+check '[ "$($SL --db csv.db runs | wc -l)" = 2 ] && $SL --db csv.db runs | grep -q "a,b \"c\"?d"'
+# motion export keeps each motion's name and source, and import reads them back
+check '$SL --db good.db motion export m exp >/dev/null && [ -s "exp/000_halfsine-0.5g-0.5s.at2.txt" ]'
+check '$SL --db re.db motion import --name again exp/*.txt >/dev/null'
+check '[ "$(sqlite3 re.db "SELECT name, source FROM motion")" = "halfsine-0.5g-0.5s.at2|$MOT" ]'
+check '[ "$(sqlite3 re.db "SELECT hex(acc_ms2) FROM motion")" = "$(sqlite3 good.db "SELECT hex(acc_ms2) FROM motion")" ]'
+
+# --- items 14 and 20: records as they come: the AT2 units line, the older
+# PEER header, a byte order mark; a record of zeros refused in shakelab's words
+sed 's/IN UNITS OF G$/IN UNITS OF CM\/SEC\/SEC/' "$MOT" >cm.at2
+check '$SL --db units.db motion import --name cm cm.at2 >/dev/null'
+check '[ "$(sqlite3 units.db "SELECT printf(\"%.6f\", peak_acc_ms2) FROM motion")" = 0.005000 ]'
+sed 's/IN UNITS OF G$/IN UNITS OF FURLONGS\/FORTNIGHT\/FORTNIGHT/' "$MOT" >fur.at2
+expect 1 "fur.at2:3: AT2 units 'FURLONGS/FORTNIGHT/FORTNIGHT' are not ones shakelab knows" \
+    $SL --db units.db motion import --name fur fur.at2
+expect 1 "cm.at2:3: the file is in CM/SEC/SEC, not in g as given" \
+    $SL --db units.db motion import --name cm2 --unit g cm.at2
+{ head -3 "$MOT"; echo "   201    0.0100    NPTS, DT"; tail -n +5 "$MOT"; } >old.at2
+check '$SL --db units.db motion import --name old old.at2 >/dev/null'
+check '[ "$(sqlite3 units.db "SELECT n_samples, dt_s FROM motion WHERE name = '"'old.at2'"'")" = "201|0.01" ]'
+{ printf '\xef\xbb\xbf'; cat "$MOT"; } >bom.at2
+check '$SL --db units.db motion import --name bom bom.at2 >/dev/null'
+printf '0\n0.0\n-0\n' >zero.txt
+expect 1 "zero.txt: all 3 samples are zero: no motion to scale" \
+    $SL --db units.db motion import --name z --dt 0.01 zero.txt
+printf '0.1\n0.2\0\n0.3\n' >nul.txt
+expect 1 "nul.txt:2: a NUL byte" $SL --db units.db motion import --name n --dt 0.01 nul.txt
+check '[ "$(sqlite3 units.db "SELECT count(*) FROM motion_set")" = 3 ]'
+
 finish test_attack

@@ -186,6 +186,97 @@ static void fixture(void)
     sl_record_free(&r);
 }
 
+/* a file of LEN bytes (NUL bytes and all) */
+static const char *write_bytes(const char *name, const char *bytes, size_t len)
+{
+    static char path[256];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    FILE *f = fopen(path, "wb");
+    fwrite(bytes, 1, len, f);
+    fclose(f);
+    return path;
+}
+
+/* What records in the wild carry: the older PEER header, the units of the
+ * third line (by definition 1 gal = 1 cm/s², 1 in = 0.0254 m, g =
+ * 9.80665 m/s²), a byte order mark, subnormal values; and what is refused
+ * with the line: a NUL byte, units not known, units that disagree with
+ * --unit, a record of zeros. */
+static void wild(void)
+{
+    struct sl_record r;
+    struct sl_err e;
+    const char *p = write_file("old.at2", "PEER STRONG MOTION DATABASE RECORD. PROCESSING BY PEA\n"
+                                          "IMPERIAL VALLEY 5/19/40, EL CENTRO ARRAY #9, 180\n"
+                                          "ACCELERATION TIME HISTORY IN UNITS OF G. FILTER POINTS\n"
+                                          "   5    0.0050    NPTS, DT\n"
+                                          " .1 -.2 .3\n .4 -.5\n");
+    CHECK(sl_record_read(p, -1, NULL, &r, &e) == 0);
+    CHECK(r.n == 5 && r.dt_s == 0.005 && r.acc_ms2[4] == -0.5 * SL_G);
+    sl_record_free(&r);
+    static const struct {
+        const char *units;
+        double si;
+    } u[] = {{"CM/SEC/SEC", 0.01}, {"CM/S^2", 0.01},       {"GAL", 0.01},  {"M/S/S", 1.0},
+             {"m/s2", 1.0},        {"IN/SEC/SEC", 0.0254}, {"G", 9.80665}, {"MM/S**2", 0.001}};
+    for (size_t i = 0; i < sizeof u / sizeof u[0]; i++) {
+        char text[256];
+        snprintf(text, sizeof text,
+                 "H\nS\nACCELERATION TIME SERIES IN UNITS OF %s\n"
+                 "NPTS=  2, DT= .01 SEC\n805.0 -2\n",
+                 u[i].units);
+        p = write_file("u.at2", text);
+        CHECK(sl_record_read(p, -1, NULL, &r, &e) == 0);
+        CHECK(r.n == 2 && r.acc_ms2[0] == 805.0 * u[i].si && r.acc_ms2[1] == -2 * u[i].si);
+        if (r.n == 2 && r.acc_ms2[0] != 805.0 * u[i].si)
+            fprintf(stderr, "units %s: %g\n", u[i].units, r.acc_ms2[0]);
+        sl_record_free(&r);
+    }
+    p = write_file("cm.at2", "H\nS\nUNITS: CM/SEC/SEC\nNPTS=  2, DT= .01 SEC\n805.0 -2\n");
+    CHECK(sl_record_read(p, -1, "g", &r, &e) < 0 &&
+          strstr(e.msg, "cm.at2:3: the file is in CM/SEC/SEC, not in g as given"));
+    CHECK(sl_record_read(p, -1, "m/s2", &r, &e) < 0);
+    p = write_file("ft.at2", "H\nS\nACCELERATION IN UNITS OF FT/S/S\nNPTS=  2, DT= .01\n1 2\n");
+    CHECK(sl_record_read(p, -1, NULL, &r, &e) < 0 &&
+          strstr(e.msg, "ft.at2:3: AT2 units 'FT/S/S' are not ones shakelab knows"));
+    p = write_file("none.at2", "H\nS\nACCELERATION\nNPTS=  2, DT= .01\n1 2\n");
+    CHECK(sl_record_read(p, -1, NULL, &r, &e) == 0 && r.acc_ms2[1] == 2 * SL_G);
+    sl_record_free(&r);
+    /* a byte order mark; a subnormal value (ERANGE from strtod) */
+    p = write_file("bom.txt", "\xef\xbb\xbf"
+                              "0.5\n4.9406564584124654e-324\n-0.5\n");
+    CHECK(sl_record_read(p, 0.01, "g", &r, &e) == 0);
+    CHECK(r.n == 3 && r.acc_ms2[0] == 0.5 * SL_G && r.acc_ms2[1] > 0);
+    sl_record_free(&r);
+    p = write_bytes("nul.txt", "0.5\n0.25\0 9\n0.5\n", 16);
+    CHECK(sl_record_read(p, 0.01, "g", &r, &e) < 0 &&
+          strstr(e.msg, "nul.txt:2: a NUL byte: not a text record"));
+    p = write_bytes("nul.at2", "H\nS\nUNITS OF G\nNPTS= 3, DT= .01\n1 2\0\n3\n", 39);
+    CHECK(sl_record_read(p, -1, NULL, &r, &e) < 0 && strstr(e.msg, "nul.at2:5: a NUL byte"));
+    p = write_file("zero.txt", "0\n0.0\n-0\n");
+    CHECK(sl_record_read(p, 0.01, "g", &r, &e) < 0 &&
+          strstr(e.msg, "zero.txt: all 3 samples are zero: no motion to scale"));
+}
+
+/* What shakelab writes reads back: the samples to the bit in g, the name
+ * and source as they were, whatever they hold */
+static void round_trip(void)
+{
+    const double acc[] = {0.1 * SL_G, -1.2345678901234567, 4.9406564584124654e-324, 0};
+    const char *name = " kobe\n# name: x ; 100%", *source = "/data/a b/\tc.at2 ";
+    char path[300];
+    snprintf(path, sizeof path, "%s/out.txt", dir);
+    struct sl_err e;
+    CHECK(sl_record_write(path, name, source, "a comment\nwith a line", 0.01, acc, 4, &e) == 0);
+    struct sl_record r;
+    CHECK(sl_record_read(path, -1, NULL, &r, &e) == 0);
+    CHECK(r.n == 4 && !strcmp(r.format, "time-acc") && r.dt_s == 0.01);
+    for (size_t i = 0; i < 4 && r.n == 4; i++)
+        CHECK(r.acc_ms2[i] / SL_G == acc[i] / SL_G); /* %.17g of the value in g */
+    CHECK(r.name && !strcmp(r.name, name) && r.source && !strcmp(r.source, source));
+    sl_record_free(&r);
+}
+
 int main(void)
 {
     fixture();
@@ -193,6 +284,8 @@ int main(void)
         return 99;
     good();
     malformed();
+    wild();
+    round_trip();
     cape_mendocino();
     char cmd[300];
     snprintf(cmd, sizeof cmd, "rm -rf %s", dir);

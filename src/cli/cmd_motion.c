@@ -4,11 +4,11 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
 #include "cli.h"
+#include "report/text.h"
 #include "lab/motions.h"
 #include "model/err.h"
 #include "model/nehrp.h"
@@ -34,8 +34,10 @@ static const char help[] =
     "The seed (default: from the clock) is stored and printed.\n"
     "\n"
     "import: PEER AT2 files, one value per line (needs --dt), or two columns\n"
-    "time,acceleration; values in g unless --unit m/s2. All files or none.\n"
-    "export: each motion as DIR/NNN_NAME.txt, two columns time_s,acc_g.\n";
+    "time,acceleration; values in g unless --unit m/s2 (an AT2 file's in the units\n"
+    "its header states: g, gal, cm/s/s, m/s/s, in/s/s). All files or none.\n"
+    "export: each motion as DIR/NNN_NAME.txt, two columns time_s,acc_g, under '#'\n"
+    "lines with its name and source, which import keeps.\n";
 
 /* the seed: 0 .. 2^63-1, as SQLite keeps it */
 struct seed_arg {
@@ -152,7 +154,7 @@ static int generate(const struct cli *c, int argc, char **argv)
 
 static int import(const struct cli *c, int argc, char **argv)
 {
-    const char *name = NULL, *unit = "g";
+    const char *name = NULL, *unit = NULL;
     double dt = NAN;
     const struct cli_opt opts[] = {
         CLI_OPT("name", CLI_STRING, &name),
@@ -165,7 +167,7 @@ static int import(const struct cli *c, int argc, char **argv)
         return rc;
     if (!isnan(dt) && !(dt > 0))
         return cli_usage("motion import", "--dt must be > 0 (got %g)", dt);
-    if (strcmp(unit, "g") && strcmp(unit, "m/s2"))
+    if (unit && strcmp(unit, "g") && strcmp(unit, "m/s2"))
         return cli_usage("motion import", "--unit: g or m/s2 (got '%s')", unit);
     struct sl_err e;
     if (!name || !*name)
@@ -230,9 +232,17 @@ static int list(const struct cli *c, int argc, char **argv)
         char seed[32] = "";
         if (q->seed >= 0)
             snprintf(seed, sizeof seed, "%lld", (long long)q->seed);
-        printf(csv ? "%lld,%s,%s,%d,%g,%g,%s,%s\n" : "%-6lld %-24s %-7s %7d %8g %10g %20s  %s\n",
-               (long long)q->set_id, q->name, q->kind, q->motions, q->dt_s, q->duration_s, seed,
-               q->created_at);
+        if (csv) {
+            printf("%lld,", (long long)q->set_id);
+            sl_csv_text(stdout, q->name);
+            printf(",%s,%d,%g,%g,%s,%s\n", q->kind, q->motions, q->dt_s, q->duration_s, seed,
+                   q->created_at);
+        } else {
+            char name[256];
+            printf("%-6lld %-24s %-7s %7d %8g %10g %20s  %s\n", (long long)q->set_id,
+                   sl_text_shown(q->name, name, sizeof name), q->kind, q->motions, q->dt_s,
+                   q->duration_s, seed, q->created_at);
+        }
     }
     sl_set_summaries_free(sets, n);
     return CLI_OK;
@@ -246,49 +256,16 @@ static int export(const struct cli *c, int argc, char **argv)
     }
     if (argc != 3)
         return cli_usage("motion export", "give SET and DIR");
-    const char *set = argv[1], *dir = argv[2];
-    struct sl_err e;
     struct sl_store *st = cli_open_store(c, "motion export", SL_STORE_READ);
     if (!st)
         return CLI_FAIL;
-    int64_t id;
-    int f = sl_store_set_find(st, set, &id, NULL, &e);
-    if (f != 1) {
-        sl_store_close(st);
-        if (f == 0)
-            return cli_error("motion export", "%s: no motion set named '%s'", c->db_path, set);
-        return cli_fail("motion export", &e);
-    }
-    struct sl_motion_list ml;
-    int rc = sl_store_motions_load(st, id, &ml, &e);
+    struct sl_err e;
+    size_t n = 0;
+    int rc = sl_lab_export(st, argv[1], argv[2], &n, &e);
     sl_store_close(st);
     if (rc < 0)
         return cli_fail("motion export", &e);
-    if (mkdir(dir, 0777) < 0 && errno != EEXIST) {
-        sl_motion_list_free(&ml);
-        return cli_error("motion export", "%s: cannot create: %s", dir, strerror(errno));
-    }
-    for (size_t i = 0; i < ml.count; i++) {
-        const struct sl_motion *m = &ml.m[i];
-        char path[4096];
-        snprintf(path, sizeof path, "%s/%03d_%s%s", dir, m->idx, m->name,
-                 strchr(m->name, '.') ? "" : ".txt");
-        FILE *fp = fopen(path, "w");
-        if (!fp) {
-            sl_motion_list_free(&ml);
-            return cli_error("motion export", "%s: cannot write: %s", path, strerror(errno));
-        }
-        fprintf(fp, "# shakelab motion set %s, motion %d (%s), dt %.17g s\n# time_s,acc_g\n", set,
-                m->idx, m->source, m->dt_s);
-        for (size_t k = 0; k < m->n; k++)
-            fprintf(fp, "%.10g,%.17g\n", k * m->dt_s, m->acc_ms2[k] / SL_G);
-        if (fclose(fp) != 0) {
-            sl_motion_list_free(&ml);
-            return cli_error("motion export", "%s: write failed", path);
-        }
-    }
-    printf("%zu motions of '%s' written to %s\n", ml.count, set, dir);
-    sl_motion_list_free(&ml);
+    printf("%zu motions of '%s' written to %s\n", n, argv[1], argv[2]);
     return CLI_OK;
 }
 

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "report/text.h"
 #include "lab/runs.h"
 #include "model/err.h"
 #include "model/units.h"
@@ -126,18 +127,26 @@ int cmd_runs(const struct cli *c, int argc, char **argv)
                              r->mu_d};
         for (int j = 0; j < 7; j++)
             opt_num(red[j], sizeof red[j], v[j], "%.6f");
-        const char *flags = r->flags, *quote = strchr(flags, ',') ? "\"" : "";
-        if (csv)
-            printf("%lld,%s,%s,%s,%s,%s,%s,%lld,%s,%s,%s,%s,%s,%s,%s,%s,%s%s%s\n",
-                   (long long)r->run_id, r->label, r->record_name, h, k, rep, r->status,
-                   (long long)r->frames, r->file_path, red[0], red[1], red[2], red[3], red[4],
-                   red[5], red[6], quote, flags, quote);
-        else
+        if (csv) {
+            printf("%lld,", (long long)r->run_id);
+            sl_csv_text(stdout, r->label);
+            putchar(',');
+            sl_csv_text(stdout, r->record_name);
+            printf(",%s,%s,%s,%s,%lld,", h, k, rep, r->status, (long long)r->frames);
+            sl_csv_text(stdout, r->file_path);
+            printf(",%s,%s,%s,%s,%s,%s,%s,", red[0], red[1], red[2], red[3], red[4], red[5],
+                   red[6]);
+            sl_csv_text(stdout, r->flags);
+            putchar('\n');
+        } else {
+            char label[16], name[16], file[4096];
             printf("%-5lld %-12.12s %-10.10s %6s %8.8s %3s %-11s %7lld %7.7s %7.7s %8.8s %8.8s "
                    "%8.8s  %s  %s\n",
-                   (long long)r->run_id, r->label, r->record_name, h, k, rep, r->status,
-                   (long long)r->frames, red[0], red[2], red[3], red[4], red[6], r->file_path,
-                   flags);
+                   (long long)r->run_id, sl_text_shown(r->label, label, sizeof label),
+                   sl_text_shown(r->record_name, name, sizeof name), h, k, rep, r->status,
+                   (long long)r->frames, red[0], red[2], red[3], red[4], red[6],
+                   sl_text_shown(r->file_path, file, sizeof file), r->flags);
+        }
     }
     sl_run_rows_free(rows, n);
     return CLI_OK;

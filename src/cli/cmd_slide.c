@@ -25,7 +25,7 @@ int cmd_slide(const struct cli *c, int argc, char **argv)
 {
     (void)c;
     double mu_d = NAN, mu_s = NAN, k = 0.0, hpga = NAN, dt = NAN, boh = INFINITY;
-    const char *unit = "g", *history = NULL;
+    const char *unit = NULL, *history = NULL;
     int csv = 0;
     const struct cli_opt opts[] = {
         CLI_OPT("mu-d", CLI_DOUBLE, &mu_d),    CLI_OPT("mu-s", CLI_DOUBLE, &mu_s),

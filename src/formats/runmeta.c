@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "formats/escape.h"
 #include "formats/ini.h"
 #include "model/err.h"
 
@@ -64,21 +65,16 @@ static struct text text_new(void)
     return t;
 }
 
-/* A text value as it must stand in an INI line to be read back exactly:
- * control characters, '%', ';', '#' and spaces at either end as %XX. */
+/* a text value as it must stand in an INI line to be read back exactly */
 static void put_text(struct text *t, const char *key, const char *v)
 {
-    put(t, "%s = ", key);
-    size_t n = v ? strlen(v) : 0;
-    for (size_t i = 0; i < n; i++) {
-        unsigned char c = (unsigned char)v[i];
-        int edge = c == ' ' && (i == 0 || i + 1 == n);
-        if (c < 0x20 || c == 0x7f || c == '%' || c == ';' || c == '#' || edge)
-            put(t, "%%%02X", c);
-        else
-            put(t, "%c", c);
+    char *e = sl_escape(v);
+    if (!e) {
+        t->oom = 1;
+        return;
     }
-    put(t, "\n");
+    put(t, "%s = %s\n", key, e);
+    free(e);
 }
 
 char *sl_runmeta_format(const struct sl_run_meta *m)
@@ -151,30 +147,11 @@ int sl_runmeta_get(const char *run_ini, const char *key, char *buf, size_t len)
     return fits ? 0 : -1;
 }
 
-static int hexval(char c)
-{
-    return c >= '0' && c <= '9'   ? c - '0'
-           : c >= 'A' && c <= 'F' ? c - 'A' + 10
-           : c >= 'a' && c <= 'f' ? c - 'a' + 10
-                                  : -1;
-}
-
 char *sl_runmeta_text(const char *run_ini, const char *key)
 {
     char *v = get(run_ini, key);
-    if (!v)
-        return NULL;
-    char *o = v;
-    for (const char *i = v; *i; i++) {
-        int h, l;
-        if (*i == '%' && (h = hexval(i[1])) >= 0 && (l = hexval(i[2])) >= 0) {
-            *o++ = (char)(h * 16 + l);
-            i += 2;
-        } else {
-            *o++ = *i;
-        }
-    }
-    *o = 0;
+    if (v)
+        sl_unescape(v);
     return v;
 }
 

@@ -200,7 +200,8 @@ static int choose_records(struct sl_store *st, const struct sl_lab_demo *d, cons
         if (!(r->path[i] = join(d->out_dir, file)))
             rc = sl_err_set(err, "out of memory");
         else
-            rc = sl_record_write(r->path[i], NULL, ml.m[i].dt_s, ml.m[i].acc_ms2, ml.m[i].n, err);
+            rc = sl_record_write(r->path[i], ml.m[i].name, ml.m[i].source, NULL, ml.m[i].dt_s,
+                                 ml.m[i].acc_ms2, ml.m[i].n, err);
         r->name[i] = generated[i];
         r->dt_s[i] = ml.m[i].dt_s;
     }

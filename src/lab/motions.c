@@ -1,13 +1,16 @@
 /* motions.c — motion sets into the store (see motions.h). */
 #include "motions.h"
 
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "model/nehrp.h"
 #include "model/simqke.h"
 #include "store/motions.h"
+#include "store/store.h"
 
 int sl_lab_generate(struct sl_store *st, const char *name, uint64_t seed, size_t count,
                     const struct sl_simqke_opts *so, const struct sl_nehrp *target, int threads,
@@ -75,11 +78,56 @@ int sl_lab_import(struct sl_store *st, const char *name, const char *unit, const
     struct sl_motion_new *m = calloc(n ? n : 1, sizeof *m);
     if (!m)
         return sl_err_set(err, "out of memory");
+    /* a file shakelab exported keeps the motion's own name and source */
     for (size_t i = 0; i < n; i++)
-        m[i] = (struct sl_motion_new){base_name(paths[i]), paths[i], records[i].dt_s,
-                                      records[i].acc_ms2, records[i].n};
-    struct sl_set_new set = {.name = name, .unit = unit};
+        m[i] = (struct sl_motion_new){records[i].name ? records[i].name : base_name(paths[i]),
+                                      records[i].source ? records[i].source : paths[i],
+                                      records[i].dt_s, records[i].acc_ms2, records[i].n};
+    struct sl_set_new set = {.name = name, .unit = unit ? unit : "as the files state"};
     int rc = sl_store_set_save(st, &set, m, n, set_id, err);
     free(m);
+    return rc;
+}
+
+/* DIR/NNN_NAME.txt, the name made safe for a file name (malloc'd) */
+static char *export_path(const char *dir, int idx, const char *name)
+{
+    size_t len = strlen(dir) + strlen(name) + 32;
+    char *p = malloc(len);
+    if (!p)
+        return NULL;
+    int at = snprintf(p, len, "%s/%03d_", dir, idx);
+    for (const char *c = name; *c; c++)
+        p[at++] = *c == '/' || (unsigned char)*c < 0x20 || *c == 0x7f ? '_' : *c;
+    snprintf(p + at, len - (size_t)at, ".txt");
+    return p;
+}
+
+int sl_lab_export(struct sl_store *st, const char *set, const char *dir, size_t *count,
+                  struct sl_err *err)
+{
+    int64_t id;
+    int f = sl_store_set_find(st, set, &id, NULL, err);
+    if (f == 0)
+        return sl_err_set(err, "%s: no motion set named '%s'", sl_store_path(st), set);
+    if (f < 0)
+        return -1;
+    struct sl_motion_list ml;
+    if (sl_store_motions_load(st, id, &ml, err) < 0)
+        return -1;
+    int rc = 0;
+    if (mkdir(dir, 0777) < 0 && errno != EEXIST)
+        rc = sl_err_set(err, "%s: cannot create: %s", dir, strerror(errno));
+    for (size_t i = 0; rc == 0 && i < ml.count; i++) {
+        const struct sl_motion *m = &ml.m[i];
+        char *path = export_path(dir, m->idx, m->name), comment[128];
+        snprintf(comment, sizeof comment, "motion %d of set %lld", m->idx, (long long)id);
+        rc = path ? sl_record_write(path, m->name, m->source, comment, m->dt_s, m->acc_ms2, m->n,
+                                    err)
+                  : sl_err_set(err, "out of memory");
+        free(path);
+    }
+    *count = ml.count;
+    sl_motion_list_free(&ml);
     return rc;
 }

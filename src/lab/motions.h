@@ -20,13 +20,20 @@ int sl_lab_generate(struct sl_store *st, const char *name, uint64_t seed, size_t
                     int64_t *set_id, struct sl_err *err);
 
 /* Every file read before the store is touched (record.h's layouts; dt_s <= 0
- * not given; unit "g" or "m/s2"): records[n] (malloc'd), or -1 naming the
- * first file that is bad. */
+ * not given; unit "g", "m/s2" or NULL, not given): records[n] (malloc'd),
+ * or -1 naming the first file that is bad. */
 int sl_lab_import_read(const char *const *paths, size_t n, double dt_s, const char *unit,
                        struct sl_record **records, struct sl_err *err);
 void sl_lab_records_free(struct sl_record *records, size_t n);
-/* ... then stored as the set `name`, each motion named by its file's name */
+/* ... then stored as the set `name`, each motion named by its file's name
+ * (a file shakelab exported: by the name and source it keeps) */
 int sl_lab_import(struct sl_store *st, const char *name, const char *unit, const char *const *paths,
                   const struct sl_record *records, size_t n, int64_t *set_id, struct sl_err *err);
+
+/* The set's motions as DIR/NNN_NAME.txt (DIR made if need be; a '/' or a
+ * control character of a name written '_'), in record.h's two-column
+ * layout with each motion's name and source: *count files. */
+int sl_lab_export(struct sl_store *st, const char *set, const char *dir, size_t *count,
+                  struct sl_err *err);
 
 #endif
