@@ -310,4 +310,31 @@ printf '0.1\n0.2\0\n0.3\n' >nul.txt
 expect 1 "nul.txt:2: a NUL byte" $SL --db units.db motion import --name n --dt 0.01 nul.txt
 check '[ "$(sqlite3 units.db "SELECT count(*) FROM motion_set")" = 3 ]'
 
+# --- item 15: numbers and names, refused as usage errors naming the option
+P=($SL --db good.db predict --motions m --mu-d 0.2)
+expect 2 "--thresholds: 1 is given twice" "${P[@]}" --thresholds 1,1
+expect 2 "--hpga: 1e-10 is outside [0.001, 10] g" "${P[@]}" --hpga 1e-10:2e-10:1e-10
+expect 2 "--hpga: 1e+300 is outside [0.001, 10] g" "${P[@]}" --hpga 1e300:1e300:1
+expect 2 "--hpga: 1e+300 is outside [0.001, 10] g" "${P[@]}" --hpga 1e300
+expect 2 "--hpga: an empty item in '0.3,,0.4'" "${P[@]}" --hpga 0.3,,0.4
+expect 2 "--mu-d: 0.2 and 0.2000000000001 are one grid value (to 1e-09)" \
+    $SL --db good.db predict --motions m --mu-d 0.2,0.2000000000001
+expect 2 "--name: empty" "${P[@]}" --name ''
+expect 2 "--surface: empty" $SL --db good.db friction add tilt --angle 10 --surface ''
+expect 2 "--label: empty" $SL --db good.db record --driver "$SIM" --channels "$MAP" --label ''
+check '[ "$(sqlite3 good.db "SELECT count(*) FROM campaign")" = 1 ]'
+# a range's values as written: 0.1:0.3:0.1 is 0.1, 0.2, 0.3 (not 0.30000000000000004)
+check '"${P[@]}" --hpga 0.1:0.3:0.1 --k 0 --name r --csv | cut -d, -f1 | sort -u | tr "\n" " " | grep -qx "0.1 0.2 0.3 hpga_g "'
+# a surface name with a quote keeps the friction JSON whole; a name taken is said to be
+check '$SL --db q.db motion import --name m "$MOT" >/dev/null && $SL --db q.db friction add pull --force 20 --normal 100 --surface '"'"'a"b'"'"' >/dev/null'
+check '$SL --db q.db predict --motions m --mu-d friction --surface '"'"'a"b'"'"' --hpga 0.5 --k 0 --name '"'"'c"1'"'"' >/dev/null'
+check '[ "$(sqlite3 q.db "SELECT json_valid(friction_estimate), json_extract(friction_estimate, '"'"'$.surface'"'"') FROM campaign")" = "1|a\"b" ]'
+expect 1 "a campaign named 'c\"1' already exists" \
+    $SL --db q.db predict --motions m --mu-d 0.2 --hpga 0.5 --k 0 --name 'c"1'
+sqlite3 q.db "INSERT INTO run (run_id, target_hpga_g, target_k, driver_uri, rate_hz, started_at, status)
+    VALUES (1, 0.5, 0, 'x', 100, 't', 'complete');
+  INSERT INTO reduction (run_id, processing_version, processing, peak_disp_m, flags)
+    VALUES (1, 1, '{}', 0.01, '')"
+check '$SL --db q.db report --out q.html >/dev/null && grep -q "a&quot;b" q.html'
+
 finish test_attack

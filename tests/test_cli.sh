@@ -103,17 +103,17 @@ expect 1 "word.at2:5: 'x' is not a number" $SL --db "$DB" motion import --name x
 expect 1 "empty.txt: no samples" $SL --db "$DB" motion import --name x --dt 0.01 empty.txt
 expect 2 "--dt must be > 0" $SL --db "$DB" motion import --name x --dt 0 p.at2
 expect 2 "--dt must be > 0" $SL slide p.at2 --mu-d 0.2 --dt -0.01
-expect 2 "mu_d must be >= 0" $SL slide p.at2 --mu-d -0.1
+expect 2 "--mu-d: -0.1 is outside [0, 5]" $SL slide p.at2 --mu-d -0.1
 expect 2 "mu_s must be >= mu_d" $SL slide p.at2 --mu-d 0.2 --mu-s 0.1
-expect 2 "--hpga must be > 0" $SL slide p.at2 --mu-d 0.2 --hpga 0
-expect 2 "k must be in [0, 1)" $SL slide p.at2 --mu-d 0.2 --k 1
-expect 2 "mu_d must be >= 0" $SL --db "$DB" predict --motions s6 --mu-d -0.1
-expect 2 "mu_s must be >= mu_d" $SL --db "$DB" predict --motions s6 --mu-d 0.2 --mu-s 0.1
-expect 2 "HPGA must be > 0" $SL --db "$DB" predict --motions s6 --mu-d 0.2 --hpga 0,0.3
-expect 2 "k must be in [0, 1)" $SL --db "$DB" predict --motions s6 --mu-d 0.2 --k 0,1
-expect 2 "k must be in [0, 1)" $SL --db "$DB" predict --motions s6 --mu-d 0.2 --k -0.1
+expect 2 "--hpga: 0 is outside [0.001, 10] g" $SL slide p.at2 --mu-d 0.2 --hpga 0
+expect 2 "--k: 1 is outside [0, 1)" $SL slide p.at2 --mu-d 0.2 --k 1
+expect 2 "--mu-d: -0.1 is outside [0, 5]" $SL --db "$DB" predict --motions s6 --mu-d -0.1
+expect 2 "mu_s must be in [mu_d, 5] (got mu_s 0.1, mu_d 0.2)" $SL --db "$DB" predict --motions s6 --mu-d 0.2 --mu-s 0.1
+expect 2 "--hpga: 0 is outside [0.001, 10] g" $SL --db "$DB" predict --motions s6 --mu-d 0.2 --hpga 0,0.3
+expect 2 "--k: 1 is outside [0, 1)" $SL --db "$DB" predict --motions s6 --mu-d 0.2 --k 0,1
+expect 2 "--k: -0.1 is outside [0, 1)" $SL --db "$DB" predict --motions s6 --mu-d 0.2 --k -0.1
 expect 2 "is not a number" $SL --db "$DB" predict --motions s6 --mu-d 0.2x
-expect 2 "repeated" $SL --db "$DB" predict --motions s6 --mu-d 0.2 --hpga 0.3,0.3
+expect 2 "--hpga: 0.3 is given twice" $SL --db "$DB" predict --motions s6 --mu-d 0.2 --hpga 0.3,0.3
 expect 1 "no motion set named 'nope'" $SL --db "$DB" predict --motions nope --mu-d 0.2
 expect 1 "already exists" $SL --db "$DB" motion generate --name s6 --count 2 --seed 1
 expect 1 "already exists" $SL --db "$DB" predict --motions s6 --mu-d 0.2 --name two

@@ -177,10 +177,10 @@ mu_t=$(python3 -c "import math; print('%.6f' % ((math.tan(math.radians(24.40)) +
 check 'grep -q "^tilt,2,$mu_t,0.7," fr.csv'
 check 'awk -F, "/^all,/ { exit !(\$2 == 7 && sprintf(\"%.3f\", \$3) == \"0.299\" && sprintf(\"%.3f\", \$5) == \"0.209\") }" fr.csv'
 check '$SL --db "$FDB" friction summary --scale 0.8 --csv | grep -q "^all,7,0.2[0-9]*,0.8,"'
-expect 2 "the normal force must be > 0" $SL --db "$FDB" friction add pull --force 1 --normal 0
-expect 2 "the pulling force must be >= 0" $SL --db "$FDB" friction add pull --force -1 --normal 10
-expect 2 "the angle must be in [0, 90)" $SL --db "$FDB" friction add tilt --angle 90
-expect 2 "the angle must be in [0, 90)" $SL --db "$FDB" friction add tilt --angle -1
+expect 2 "--normal: 0 is outside (0, 1e+09] N" $SL --db "$FDB" friction add pull --force 1 --normal 0
+expect 2 "--force: -1 is outside [0, 1e+09] N" $SL --db "$FDB" friction add pull --force -1 --normal 10
+expect 2 "--angle: 90 is outside [0, 90) degrees" $SL --db "$FDB" friction add tilt --angle 90
+expect 2 "--angle: -1 is outside [0, 90) degrees" $SL --db "$FDB" friction add tilt --angle -1
 expect 2 "pull or tilt" $SL --db "$FDB" friction add slide --angle 3
 expect 1 "no friction tests for surface 'raised-floor'" $SL --db "$FDB" friction summary --surface raised-floor
 check '[ "$(sqlite3 "$FDB" "SELECT count(*) FROM friction_test")" = 7 ]'

@@ -8,7 +8,9 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "model/campaign.h"
 #include "model/err.h"
+#include "model/paper.h"
 #include "store/store.h"
 
 int cli_fail(const char *cmd, const struct sl_err *e)
@@ -81,6 +83,70 @@ int cli_fraction(const char *s, const char *what, double *out, struct sl_err *e)
     return 0;
 }
 
+/* x to 12 significant digits: a range's values as they are written */
+static double decimal(double x)
+{
+    char buf[32];
+    snprintf(buf, sizeof buf, "%.12g", x);
+    return strtod(buf, NULL);
+}
+
+static int range_values(char *copy, const char *s, const char *what, double **out, size_t *n,
+                        struct sl_err *e)
+{
+    char *a = copy, *b = strchr(a, ':'), *c;
+    *b++ = 0;
+    if (!(c = strchr(b, ':')))
+        return sl_err_set(e, "%s: a range is lo:hi:step (got '%s')", what, s);
+    *c++ = 0;
+    double lo = 0, hi = 0, step = 0;
+    if (cli_double(a, what, &lo, e) < 0 || cli_double(b, what, &hi, e) < 0 ||
+        cli_double(c, what, &step, e) < 0)
+        return -1;
+    double span = (hi - lo) / step;
+    if (!(step > 0) || hi < lo || !(span <= 1e6))
+        return sl_err_set(e, "%s: range '%s' needs lo <= hi, a step > 0 and at most 10^6 values",
+                          what, s);
+    size_t cnt = (size_t)floor(span * (1 + 1e-12) + 1e-9) + 1;
+    double *v = malloc(cnt * sizeof *v);
+    if (!v)
+        return sl_err_set(e, "out of memory");
+    for (size_t i = 0; i < cnt; i++)
+        v[i] = decimal(lo + step * (double)i);
+    *out = v;
+    *n = cnt;
+    return 0;
+}
+
+static int list_values(char *copy, const char *s, const char *what, double **out, size_t *n,
+                       struct sl_err *e)
+{
+    size_t cap = 1;
+    for (const char *p = copy; *p; p++)
+        cap += *p == ',';
+    double *v = malloc(cap * sizeof *v);
+    if (!v)
+        return sl_err_set(e, "out of memory");
+    char *tok = copy;
+    for (size_t i = 0; i < cap; i++) {
+        char *comma = strchr(tok, ',');
+        if (comma)
+            *comma = 0;
+        if (!*tok) {
+            free(v);
+            return sl_err_set(e, "%s: an empty item in '%s'", what, s);
+        }
+        if (cli_fraction(tok, what, &v[i], e) < 0) {
+            free(v);
+            return -1;
+        }
+        tok = comma + 1;
+    }
+    *out = v;
+    *n = cap;
+    return 0;
+}
+
 int cli_list(const char *s, const char *what, double **out, size_t *n, struct sl_err *e)
 {
     *out = NULL;
@@ -88,72 +154,39 @@ int cli_list(const char *s, const char *what, double **out, size_t *n, struct sl
     char *copy = strdup(s);
     if (!copy)
         return sl_err_set(e, "out of memory");
-    int rc = -1;
-    if (strchr(copy, ':')) {
-        char *a = copy, *b = strchr(a, ':'), *c;
-        *b++ = 0;
-        if (!(c = strchr(b, ':'))) {
-            sl_err_set(e, "%s: a range is lo:hi:step (got '%s')", what, s);
-            goto out;
-        }
-        *c++ = 0;
-        double lo = 0, hi = 0, step = 0;
-        if (cli_double(a, what, &lo, e) < 0 || cli_double(b, what, &hi, e) < 0 ||
-            cli_double(c, what, &step, e) < 0)
-            goto out;
-        if (!(step > 0) || hi < lo || (hi - lo) / step > 1e6) {
-            sl_err_set(e, "%s: range '%s' needs lo <= hi and a step > 0", what, s);
-            goto out;
-        }
-        size_t cnt = (size_t)floor((hi - lo) / step + 1e-9) + 1;
-        double *v = malloc(cnt * sizeof *v);
-        if (!v) {
-            sl_err_set(e, "out of memory");
-            goto out;
-        }
-        /* round to the step's decimals so 0.3 + 4 * 0.1 is 0.7 exactly */
-        for (size_t i = 0; i < cnt; i++)
-            v[i] = round((lo + step * (double)i) * 1e9) / 1e9;
-        *out = v;
-        *n = cnt;
-        rc = 0;
-        goto out;
-    }
-    size_t cap = 8;
-    double *v = malloc(cap * sizeof *v);
-    if (!v) {
-        sl_err_set(e, "out of memory");
-        goto out;
-    }
-    char *save = NULL;
-    for (char *tok = strtok_r(copy, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-        if (*n == cap) {
-            double *nv = realloc(v, 2 * cap * sizeof *nv);
-            if (!nv) {
-                free(v);
-                sl_err_set(e, "out of memory");
-                goto out;
-            }
-            v = nv;
-            cap *= 2;
-        }
-        if (cli_fraction(tok, what, &v[*n], e) < 0) {
-            free(v);
-            *n = 0;
-            goto out;
-        }
-        (*n)++;
-    }
-    if (*n == 0) {
-        free(v);
-        sl_err_set(e, "%s: empty list", what);
-        goto out;
-    }
-    *out = v;
-    rc = 0;
-out:
+    int rc = strchr(copy, ':') ? range_values(copy, s, what, out, n, e)
+                               : list_values(copy, s, what, out, n, e);
     free(copy);
     return rc;
+}
+
+int cli_list_check(const double *v, size_t n, const struct cli_range *r, const char *what,
+                   struct sl_err *e)
+{
+    for (size_t i = 0; r && i < n; i++)
+        if (cli_in_range(v[i], r, what, e) < 0)
+            return -1;
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = 0; j < i; j++)
+            if (v[i] == v[j])
+                return sl_err_set(e, "%s: %.12g is given twice", what, v[i]);
+            else if (fabs(v[i] - v[j]) < SL_GRID_EPS)
+                return sl_err_set(e, "%s: %.15g and %.15g are one grid value (to %g)", what, v[j],
+                                  v[i], SL_GRID_EPS);
+    return 0;
+}
+
+const struct cli_range cli_hpga = {SL_HPGA_MIN_G, SL_HPGA_MAX_G, 0, 0, "g"},
+                       cli_k = {0, 1, 0, 1, ""}, cli_mu_d = {0, SL_MU_MAX, 0, 0, ""},
+                       cli_mu_s = {0, SL_MU_MAX, 1, 0, ""},
+                       cli_thresholds = {SL_THRESHOLD_MIN_IN, SL_THRESHOLD_MAX_IN, 0, 0, "in"};
+
+int cli_in_range(double v, const struct cli_range *r, const char *what, struct sl_err *e)
+{
+    if ((r->open_lo ? v > r->lo : v >= r->lo) && (r->open_hi ? v < r->hi : v <= r->hi))
+        return 0;
+    return sl_err_set(e, "%s: %g is outside %c%g, %g%c%s%s", what, v, r->open_lo ? '(' : '[', r->lo,
+                      r->hi, r->open_hi ? ')' : ']', *r->unit ? " " : "", r->unit);
 }
 
 int cli_parse(const char *cmd, const char *help, const struct cli_opt *opts, int argc, char **argv,
@@ -193,12 +226,16 @@ int cli_parse(const char *cmd, const char *help, const struct cli_opt *opts, int
             break;
         case CLI_STRING:
             *(const char **)q->dst = optarg;
+            if (!*optarg)
+                bad = sl_err_set(&e, "%s: empty", what);
             break;
         case CLI_DOUBLE:
-            bad = cli_double(optarg, what, q->dst, &e);
+            bad = cli_double(optarg, what, q->dst, &e) ||
+                  (q->range && cli_in_range(*(double *)q->dst, q->range, what, &e));
             break;
         case CLI_FRACTION:
-            bad = cli_fraction(optarg, what, q->dst, &e);
+            bad = cli_fraction(optarg, what, q->dst, &e) ||
+                  (q->range && cli_in_range(*(double *)q->dst, q->range, what, &e));
             break;
         case CLI_INT:
             bad = cli_int(optarg, what, q->lo, q->hi, q->dst, &e);
@@ -206,7 +243,8 @@ int cli_parse(const char *cmd, const char *help, const struct cli_opt *opts, int
         case CLI_LIST: {
             struct cli_list *l = q->dst;
             free(l->v);
-            bad = cli_list(optarg, what, &l->v, &l->n, &e);
+            bad = cli_list(optarg, what, &l->v, &l->n, &e) ||
+                  cli_list_check(l->v, l->n, q->range, what, &e);
             break;
         }
         case CLI_CALL:

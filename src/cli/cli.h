@@ -36,20 +36,37 @@ int cli_double(const char *s, const char *what, double *out, struct sl_err *e);
 int cli_int(const char *s, const char *what, long lo, long hi, long *out, struct sl_err *e);
 /* a decimal or a fraction p/q */
 int cli_fraction(const char *s, const char *what, double *out, struct sl_err *e);
-/* "a,b,c" (fractions allowed) or "lo:hi:step"; *out malloc'd */
+/* "a,b,c" (fractions allowed; no empty item) or "lo:hi:step" (each value
+ * to 12 significant digits, so 0.3:0.7:0.1 ends at 0.7); *out malloc'd */
 int cli_list(const char *s, const char *what, double **out, size_t *n, struct sl_err *e);
+
+/* What a number may be: [lo, hi], either end open, in a unit (for the
+ * message); the ranges the commands share */
+struct cli_range {
+    double lo, hi;
+    int open_lo, open_hi;
+    const char *unit;
+};
+extern const struct cli_range cli_hpga, cli_k, cli_mu_d, cli_mu_s, cli_thresholds;
+/* 0, or -1 saying "WHAT: V is outside [lo, hi] UNIT" */
+int cli_in_range(double v, const struct cli_range *r, const char *what, struct sl_err *e);
+/* a list's values each in r (NULL: any) and none twice (to SL_GRID_EPS) */
+int cli_list_check(const double *v, size_t n, const struct cli_range *r, const char *what,
+                   struct sl_err *e);
 
 /* One table per command describes its options; cli_parse reads them with
  * getopt_long (so --name=value, abbreviations and any order work) and
  * stores each value where dst points, checked as its kind says:
  *   CLI_FLAG      int, set to 1
- *   CLI_STRING    const char *
+ *   CLI_STRING    const char *, not empty
  *   CLI_DOUBLE    double, finite
  *   CLI_FRACTION  double, a decimal or p/q
  *   CLI_INT       long in [lo, hi]
  *   CLI_LIST      struct cli_list: "a,b,c" (fractions) or "lo:hi:step"; a
  *                 repeated option replaces the list
  *   CLI_CALL      call(arg, dst, err): whatever the option needs
+ * A number, or each of a list, must lie in `range` when one is given; a
+ * list holds no value twice.
  * --help prints help. A bad value is a usage error naming the option. */
 enum cli_kind { CLI_FLAG, CLI_STRING, CLI_DOUBLE, CLI_FRACTION, CLI_INT, CLI_LIST, CLI_CALL };
 struct cli_list {
@@ -62,10 +79,15 @@ struct cli_opt {
     void *dst;
     long lo, hi;                                               /* CLI_INT */
     int (*call)(const char *arg, void *dst, struct sl_err *e); /* CLI_CALL */
+    const struct cli_range *range; /* CLI_DOUBLE, CLI_FRACTION, CLI_LIST; NULL: any */
 };
 #define CLI_OPT(n, k, d)                                                                           \
     {                                                                                              \
         .name = (n), .kind = (k), .dst = (d)                                                       \
+    }
+#define CLI_OPT_IN(n, k, d, r)                                                                     \
+    {                                                                                              \
+        .name = (n), .kind = (k), .dst = (d), .range = (r)                                         \
     }
 #define CLI_OPT_INT(n, d, l, h)                                                                    \
     {                                                                                              \

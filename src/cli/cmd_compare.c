@@ -29,15 +29,20 @@ static const char help[] =
 
 int cmd_compare(const struct cli *c, int argc, char **argv)
 {
-    const char *camp = NULL, *surface = NULL, *mu = NULL;
+    const char *camp = NULL, *surface = NULL;
+    double muv = NAN;
     struct cli_list thr = {0};
     long boot = 1000;
     int fits = 0, csv = 0;
     const struct cli_opt opts[] = {
-        CLI_OPT("campaign", CLI_STRING, &camp), CLI_OPT("surface", CLI_STRING, &surface),
-        CLI_OPT("mu-d", CLI_STRING, &mu),       CLI_OPT("thresholds", CLI_LIST, &thr),
-        CLI_OPT("fits", CLI_FLAG, &fits),       CLI_OPT_INT("boot", &boot, 0, 100000),
-        CLI_OPT("csv", CLI_FLAG, &csv),         {0},
+        CLI_OPT("campaign", CLI_STRING, &camp),
+        CLI_OPT("surface", CLI_STRING, &surface),
+        CLI_OPT_IN("mu-d", CLI_DOUBLE, &muv, &cli_mu_d),
+        CLI_OPT_IN("thresholds", CLI_LIST, &thr, &cli_thresholds),
+        CLI_OPT("fits", CLI_FLAG, &fits),
+        CLI_OPT_INT("boot", &boot, 0, 100000),
+        CLI_OPT("csv", CLI_FLAG, &csv),
+        {0},
     };
     int next, rc = cli_parse("compare", help, opts, argc, argv, 1, &next);
     if (rc == CLI_GO_ON && next != argc)
@@ -54,12 +59,10 @@ int cmd_compare(const struct cli *c, int argc, char **argv)
     }
     int64_t id = 0;
     rc = CLI_OK;
-    double muv;
     struct sl_lab_compare cmp;
-    if ((mu && cli_double(mu, "--mu-d", &muv, &e) < 0) ||
-        sl_lab_campaign(st, camp, surface, &id, &e) < 0 ||
-        sl_lab_compare(st, id, mu ? &muv : NULL, thr.v, thr.n, fits ? (int)boot : -1, &cmp, &e) <
-            0) {
+    if (sl_lab_campaign(st, camp, surface, &id, &e) < 0 ||
+        sl_lab_compare(st, id, isnan(muv) ? NULL : &muv, thr.v, thr.n, fits ? (int)boot : -1, &cmp,
+                       &e) < 0) {
         rc = cli_fail("compare", &e);
     } else {
         if (fits)

@@ -27,6 +27,10 @@ static const char help[] =
     "or, if it has no tests, to the one surface that has).\n"
     "--csv: method,n,mu_s,scale,mu_d.\n";
 
+/* a pull's forces in N, a tilt's angle in degrees, the mu_d / mu_s scale */
+static const struct cli_range force_n = {0, 1e9, 0, 0, "N"}, normal_n = {0, 1e9, 1, 0, "N"},
+                              angle_deg = {0, 90, 0, 1, "degrees"}, scale_range = {0, 1, 1, 0, ""};
+
 static int add(const struct cli *c, int argc, char **argv)
 {
     if (argc < 2)
@@ -37,9 +41,12 @@ static int add(const struct cli *c, int argc, char **argv)
     double force = NAN, normal = NAN, angle = NAN;
     const char *surface = "default", *note = NULL;
     const struct cli_opt opts[] = {
-        CLI_OPT("force", CLI_DOUBLE, &force), CLI_OPT("normal", CLI_DOUBLE, &normal),
-        CLI_OPT("angle", CLI_DOUBLE, &angle), CLI_OPT("surface", CLI_STRING, &surface),
-        CLI_OPT("note", CLI_STRING, &note),   {0},
+        CLI_OPT_IN("force", CLI_DOUBLE, &force, &force_n),
+        CLI_OPT_IN("normal", CLI_DOUBLE, &normal, &normal_n),
+        CLI_OPT_IN("angle", CLI_DOUBLE, &angle, &angle_deg),
+        CLI_OPT("surface", CLI_STRING, &surface),
+        CLI_OPT("note", CLI_STRING, &note),
+        {0},
     };
     int next, rc = cli_parse("friction add", help, opts, argc, argv, 2, &next);
     if (rc != CLI_GO_ON)
@@ -82,15 +89,13 @@ static int summary(const struct cli *c, int argc, char **argv)
     int csv = 0;
     const struct cli_opt opts[] = {
         CLI_OPT("surface", CLI_STRING, &surface),
-        CLI_OPT("scale", CLI_DOUBLE, &scale),
+        CLI_OPT_IN("scale", CLI_DOUBLE, &scale, &scale_range),
         CLI_OPT("csv", CLI_FLAG, &csv),
         {0},
     };
     int next, rc = cli_parse("friction summary", help, opts, argc, argv, 1, &next);
     if (rc != CLI_GO_ON)
         return rc;
-    if (!(scale > 0 && scale <= 1))
-        return cli_usage("friction summary", "--scale must be in (0, 1] (got %g)", scale);
     if (next != argc)
         return cli_usage("friction summary", "unexpected argument '%s'", argv[next]);
     struct sl_err e;

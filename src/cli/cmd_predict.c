@@ -43,18 +43,18 @@ static int mu_d_of(const char *arg, void *dst, struct sl_err *e)
     free(m->list.v);
     m->list = (struct cli_list){0};
     m->friction = !strcmp(arg, "friction");
-    return m->friction ? 0 : cli_list(arg, "--mu-d", &m->list.v, &m->list.n, e);
+    if (m->friction)
+        return 0;
+    return cli_list(arg, "--mu-d", &m->list.v, &m->list.n, e) ||
+                   cli_list_check(m->list.v, m->list.n, &cli_mu_d, "--mu-d", e)
+               ? -1
+               : 0;
 }
 
 /* the grid's checks, which a usage error reports */
-static int check(const struct sl_grid *g, const struct cli_list *thr)
+static int check(const struct sl_grid *g)
 {
     struct sl_err e;
-    if (g->mu_s != 0 && !(g->mu_s > 0))
-        return cli_usage("predict", "--mu-s must be > 0 (got %g)", g->mu_s);
-    for (size_t i = 0; i < thr->n; i++)
-        if (!(thr->v[i] > 0))
-            return cli_usage("predict", "thresholds must be > 0 (got %g)", thr->v[i]);
     if (sl_grid_check(g, &e) < 0)
         return cli_usage("predict", "%s", e.msg);
     return CLI_GO_ON;
@@ -94,10 +94,10 @@ int cmd_predict(const struct cli *c, int argc, char **argv)
     const struct cli_opt opts[] = {
         CLI_OPT("motions", CLI_STRING, &set),
         CLI_OPT_CALL("mu-d", &mu, mu_d_of),
-        CLI_OPT("mu-s", CLI_DOUBLE, &mu_s),
-        CLI_OPT("hpga", CLI_LIST, &hpga),
-        CLI_OPT("k", CLI_LIST, &k),
-        CLI_OPT("thresholds", CLI_LIST, &thr),
+        CLI_OPT_IN("mu-s", CLI_DOUBLE, &mu_s, &cli_mu_s),
+        CLI_OPT_IN("hpga", CLI_LIST, &hpga, &cli_hpga),
+        CLI_OPT_IN("k", CLI_LIST, &k, &cli_k),
+        CLI_OPT_IN("thresholds", CLI_LIST, &thr, &cli_thresholds),
         CLI_OPT("name", CLI_STRING, &name),
         CLI_OPT_INT("threads", &threads, 1, 64),
         CLI_OPT("csv", CLI_FLAG, &csv),
@@ -142,7 +142,7 @@ int cmd_predict(const struct cli *c, int argc, char **argv)
         goto out;
     }
     struct sl_grid g = {hpga.v, hpga.n, k.v, k.n, mu.list.v, mu.list.n, mu_s};
-    if ((rc = check(&g, &thr)) != CLI_GO_ON)
+    if ((rc = check(&g)) != CLI_GO_ON)
         goto out;
     rc = CLI_FAIL;
     if (!st && !(st = cli_open_store(c, "predict", SL_STORE_WRITE)))

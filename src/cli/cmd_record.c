@@ -135,8 +135,8 @@ int cmd_record(const struct cli *c, int argc, char **argv)
         CLI_OPT("duration", CLI_DOUBLE, &a.duration_s),
         CLI_OPT("speed", CLI_STRING, &a.speed),
         CLI_OPT("record-name", CLI_STRING, &a.name),
-        CLI_OPT("hpga", CLI_DOUBLE, &a.hpga_g),
-        CLI_OPT("k", CLI_FRACTION, &a.k),
+        CLI_OPT_IN("hpga", CLI_DOUBLE, &a.hpga_g, &cli_hpga),
+        CLI_OPT_IN("k", CLI_FRACTION, &a.k, &cli_k),
         CLI_OPT_INT("rep", &a.rep, 0, 1000000),
         CLI_OPT("label", CLI_STRING, &a.label),
         CLI_OPT("out", CLI_STRING, &a.out),
@@ -170,10 +170,6 @@ int cmd_record(const struct cli *c, int argc, char **argv)
         return cli_usage("record", "--rate must be > 0 (got %g)", a.rate_hz);
     if (a.duration_s < 0)
         return cli_usage("record", "--duration must be >= 0 (got %g)", a.duration_s);
-    if (!isnan(a.hpga_g) && !(a.hpga_g > 0))
-        return cli_usage("record", "--hpga must be > 0 (got %g)", a.hpga_g);
-    if (!isnan(a.k) && !(a.k >= 0 && a.k < 1))
-        return cli_usage("record", "--k must be in [0, 1) (got %g)", a.k);
     struct sl_chanmap map;
     struct sl_err e;
     if (a.mapfile && sl_chanmap_load(a.mapfile, &map, &e) < 0)

@@ -28,11 +28,16 @@ int cmd_slide(const struct cli *c, int argc, char **argv)
     const char *unit = NULL, *history = NULL;
     int csv = 0;
     const struct cli_opt opts[] = {
-        CLI_OPT("mu-d", CLI_DOUBLE, &mu_d),    CLI_OPT("mu-s", CLI_DOUBLE, &mu_s),
-        CLI_OPT("k", CLI_FRACTION, &k),        CLI_OPT("hpga", CLI_DOUBLE, &hpga),
-        CLI_OPT("dt", CLI_DOUBLE, &dt),        CLI_OPT("unit", CLI_STRING, &unit),
-        CLI_OPT("b-over-h", CLI_DOUBLE, &boh), CLI_OPT("history", CLI_STRING, &history),
-        CLI_OPT("csv", CLI_FLAG, &csv),        {0},
+        CLI_OPT_IN("mu-d", CLI_DOUBLE, &mu_d, &cli_mu_d),
+        CLI_OPT_IN("mu-s", CLI_DOUBLE, &mu_s, &cli_mu_s),
+        CLI_OPT_IN("k", CLI_FRACTION, &k, &cli_k),
+        CLI_OPT_IN("hpga", CLI_DOUBLE, &hpga, &cli_hpga),
+        CLI_OPT("dt", CLI_DOUBLE, &dt),
+        CLI_OPT("unit", CLI_STRING, &unit),
+        CLI_OPT("b-over-h", CLI_DOUBLE, &boh),
+        CLI_OPT("history", CLI_STRING, &history),
+        CLI_OPT("csv", CLI_FLAG, &csv),
+        {0},
     };
     int next, rc = cli_parse("slide", help, opts, argc, argv, 1, &next);
     if (rc != CLI_GO_ON)
@@ -43,8 +48,6 @@ int cmd_slide(const struct cli *c, int argc, char **argv)
         return cli_usage("slide", "--mu-d is required");
     if (isnan(mu_s))
         mu_s = mu_d;
-    if (!isnan(hpga) && !(hpga > 0))
-        return cli_usage("slide", "--hpga must be > 0 (got %g)", hpga);
     if (!isnan(dt) && !(dt > 0))
         return cli_usage("slide", "--dt must be > 0 (got %g)", dt);
     struct sl_lab_slide s = {.record = argv[next],

@@ -7,37 +7,47 @@
 #include <stdlib.h>
 
 #include "err.h"
+#include "paper.h"
 #include "solver.h"
 #include "units.h"
 
-static int has_duplicate(const double *v, size_t n)
+/* the first value of v that an earlier one equals to SL_GRID_EPS, or -1 */
+static long repeated(const double *v, size_t n)
 {
     for (size_t i = 0; i < n; i++)
-        for (size_t j = i + 1; j < n; j++)
-            if (v[i] == v[j])
-                return 1;
-    return 0;
+        for (size_t j = 0; j < i; j++)
+            if (fabs(v[i] - v[j]) < SL_GRID_EPS)
+                return (long)i;
+    return -1;
 }
 
 int sl_grid_check(const struct sl_grid *g, struct sl_err *err)
 {
     if (g->nh == 0 || g->nk == 0 || g->nmu == 0)
         return sl_err_set(err, "empty grid");
-    if (has_duplicate(g->hpga_g, g->nh) || has_duplicate(g->k, g->nk) ||
-        has_duplicate(g->mu_d, g->nmu))
-        return sl_err_set(err, "a grid value is repeated");
     for (size_t i = 0; i < g->nh; i++)
-        if (!(g->hpga_g[i] > 0.0) || !isfinite(g->hpga_g[i]))
-            return sl_err_set(err, "HPGA must be > 0 (got %g)", g->hpga_g[i]);
+        if (!(g->hpga_g[i] >= SL_HPGA_MIN_G && g->hpga_g[i] <= SL_HPGA_MAX_G))
+            return sl_err_set(err, "HPGA must be in [%g, %g] g (got %g)", SL_HPGA_MIN_G,
+                              SL_HPGA_MAX_G, g->hpga_g[i]);
     for (size_t i = 0; i < g->nk; i++)
         if (!(g->k[i] >= 0.0 && g->k[i] < 1.0))
             return sl_err_set(err, "k must be in [0, 1) (got %g)", g->k[i]);
     for (size_t i = 0; i < g->nmu; i++) {
-        if (!(g->mu_d[i] >= 0.0) || !isfinite(g->mu_d[i]))
-            return sl_err_set(err, "mu_d must be >= 0 (got %g)", g->mu_d[i]);
-        if (g->mu_s > 0.0 && g->mu_s < g->mu_d[i])
-            return sl_err_set(err, "mu_s must be >= mu_d (got mu_s %g, mu_d %g)", g->mu_s,
-                              g->mu_d[i]);
+        if (!(g->mu_d[i] >= 0.0 && g->mu_d[i] <= SL_MU_MAX))
+            return sl_err_set(err, "mu_d must be in [0, %g] (got %g)", SL_MU_MAX, g->mu_d[i]);
+        if (g->mu_s > 0.0 && !(g->mu_s >= g->mu_d[i] && g->mu_s <= SL_MU_MAX))
+            return sl_err_set(err, "mu_s must be in [mu_d, %g] (got mu_s %g, mu_d %g)", SL_MU_MAX,
+                              g->mu_s, g->mu_d[i]);
+    }
+    const struct {
+        const char *what;
+        const double *v;
+        size_t n;
+    } axes[] = {{"HPGA", g->hpga_g, g->nh}, {"k", g->k, g->nk}, {"mu_d", g->mu_d, g->nmu}};
+    for (size_t a = 0; a < 3; a++) {
+        long r = repeated(axes[a].v, axes[a].n);
+        if (r >= 0)
+            return sl_err_set(err, "%s %g is given twice", axes[a].what, axes[a].v[r]);
     }
     return 0;
 }

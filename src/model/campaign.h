@@ -48,6 +48,16 @@ static inline size_t sl_grid_size(const struct sl_grid *g, size_t nmotions)
     return nmotions * g->nmu * g->nh * g->nk;
 }
 
+/* What a grid may hold: HPGA in [SL_HPGA_MIN_G, SL_HPGA_MAX_G] (a shaking
+ * table's 0.3-0.7 g, and every earthquake recorded, well inside), k in
+ * [0, 1), mu_d in [0, SL_MU_MAX] and mu_s (when given) in [mu_d,
+ * SL_MU_MAX]; no value twice (to SL_GRID_EPS, paper.h). Sliding thresholds
+ * are in [SL_THRESHOLD_MIN_IN, SL_THRESHOLD_MAX_IN]. */
+#define SL_HPGA_MIN_G 1e-3
+#define SL_HPGA_MAX_G 10.0
+#define SL_MU_MAX 5.0
+#define SL_THRESHOLD_MIN_IN 1e-3
+#define SL_THRESHOLD_MAX_IN 1000.0
 int sl_grid_check(const struct sl_grid *g, struct sl_err *err);
 
 /* Solve the whole grid with `threads` threads (>= 1); out has
