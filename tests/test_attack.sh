@@ -337,4 +337,40 @@ sqlite3 q.db "INSERT INTO run (run_id, target_hpga_g, target_k, driver_uri, rate
     VALUES (1, 1, '{}', 0.01, '')"
 check '$SL --db q.db report --out q.html >/dev/null && grep -q "a&quot;b" q.html'
 
+# --- item 16: the report: every stored string escaped, in the page and in
+# its figures as PLplot draws them (its '#' escapes are not the user's)
+NAME3='<b>&x#u"q'
+$SL --db h.db motion import --name '<i>set' "$MOT" >/dev/null || no "h import"
+$SL --db h.db predict --motions '<i>set' --mu-d 0.2 --hpga 0.5 --k 1/3 --name c >/dev/null || no "h predict"
+$SL --db h.db record --quiet --driver "sim:motion=$MOT,hpga=0.5,k=0.3333333333,mu_d=0.2,adc_bits=16" \
+    --channels "$MAP" --record-name "$NAME3" --hpga 0.5 --k 1/3 --rep 1 --out h || no "h record"
+sqlite3 h.db "UPDATE campaign SET software_version = '<script>alert(1)</script>'"
+check '$SL --db h.db report --campaign c --out h.html >/dev/null'
+check '! grep -q "<script>alert\|<b>&x\|<i>set" h.html && grep -q "&lt;script&gt;alert(1)&lt;/script&gt;" h.html'
+check 'python3 - "$NAME3" <<PY
+import html, re, sys
+page = open("h.html").read()
+texts = [html.unescape(re.sub(r"<[^>]*>", "", t)) for t in re.findall(r"<text[^>]*>(.*?)</text>", page, re.S)]
+want = "run 1: " + sys.argv[1]
+assert want in texts, [t for t in texts if t.startswith("run")]
+assert "<figcaption>run 1: &lt;b&gt;&amp;x#u&quot;q</figcaption>" in page
+PY'
+# --out a symlink: the link is replaced, the file it pointed at is untouched
+echo "keep me" >victim.txt
+ln -s victim.txt link.html
+check '$SL --db h.db report --campaign c --out link.html >/dev/null'
+check '[ "$(cat victim.txt)" = "keep me" ] && [ ! -L link.html ] && [ -s link.html ]'
+# a full disk: the reason, and no file left
+if mkdir -p full && mount -t tmpfs -o size=64k tmpfs full 2>/dev/null; then
+    expect 1 "full/r.html: write failed: No space left on device" \
+        $SL --db h.db report --campaign c --out full/r.html
+    check '[ -z "$(ls -A full)" ]'
+    cat /dev/zero >full/filler 2>/dev/null # until it is full
+    expect 1 "No space left on device" $SL --db h.db motion export '<i>set' full/exp
+    check '[ -z "$(ls -A full/exp 2>/dev/null)" ]'
+    umount full
+else
+    echo "test_attack: cannot mount a small filesystem here; the full-disk checks are skipped"
+fi
+
 finish test_attack

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <unistd.h>
 
 #include "formats/escape.h"
 #include "model/err.h"
@@ -473,7 +474,10 @@ int sl_record_write(const char *path, const char *name, const char *source, cons
     for (size_t k = 0; k < n; k++)
         fprintf(f, "%.10g,%.17g\n", k * dt_s, acc_ms2[k] / SL_G);
     int bad = ferror(f);
-    if (fclose(f) != 0 || bad)
-        return sl_err_set(err, "%s: write failed: %s", path, strerror(errno));
+    if (fclose(f) != 0 || bad) {
+        int e = errno;
+        unlink(path); /* not half a record */
+        return sl_err_set(err, "%s: write failed: %s", path, strerror(e));
+    }
     return 0;
 }

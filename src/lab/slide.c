@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "formats/record.h"
 #include "model/units.h"
@@ -15,13 +16,17 @@ static int write_history(const char *path, const struct sl_record *r, double sca
 {
     FILE *f = fopen(path, "w");
     if (!f)
-        return sl_err_set(err, "%s: cannot write", path);
+        return sl_err_set(err, "%s: cannot write: %s", path, strerror(errno));
     fprintf(f, "time_s,floor_acc_ms2,block_abs_acc_ms2,rel_disp_m,rel_vel_ms\n");
     for (size_t i = 0; i < r->n; i++)
         fprintf(f, "%.6f,%.9g,%.9g,%.9g,%.9g\n", i * r->dt_s, scale * r->acc_ms2[i],
                 h->abs_acc_ms2[i], h->x_m[i], h->v_ms[i]);
-    if (fclose(f) != 0)
-        return sl_err_set(err, "%s: write failed", path);
+    int bad = ferror(f);
+    if (fclose(f) != 0 || bad) {
+        int e = errno;
+        unlink(path); /* not half a history */
+        return sl_err_set(err, "%s: write failed: %s", path, strerror(e));
+    }
     return 0;
 }
 

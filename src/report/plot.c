@@ -1,6 +1,7 @@
 /* plot.c — the report's figures through PLplot (see plot.h). */
 #include "plot.h"
 
+#include <errno.h>
 #include <math.h>
 #include <plplot.h>
 #include <stdio.h>
@@ -30,7 +31,7 @@ static int open_svg(const char *path, int rows, struct sl_err *err)
 {
     FILE *f = fopen(path, "w");
     if (!f)
-        return sl_err_set(err, "%s: cannot write the plot", path);
+        return sl_err_set(err, "%s: cannot write the plot: %s", path, strerror(errno));
     fclose(f);
     PLINT strm;
     plmkstrm(&strm);
@@ -46,6 +47,36 @@ static int open_svg(const char *path, int rows, struct sl_err *err)
     plscol0(4, 20, 140, 60);   /* green */
     plscol0(5, 120, 120, 120); /* grey */
     plcol0(1);
+    return 0;
+}
+
+/* a title as PLplot draws it literally: '#' starts PLplot's text escapes
+ * ("#u" is a superscript), so each is doubled (malloc'd; NULL out of memory) */
+static char *literal(const char *s)
+{
+    size_t n = 0;
+    for (const char *c = s; *c; c++)
+        n += *c == '#' ? 2 : 1;
+    char *o = malloc(n + 1), *p = o;
+    if (!o)
+        return NULL;
+    for (; *s; s++) {
+        if (*s == '#')
+            *p++ = '#';
+        *p++ = *s;
+    }
+    *p = 0;
+    return o;
+}
+
+/* pllab with a title from the user */
+static int labels(const char *x, const char *y, const char *title, struct sl_err *err)
+{
+    char *t = literal(title);
+    if (!t)
+        return sl_err_set(err, "out of memory");
+    pllab(x, y, t);
+    free(t);
     return 0;
 }
 
@@ -121,7 +152,11 @@ int sl_plot_fragility(const char *path, const char *title, const struct sl_plot_
     plvpor(0.11, 0.57, 0.12, 0.90);
     plwind(0.0, x1, -0.02, 1.02);
     plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
-    pllab("horizontal peak ground acceleration, g", "probability of exceeding", title);
+    if (labels("horizontal peak ground acceleration, g", "probability of exceeding", title, err) <
+        0) {
+        plend1();
+        return -1;
+    }
     fit_curve(fm, 0.01, x1, 3, 1);
     fit_curve(fe, 0.01, x1, 2, 2);
     for (size_t i = 0; model && i < model->m; i++) {
@@ -194,7 +229,10 @@ int sl_plot_history(const char *path, const char *title, const double *t, const 
         minmax(ys[p], n, &lo, &hi);
         plcol0(1);
         plenv(t[0], t[n - 1], lo, hi, 0, 0);
-        pllab(p == 2 ? "time, s" : "", lab[p], p == 0 ? title : "");
+        if (labels(p == 2 ? "time, s" : "", lab[p], p == 0 ? title : "", err) < 0) {
+            plend1();
+            return -1;
+        }
         for (size_t i = 0; i < n; i++)
             py[i] = isfinite(ys[p][i]) ? ys[p][i] : 0;
         plcol0(p == 0 ? 5 : (p == 1 ? 2 : 3));
@@ -215,7 +253,10 @@ int sl_plot_spectrum(const char *path, const char *title, const double *T, const
     for (size_t i = 0; i < n; i++)
         hi = fmax(hi, fmax(mean[i], target[i]));
     plenv(0.0, T[n - 1] * 1.02, 0.0, hi * 1.1, 0, 0);
-    pllab("period, s", "pseudo-acceleration, g (5 % damping)", title);
+    if (labels("period, s", "pseudo-acceleration, g (5 % damping)", title, err) < 0) {
+        plend1();
+        return -1;
+    }
     PLFLT *x = malloc(n * sizeof *x), *y = malloc(n * sizeof *y);
     if (!x || !y) {
         free(x);
