@@ -18,6 +18,15 @@ plplot_dep = dependency('plplot')
 
 inc = include_directories('.', 'src')
 
+# -Dfuzz=true (clang, with -Db_sanitize=address,undefined): every library is
+# built for libFuzzer's coverage, and tests/fuzz/ adds the fuzz targets
+if get_option('fuzz')
+  if cc.get_id() != 'clang'
+    error('-Dfuzz=true needs clang (CC=clang meson setup ...)')
+  endif
+  add_project_arguments('-fsanitize=fuzzer-no-link', language: 'c')
+endif
+
 version_h = configuration_data()
 version_h.set_quoted('SL_VERSION', meson.project_version())
 configure_file(output: 'sl_version.h', configuration: version_h)

@@ -36,6 +36,9 @@ test('attack', find_program('test_attack.sh'), args: [shakelab], env: test_env, 
 # the store shared: a run while a large campaign is written, a killed writer
 test('concurrent', find_program('test_concurrent.sh'), args: [shakelab], env: test_env,
   suite: 'cli', timeout: 300)
+# the threaded commands on 1 and 4 threads (under ThreadSanitizer in build-tsan)
+test('threads', find_program('test_threads.sh'), args: [shakelab], env: test_env,
+  suite: 'threads', timeout: 600)
 # the real comedi stack: Debian's kernel under qemu
 test('comedi-vm', find_program('comedi_vm.sh'),
   args: [shakelab, meson.project_build_root() / 'vm-cache'], suite: 'vm', timeout: 900)
@@ -51,4 +54,10 @@ if valgrind.found()
     exe_wrapper: [valgrind, '--quiet', '--error-exitcode=1', '--leak-check=full',
                   '--errors-for-leak-kinds=definite', '--show-leak-kinds=definite'],
     timeout_multiplier: 20)
+endif
+
+# libFuzzer targets (-Dfuzz=true): each run for a bounded time from its seed
+# corpus (SHAKELAB_FUZZ_SECONDS, default 25); a crash fails the test
+if get_option('fuzz')
+  subdir('fuzz')
 endif

@@ -1,6 +1,7 @@
 /* runfile.c — a stored run's file, read back (see runfile.h). */
 #include "runfile.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -35,6 +36,20 @@ static int conversions(struct sl_lab_runfile *rf, struct sl_err *err)
         rf->col[c] = (size_t)q->input;
     }
     return 0;
+}
+
+/* the map inside the file, and each channel's conversion */
+static int map_inside(struct sl_lab_runfile *rf, struct sl_err *err)
+{
+    if (!(rf->map = malloc(sizeof *rf->map)))
+        return sl_err_set(err, "out of memory");
+    if (!rf->info.map_ini)
+        return sl_err_set(err, "%s: no channel map inside (not recorded by shakelab)", rf->path);
+    if (!rf->info.run_ini)
+        return sl_err_set(err, "%s: no run metadata inside (not recorded by shakelab)", rf->path);
+    if (sl_chanmap_parse(rf->info.map_ini, rf->path, rf->map, err) < 0)
+        return -1;
+    return conversions(rf, err);
 }
 
 int sl_lab_runfile_own(struct sl_store *st, int64_t run_id, const char *path, const char *run_ini,
@@ -97,21 +112,49 @@ int sl_lab_runfile_open(struct sl_store *st, int64_t run_id, struct sl_lab_runfi
         goto fail;
     free(sha);
     sha = NULL;
-    if (!(rf->map = malloc(sizeof *rf->map))) {
-        sl_err_set(err, "out of memory");
-        goto fail;
-    }
-    if (!rf->info.map_ini) {
-        sl_err_set(err, "%s: no channel map inside (not recorded by shakelab)", rf->path);
-        goto fail;
-    }
-    if (sl_chanmap_parse(rf->info.map_ini, rf->path, rf->map, err) < 0 || conversions(rf, err) < 0)
+    if (map_inside(rf, err) < 0)
         goto fail;
     return 0;
 fail:
     free(sha);
     sl_lab_runfile_close(rf);
     return -1;
+}
+
+int sl_lab_runfile_at(const char *path, struct sl_lab_runfile *rf, struct sl_err *err)
+{
+    memset(rf, 0, sizeof *rf);
+    rf->targets = (struct sl_reduce_targets){NAN, NAN, NAN, NAN};
+    if (!(rf->path = strdup(path)))
+        return sl_err_set(err, "out of memory");
+    if (!(rf->f = sl_chanfile_open(rf->path, &rf->info, err)) || map_inside(rf, err) < 0) {
+        sl_lab_runfile_close(rf);
+        return -1;
+    }
+    return 0;
+}
+
+int sl_lab_runfile_reduce(struct sl_lab_runfile *rf, const struct sl_reduce_opts *o,
+                          struct sl_reduction *out, struct sl_err *err)
+{
+    size_t chunk = 4096;
+    struct sl_reduce_channel ch[SL_MAX_CHANNELS];
+    sl_reduce_channels(rf->map, ch);
+    void *raw = sl_lab_runfile_buffer(rf, chunk);
+    struct sl_reducer *r = raw ? sl_reducer_new(rf->info.rate_hz, ch, rf->map->n, o, err) : NULL;
+    int rc = -1;
+    if (!raw)
+        sl_err_set(err, "out of memory");
+    long got = -1;
+    while (r && (got = sl_chanfile_read(rf->f, raw, chunk, err)) > 0)
+        if (sl_reducer_feed_raw(r, rf->conv, rf->col, raw, rf->info.is_int,
+                                (size_t)rf->info.channels, (size_t)got, err) < 0)
+            break;
+    if (r && got == 0)
+        rc = sl_reducer_finish(r, &rf->targets, out, err);
+    sl_reducer_free(r);
+    free(raw);
+    return rc;
 }
 
 void *sl_lab_runfile_buffer(const struct sl_lab_runfile *rf, size_t frames)

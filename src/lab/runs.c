@@ -65,32 +65,11 @@ int sl_lab_reduce(struct sl_store *st, int64_t run_id, const struct sl_reduce_op
     struct sl_lab_runfile rf;
     if (sl_lab_runfile_open(st, run_id, &rf, err) < 0)
         return -1;
-    size_t chunk = 4096;
-    struct sl_reduce_channel ch[SL_MAX_CHANNELS];
-    sl_reduce_channels(rf.map, ch);
-    void *raw = sl_lab_runfile_buffer(&rf, chunk);
-    struct sl_reducer *r = raw ? sl_reducer_new(rf.info.rate_hz, ch, rf.map->n, o, err) : NULL;
-    int rc = -1;
-    if (!raw) {
-        sl_err_set(err, "out of memory");
-        goto out;
-    }
-    if (!r)
-        goto out;
-    long got;
-    while ((got = sl_chanfile_read(rf.f, raw, chunk, err)) > 0)
-        if (sl_reducer_feed_raw(r, rf.conv, rf.col, raw, rf.info.is_int, (size_t)rf.info.channels,
-                                (size_t)got, err) < 0)
-            goto out;
-    if (got < 0)
-        goto out;
     struct sl_reduction red;
-    if (sl_reducer_finish(r, &rf.targets, &red, err) == 0 &&
-        sl_lab_reduction_save(st, run_id, o, &red, err) == 0)
-        rc = 0;
-out:
-    sl_reducer_free(r);
-    free(raw);
+    int rc = sl_lab_runfile_reduce(&rf, o, &red, err) == 0 &&
+                     sl_lab_reduction_save(st, run_id, o, &red, err) == 0
+                 ? 0
+                 : -1;
     sl_lab_runfile_close(&rf);
     return rc;
 }
