@@ -195,6 +195,24 @@ static void migrations(void)
     exec(db, "PRAGMA user_version = -1");
     sqlite3_close(db);
     refused_untouched("newer.db", "schema version -1, which no shakelab writes");
+    /* a migration that fails: the store's message, once, and the store as it
+     * was (a schema-4 store that has, by hand, a table 005 makes) */
+    const char *q = path_of("conflict.db");
+    db = raw(q);
+    for (int v = 0; v < 4; v++)
+        exec(db, sl_migrations[v]);
+    exec(db, "PRAGMA user_version = 4; CREATE TABLE store_identity (x)");
+    sqlite3_close(db);
+    {
+        struct sl_err e = {{0}};
+        char want[400];
+        snprintf(want, sizeof want,
+                 "%s: migration 005 failed: table store_identity already exists", q);
+        CHECK(sl_store_open(q, SL_STORE_WRITE, &e) == NULL && !strcmp(e.msg, want));
+        if (strcmp(e.msg, want))
+            fprintf(stderr, "'%s'\n", e.msg);
+        CHECK(count(q, "PRAGMA user_version") == 4);
+    }
     db = raw(path_of("other.db"));
     exec(db, "CREATE TABLE photo (id INTEGER PRIMARY KEY)");
     sqlite3_close(db);

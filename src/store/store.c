@@ -199,10 +199,14 @@ static int migrate(struct sl_store *st, int from, struct sl_err *err)
         snprintf(bump, sizeof bump, "PRAGMA user_version = %d", v + 1);
         if (sl_store_begin(st, err) < 0)
             return -1;
-        struct sl_err why = {{0}};
-        if (sl_db_exec(st, sl_migrations[v], &why) < 0 || sl_db_exec(st, bump, &why) < 0) {
+        char *msg = NULL;
+        if (sqlite3_exec(st->db, sl_migrations[v], NULL, NULL, &msg) != SQLITE_OK ||
+            sqlite3_exec(st->db, bump, NULL, NULL, &msg) != SQLITE_OK) {
+            sl_err_set(err, "%s: migration %03d failed: %s", st->path, v + 1,
+                       msg ? msg : "out of memory");
+            sqlite3_free(msg);
             sl_store_rollback(st);
-            return sl_err_set(err, "%s: migration %03d failed: %s", st->path, v + 1, why.msg);
+            return -1;
         }
         if (sl_store_commit(st, err) < 0)
             return -1;
