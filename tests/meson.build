@@ -15,6 +15,7 @@ c_tests = {
   'reducer': [reduce_dep],
   'store': [store_dep, sqlite_dep],
   'drivers': [acq_dep],
+  'lab': [lab_dep],
 }
 foreach name, deps : c_tests
   exe = executable('test_' + name, 'test_' + name + '.c', dependencies: deps)
@@ -29,6 +30,9 @@ test('compare', find_program('test_compare.sh'), args: [shakelab], env: test_env
 test('daq', find_program('test_daq.sh'), args: [shakelab], env: test_env, suite: 'daq',
   timeout: 300)
 test('reduce', find_program('test_reduce.sh'), args: [shakelab], env: test_env, suite: 'daq',
+  timeout: 300)
+# the lab's commands at their edges: units, scaling, CSV, against python3
+test('labcli', find_program('test_lab.sh'), args: [shakelab], env: test_env, suite: 'cli',
   timeout: 300)
 # a hostile user: crafted, damaged, foreign and read-only stores
 test('attack', find_program('test_attack.sh'), args: [shakelab], env: test_env, suite: 'cli',

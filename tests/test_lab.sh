@@ -1,0 +1,156 @@
+#!/usr/bin/env bash
+# test_lab.sh — what the lab's commands print at their edges, against
+# oracles outside shakelab: a closed form in python3, the input record
+# itself, python's csv module.
+# usage: test_lab.sh SHAKELAB
+SL=$(realpath "$1")
+. "$(dirname "$0")/lib.sh"
+
+# --- slide: a half-sine pulse A sin(pi t / t0), t0 = 0.5 s, A = 0.5 g, on a
+# level floor at mu = 0.2 (mu_s = mu_d): the block breaks away at
+# A sin = mu g, slides one way and stops. Closed form (tests/oracles.h,
+# written again here): its peak, and the residual equal to minus the peak
+# (the block slides against the floor's push, never back).
+python3 - <<'PY'
+import math
+A, t0, dt = 0.5, 0.5, 0.001
+with open('hs.txt', 'w') as f:
+    for i in range(1001):
+        t = i * dt
+        f.write('%.17g\n' % (A * math.sin(math.pi * t / t0) if t <= t0 else 0.0))
+g, mu = 9.80665, 0.2
+Am, w, fr = A * g, math.pi / t0, mu * g
+t1 = math.asin(fr / Am) / w
+v = lambda t: -(Am / w * (math.cos(w * t1) - math.cos(w * t)) - fr * (t - t1))
+x = lambda t: -(Am / w * math.cos(w * t1) * (t - t1) - Am / w**2 * (math.sin(w * t) - math.sin(w * t1))
+                - 0.5 * fr * (t - t1)**2)
+if v(t0) < 0:
+    ts = -v(t0) / fr
+    peak = abs(x(t0) + v(t0) * ts + 0.5 * fr * ts * ts)
+else:
+    lo, hi = t0 - t1, t0
+    for _ in range(200):
+        m = 0.5 * (lo + hi)
+        lo, hi = (m, hi) if v(m) < 0 else (lo, m)
+    peak = abs(x(lo))
+open('hs.peak', 'w').write('%.9f\n' % (peak / 0.0254))
+PY
+$SL slide hs.txt --dt 0.001 --mu-d 0.2 --csv >hs.csv || no "slide the half-sine"
+# the solver is exact for the sampled (piecewise-linear) pulse; sampling a
+# sine at dt = 1 ms moves the peak by O((w dt)^2) ~ 1e-5 of it: 1e-4 holds
+# with a margin and fails at any error a user would see
+check 'python3 -c "
+import csv
+r = next(csv.DictReader(open(\"hs.csv\")))
+want = float(open(\"hs.peak\").read())
+pk, res, acc = float(r[\"peak_disp_in\"]), float(r[\"residual_disp_in\"]), float(r[\"acc_at_peak_g\"])
+assert abs(pk - want) <= 1e-4 * want, (pk, want)
+assert res == -pk, (res, pk)   # one way: the residual is the peak, printed the same
+assert acc == 0.2, acc         # stopped on a level floor: mu g
+"'
+# scaled to --hpga 0.4 g: the record's peak as printed, and the history's
+# floor column is the record scaled by 0.4 / 0.5, at t = i dt
+$SL slide hs.txt --dt 0.001 --mu-d 0.2 --hpga 0.4 --history hist.csv >hs.txt.out ||
+    no "slide --history"
+check 'grep -q "(1001 samples, dt 0.001 s, peak 0.4000 g)" hs.txt.out'
+check 'python3 -c "
+import csv
+rec = [float(l) for l in open(\"hs.txt\")]
+rows = list(csv.DictReader(open(\"hist.csv\")))
+assert len(rows) == len(rec)
+for i, (r, a) in enumerate(zip(rows, rec)):
+    assert r[\"time_s\"] == \"%.6f\" % (i * 0.001), (i, r[\"time_s\"])
+    want = a * 0.4 / 0.5 * 9.80665          # printed to 9 significant digits
+    assert abs(float(r[\"floor_acc_ms2\"]) - want) <= 1e-8 * abs(want) + 1e-12, (i, r, want)
+"'
+# the negative peak counts as much as the positive: the pulse turned over
+# is scaled the same, and slides the same the other way
+sed 's/^\([0-9]\)/-\1/' hs.txt >neg.txt
+$SL slide neg.txt --dt 0.001 --mu-d 0.2 --hpga 0.4 --csv >neg.csv || no "slide the pulse turned over"
+$SL slide hs.txt --dt 0.001 --mu-d 0.2 --hpga 0.4 --csv >pos.csv || no "slide"
+check '[ "$(tail -1 neg.csv | cut -d, -f1)" = "$(tail -1 pos.csv | cut -d, -f1)" ]'
+check '[ "$(tail -1 neg.csv | cut -d, -f3)" = "$(tail -1 pos.csv | cut -d, -f3 | tr -d -)" ]'
+
+# --- motion export: a motion's name becomes part of a file name, and a '/'
+# in it must not make (or write into) a folder
+mkdir rec
+printf '# shakelab record\n# name: up/../down\n# source: hand\n0,0.1\n0.01,-0.2\n0.02,0.05\n' >rec/one.txt
+$SL --db m.db motion import --name hand rec/one.txt >/dev/null || no "import a record named up/../down"
+$SL --db m.db motion export hand ex >/dev/null || no "export it"
+check '[ "$(ls ex)" = "000_up_.._down.txt" ]'
+check '[ ! -e up ] && [ ! -e ex/000_up ]'
+check 'grep -qx "# name: up/../down" ex/000_up_.._down.txt'
+
+# --- the tables compare and the report print, on a store worked by hand:
+# runs at k = 1/3 with peaks that give a fit that is not a clean step
+# (beyond 0.1 in: 1 of 2 at 0.3 g, 1 of 2 at 0.5 g, 2 of 2 at 0.7 g)
+DB=$T/c.db
+q() { sqlite3 -batch -noheader "$DB" "$1"; }
+$SL --db "$DB" reduce --all >/dev/null # a writing command makes the store
+q "INSERT INTO run (run_id, label, target_hpga_g, target_k, driver_uri, rate_hz, started_at, status)
+   VALUES (1, 'one' || char(10) || 'two', 0.3, 1.0 / 3, 'x', 100, 't', 'complete'),
+          (2, 'say \"hi\"', 0.3, 1.0 / 3, 'x', 100, 't', 'complete'),
+          (3, 'cr' || char(13) || 'lf', 0.5, 1.0 / 3, 'x', 100, 't', 'complete'),
+          (4, NULL, 0.5, 1.0 / 3, 'x', 100, 't', 'complete'),
+          (5, NULL, 0.7, 1.0 / 3, 'x', 100, 't', 'complete'),
+          (6, NULL, 0.7, 1.0 / 3, 'x', 100, 't', 'complete');
+   INSERT INTO reduction (run_id, processing_version, processing, hpga_ms2, k, peak_disp_m,
+          acc_at_peak_ms2, flags)
+   SELECT run_id, 1, '{}', target_hpga_g * 9.80665, target_k,
+          CASE run_id WHEN 1 THEN 0.0 WHEN 2 THEN 0.2 WHEN 3 THEN 0.05 WHEN 4 THEN 0.6
+                      WHEN 5 THEN 0.15 ELSE 2.4 END * 0.0254, 0.2 * 9.80665, '' FROM run;"
+# labels with only a newline, only quotes, only a carriage return: each field
+# quoted so that python's csv module reads every label back as stored
+$SL --db "$DB" runs --csv >runs.csv || no "runs --csv"
+check 'python3 -c "
+import csv
+rows = list(csv.DictReader(open(\"runs.csv\", newline=\"\")))
+assert [r[\"label\"] for r in rows] == [\"one\ntwo\", \"say \\\"hi\\\"\", \"cr\rlf\", \"\", \"\", \"\"], rows
+assert [r[\"peak_disp_in\"] for r in rows] == [\"0.000000\", \"0.200000\", \"0.050000\", \"0.600000\", \"0.150000\", \"2.400000\"]
+"'
+$SL --db "$DB" motion generate --name m --count 4 --duration 4 --seed 5 >/dev/null || no "generate"
+$SL --db "$DB" predict --motions m --mu-d 0.2 --hpga 0.3,0.5,0.7 --k 1/3 --name third >pred.txt ||
+    no "predict at k = 1/3"
+# k = 1/3 is named as the report names it, in the model's tables and compare's
+check 'grep -q "^1/3 " pred.txt && ! grep -q "0\.3333" pred.txt'
+$SL --db "$DB" compare --campaign third >cmp.txt || no "compare"
+$SL --db "$DB" compare --campaign third --csv >cmp.csv || no "compare --csv"
+check 'grep -qx "k = 1/3" cmp.txt'
+# the text table says what the CSV says: per HPGA, the runs, the means, and
+# exp / model for each threshold in the CSV's order
+check 'python3 -c "
+import csv, re
+rows = list(csv.DictReader(open(\"cmp.csv\")))
+text = {}
+for line in open(\"cmp.txt\"):
+    f = line.split()
+    if f and re.fullmatch(r\"0\.[357]\", f[0]):
+        text[f[0]] = f
+assert sorted(text) == [\"0.3\", \"0.5\", \"0.7\"], text
+for h, f in text.items():
+    cell = [r for r in rows if r[\"hpga_g\"] == h]
+    assert f[1] == cell[0][\"n_runs\"], (f, cell[0])
+    assert abs(float(f[2]) - float(cell[0][\"exp_mean_peak_disp_in\"])) <= 5e-5, (f, cell[0])
+    assert abs(float(f[3]) - float(cell[0][\"model_mean_peak_disp_in\"])) <= 5e-5, (f, cell[0])
+    pairs = \" \".join(f[4:]).split()
+    pairs = [x for x in pairs if x != \"/\"]
+    assert len(pairs) == 2 * len(cell), (pairs, len(cell))
+    for j, r in enumerate(cell):   # printed to 3 decimals
+        assert abs(float(pairs[2 * j]) - float(r[\"exp_p\"])) <= 5e-4, (h, j, pairs, r)
+        assert abs(float(pairs[2 * j + 1]) - float(r[\"model_p\"])) <= 5e-4, (h, j, pairs, r)
+"'
+# a fit's 90 % band holds its estimate: theta_lo <= theta <= theta_hi, and
+# so for beta (the bootstrap's 5 % and 95 % quantiles, the fit in between)
+$SL --db "$DB" compare --campaign third --fits --boot 200 --thresholds 0.1 --csv >fits.csv ||
+    no "compare --fits"
+check 'python3 -c "
+import csv
+rows = [r for r in csv.DictReader(open(\"fits.csv\")) if r[\"source\"] == \"experiment\"]
+assert len(rows) == 1 and rows[0][\"status\"] == \"ok\", rows
+r = {k: float(v) for k, v in rows[0].items() if k not in (\"source\", \"status\")}
+assert r[\"theta_lo_g\"] <= r[\"theta_g\"] <= r[\"theta_hi_g\"], r
+assert r[\"beta_lo\"] <= r[\"beta\"] <= r[\"beta_hi\"], r
+assert r[\"theta_lo_g\"] < r[\"theta_hi_g\"], r
+"'
+
+finish test_lab
