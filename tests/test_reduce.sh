@@ -7,6 +7,8 @@ SL=$(realpath "$1")
 SRC=${SHAKELAB_SOURCE:?}
 . "$(dirname "$0")/lib.sh"
 DB=$T/r.db
+# every sqlite3 here is lib.sh's, with a busy timeout; and each runs after the
+# shakelab before it has ended (none beside a writer: see the runs CSV below)
 q() { sqlite3 -batch -noheader "$DB" "$1"; }
 within() { awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { exit !(a != "" && b != 0 && (a - b) / b <= t && (b - a) / b <= t) }'; }
 last() { q "SELECT max(run_id) FROM run"; }
@@ -26,11 +28,16 @@ check 'within "$peak" 0.5 2e-4'                        # the table's peak count,
 $SL --db "$DB" record --quiet --channels map.ini --driver "replay:$FR" \
     --record-name halfsine --hpga 0.5 --k 1/4 --rep 1 || no "replay the fixture"
 want=$($SL slide "$SRC/fixtures/halfsine-0.5g-0.5s.at2" --hpga 0.5 --k 1/4 --mu-d 0.2 --csv | tail -1)
+# the file holds counts (1e-4 g, 1e-3 in) of a noiseless run: each number is
+# the solver's to the counts. HPGA: half a count in 0.5 g is 1e-4 (2e-4 allows
+# the offset's); VPGA 0.125 g, 8e-4 a count; the peak 9.433 in, 1.1e-4 a count
+# of 1e-3 in; acc at the peak and mu_d, 0.2 g, 5e-4 a count. The block stops
+# after the pulse, the floor at rest: acc at the peak is mu_d g exactly
 check 'within "$(red "hpga_ms2 / 9.80665")" 0.5 2e-4'
 check 'within "$(red k)" 0.25 1e-3'
-check 'within "$(red "peak_disp_m / 0.0254")" "$(echo "$want" | cut -d, -f1)" 1e-3'
-check 'within "$(red "acc_at_peak_ms2 / 9.80665")" "$(echo "$want" | cut -d, -f2)" 1e-2'
-check 'within "$(red mu_d_identified)" 0.2 1e-2'
+check 'within "$(red "peak_disp_m / 0.0254")" "$(echo "$want" | cut -d, -f1)" 2e-4'
+check 'within "$(red "acc_at_peak_ms2 / 9.80665")" "$(echo "$want" | cut -d, -f2)" 5e-4'
+check 'within "$(red mu_d_identified)" 0.2 5e-4'
 check '[ -z "$(flags)" ]'
 check '[ "$(sox "$FR" -t raw - | sha256sum)" = "$(sox "$(q "SELECT file_path FROM run WHERE run_id = $(last)")" -t raw - | sha256sum)" ]'
 
@@ -42,13 +49,24 @@ if [ -r "$R" ]; then
         no "sim record"
     want=$($SL slide "$R" --dt 0.02 --hpga 0.5 --k 1/3 --mu-s 0.3 --mu-d 0.21 --csv | tail -1 | cut -d, -f1)
     got_h=$(red "hpga_ms2 / 9.80665"); got_k=$(red k); got_p=$(red "peak_disp_m / 0.0254"); got_m=$(red mu_d_identified)
-    echo "test_reduce: Kobe sim run: HPGA $got_h g, k $got_k, peak $got_p in (solver $want), mu_d $got_m"
-    check 'within "$got_h" 0.5 0.02'
+    want_a=$($SL slide "$R" --dt 0.02 --hpga 0.5 --k 1/3 --mu-s 0.3 --mu-d 0.21 --csv | tail -1 | cut -d, -f2)
+    got_a=$(red "acc_at_peak_ms2 / 9.80665")
+    echo "test_reduce: Kobe sim run: HPGA $got_h g, k $got_k, peak $got_p in (solver $want), mu_d $got_m, acc at peak $got_a g (solver $want_a)"
+    # the sim adds Gaussian noise of 0.002 g to each accelerometer sample and
+    # none to the LVDT (counts of 1e-3 in). HPGA: the peak sample's noise,
+    # 3 sigma = 0.006 g, 1.2 % of 0.5 g (1.5 % with the neighbours it may
+    # lift over it); k: VPGA's noise is 1.2 % of 0.167 g, 3 % is 2.5 sigma
+    # (seed fixed); the peak: a count (1.8e-4 of 5.54 in) and sampling the
+    # stop at 100 S/s (mu_d g dt^2 / 8 = 2.6e-5 m, 1.8e-4): 5e-4; mu_d: the
+    # median of ~108 samples of sigma 0.0022 (the stored scatter) varies by
+    # 2.7e-4, 0.13 %: 3 sigma and half a count, 0.5 %; acc at the peak is one
+    # block sample, 3 sigma of its noise 0.006 g = 2.9 % of 0.209 g: 3 %
+    check 'within "$got_h" 0.5 0.015'
     check 'within "$got_k" 0.333333333 0.03'
-    check 'within "$got_p" "$want" 0.05'
-    check 'within "$got_m" 0.21 0.05'
+    check 'within "$got_p" "$want" 5e-4'
+    check 'within "$got_m" 0.21 0.005'
     check '[ -z "$(flags)" ]'
-    check 'within "$(red "acc_at_peak_ms2 / 9.80665")" 0.21 0.10'
+    check 'within "$got_a" "$want_a" 0.03'
     check '[ "$(red "json_extract(processing, '"'"'$.version'"'"')")" = 1 ]'
 else
     echo "test_reduce: $R absent, the real-record check is skipped"
@@ -130,7 +148,11 @@ check 'within "$(red "hpga_ms2 / 9.80665")" 0.4 0.001'
 check 'flags | grep -q "no_table_v" && flags | grep -q "no_lvdt" && flags | grep -q "no_block_h"'
 check '[ "$(red "peak_disp_m IS NULL")" = 1 ]'
 # the CSV of runs carries the reduction
-check '$SL --db "$DB" runs --csv | grep "^$(last)," | grep -q ",0.400[0-9]*,,,,,,,\"no_table_v,no_block_h,no_lvdt\"$"'
+# (the CSV written and the store closed first, then the run id read: the
+# sqlite3 shell never beside shakelab, busy timeout or not)
+$SL --db "$DB" runs --csv >runs.csv || no "runs --csv"
+id=$(last)
+check 'grep "^$id," runs.csv | grep -q ",0.400[0-9]*,,,,,,,\"no_table_v,no_block_h,no_lvdt\"$"'
 
 # the reduction made while each run streamed in is, to the bit, that of its
 # file read back (reduce again); every column at 17 digits
@@ -164,6 +186,12 @@ check '[ -s all.txt ] && cmp -s all.txt one.txt'
 check '[ "$(q "SELECT count(*) FROM reduction WHERE json_extract(processing, '"'"'$.lowpass.cutoff_hz'"'"') = 20")" = "$(q "SELECT count(*) FROM reduction")" ]'
 expect 2 "give RUN ids or --all" $SL --db "$DB" reduce
 expect 2 "bad processing option" $SL --db "$DB" reduce --all --lowpass -1
+expect 2 "bad processing option" $SL --db "$DB" reduce --all --lowpass 20 --lowpass-order 3
+# the options given are the ones used, and stored
+$SL --db "$DB" reduce "$id" --lowpass 15 --lowpass-order 2 --pre-event 0.5 --spike-fraction 0.3 >/dev/null ||
+    no "reduce with options"
+proc() { red "json_extract(processing, '\$.$1')" "$id"; }
+check '[ "$(proc lowpass.order) $(proc lowpass.cutoff_hz) $(proc pre_event_s) $(proc spike_fraction)" = "2 15 0.5 0.3" ]'
 
 # --- 5. friction: the report's numbers, and bad values refused
 FDB=$T/f.db

@@ -1,7 +1,9 @@
 /* test_signal.c — the reduction's filter against its closed form: the
  * zero-phase Butterworth's magnitude (1 / (1 + (tan(pi f/fs)/tan(pi fc/fs))^2N)
- * after the two passes, exactly 1/2 at the cutoff, no phase shift), and the
- * orders and cutoffs it refuses. */
+ * after the two passes, exactly 1/2 at the cutoff, no phase shift), a
+ * constant and a ramp passed unchanged to the ends (unit gain at DC, zero
+ * phase, a settled start and an odd reflection), and the orders and cutoffs
+ * it refuses. */
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -36,6 +38,53 @@ static void butterworth(int order, double f)
     CHECK(fabs(ph) < 1e-3 || amp < 1e-4); /* zero phase */
 }
 
+/* A constant is the filter's steady state: each section starts in the state a
+ * constant input leaves it in, so nothing moves, at the ends as in the
+ * middle, however short the run (the padding is then the run itself). The
+ * tolerance is rounding: 2 passes of at most 4 biquads on a value of 3.7 give
+ * ~1e-14; a section started from rest instead is off by 3e-6 (order 2) to
+ * 0.05 (order 8) at the ends. */
+static void constant(int order, size_t n)
+{
+    double x[2000];
+    for (size_t i = 0; i < n; i++)
+        x[i] = 3.7;
+    struct sl_err e;
+    CHECK(sl_lowpass_zero_phase(x, n, 100, 10, order, &e) == 0);
+    double worst = 0;
+    for (size_t i = 0; i < n; i++)
+        worst = fmax(worst, fabs(x[i] - 3.7));
+    CHECK_ABS(worst, 0.0, 1e-12);
+}
+
+/* A ramp passes a zero-phase filter of unit DC gain unchanged (the two
+ * passes' delays cancel), and the odd reflection continues it as a ramp
+ * through the padding, so it stays straight to its ends. What is left is the
+ * transient of starting each pass from a constant's state on a ramp, decayed
+ * over the three time constants of padding: at most 0.027 of a sample's step
+ * (order 8, 10 Hz at 100 S/s; less for lower orders). The bound, 0.05 of a
+ * step, is that with a margin; an even reflection bends the ramp at each end
+ * by a whole step (0.98). In the middle of a long ramp the error is rounding. */
+static void ramp(int order, size_t n)
+{
+    double x[2000];
+    const double step = 0.01;
+    for (size_t i = 0; i < n; i++)
+        x[i] = 0.5 + step * (double)i;
+    struct sl_err e;
+    CHECK(sl_lowpass_zero_phase(x, n, 100, 10, order, &e) == 0);
+    double worst = 0, mid = 0;
+    for (size_t i = 0; i < n; i++) {
+        double d = fabs(x[i] - (0.5 + step * (double)i));
+        worst = fmax(worst, d);
+        if (i > n / 4 && i < 3 * n / 4)
+            mid = fmax(mid, d);
+    }
+    CHECK_ABS(worst, 0.0, 0.05 * step);
+    if (n >= 1000)
+        CHECK_ABS(mid, 0.0, 1e-12); /* rounding on values up to 20 */
+}
+
 int main(void)
 {
     for (int order = 2; order <= 8; order += 2) {
@@ -43,6 +92,11 @@ int main(void)
         butterworth(order, 2.0);
         butterworth(order, 7.0);
         butterworth(order, 14.0);
+        for (size_t n = 5; n <= 1280; n *= 4) {
+            constant(order, n);
+            if (n > 30) /* a full padding of 3 rate / cutoff (a shorter run pads less) */
+                ramp(order, n);
+        }
     }
     struct sl_err e;
     double x[4] = {0};
