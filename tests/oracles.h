@@ -23,6 +23,26 @@ static inline double half_sine_x(double A, double w, double f, double t1, double
              0.5 * f * (t - t1) * (t - t1));
 }
 
+/* The instant the block stops: inside the pulse by bisection on v, after it
+ * in closed form (v0 + f (t - t0) = 0). */
+static inline double half_sine_stop(double A, double t0, double mu)
+{
+    double w = SL_PI / t0, f = mu * SL_G;
+    double t1 = asin(f / A) / w;
+    double v0 = half_sine_v(A, w, f, t1, t0);
+    if (v0 < 0.0)
+        return t0 - v0 / f;
+    double lo = t0 - t1, hi = t0;
+    for (int i = 0; i < 200; i++) {
+        double m = 0.5 * (lo + hi);
+        if (half_sine_v(A, w, f, t1, m) < 0.0)
+            lo = m;
+        else
+            hi = m;
+    }
+    return 0.5 * (lo + hi);
+}
+
 static inline double half_sine_peak(double A, double t0, double mu)
 {
     double w = SL_PI / t0, f = mu * SL_G;

@@ -4,9 +4,24 @@
  * (../shared/paper, OCR-checked). Skips (77) when ../shared is absent.
  *
  * Agreement asked for, per seed: where the report's mean exceeds 0.1 in, the
- * median ratio ours/report in [0.85, 1.15] and every ratio in [0.70, 1.45];
- * smaller means within 0.05 in; probabilities within 0.25 per cell and 0.03
- * on average; cells where nothing can slide exactly zero. */
+ * median ratio ours/report in [0.89, 1.07] and every ratio in [0.77, 1.35];
+ * smaller means within 0.035 in; probabilities within 0.25 per cell and
+ * 0.023 on average; cells where nothing can slide exactly zero.
+ *
+ * The bands are what the reproduction achieves over seeds 1-8 (measured with
+ * this campaign, 90 motions per seed), widened by a margin of about one
+ * seed-to-seed standard deviation so that another seed passes too:
+ *   seed            1      2      3      4      5      6      7      8
+ *   median ratio  1.039  0.941  0.918  1.008  0.990  1.009  1.004  0.922
+ *   min ratio     0.907  0.826  0.836  0.905  0.876  0.819  0.877  0.798
+ *   max ratio     1.306  1.181  1.173  1.291  1.314  1.297  1.281  1.180
+ *   small |d| in  0.016  0.024  0.019  0.019  0.019  0.028  0.019  0.017
+ *   max |dp|      0.222  0.211  0.189  0.144  0.233  0.189  0.211  0.211
+ *   mean |dp|     0.015  0.014  0.016  0.013  0.013  0.015  0.013  0.020
+ * Median 0.918-1.039 (sd 0.045) -> [0.89, 1.07]; ratios 0.798-1.314 ->
+ * [0.77, 1.35]; small cells 0.028 -> 0.035; max |dp| 0.233 -> 0.25 (as
+ * before); mean |dp| 0.020 -> 0.023. Before: [0.85, 1.15], [0.70, 1.45],
+ * 0.05, 0.25, 0.03. Seeds 1 and 2 run here (the run time of two campaigns). */
 #include <stdlib.h>
 #include <string.h>
 
@@ -180,7 +195,7 @@ static void campaign(unsigned seed)
                         ratios[nr++] = r;
                         rmin = fmin(rmin, r);
                         rmax = fmax(rmax, r);
-                        if (r < 0.70 || r > 1.45)
+                        if (r < 0.77 || r > 1.35)
                             fprintf(stderr, "seed %u mu %.2f hpga %.1f k %.3f: %.4f vs %.4f\n",
                                     seed, mus[u], hpga[h], kv[k], ours, rep);
                     } else {
@@ -204,11 +219,11 @@ static void campaign(unsigned seed)
            "%d no-slide cells exactly 0\n",
            seed, nr, med, rmin, rmax, small, np, pmax, psum / np, nzero);
     CHECK(nr > 100 && np > 1000);
-    CHECK(med >= 0.85 && med <= 1.15);
-    CHECK(rmin >= 0.70 && rmax <= 1.45);
-    CHECK(small <= 0.05);
+    CHECK(med >= 0.89 && med <= 1.07);
+    CHECK(rmin >= 0.77 && rmax <= 1.35);
+    CHECK(small <= 0.035);
     CHECK(pmax <= 0.25);
-    CHECK(psum / np <= 0.03);
+    CHECK(psum / np <= 0.023);
     free(out);
     free(acc);
     sl_simqke_work_free(w);

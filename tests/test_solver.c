@@ -19,23 +19,56 @@ static struct sl_slide_params par(double mu_s, double mu_d, double k)
     return p;
 }
 
-/* Rectangular pulse of height A and length t0, then rest (Newmark 1965). */
-static void rect_pulse(double A, double t0, double mu, double k)
+/* Rectangular pulse of height A and length t0, then rest (Newmark 1965);
+ * sign -1: the same pulse downwards (with k = 0 the mirror image). */
+static void rect_pulse_s(double A, double t0, double mu, double k, double sign)
 {
     double t[] = {0, 0, t0, t0, 10 * t0 + 5};
-    double a[] = {0, A, A, 0, 0};
+    double a[] = {0, sign * A, sign * A, 0, 0};
     struct sl_slide_params p = par(mu, mu, k);
     struct sl_slide_result r;
     struct sl_err e;
     CHECK(sl_slide_pl(t, a, 5, &p, &r, NULL, &e) == 0);
-    double f1 = mu * (SL_G + k * A), f2 = mu * SL_G;
+    double f1 = mu * (SL_G + k * sign * A), f2 = mu * SL_G;
     double want = (A - f1) * t0 * t0 / 2.0 * (1.0 + (A - f1) / f2);
     if (k == 0.0) /* Newmark's own form */
         CHECK_REL(want, A * (A - f2) * t0 * t0 / (2.0 * f2), 1e-14);
     CHECK_REL(r.peak_disp_m, want, 1e-9);
-    CHECK_REL(r.residual_disp_m, -want, 1e-9); /* one-way: it stays where it stopped */
+    CHECK_REL(r.residual_disp_m, -sign * want, 1e-9); /* one-way: it stays where it stopped */
     CHECK_REL(r.slide_time_s, t0 + (A - f1) * t0 / f2, 1e-9);
     CHECK_REL(r.acc_at_peak_ms2, f2, 1e-12); /* the peak is reached after the pulse */
+}
+
+static void rect_pulse(double A, double t0, double mu, double k)
+{
+    rect_pulse_s(A, t0, mu, k, 1.0);
+    rect_pulse_s(A, t0, mu, k, -1.0);
+}
+
+/* A sawtooth with jumps both ways (each followed by a ramp back towards 0):
+ * with k = 0 the mirrored input gives the mirrored motion. 1e-13: both runs
+ * do the same operations on negated numbers (measured: exact). */
+static void sawtooth_mirror(void)
+{
+    enum { N = 41 };
+    double t[N], a[N], b[N];
+    for (int i = 0; i < N; i++) {
+        int tooth = i / 2, up = tooth % 2 ? -1 : 1;
+        t[i] = 0.25 * (tooth + (i % 2));
+        a[i] = i % 2 ? 0.1 * up * SL_G : 0.45 * up * SL_G;
+        if (i == 0)
+            a[i] = 0.0;
+        b[i] = -a[i];
+    }
+    struct sl_slide_params p = par(0.3, 0.25, 0.0);
+    struct sl_slide_result ra, rb;
+    struct sl_err e;
+    CHECK(sl_slide_pl(t, a, N, &p, &ra, NULL, &e) == 0);
+    CHECK(sl_slide_pl(t, b, N, &p, &rb, NULL, &e) == 0);
+    CHECK(ra.slide_time_s > 1.0);
+    CHECK_REL(rb.peak_disp_m, ra.peak_disp_m, 1e-13);
+    CHECK_REL(rb.residual_disp_m, -ra.residual_disp_m, 1e-13);
+    CHECK_REL(rb.slide_time_s, ra.slide_time_s, 1e-13);
 }
 
 static double run_sampled(double (*fn)(double, const double *), const double *arg, double T,
@@ -205,6 +238,195 @@ static void resampling(void)
     }
 }
 
+/* A rough record: AR(1) noise (coefficient 0.3, from an LCG so that it is the
+ * same everywhere) on a slow swell, under a 1 s rise, scaled to `peak`. At
+ * dt = 0.01 s its slope changes sign from sample to sample, so the relative
+ * velocity dips to zero inside a step and the block stops there (counted with
+ * an instrumented solver: 2-7 times per run of paths_agree at 0.6 g). */
+static void rough_record(double *a, size_t n, double dt, double peak, unsigned seed)
+{
+    double y = 0.0, hi = 0.0;
+    for (size_t i = 0; i < n; i++) {
+        seed = seed * 1103515245u + 12345u;
+        double e = (double)(seed >> 8) / (1u << 24) - 0.5, t = i * dt;
+        y = 0.3 * y + e;
+        a[i] = (t < 1.0 ? t : 1.0) * (y + 0.3 * sin(2.0 * SL_PI * 1.3 * t));
+        hi = fabs(a[i]) > hi ? fabs(a[i]) : hi;
+    }
+    for (size_t i = 0; i < n; i++)
+        a[i] *= peak / hi;
+}
+
+static void smooth_record(double *a, size_t n, double dt, double peak)
+{
+    for (size_t i = 0; i < n; i++) {
+        double t = i * dt;
+        a[i] = peak * sin(7.1 * t) * sin(1.3 * t + 0.4) * exp(-0.1 * t);
+    }
+}
+
+/* Every result field of two solutions; rel is the relative tolerance. */
+static void same_result(const struct sl_slide_result *x, const struct sl_slide_result *y,
+                        double rel)
+{
+    CHECK_REL(x->peak_disp_m, y->peak_disp_m, rel);
+    CHECK_ABS(x->residual_disp_m, y->residual_disp_m, rel * y->peak_disp_m);
+    CHECK_REL(x->slide_time_s, y->slide_time_s, rel);
+    CHECK_REL(x->acc_at_peak_ms2, y->acc_at_peak_ms2, rel);
+    CHECK_REL(x->peak_floor_acc_ms2, y->peak_floor_acc_ms2, 1e-15);
+    CHECK_REL(x->min_normal_ms2, y->min_normal_ms2, 1e-15);
+}
+
+/* The history path (every sample through the general step, as slide
+ * --history and the sim driver run it) against the fast path (the stuck scan,
+ * the closed-form breakaway and the per-episode loop), and both against the
+ * piecewise-linear entry on the same samples: three codings of one exact
+ * solution, on a rough and a smooth record, mu_s > mu_d and = mu_d, with the
+ * vertical component and under a negative scale. 1e-12: the paths differ only
+ * in the order of their floating-point operations (measured: <= 6e-14, the
+ * slide time, a sum of ~1000 step lengths). */
+static void paths_agree(void)
+{
+    enum { N = 1501 };
+    static double a[N], x[N], v[N], aa[N], t[N], as[N];
+    const double dt = 0.01;
+    const struct sl_slide_params ps[] = {par(0.25, 0.2, 0.0), par(0.2, 0.2, 0.25),
+                                         par(0.3, 0.15, 0.5), par(0.12, 0.1, 1.0 / 3.0)};
+    const double scales[] = {1.0, -1.3};
+    for (int rec = 0; rec < 2; rec++) {
+        if (rec == 0)
+            rough_record(a, N, dt, 0.6 * SL_G, 777u);
+        else
+            smooth_record(a, N, dt, 0.7 * SL_G);
+        for (size_t ip = 0; ip < sizeof ps / sizeof *ps; ip++)
+            for (int is = 0; is < 2; is++) {
+                double sc = scales[is];
+                struct sl_slide_result rf, rh, rp;
+                struct sl_slide_history h = {.x_m = x, .v_ms = v, .abs_acc_ms2 = aa};
+                struct sl_err e;
+                CHECK(sl_slide(a, N, dt, sc, &ps[ip], &rf, NULL, &e) == 0);
+                CHECK(sl_slide(a, N, dt, sc, &ps[ip], &rh, &h, &e) == 0);
+                for (size_t i = 0; i < N; i++) {
+                    t[i] = i * dt;
+                    as[i] = sc * a[i];
+                }
+                CHECK(sl_slide_pl(t, as, N, &ps[ip], &rp, NULL, &e) == 0);
+                CHECK(rf.slide_time_s > 0.5 && rf.peak_disp_m > 1e-3);
+                same_result(&rh, &rf, 1e-12);
+                same_result(&rp, &rf, 1e-12);
+                CHECK(rh.residual_disp_m == x[N - 1]);
+            }
+    }
+}
+
+/* Inserting linear points changes nothing, on the rough record too: there the
+ * coarse run finds the stops inside its steps that the fine run meets at its
+ * samples. Both paths. 1e-12: rounding only, over 8x the steps (measured:
+ * <= 6e-14). */
+static void rough_resampling(void)
+{
+    enum { N = 1201, M = 8, NF = (N - 1) * M + 1 };
+    static double a[N], f[NF], x[NF];
+    rough_record(a, N, 0.01, 0.6 * SL_G, 4242u);
+    for (int i = 0; i < N - 1; i++)
+        for (int j = 0; j < M; j++)
+            f[i * M + j] = a[i] + (a[i + 1] - a[i]) * j / M;
+    f[NF - 1] = a[N - 1];
+    const struct sl_slide_params ps[] = {par(0.3, 0.2, 0.0), par(0.2, 0.2, 0.5),
+                                         par(0.35, 0.25, 0.25)};
+    for (size_t ip = 0; ip < sizeof ps / sizeof *ps; ip++) {
+        struct sl_slide_result r1, r2, r3;
+        struct sl_slide_history h = {.x_m = x};
+        struct sl_err e;
+        CHECK(sl_slide(a, N, 0.01, 1.0, &ps[ip], &r1, NULL, &e) == 0);
+        CHECK(sl_slide(f, NF, 0.01 / M, 1.0, &ps[ip], &r2, NULL, &e) == 0);
+        CHECK(sl_slide(f, NF, 0.01 / M, 1.0, &ps[ip], &r3, &h, &e) == 0);
+        CHECK(r1.slide_time_s > 1.0);
+        same_result(&r2, &r1, 1e-12);
+        same_result(&r3, &r1, 1e-12);
+    }
+}
+
+/* The block stops inside a half-sine pulse while the floor still accelerates,
+ * with k > 0: acc at the peak is mu_d (g + k a(t_stop)). With mu_s = mu_d and
+ * one-way sliding, x'' = -(1 - mu k) a + mu g, i.e. k = 0 on the input scaled
+ * by 1 - mu k (vertical_metamorphic): t_stop comes from half_sine_stop. */
+static void acc_at_peak_stop(double A, double t0, double mu, double k)
+{
+    double Ae = (1.0 - mu * k) * A, ts = half_sine_stop(Ae, t0, mu);
+    CHECK(ts < t0); /* the stop is inside the pulse, where a(t_stop) > 0 */
+    double want = mu * (SL_G + k * A * sin(SL_PI * ts / t0));
+    double arg[] = {A, t0};
+    struct sl_slide_params p = par(mu, mu, k);
+    struct sl_slide_result r;
+    double c = run_sampled(half_sine, arg, t0, 20001, 1.0, &p, &r);
+    double ac = r.acc_at_peak_ms2;
+    double f = run_sampled(half_sine, arg, t0, 40001, 1.0, &p, &r);
+    double af = r.acc_at_peak_ms2;
+    CHECK_REL(f, half_sine_peak(Ae, t0, mu), 1e-7);
+    CHECK_REL((4.0 * f - c) / 3.0, half_sine_peak(Ae, t0, mu), 1e-9);
+    /* the error is the sine's interpolant's, O(dt^2): measured 2.1e-10 at
+     * 40000 steps and 1.7e-11 after one Richardson step; the wrong sign of
+     * k a(t_stop) is 8 %, a(t_stop) taken at the step's end 3e-5 */
+    CHECK_REL(af, want, 1e-9);
+    CHECK_REL((4.0 * af - ac) / 3.0, want, 1e-10);
+    /* t_stop taken from the history, on the history path: the first sample
+     * where v is exactly 0 again; the stop lies in the step before it */
+    enum { N = 4001 };
+    static double a[N], x[N], v[N];
+    double dt = 1.5 * t0 / (N - 1);
+    for (int i = 0; i < N; i++)
+        a[i] = i * dt <= t0 ? half_sine(i * dt, arg) : 0.0;
+    struct sl_slide_history h = {.x_m = x, .v_ms = v};
+    struct sl_err e;
+    CHECK(sl_slide(a, N, dt, 1.0, &p, &r, &h, &e) == 0);
+    int i = 1;
+    while (i < N && v[i] == 0.0)
+        i++;
+    while (i < N && v[i] != 0.0)
+        i++;
+    CHECK(i < N && (i - 1) * dt <= ts && ts <= i * dt + 1e-9);
+    if (i < N) {
+        double lo = mu * (SL_G + k * fmin(a[i - 1], a[i])),
+               hi = mu * (SL_G + k * fmax(a[i - 1], a[i]));
+        CHECK(r.acc_at_peak_ms2 >= lo - 1e-12 && r.acc_at_peak_ms2 <= hi + 1e-12);
+        CHECK(r.peak_disp_m == fabs(x[i])); /* stuck from there on */
+    }
+}
+
+/* The history's absolute acceleration x'' + xg'' against the velocity it
+ * records: while sliding one way, x'' is linear in the (linear) input, so
+ * (v[i+1] - v[i-1]) / 2h = x'' at t_i up to (1 + mu k) |a[i-1] - 2a[i] + a[i+1]| / 4;
+ * while stuck it is the floor's. */
+static void abs_acc_history(void)
+{
+    enum { N = 1201 };
+    static double a[N], x[N], v[N], aa[N];
+    double dt = 0.005;
+    smooth_record(a, N, dt, 0.6 * SL_G);
+    for (int kk = 0; kk < 2; kk++) {
+        struct sl_slide_params p = par(0.25, 0.2, 0.5 * kk);
+        struct sl_slide_history h = {.x_m = x, .v_ms = v, .abs_acc_ms2 = aa};
+        struct sl_slide_result r;
+        struct sl_err e;
+        CHECK(sl_slide(a, N, dt, 1.0, &p, &r, &h, &e) == 0);
+        int nslide = 0, nstuck = 0;
+        for (int i = 1; i + 1 < N; i++) {
+            if (v[i - 1] == 0.0 && v[i] == 0.0 && v[i + 1] == 0.0) {
+                CHECK(aa[i] == a[i]);
+                nstuck++;
+            } else if ((v[i - 1] > 0 && v[i] > 0 && v[i + 1] > 0) ||
+                       (v[i - 1] < 0 && v[i] < 0 && v[i + 1] < 0)) {
+                double fd = (v[i + 1] - v[i - 1]) / (2 * dt) + a[i];
+                double tol = (1 + p.mu_d * p.k) * fabs(a[i - 1] - 2 * a[i] + a[i + 1]) / 4 + 1e-9;
+                CHECK_ABS(aa[i], fd, tol);
+                nslide++;
+            }
+        }
+        CHECK(nslide > 100 && nstuck > 100);
+    }
+}
+
 static void bad_input(void)
 {
     double a[] = {0, 1, 0};
@@ -244,6 +466,10 @@ int main(void)
     rect_pulse(0.8 * SL_G, 0.15, 0.35, 0.0);
     rect_pulse(0.5 * SL_G, 0.3, 0.2, 0.25);
     rect_pulse(0.7 * SL_G, 0.2, 0.21, 0.5);
+    /* downwards, just above mu g / (1 + mu k) = 0.182 g (upwards it would
+     * need 0.222 g): the negative side's threshold */
+    rect_pulse_s(0.2 * SL_G, 0.3, 0.2, 0.5, -1.0);
+    sawtooth_mirror();
     half_sine_pulse(0.6 * SL_G, 0.5, 0.2);  /* stops after the pulse */
     half_sine_pulse(0.9 * SL_G, 0.5, 0.1);  /* stops after the pulse, longer slide */
     half_sine_pulse(0.3 * SL_G, 0.4, 0.25); /* small exceedance */
@@ -253,6 +479,11 @@ int main(void)
     never_slides();
     vertical_metamorphic();
     resampling();
+    paths_agree();
+    rough_resampling();
+    acc_at_peak_stop(0.3 * SL_G, 0.5, 0.2, 0.5);
+    acc_at_peak_stop(0.35 * SL_G, 0.5, 0.25, 0.5);
+    abs_acc_history();
     bad_input();
     motion_type();
     return check_done("test_solver");

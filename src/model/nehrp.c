@@ -28,7 +28,11 @@ static const double fv_tab[5][5] = {
  * constant outside. NAN when the value depends on a site-specific entry. */
 static double interp(const double *row, double x0, double dx, double x)
 {
-    double u = (x - x0) / dx;
+    double u = (x - x0) / dx, iu = round(u);
+    /* a tabulated column, up to the rounding of (x - x0) / dx: S1 = 0.4 gives
+     * u = 3.0000000000000004, which would mix in the next (site-specific) entry */
+    if (fabs(u - iu) < 1e-9)
+        u = iu;
     if (u <= 0.0)
         return row[0];
     if (u >= 4.0)
