@@ -266,6 +266,20 @@ sed 's/^scale = 0.001$/scale = 0.002/' lvdt-first.ini >lin2.ini
 expect 1 "channel 'lvdt' converts its counts otherwise than the file's" $SL --db lin.db record --quiet --driver "replay:$src" --channels lin2.ini --out lin
 check '[ "$(sqlite3 lin.db "SELECT count(*) FROM run")" = 3 ]'
 
+# --- a file whose map names an input past its channels is refused when read
+# back (4 channels: inputs 0 to 3), even with its hash made to match
+$SL --db inp.db record --quiet --driver "$SIM" --channels "$MAP" --out inp || no "inp record"
+fi=$(sqlite3 inp.db "SELECT file_path FROM run")
+python3 - "$fi" <<'PY' || no "patch the map inside $fi"
+import sys
+d = open(sys.argv[1], 'rb').read()
+old = b"[channel lvdt]\ninput = 3\n"
+assert d.count(old) == 1, d.count(old)
+open(sys.argv[1], 'wb').write(d.replace(old, b"[channel lvdt]\ninput = 4\n"))
+PY
+sqlite3 inp.db "UPDATE run SET sha256 = '$(sha256sum <"$fi" | cut -d' ' -f1)'"
+expect 1 "channel 'lvdt' is input 4 of 4" $SL --db inp.db reduce 1
+
 # --- item 13: --csv is RFC 4180 (python's csv module reads every field back);
 # the terminal's tables keep one line a row
 LBL2=$'a,b "c"\nd'
@@ -372,5 +386,11 @@ if mkdir -p full && mount -t tmpfs -o size=64k tmpfs full 2>/dev/null; then
 else
     echo "test_attack: cannot mount a small filesystem here; the full-disk checks are skipped"
 fi
+
+# --- every store shakelab made here holds no row whose parent is gone
+for db in good.db A.db B.db lab/s.db live.db inj.db sub.db poly8.db indent.db comment.db wide.db \
+    lin.db inp.db csv.db re.db units.db q.db h.db; do
+    check '[ -e "$db" ] && [ -z "$(sqlite3 "$db" "PRAGMA foreign_key_check")" ]'
+done
 
 finish test_attack

@@ -6,6 +6,8 @@
 
 #include "check.h"
 #include "formats/chanmap.h"
+#include "formats/escape.h"
+#include "formats/runmeta.h"
 #include "model/err.h"
 #include "model/units.h"
 
@@ -191,8 +193,86 @@ static void lines(void)
     refused("[channel a;b]\ninput = 0\nrole = lvdt\nunit = in\n", "channel name 'a;b': it holds");
 }
 
+/* The bounds the parser promises, each at its edge: an input is a whole
+ * number >= 0 (-1 would make replay read before its buffer), a rate and a
+ * full scale are > 0 (0 refused, the least positive double accepted). */
+static void bounds(void)
+{
+    struct sl_chanmap m;
+    struct sl_err e;
+    refused("[channel a]\ninput = -1\nrole = lvdt\nunit = m\n",
+            "map.ini:2: key 'input': '-1' is not a whole number >= 0");
+    CHECK(sl_chanmap_parse("[channel a]\ninput = 0\nrole = lvdt\nunit = m\n", "m", &m, &e) == 0 &&
+          m.ch[0].input == 0);
+    refused("[channel a]\ninput = 0\nrole = lvdt\nunit = m\nrange = -1\n",
+            "map.ini:5: key 'range': '-1' is not a whole number >= 0");
+    refused("[acquisition]\nrate = 0\n[channel a]\ninput = 0\nrole = lvdt\nunit = m\n",
+            "map.ini:2: key 'rate': the rate must be > 0 (got 0)");
+    CHECK(sl_chanmap_parse("[acquisition]\nrate = 5e-324\n[channel a]\ninput = 0\nrole = lvdt\n"
+                           "unit = m\n",
+                           "m", &m, &e) == 0 &&
+          m.rate_hz == 0x1p-1074);
+    refused("[channel a]\ninput = 0\nrole = lvdt\nunit = m\nfull_scale = 0\n",
+            "map.ini:5: key 'full_scale': must be > 0 (got 0)");
+    CHECK(sl_chanmap_parse("[channel a]\ninput = 0\nrole = lvdt\nunit = m\nfull_scale = 5e-324\n",
+                           "m", &m, &e) == 0 &&
+          m.ch[0].full_scale == 0x1p-1074);
+}
+
+/* escape.h's promise, byte for byte: a space at either end (and only
+ * there), '%', ';', '#' and control bytes as %XX; and what the run's
+ * metadata keeps reads back exactly, edges and all */
+static void escapes(void)
+{
+    static const struct {
+        const char *in, *out;
+    } t[] = {{" a b ", "%20a b%20"},      {"a ", "a%20"}, {" ", "%20"}, {"x;y#z%", "x%3By%23z%25"},
+             {"l\n\t\x7f", "l%0A%09%7F"}, {"", ""}};
+    for (size_t i = 0; i < sizeof t / sizeof t[0]; i++) {
+        char *e = sl_escape(t[i].in);
+        CHECK(e && !strcmp(e, t[i].out));
+        if (e && strcmp(e, t[i].out))
+            fprintf(stderr, "escape '%s': '%s', want '%s'\n", t[i].in, e, t[i].out);
+        sl_unescape(e);
+        CHECK(e && !strcmp(e, t[i].in));
+        free(e);
+    }
+    struct sl_run_meta meta = {.store = "s",
+                               .driver = "sim:x ",
+                               .label = " lab ",
+                               .record_name = "kobe ; 1 ",
+                               .rate_hz = 100,
+                               .rep = -1};
+    char *ini = sl_runmeta_format(&meta);
+    char *label = sl_runmeta_text(ini, "label"), *name = sl_runmeta_text(ini, "record_name");
+    char *drv = sl_runmeta_text(ini, "driver");
+    CHECK(label && !strcmp(label, " lab ") && name && !strcmp(name, "kobe ; 1 "));
+    CHECK(drv && !strcmp(drv, "sim:x "));
+    free(label), free(name), free(drv);
+    /* the stream's lines: each file channel's driver input as the driver had it */
+    static const double phys[2][4] = {{0, 1, 0, 0}, {0.5, 2, 0, 0}};
+    static const double origin[2] = {0, 0};
+    static const int input[2] = {3, 1};
+    struct sl_run_stream rs = {.bits = 16,
+                               .driver_lines = "",
+                               .nchan = 2,
+                               .phys = phys,
+                               .origin = origin,
+                               .driver_input = input};
+    char *full = sl_runmeta_append_stream(ini, &rs), v[32];
+    CHECK(full && sl_runmeta_get(full, "driver_input0", v, sizeof v) == 0 && !strcmp(v, "3"));
+    CHECK(full && sl_runmeta_get(full, "driver_input1", v, sizeof v) == 0 && !strcmp(v, "1"));
+    double p[4], o;
+    struct sl_err e;
+    CHECK(full && sl_runmeta_phys(full, 1, p, &o, &e) == 0 && p[0] == 0.5 && p[1] == 2);
+    free(full);
+    free(ini);
+}
+
 int main(void)
 {
+    bounds();
+    escapes();
     parses();
     round_trip();
     lines();

@@ -89,8 +89,14 @@ time.sleep(7)
 c.execute('ROLLBACK')" & holder=$!
 for _ in $(seq 100); do [ -e held ] && break; sleep 0.05; done
 before=$(sqlite3 s.db "SELECT count(*) FROM friction_test")
+t0=$(now_ms)
 expect 1 "s.db: another command has been writing to the store for 5 s; try again when it is done" \
     $SL --db s.db friction add tilt --angle 10
+waited=$(($(now_ms) - t0))
+# as the message says: it waited 5 s (by its own clock, after its start-up,
+# so not less) and gave up before the holder let go at 7 s
+echo "test_concurrent: gave up after ${waited} ms"
+check '[ "$waited" -ge 5000 ] && [ "$waited" -lt 7000 ]'
 wait $holder
 check '[ "$(sqlite3 s.db "SELECT count(*) FROM friction_test")" = "$before" ]'
 

@@ -63,9 +63,12 @@ check '[ "$(q "SELECT sha256 FROM run WHERE run_id = 1")" = "$(sha256sum $F1 | c
 check '[ "$(q "SELECT count(*) FROM channel WHERE run_id = 1")" = 4 ]'
 roles=$(q "SELECT group_concat(role || ':' || unit, ',') FROM (SELECT * FROM channel WHERE run_id = 1 ORDER BY idx)")
 check '[ "$roles" = "table_h:g,table_v:g,block_h:g,lvdt:in" ]'
-# the table peak is HPGA (0.5 g = 5000 counts at 1e-4 g/count) to the noise
+# the table peak is HPGA (0.5 g = 5000 counts at 1e-4 g/count) to the noise:
+# 0.002 g is 20 counts of sigma, and the largest of the ten samples within 1 %
+# of the top lies within -2.5 sigma (the top sample alone would have to fall
+# that low) and +4 sigma (p ~ 3e-4 that one of ten passes it); seeded: 5007
 peak=$(sox $F1 -n remix 1 stat 2>&1 | awk '/Maximum amplitude/ { print $3 }')
-check 'awk -v p="$peak" "BEGIN { c = p * 32768; exit !(c > 4950 && c < 5100) }"'
+check 'awk -v p="$peak" "BEGIN { c = p * 32768; exit !(c > 4950 && c < 5080) }"'
 check '$SL --db "$DB" runs --csv | head -1 | grep -qx "run_id,label,record_name,target_hpga_g,target_k,rep,status,frames,file,hpga_g,vpga_g,k,peak_disp_in,acc_at_peak_g,residual_disp_in,mu_d_identified,flags"'
 check '$SL --db "$DB" runs --csv | grep -q "^1,,hs,0.5,0.250000,1,complete,501,$F1,"'
 
@@ -111,6 +114,59 @@ check 'grep -q "frames | table_h" tty.txt && grep -q "(peak " tty.txt && grep -q
 $SL --db "$DB" record --driver "$SIM" --channels map.ini --speed 20 --out live >/dev/null 2>notty.txt
 check '[ ! -s notty.txt ]'
 
+# --- a run deliberately off its targets: the sim drives 0.5 g and k = 0.25,
+# the run says 0.4 g and 0.3. The deviations are recomputed here from the
+# stored peaks, to 1e-12 (the same double operations in another order), as
+# recorded and as `reduce` makes them again from the stored run
+$SL --db "$DB" record --driver "$SIM" --channels map.ini --record-name off --hpga 0.4 --k 0.3 \
+    --rep 1 --quiet || no "off-target record"
+off=$(q "SELECT max(run_id) FROM run")
+devs() { q "SELECT abs(hpga_deviation - (hpga_ms2 / (0.4 * 9.80665) - 1)) < 1e-12,
+                   abs(k_deviation - (k - 0.3)) < 1e-12,
+                   hpga_deviation BETWEEN 0.2 AND 0.3, k_deviation BETWEEN -0.1 AND 0,
+                   instr(flags, 'hpga_off_target') > 0 FROM reduction WHERE run_id = $off"; }
+# (0.5 / 0.4 - 1 = 0.25 and 0.25 - 0.3 = -0.05; the bands hold the 0.002 g noise's
+# few counts on a peak of 5000, and keep the two apart)
+check '[ "$(devs)" = "1|1|1|1|1" ]'
+$SL --db "$DB" reduce "$off" >/dev/null || no "reduce $off"
+check '[ "$(devs)" = "1|1|1|1|1" ]'
+# `runs --csv` shows the stored reduction's k (to its 6 decimals), not another column
+check '[ "$($SL --db "$DB" runs --csv | awk -F, -v id=$off "\$1 == id { print \$12 }")" = "$(q "SELECT printf('"'"'%.6f'"'"', k) FROM reduction WHERE run_id = $off")" ]'
+
+# --- a realtime run, watched from outside: --duration 2 at 100 S/s is exactly
+# 200 frames (sox and python's wave count them); while it records, a second
+# process finds its file locked (flock -n, util-linux); and strace counts its
+# fsyncs of the file: the README promises one at least every second, so a
+# 2 s run makes at least 2 besides the one at its close
+RT="sim:motion=$MOT,hpga=0.5,mu_d=0.2,post=30,adc_bits=16"
+if command -v strace >/dev/null && strace -o /dev/null true 2>/dev/null; then
+    TRACE=(strace -f -y -o fsync.txt -e trace=fsync,fdatasync)
+else
+    TRACE=(); echo "test_daq: strace cannot run here; the fsync count is skipped"
+fi
+"${TRACE[@]}" $SL --db "$DB" record --driver "$RT" --channels map.ini --speed realtime \
+    --duration 2 --quiet --out rt & pid=$!
+# the run is seen once its row is committed, and it is committed with its file locked
+for _ in $(seq 100); do [ "$(q "SELECT count(*) FROM run WHERE status = 'recording'")" = 1 ] && break; sleep 0.05; done
+frt=$(q "SELECT file_path FROM run WHERE status = 'recording'")
+check '[ -n "$frt" ] && [ -e "$frt" ] && ! flock -n "$frt" true'
+wait $pid || no "realtime record"
+check '[ "$(frames "$frt")" = 200 ] && [ "$(python3 -c "import wave, sys; print(wave.open(sys.argv[1]).getnframes())" "$frt")" = 200 ]'
+check '[ "$(q "SELECT frames FROM run WHERE file_path = '"'$frt'"'")" = 200 ]'
+check 'flock -n "$frt" true'   # and let go when the run is over
+if [ ${#TRACE[@]} -gt 0 ]; then
+    nsync=$(grep -c "f\(data\)\?sync([0-9]*<[^>]*/$(basename "$frt")>) = 0" fsync.txt)
+    echo "test_daq: a 2 s realtime run: $nsync fsyncs of its file"
+    check '[ "$nsync" -ge 3 ]'
+fi
+
+# --- a run left 'recording' whose file is gone: its recorder is gone too
+sqlite3 "$DB" "INSERT INTO run (driver_uri, rate_hz, started_at, status, file_path)
+    VALUES ('sim:x', 100, 't', 'recording', 'runs/gone.wav')"
+gone=$(q "SELECT max(run_id) FROM run")
+check '$SL --db "$DB" runs --csv | grep -q "^$gone,.*,interrupted,"'
+check '[ "$(q "SELECT status FROM run WHERE run_id = $gone")" = interrupted ]'
+
 # --- SIGINT ends a run cleanly
 $SL --db "$DB" record --driver "sim:motion=$MOT,hpga=0.5,mu_d=0.2,post=30" --channels map.ini \
     --speed realtime --quiet & pid=$!
@@ -119,6 +175,9 @@ check '[ $rc = 0 ]'
 id=$(q "SELECT max(run_id) FROM run")
 check '[ "$(q "SELECT status, message FROM run WHERE run_id = $id")" = "complete|stopped by a signal" ]'
 nf=$(frames $(q "SELECT file_path FROM run WHERE run_id = $id"))
+# (1.2 s after the start at 100 S/s is 120 frames: less the recorder's start-up
+# before its first frame, up to 0.4 s, more the signal's delivery and the block
+# under way, up to 0.8 s on a loaded machine)
 check '[ "$nf" -gt 80 ] && [ "$nf" -lt 200 ] && [ "$(q "SELECT frames FROM run WHERE run_id = $id")" = "$nf" ]'
 
 # --- SIGKILL at random instants: nothing that reached the file is lost
@@ -143,7 +202,11 @@ for i in 1 2 3 4; do
     # and reduced: its HPGA is the largest table count sox finds in the file (1e-4 g a count)
     peak=$(sox "$f" -n remix 1 stat 2>&1 | awk '/^Maximum amplitude/ { a = $3 } /^Minimum amplitude/ { b = -$3 }
         END { print 3.2768 * (a > b ? a : b) }')
-    check 'awk -v h="$(q "SELECT hpga_ms2 / 9.80665 FROM reduction WHERE run_id = $id")" -v p="$peak" "BEGIN { exit !(h != \"\" && h - p < 0.003 && p - h < 0.003) }"'
+    # (within 5e-4 g: the reduction removes the pre-event mean, 100 samples of
+    # the 0.001 g noise, so 1e-4 g of spread, at five times that; a count is 1e-4 g)
+    h=$(q "SELECT hpga_ms2 / 9.80665 FROM reduction WHERE run_id = $id")
+    echo "test_daq: killed at frame $n: HPGA $h g, the file's peak $peak g"
+    check 'awk -v h="$h" -v p="$peak" "BEGIN { exit !(h != \"\" && h - p < 5e-4 && p - h < 5e-4) }"'
 done
 expect 1 "nothing to recover" $SL --db "$DB" recover 1
 
@@ -188,5 +251,10 @@ check '[ "$(q "SELECT status FROM run WHERE run_id = $id")" = failed ]'
 f=$(q "SELECT file_path FROM run WHERE run_id = $id")
 n=$(frames $f)
 check '[ "$n" -gt 1000 ] && [ "$(q "SELECT frames FROM run WHERE run_id = $id")" = "$n" ]'
+
+# --- the stores this test made hold no row whose parent is gone
+for db in "$T/d.db" "$T/small.db"; do
+    check '[ -z "$(sqlite3 "$db" "PRAGMA foreign_key_check")" ] && [ "$(sqlite3 "$db" "PRAGMA integrity_check")" = ok ]'
+done
 
 finish test_daq

@@ -89,11 +89,25 @@ static void malformed(void)
     bad("one.txt", "0.1\n", 0.01, "at least 2 samples");
     bad("inf.txt", "0.1\ninf\n", 0.01, "inf.txt:2");
     bad("dtmix.csv", "0 0.1\n0.01 0.2\n", 0.02, "disagrees");
+    /* the edges: a time 0.5 % of a step off its place is refused, 0.05 %
+     * (what 4 printed digits of 0.01 s make of a step) read as uniform; a
+     * --dt 0.1 % off the file's refused, 1e-9 s off (a decimal's rounding)
+     * taken */
+    bad("jitter.txt", "0 0.1\n0.01 0.2\n0.02005 0.3\n", -1, "jitter.txt:3: the time step");
+    bad("dt01.txt", "0 0.1\n0.01 0.2\n0.02 0.3\n", 0.01001, "disagrees with the file's");
     struct sl_record r;
     struct sl_err e;
     CHECK(sl_record_read("/nonexistent/x.at2", -1, "g", &r, &e) < 0 &&
           strstr(e.msg, "/nonexistent/x.at2: cannot open"));
     CHECK(sl_record_read(write_file("u.txt", "1\n2\n"), 0.01, "furlong", &r, &e) < 0);
+    CHECK(sl_record_read(write_file("near.txt", "0 0.1\n0.01 0.2\n0.020005 0.3\n"), -1, "g", &r,
+                         &e) == 0 &&
+          r.n == 3 && r.dt_s == 0.01);
+    sl_record_free(&r);
+    CHECK(sl_record_read(write_file("dtok.txt", "0 0.1\n0.01 0.2\n0.02 0.3\n"), 0.01 + 1e-9, "g",
+                         &r, &e) == 0 &&
+          r.n == 3);
+    sl_record_free(&r);
 }
 
 /* An independent check that shares no code with the solver: fixed small

@@ -9,11 +9,15 @@
  *  - faults injected without hooks: a trigger that RAISE(ABORT)s on the
  *    N-th insert of a write, for every N, after which nothing of that write
  *    remains and the write before it is intact. */
+#define _GNU_SOURCE
+#include <fcntl.h>
 #include <math.h>
 #include <sqlite3.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "check.h"
@@ -206,8 +210,8 @@ static void migrations(void)
     {
         struct sl_err e = {{0}};
         char want[400];
-        snprintf(want, sizeof want,
-                 "%s: migration 005 failed: table store_identity already exists", q);
+        snprintf(want, sizeof want, "%s: migration 005 failed: table store_identity already exists",
+                 q);
         CHECK(sl_store_open(q, SL_STORE_WRITE, &e) == NULL && !strcmp(e.msg, want));
         if (strcmp(e.msg, want))
             fprintf(stderr, "'%s'\n", e.msg);
@@ -361,7 +365,7 @@ static void reads(void)
     if (n == 2) {
         CHECK(!strcmp(sets[0].name, "rec") && !strcmp(sets[0].kind, "import"));
         CHECK(sets[0].motions == 2 && sets[0].dt_s == 0.01 && sets[0].seed == -1);
-        CHECK_REL(sets[0].duration_s, 0.04, 1e-15);
+        CHECK_REL(sets[0].duration_s, 0.04, 1e-15); /* 4 x 0.01 in SQL: rounding */
         CHECK(!strcmp(sets[1].kind, "simqke") && sets[1].seed == 77);
     }
     sl_set_summaries_free(sets, n);
@@ -384,8 +388,8 @@ static void reads(void)
     CHECK(sl_store_surface_friction(st, "floor", 0.5, &sf, &e) == 1);
     /* the mean of the method means: pull (0.1 + 0.3) / 2, tilt 0.4 */
     CHECK(sf.est.n[SL_FRICTION_PULL] == 2 && sf.est.n[SL_FRICTION_TILT] == 1);
-    CHECK_REL(sf.est.mu_s, (0.2 + 0.4) / 2, 1e-15);
-    CHECK_REL(sf.est.mu_d, 0.5 * 0.3, 1e-15);
+    CHECK_REL(sf.est.mu_s, (0.2 + 0.4) / 2, 1e-15); /* rounding */
+    CHECK_REL(sf.est.mu_d, 0.5 * 0.3, 1e-15);       /* rounding */
     CHECK(!strcmp(sf.tests[SL_FRICTION_PULL], "1,2") && !strcmp(sf.tests[SL_FRICTION_TILT], "3"));
     CHECK(sl_store_campaign_latest_friction(st, sf.surface_id, sf.est.mu_d, &id, &e) == 1 &&
           id == fcid);
@@ -424,7 +428,8 @@ static void reads(void)
             over += pk > cm[i].threshold_in * SL_M_PER_IN;
         }
         CHECK(cm[i].n == 2);
-        CHECK_REL(cm[i].mean_peak_disp_in, sum / 2 / SL_M_PER_IN, 1e-12);
+        CHECK_REL(cm[i].mean_peak_disp_in, sum / 2 / SL_M_PER_IN,
+                  1e-12); /* SQL avg() and m/in: rounding */
         CHECK(cm[i].p_exceed == over / 2.0);
     }
     free(cm);
@@ -436,7 +441,7 @@ static void reads(void)
     if (n == 2) {
         CHECK(cc[0].hpga_g == 0.4 && cc[0].k == 0 && cc[0].threshold_in == 0.1);
         CHECK(cc[0].n_runs == 2 && cc[0].exp_p == 1.0 && cc[0].exp_n_exceed == 2);
-        CHECK_REL(cc[0].exp_mean_peak_disp_in, 1.0, 1e-12);
+        CHECK_REL(cc[0].exp_mean_peak_disp_in, 1.0, 1e-12); /* SQL avg() and m/in */
         CHECK(cc[1].threshold_in == 1.0 && cc[1].exp_p == 0.5 && cc[1].model_n == 2);
     }
     free(cc);
@@ -752,6 +757,123 @@ static void other_faults(void)
     CHECK(refused == 9);
 }
 
+/* What shakelab's own connection promises, seen through it and through a
+ * second client: foreign keys on (a row for a run that is not there
+ * refused; PRAGMA foreign_keys is per connection, so it is read from
+ * shakelab's); the channel rows as the map has them (inputs that are not
+ * the indexes, range 0 and its absence); and a failed run, reduced, never
+ * counted among the experiment's runs. */
+static void integrity(void)
+{
+    const char *p = path_of("integrity.db");
+    struct sl_err e;
+    struct sl_store *st = sl_store_open(p, SL_STORE_WRITE, &e);
+    CHECK(st != NULL);
+    if (!st)
+        return;
+    CHECK(q1(st->db, "PRAGMA foreign_keys") == 1);
+    struct sl_reduction red = {.hpga_ms2 = 0.5 * SL_G,
+                               .k = 0.0,
+                               .peak_disp_m = 1.0 * SL_M_PER_IN,
+                               .acc_at_peak_ms2 = 0.2 * SL_G,
+                               .hpga_deviation = 0.01,
+                               .k_deviation = -0.02,
+                               .mu_d = NAN,
+                               .mu_d_scatter = NAN,
+                               .flags = ""};
+    CHECK(sl_store_reduction_save(st, 999, &red, "{}", &e) == -1 && strstr(e.msg, "FOREIGN KEY"));
+    struct sl_chanmap map;
+    CHECK(sl_chanmap_parse("[channel x]\ninput = 5\nrole = table_h\nunit = g\nrange = 0\n"
+                           "aref = diff\n[channel l]\ninput = 2\nrole = lvdt\nunit = in\n",
+                           "map", &map, &e) == 0);
+    int64_t id[2];
+    for (int i = 0; i < 2; i++) {
+        struct sl_run_new r = {.target_hpga_g = 0.5,
+                               .target_k = 0.0,
+                               .rep = i,
+                               .driver_uri = "sim:x",
+                               .rate_hz = 100,
+                               .out_dir = dir};
+        char *path = NULL;
+        CHECK(sl_store_run_begin(st, &r, &map, NULL, NULL, &id[i], &path, &e) == 0);
+        free(path);
+    }
+    CHECK(sl_store_run_end(st, id[0], "complete", 500, NULL, NULL, &e) == 0);
+    CHECK(sl_store_run_end(st, id[1], "failed", 300, NULL, "write failed", &e) == 0);
+    CHECK(sl_store_reduction_save(st, id[0], &red, "{}", &e) == 0);
+    red.peak_disp_m = 3.0 * SL_M_PER_IN;
+    CHECK(sl_store_reduction_save(st, id[1], &red, "{}", &e) == 0);
+    sl_store_close(st);
+    char sql[512];
+    snprintf(sql, sizeof sql,
+             "SELECT count(*) FROM channel WHERE run_id = %lld AND ((idx = 0 AND name = 'x' AND "
+             "input = 5 AND range_index = 0 AND aref = 'diff') OR (idx = 1 AND name = 'l' AND "
+             "input = 2 AND range_index IS NULL AND aref IS NULL))",
+             (long long)id[0]);
+    CHECK(count(p, sql) == 2);
+    /* the deviations where the reduction put them */
+    CHECK(count(p, "SELECT count(*) FROM reduction WHERE hpga_deviation = 0.01 AND k_deviation = "
+                   "-0.02") == 2);
+    CHECK(count(p, "SELECT n_runs FROM cell_experiment WHERE threshold_in = 0.1") == 1);
+    CHECK(count(p, "SELECT n_exceed FROM cell_experiment WHERE threshold_in = 2.0") == 0);
+    CHECK(count(p, "PRAGMA foreign_key_check") == -999); /* no row */
+}
+
+/* A command waiting for the write lock says so, as db.h promises: a read
+ * lock on the store file's byte 2^40 (seen here with fcntl, as another
+ * process would see it) while it waits, gone once it has the lock. */
+static void waiting(void)
+{
+    const char *p = path_of("waiting.db");
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    struct sl_err e;
+    struct sl_store *st = sl_store_open(p, SL_STORE_WRITE, &e);
+    CHECK(st != NULL);
+    sl_store_close(st);
+    /* the child opens nothing of SQLite's before it forks (no connection
+     * crosses a fork); it starts once the parent holds the write lock */
+    int go[2];
+    CHECK(pipe(go) == 0);
+    pid_t pid = fork();
+    if (pid == 0) {
+        char c;
+        close(go[1]);
+        if (read(go[0], &c, 1) != 1)
+            _exit(2);
+        struct sl_store *w = sl_store_open(p, SL_STORE_WRITE, &e);
+        int ok = w && sl_store_begin(w, &e) == 0 && sl_store_commit(w, &e) == 0;
+        sl_store_close(w);
+        _exit(ok ? 0 : 1);
+    }
+    close(go[0]);
+    sqlite3 *db = raw(p);
+    exec(db, "BEGIN IMMEDIATE");
+    CHECK(write(go[1], "g", 1) == 1);
+    close(go[1]);
+    int fd = open(p, O_RDONLY);
+    int seen = 0;
+    for (int i = 0; i < 300 && !seen; i++) { /* up to 3 s, well inside its 5 s wait */
+        struct flock l = {
+            .l_type = F_WRLCK, .l_whence = SEEK_SET, .l_start = (off_t)1 << 40, .l_len = 1};
+        seen = fcntl(fd, F_OFD_GETLK, &l) == 0 && l.l_type == F_RDLCK;
+        if (!seen)
+            nanosleep(&(struct timespec){0, 10000000L}, NULL);
+    }
+    CHECK(seen);
+    exec(db, "ROLLBACK");
+    int status = -1;
+    CHECK(waitpid(pid, &status, 0) == pid && WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    struct flock l = {
+        .l_type = F_WRLCK, .l_whence = SEEK_SET, .l_start = (off_t)1 << 40, .l_len = 1};
+    CHECK(fcntl(fd, F_OFD_GETLK, &l) == 0 && l.l_type == F_UNLCK);
+    close(fd);
+    sqlite3_close(db);
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    printf("test_store: a waiting writer seen and let in: %.2f s\n",
+           (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec));
+}
+
 int main(void)
 {
     if (!mkdtemp(dir)) {
@@ -760,6 +882,8 @@ int main(void)
     }
     migrations();
     reads();
+    integrity();
+    waiting();
     errors();
     campaign_faults();
     other_faults();
