@@ -44,6 +44,8 @@ check '[ "$(head -1 p2.csv)" = "hpga_g,k,mu_d,n,mean_peak_disp_in,mean_acc_at_pe
 check '[ "$(tail -n +2 p2.csv | wc -l)" = 96 ]'
 check 'grep -q "^0.4,0.333333,0.2,6," p2.csv'
 check '[ "$(q "SELECT count(*) FROM prediction_full WHERE campaign_id = 1")" = 72 ]'
+# (1e-15 m: 6 peaks of at most a few cm summed in another order, 6 roundings
+# of 1.1e-16 x 0.05 m = 3e-17 m; shakelab's own sum is exact to that too)
 check '[ "$(q "SELECT count(*) FROM prediction_cell c WHERE abs(c.mean_peak_disp_m - (SELECT avg(peak_disp_m) FROM prediction_full p WHERE p.campaign_id = c.campaign_id AND p.mu_d = c.mu_d AND p.hpga_g = c.hpga_g AND p.k = c.k)) > 1e-15")" = 0 ]'
 check '[ "$(q "SELECT count(*) FROM prediction_exceed e JOIN prediction_cell c USING (cell_id) WHERE e.n_exceed != (SELECT count(*) FROM prediction_full p WHERE p.campaign_id = c.campaign_id AND p.mu_d = c.mu_d AND p.hpga_g = c.hpga_g AND p.k = c.k AND p.peak_disp_m > e.threshold_in * 0.0254)")" = 0 ]'
 # the CSV is the view: recompute one row's mean in inches with sqlite3
@@ -56,9 +58,71 @@ $SL --db "$DB" predict --motions s6 --mu-d 0.2,0.3 --hpga 0.3:0.5:0.1 --k 0,1/3 
 check '[ "$(q "SELECT count(*) FROM prediction_full a JOIN prediction_full b USING (mu_d, hpga_g, k, motion_id) WHERE a.campaign_id = 1 AND b.campaign_id = 2 AND a.peak_disp_m = b.peak_disp_m AND a.acc_at_peak_ms2 = b.acc_at_peak_ms2 AND a.residual_disp_m = b.residual_disp_m AND a.slide_time_s = b.slide_time_s")" = 72 ]'
 # nothing slides where HPGA <= mu_d at k = 0
 check '[ "$(q "SELECT max(peak_disp_m) FROM prediction_full WHERE campaign_id = 1 AND k = 0 AND hpga_g <= mu_d")" = 0.0 ]'
+# mean_acc_at_peak recomputed by the sqlite3 shell from the stored solutions:
+# 1e-13 m/s² because the shell and shakelab sum the same 6 terms of at most
+# 10 m/s² in their own order (6 roundings of 2.2e-16 x 10 = 1.3e-14)
+check '[ "$(q "SELECT count(*) FROM prediction_cell c WHERE NOT abs(c.mean_acc_at_peak_ms2 - (SELECT avg(acc_at_peak_ms2) FROM prediction_full p WHERE p.campaign_id = c.campaign_id AND p.mu_d = c.mu_d AND p.hpga_g = c.hpga_g AND p.k = c.k)) < 1e-13")" = 0 ]'
+want=$(q "SELECT printf('%.6f', avg(acc_at_peak_ms2) / 9.80665) FROM prediction_full WHERE campaign_id = 1 AND mu_d = 0.3 AND hpga_g = 0.4 AND k = 1/3.0")
+check 'grep -q "^0.4,0.333333,0.3,6,[0-9.]*,$want," p2.csv'
+# and each stored solution at k = 0 in closed form: the block that slid is at
+# mu_d g when it stops at its peak, the one that did not moves with the floor,
+# whose peak is HPGA (1e-12 m/s²: the scaling's few roundings of 1e-16 x 10)
+check '[ "$(q "SELECT count(*) FROM prediction_full WHERE campaign_id = 1 AND k = 0 AND NOT abs(acc_at_peak_ms2 - (CASE WHEN slide_time_s > 0 THEN mu_d ELSE hpga_g END) * 9.80665) < 1e-12")" = 0 ]'
+check '[ "$(q "SELECT count(DISTINCT slide_time_s > 0) FROM prediction_full WHERE campaign_id = 1 AND k = 0")" = 2 ]'
+# mu_s > HPGA at k = 0: nothing slides, and every motion (scaled so that its
+# peak is HPGA exactly) is at its peak when its displacement peaks (0); mu_s
+# just 1e-4 g above or below HPGA: a margin of 0.01 %, smaller than any error
+# in the scaling that matters (g = 9.81 is 0.034 % off)
+$SL --db "$DB" predict --motions s6 --mu-d 0.2 --mu-s 0.50005 --hpga 0.3,0.5 --k 0 --name still \
+    --csv >still.csv || no "predict mu_s > HPGA"
+sid=$(q "SELECT campaign_id FROM campaign WHERE name = 'still'")
+check '[ "$(q "SELECT count(*), max(peak_disp_m), max(slide_time_s) FROM prediction_full WHERE campaign_id = $sid")" = "12|0.0|0.0" ]'
+check '[ "$(q "SELECT count(*) FROM prediction_full WHERE campaign_id = $sid AND NOT abs(acc_at_peak_ms2 - hpga_g * 9.80665) < 1e-12")" = 0 ]'
+check '[ "$(q "SELECT mu_s FROM campaign WHERE campaign_id = $sid")" = 0.50005 ]'
+check 'grep -q "^0.5,0.000000,0.2,6,0.000000,0.500000,0.1,0.000000$" still.csv'
+$SL --db "$DB" predict --motions s6 --mu-d 0.2 --mu-s 0.49995 --hpga 0.5 --k 0 --name moves \
+    >/dev/null || no "predict mu_s < HPGA"
+check '[ "$(q "SELECT count(*) FROM prediction_full p JOIN campaign c USING (campaign_id) WHERE c.name = '\''moves'\'' AND p.peak_disp_m > 0")" = 6 ]'
+# mu_s = mu_d given is mu_s not given: the same solutions
+$SL --db "$DB" predict --motions s6 --mu-d 0.2,0.3 --mu-s 0.3 --hpga 0.3:0.5:0.1 --k 0,1/3 \
+    --name eq >/dev/null || no "predict mu_s = mu_d"
+check '[ "$(q "SELECT count(*) FROM prediction_full a JOIN prediction_full b USING (mu_d, hpga_g, k, motion_id) WHERE a.campaign_id = 1 AND b.campaign_id = (SELECT campaign_id FROM campaign WHERE name = '\''eq'\'') AND a.mu_d = 0.3 AND a.peak_disp_m = b.peak_disp_m AND a.acc_at_peak_ms2 = b.acc_at_peak_ms2")" = 36 ]'
+# predict's default grid is the report's: HPGA 0.3 ... 0.7 (given here), k 0, 1/4, 1/3, 1/2
+$SL --db "$DB" predict --motions s6 --mu-d 0.2 --hpga 0.5 --csv >dk.csv || no "predict default k"
+check '[ "$(tail -n +2 dk.csv | cut -d, -f2 | sort -u | paste -sd" ")" = "0.000000 0.250000 0.333333 0.500000" ]'
 # terminal tables
 $SL --db "$DB" predict --motions s6 --mu-d 0.21 --hpga 0.4,0.7 --k 0,1/2 >tab.txt || no "predict table"
 check 'grep -q "mean peak displacement, in" tab.txt && grep -q "^1/2 " tab.txt && grep -q "P(peak > threshold)" tab.txt'
+
+# --- friction (§3.2): mu_s = F / N, mu_s = tan(angle), the mean of the method
+# means, mu_d = scale x mu_s; each against its formula computed by awk
+F=$T/f.db
+check '$SL --db "$F" friction add pull --force 14.2 --normal 100 | grep -qx "pull test on '\''default'\'': mu_s = 0.142000"'
+$SL --db "$F" friction add pull --force 15.5 --normal 100 --note b >/dev/null || no "friction add"
+$SL --db "$F" friction add tilt --angle 20 >/dev/null || no "friction add tilt"
+# pull, tilt, mu_s, 0.7 x each, 0.5 x mu_s (awk: tan = sin / cos)
+read -r pull tilt mus pull7 tilt7 mus7 mus5 < <(awk 'BEGIN { a = 20 * atan2(0, -1) / 180
+    p = (0.142 + 0.155) / 2; t = sin(a) / cos(a); m = (p + t) / 2
+    printf "%.6f %.6f %.6f %.6f %.6f %.6f %.6f\n", p, t, m, 0.7 * p, 0.7 * t, 0.7 * m, 0.5 * m }')
+# the stored mu_s exactly: F / N divided by the shell; tan to 1e-14 relative
+# (awk's sin / cos and a differently rounded argument: a few ulps)
+check '[ "$(sqlite3 "$F" "SELECT count(*) FROM friction_test WHERE method = '\''pull'\'' AND mu_s = force_n / normal_n")" = 2 ]'
+check 'awk -v m="$(sqlite3 "$F" "SELECT printf('\''%.17g'\'', mu_s) FROM friction_test WHERE method = '\''tilt'\''")" "BEGIN { a = 20 * atan2(0, -1) / 180; r = m / (sin(a) / cos(a)) - 1; exit !(r < 1e-14 && r > -1e-14) }"'
+$SL --db "$F" friction summary --csv >fs.csv || no "friction summary"
+check '[ "$(sed -n 2p fs.csv)" = "pull,2,$pull,0.7,$pull7" ]'
+check '[ "$(sed -n 3p fs.csv)" = "tilt,1,$tilt,0.7,$tilt7" ]'
+check '[ "$(sed -n 4p fs.csv)" = "all,3,$mus,0.7,$mus7" ]'
+check '[ "$($SL --db "$F" friction summary --csv --scale 0.5 | tail -1)" = "all,3,$mus,0.5,$mus5" ]'
+# one method only: its mean is mu_s
+$SL --db "$F" friction add pull --force 30 --normal 120 --surface steel >/dev/null
+check '[ "$($SL --db "$F" friction summary --surface steel --csv | tail -1)" = "all,1,0.250000,0.7,0.175000" ]'
+expect 2 "a tilting test takes --angle DEG" $SL --db "$F" friction add tilt --force 1 --normal 2
+expect 2 "outside" $SL --db "$F" friction add tilt --angle 90
+# predict --mu-d friction: the campaign at mu_d = 0.7 mu_s, the estimate kept
+# with it (its JSON read back by the shell)
+$SL --db "$F" motion generate --name m --count 2 --seed 1 >/dev/null
+$SL --db "$F" predict --motions m --mu-d friction --hpga 0.5 --k 0 --name fr >/dev/null || no "predict friction"
+check '[ "$(sqlite3 "$F" "SELECT printf('\''%.6f|%.6f|%s|%s'\'', json_extract(friction_estimate, '\''$.mu_s'\''), json_extract(mu_d_grid, '\''\$[0]'\''), json_extract(friction_estimate, '\''$.pull.n'\''), mu_d_source) FROM campaign WHERE name = '\''fr'\''")" = "$mus|$mus7|2|friction" ]'
 
 # --- export and import round trip
 $SL --db "$DB" motion export s6 exp >/dev/null || no "export"
@@ -87,6 +151,8 @@ check '[ "$(wc -l <h.csv)" = 7 ] && head -1 h.csv | grep -q "^time_s,floor_acc_m
 R=${SHAKELAB_SHARED:-}/records/Cape_Mendocino_1992__PET-000.txt
 if [ -r "$R" ]; then
     cm=$($SL slide "$R" --dt 0.02 --mu-d 0.1 --csv | tail -1 | cut -d, -f1)
+    # the records' README: peak 14.78-14.79 cm (an independent fine-step
+    # integration, to its two decimals); the CSV's 6 decimals in inches add 1e-6 cm
     check 'awk -v x="$cm" "BEGIN { exit !(x * 2.54 > 14.78 && x * 2.54 < 14.795) }"'
 fi
 

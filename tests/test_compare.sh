@@ -59,6 +59,58 @@ expect 1 "no campaign at the current friction estimate" $SL --db "$DB" compare
 $SL --db "$DB" predict --motions m --mu-d 0.2,0.3 --hpga 0.5 --k 0 --name two >/dev/null
 expect 1 "has 2 values of mu_d: choose one with --mu-d" $SL --db "$DB" compare --campaign two
 check '$SL --db "$DB" compare --campaign two --mu-d 0.3 --csv | grep -q "^0.5,0.000000,4,"'
+# the default campaign is the latest whose mu_d came from the friction estimate
+$SL --db "$DB" predict --motions m --mu-d friction --hpga 0.3,0.5 --k 0 --name fa >/dev/null
+$SL --db "$DB" predict --motions m --mu-d friction --hpga 0.5 --k 0 --name fb >/dev/null
+fb=$(q "SELECT campaign_id FROM campaign WHERE name = 'fb'")
+check '$SL --db "$DB" compare | grep -q "^campaign $fb, mu_d = 0.14:"'
+# the fits against the stripes read by the sqlite3 shell: per source and
+# threshold, python3 classifies the stripes (none / all exceed, separated)
+# as fragility.h defines it, and at an OK fit's theta and beta recomputes
+# -ln L (1e-5 relative: the CSV's 6 significant digits; at the maximum the
+# rounded theta and beta move -ln L only to second order) and checks that
+# theta and beta 0.1 % either side are no more likely (by 1e-6: the CSV's
+# rounding of -ln L again). The model's stripes are the campaign's at k = 0
+# (it has k = 1/2 too), the experiment's the runs at HPGA 0.3 and 0.5.
+$SL --db "$DB" predict --motions m --mu-d 0.2 --hpga 0.1:0.8:0.1 --k 0,1/2 --name wide >/dev/null
+wid=$(q "SELECT campaign_id FROM campaign WHERE name = 'wide'")
+$SL --db "$DB" compare --campaign wide --fits --boot 0 --csv >wf.csv || no "fits, wide"
+sqlite3 -csv "$DB" "SELECT 'model', threshold_in, hpga_g, n, CAST(round(p_exceed * n) AS INT) FROM cell_prediction WHERE campaign_id = $wid AND k = 0
+    UNION ALL SELECT 'experiment', threshold_in, hpga_g, n_runs, exp_n_exceed FROM cell_compare WHERE campaign_id = $wid AND k = 0" >ws.csv
+check 'python3 - wf.csv ws.csv <<'"'"'P'"'"'
+import csv, math, sys
+def nll(d, th, be):
+    s = 0
+    for x, n, z in d:
+        t = math.log(x / th) / be
+        p, q = 0.5 * math.erfc(-t / 2 ** 0.5), 0.5 * math.erfc(t / 2 ** 0.5)
+        s -= math.lgamma(n + 1) - math.lgamma(z + 1) - math.lgamma(n - z + 1)
+        s -= (z * math.log(p) if z else 0) + ((n - z) * math.log(q) if n - z else 0)
+    return s
+data = {}
+for src, t, x, n, z in csv.reader(open(sys.argv[2])):
+    data.setdefault((src, float(t)), []).append((float(x), int(n), int(z)))
+rows = list(csv.DictReader(open(sys.argv[1])))
+ok = len(rows) == 16 and {r["source"] for r in rows} == {"model", "experiment"}
+nok = set()
+for r in rows:
+    d = data[(r["source"], float(r["threshold_in"]))]
+    zs = sum(z for _, _, z in d); ns = sum(n for _, n, _ in d)
+    max0 = max((x for x, n, z in d if z < n), default=-1); min1 = min((x for x, n, z in d if z > 0), default=9)
+    want = "no_exceedance" if zs == 0 else "all_exceed" if zs == ns else "separated" if max0 <= min1 else "ok"
+    if r["status"] != want:
+        print("status", r, want); ok = False
+    if want != "ok":
+        continue
+    th, be, v = float(r["theta_g"]), float(r["beta"]), float(r["nll"])
+    nok.add(round(v, 4))
+    if abs(nll(d, th, be) / v - 1) > 1e-5:
+        print("nll", r, nll(d, th, be)); ok = False
+    for a, b in ((th * 1.001, be), (th / 1.001, be), (th, be * 1.001), (th, be / 1.001)):
+        if nll(d, a, b) < v - 1e-6:
+            print("not the maximum", r, a, b); ok = False
+sys.exit(0 if ok and len(nok) >= 5 else 1)
+P'
 
 # --- the whole demo: Table 3.1's runs, reduced, compared
 if [ -n "${SHAKELAB_SHARED:-}" ] && [ -r "$SHAKELAB_SHARED/paper/experimental_runs.csv" ]; then
@@ -84,8 +136,11 @@ if [ -n "${SHAKELAB_SHARED:-}" ] && [ -r "$SHAKELAB_SHARED/paper/experimental_ru
     # (a slide too short to have 10 samples inside it cannot give mu_d: flagged)
     check '[ "$(sqlite3 "$D" "SELECT count(*) FROM reduction WHERE peak_disp_m > 0 AND flags != '"'"''"'"' AND NOT (flags = '"'"'mu_d_unidentified'"'"' AND peak_disp_m < 0.25 * 0.0254)")" = 0 ]'
     check '[ "$(sqlite3 "$D" "SELECT count(*) FROM reduction WHERE peak_disp_m = 0 AND flags != '"'"'flat:lvdt,mu_d_unidentified'"'"'")" = 0 ]'
-    # the rig's true mu_d, identified from the runs
-    check 'awk -v m="$(sqlite3 "$D" "SELECT avg(mu_d_identified) FROM reduction")" "BEGIN { exit !(m > 0.205 && m < 0.215) }"'
+    # the rig's true mu_d (the sim's 0.21), identified from the runs: the mean
+    # of 190 runs is 0.20999 with a scatter of 3.6e-4 a run, so a standard error
+    # of 2.6e-5; 1e-3 (0.5 %) is 38 of those, left for changes in the reduction's
+    # windows (was 5e-3, 14 times the scatter of a single run)
+    check 'awk -v m="$(sqlite3 "$D" "SELECT avg(mu_d_identified) FROM reduction")" "BEGIN { exit !(m > 0.209 && m < 0.211) }"'
     check '[ "$(sqlite3 "$D" "SELECT mu_d_source FROM campaign ORDER BY campaign_id DESC LIMIT 1")" = friction ]'
     # the experiments slide further than SIMQKE's model at 0.7 g, as the report found
     check '[ "$(sqlite3 "$D" "SELECT exp_mean_peak_disp_in > model_mean_peak_disp_in FROM cell_compare WHERE hpga_g = 0.7 AND k = 0 AND threshold_in = 1.0 ORDER BY campaign_id DESC LIMIT 1")" = 1 ]'

@@ -1,13 +1,84 @@
 /* test_fragility.c — the lognormal MLE against Baker's (2015) published
- * example, the degenerate cases, and the bootstrap. */
+ * example, the degenerate cases, the fit on sparse data against a grid
+ * search written here, and the bootstrap's quantiles recomputed here from
+ * the same resamples. */
+#include <stdlib.h>
+
 #include "check.h"
 #include "model/err.h"
 #include "model/fragility.h"
+#include "model/prng.h"
+
+/* -ln L of P = Phi(ln(x / theta) / beta), binomial coefficients included:
+ * written here from the definition, not taken from fragility.c */
+static double nll_at(const double *x, const int *n, const int *z, size_t m, double theta,
+                     double beta)
+{
+    double s = 0;
+    for (size_t j = 0; j < m; j++) {
+        double t = log(x[j] / theta) / beta;
+        double p = 0.5 * erfc(-t / sqrt(2.0)), q = 0.5 * erfc(t / sqrt(2.0));
+        double logc = lgamma(n[j] + 1.0) - lgamma(z[j] + 1.0) - lgamma(n[j] - z[j] + 1.0);
+        s -= logc + (z[j] ? z[j] * log(p) : 0) + (n[j] - z[j] ? (n[j] - z[j]) * log(q) : 0);
+    }
+    return s;
+}
+
+/* the minimum of nll_at over ln theta and ln beta: a grid, then a pattern
+ * search from the grid's best shrinking its step to 1e-12 */
+static double grid_min(const double *x, const int *n, const int *z, size_t m, double *theta,
+                       double *beta, double *grid_best)
+{
+    double lt = 0, lb = 0, best = INFINITY;
+    for (int i = 0; i <= 120; i++)      /* theta 0.01 ... 10 g */
+        for (int j = 0; j <= 80; j++) { /* beta 0.02 ... 5 */
+            double t = log(0.01) + i * (log(10.0) - log(0.01)) / 120;
+            double b = log(0.02) + j * (log(5.0) - log(0.02)) / 80;
+            double v = nll_at(x, n, z, m, exp(t), exp(b));
+            if (v < best)
+                best = v, lt = t, lb = b;
+        }
+    *grid_best = best;
+    for (double h = 0.05; h > 1e-12;) {
+        int moved = 0;
+        for (int d = 0; d < 4; d++) {
+            double t = lt + (d == 0 ? h : d == 1 ? -h : 0), b = lb + (d == 2 ? h : d == 3 ? -h : 0);
+            double v = nll_at(x, n, z, m, exp(t), exp(b));
+            if (v < best)
+                best = v, lt = t, lb = b, moved = 1;
+        }
+        if (!moved)
+            h *= 0.5;
+    }
+    *theta = exp(lt);
+    *beta = exp(lb);
+    return best;
+}
+
+/* type-7 quantile (linear between order statistics) of a sorted copy */
+static int cmp(const void *p, const void *q)
+{
+    double a = *(const double *)p, b = *(const double *)q;
+    return (a > b) - (a < b);
+}
+static double q7(const double *v, int n, double q)
+{
+    double *s = malloc((size_t)n * sizeof *s);
+    for (int i = 0; i < n; i++)
+        s[i] = v[i];
+    qsort(s, (size_t)n, sizeof *s, cmp);
+    double h = (n - 1) * q;
+    int lo = (int)h;
+    double r = lo + 1 < n ? s[lo] + (h - lo) * (s[lo + 1] - s[lo]) : s[lo];
+    free(s);
+    return r;
+}
 
 int main(void)
 {
     /* Baker 2015: IM 0.2 ... 1.0, 40 records each, 0 0 0 4 6 13 12 16 exceed:
-     * theta = 1.0761, beta = 0.4292, -ln L = 10.7977 */
+     * theta = 1.0761, beta = 0.4292, -ln L = 10.7977. 5e-5: half a unit of
+     * the published fourth decimal. */
     double x[] = {0.2, 0.3, 0.4, 0.6, 0.7, 0.8, 0.9, 1.0};
     int n[] = {40, 40, 40, 40, 40, 40, 40, 40};
     int z[] = {0, 0, 0, 4, 6, 13, 12, 16};
@@ -25,17 +96,117 @@ int main(void)
     struct sl_fragility f2;
     CHECK(sl_fragility_fit_boot(x, n, z, 8, 500, 42, &f2, &e) == 0);
     CHECK(f2.theta_lo == f.theta_lo && f2.beta_hi == f.beta_hi); /* seeded */
+
+    /* The bootstrap's 90 % band recomputed here: the same resamples (each
+     * stripe binomial at z/n, drawn from prng.h's stream (seed, 0xF4A6) in
+     * the order documented in fragility.c), each refitted, and the 5th and
+     * 95th percentiles taken by a quantile written here. The resamples and
+     * their fits are the same bits, so the band is too: 1e-12 allows only
+     * for a different order of the interpolation's operations. An 85 % band
+     * (7.5th / 92.5th) is 3 % narrower on each side here: far outside. */
+    {
+        enum { B = 200 };
+        struct sl_prng r;
+        sl_prng_seed(&r, 42, 0xF4A6);
+        double th[B], be[B];
+        int got = 0, zb[8];
+        for (int b = 0; b < B; b++) {
+            for (int j = 0; j < 8; j++) {
+                double p = (double)z[j] / n[j];
+                zb[j] = 0;
+                for (int t = 0; t < n[j]; t++)
+                    zb[j] += sl_prng_uniform(&r) < p;
+            }
+            struct sl_fragility fb;
+            if (sl_fragility_fit(x, n, zb, 8, &fb, NULL) == 0 && fb.status == SL_FIT_OK) {
+                th[got] = fb.theta;
+                be[got] = fb.beta;
+                got++;
+            }
+        }
+        CHECK(got == B); /* 40 trials a stripe: every resample has a finite fit */
+        CHECK(sl_fragility_fit_boot(x, n, z, 8, B, 42, &f, &e) == 0);
+        CHECK_REL(f.theta_lo, q7(th, got, 0.05), 1e-12);
+        CHECK_REL(f.theta_hi, q7(th, got, 0.95), 1e-12);
+        CHECK_REL(f.beta_lo, q7(be, got, 0.05), 1e-12);
+        CHECK_REL(f.beta_hi, q7(be, got, 0.95), 1e-12);
+        /* and the band is 90 %: 5 % of the resamples' theta below it, 5 % above
+         * (to one resample: the quantile interpolates between two) */
+        int below = 0, above = 0;
+        for (int i = 0; i < got; i++)
+            below += th[i]<f.theta_lo, above += th[i]> f.theta_hi;
+        CHECK(abs(below - B / 20) <= 1 && abs(above - B / 20) <= 1);
+    }
+
+    /* Sparse data (1 to 4 trials a level, as a short experiment has): the
+     * fit is the maximum. Its -ln L is checked against the value computed
+     * here at its theta and beta (1e-10: the two sums differ only in rounding),
+     * against the start point (theta at the mean ln x, beta 0.5), and against
+     * a grid search here refined to 1e-12: no worse than either (1e-9: the
+     * refined minimum's own rounding, -ln L being flat to 1e-16 relative
+     * there), and at the same place (1e-5 relative: -ln L is flat near its
+     * minimum, so a parameter is known only to about sqrt(1e-16 / curvature)
+     * ~ 1e-7 from -ln L's values; 1e-5 leaves a margin for the pattern
+     * search's last step). Without step-halving the first of these fits
+     * runs to beta ~ 0 with status OK and -ln L in the thousands. */
+    {
+        static const struct {
+            size_t m;
+            double x[8];
+            int n[8], z[8];
+        } sp[] = {
+            {5, {0.1, 0.2, 0.3, 0.4, 0.5}, {2, 2, 3, 2, 1}, {1, 1, 3, 2, 1}},
+            {5, {0.1, 0.2, 0.3, 0.4, 0.5}, {2, 2, 2, 2, 1}, {1, 1, 2, 2, 1}},
+            {8,
+             {0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 1.0},
+             {1, 2, 1, 4, 2, 1, 5, 4},
+             {1, 1, 0, 3, 2, 1, 5, 4}},
+            {5, {0.3, 0.4, 0.5, 0.6, 0.7}, {2, 3, 3, 2, 1}, {0, 1, 1, 2, 1}},
+            {6, {0.3, 0.4, 0.5, 0.6, 0.7, 0.8}, {3, 3, 3, 3, 3, 3}, {0, 1, 1, 2, 2, 3}},
+        };
+        for (size_t s = 0; s < sizeof sp / sizeof *sp; s++) {
+            const double *sx = sp[s].x;
+            const int *sn = sp[s].n, *sz = sp[s].z;
+            size_t m = sp[s].m;
+            CHECK(sl_fragility_fit(sx, sn, sz, m, &f, &e) == 0 && f.status == SL_FIT_OK);
+            double su = 0;
+            int tot = 0;
+            for (size_t j = 0; j < m; j++)
+                su += sn[j] * log(sx[j]), tot += sn[j];
+            double start = nll_at(sx, sn, sz, m, exp(su / tot), 0.5), gt, gb, gbest;
+            double gmin = grid_min(sx, sn, sz, m, &gt, &gb, &gbest);
+            printf("sparse %zu: theta %.6f beta %.6f -ln L %.9f (start %.6f, grid %.9f at %.6f "
+                   "%.6f)\n",
+                   s, f.theta, f.beta, f.nll, start, gmin, gt, gb);
+            CHECK_ABS(f.nll, nll_at(sx, sn, sz, m, f.theta, f.beta), 1e-10);
+            CHECK(f.nll <= start + 1e-9);
+            CHECK(f.nll <= gbest + 1e-9);
+            CHECK(f.nll <= gmin + 1e-9);
+            CHECK_REL(f.theta, gt, 1e-5);
+            CHECK_REL(f.beta, gb, 1e-5);
+        }
+    }
+
     /* stripes all 0 or all 1 beside overlapping partial ones: a finite fit */
     int z2[] = {0, 0, 5, 20, 30, 40, 40, 40};
     CHECK(sl_fragility_fit(x, n, z2, 8, &f, &e) == 0 && f.status == SL_FIT_OK);
-    CHECK(f.theta > 0.4 && f.theta < 0.7 && f.beta > 0 && f.beta < 0.5);
+    {
+        /* the grid search's minimum (was: theta in (0.4, 0.7), beta in (0,
+         * 0.5)); 1e-5 as for the sparse data above */
+        double gt, gb, gbest, gmin = grid_min(x, n, z2, 8, &gt, &gb, &gbest);
+        CHECK(f.nll <= gmin + 1e-9);
+        CHECK_REL(f.theta, gt, 1e-5);
+        CHECK_REL(f.beta, gb, 1e-5);
+    }
     /* no transition: reported, not iterated to divergence */
     int z0[] = {0, 0, 0, 0, 0, 0, 0, 0}, z1[] = {40, 40, 40, 40, 40, 40, 40, 40};
     int zs[] = {0, 0, 0, 40, 40, 40, 40, 40};
     CHECK(sl_fragility_fit(x, n, z0, 8, &f, &e) == 0 && f.status == SL_FIT_NONE_EXCEED);
     CHECK(sl_fragility_fit(x, n, z1, 8, &f, &e) == 0 && f.status == SL_FIT_ALL_EXCEED);
     CHECK(sl_fragility_fit(x, n, zs, 8, &f, &e) == 0 && f.status == SL_FIT_SEPARATED);
-    CHECK(f.theta > 0.4 && f.theta < 0.6);
+    /* theta in the gap, at its middle in ln x (was: in (0.4, 0.6)); 1e-12:
+     * exp(log) rounding */
+    CHECK_REL(f.theta, sqrt(0.4 * 0.6), 1e-12);
     /* quasi-separation: zeros below, ones above, mixed at one level only */
     int zq[] = {0, 0, 0, 0, 10, 40, 40, 40};
     CHECK(sl_fragility_fit(x, n, zq, 8, &f, &e) == 0 && f.status == SL_FIT_SEPARATED);

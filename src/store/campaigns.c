@@ -422,7 +422,7 @@ int sl_store_campaign_save(struct sl_store *st, const struct sl_campaign_meta *m
     rc = 0;
     goto out;
 fail:
-    sl_store_rollback(st);
+    sl_store_rollback(st); /* this turn's rows; the committed turns go below */
     if (sl_db_exec(st, "PRAGMA foreign_keys = ON", &(struct sl_err){{0}}) == 0)
         fk_off = 0;
     if (!fk_off && w.turns > 0 && held > 0) /* its first turns are in: out again */
