@@ -107,6 +107,9 @@ import csv
 rows = list(csv.DictReader(open(\"runs.csv\", newline=\"\")))
 assert [r[\"label\"] for r in rows] == [\"one\ntwo\", \"say \\\"hi\\\"\", \"cr\rlf\", \"\", \"\", \"\"], rows
 assert [r[\"peak_disp_in\"] for r in rows] == [\"0.000000\", \"0.200000\", \"0.050000\", \"0.600000\", \"0.150000\", \"2.400000\"]
+assert [r[\"acc_at_peak_g\"] for r in rows] == [\"0.200000\"] * 6, rows   # as stored
+assert [r[\"residual_disp_in\"] for r in rows] == [\"\"] * 6, rows          # none stored
+assert [r[\"hpga_g\"] for r in rows] == [\"0.300000\"] * 2 + [\"0.500000\"] * 2 + [\"0.700000\"] * 2
 "'
 $SL --db "$DB" motion generate --name m --count 4 --duration 4 --seed 5 >/dev/null || no "generate"
 $SL --db "$DB" predict --motions m --mu-d 0.2 --hpga 0.3,0.5,0.7 --k 1/3 --name third >pred.txt ||
