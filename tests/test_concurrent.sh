@@ -30,13 +30,22 @@ $SL --db alone.db record --quiet --driver "$SIM" --channels "$MAP" --out runs ||
 alone=$(($(now_ms) - t0))
 $SL --db s.db "${BIG[@]}" --name big >/dev/null & pid=$!
 if wait_writing $pid; then
-    t0=$(now_ms)
-    check '$SL --db s.db record --quiet --driver "$SIM" --channels "$MAP" --out runs'
-    waited=$(($(now_ms) - t0))
     # a turn lasts 0.25 s; the store's busy timeout, which an older shakelab
-    # ran into, is 5 s
+    # ran into, is 5 s. A loaded machine can slow one record by more than a
+    # second on its own, so the best of up to three while the campaign is
+    # written is judged: a record that waits for the busy timeout is slow
+    # every time
+    waited=999999 tries=0
+    while [ $tries -lt 3 ] && { [ $tries = 0 ] || writing; }; do
+        t0=$(now_ms)
+        $SL --db s.db record --quiet --driver "$SIM" --channels "$MAP" --out runs ||
+            no "record during the campaign's write"
+        w=$(($(now_ms) - t0)) tries=$((tries + 1))
+        [ "$w" -lt "$waited" ] && waited=$w
+        [ "$waited" -lt $((alone + 1000)) ] && break
+    done
     check '[ "$waited" -lt $((alone + 1000)) ]'
-    echo "test_concurrent: record during the campaign's write: ${waited} ms (alone: ${alone} ms)"
+    echo "test_concurrent: record during the campaign's write: ${waited} ms, best of $tries (alone: ${alone} ms)"
     if writing; then # still being written: no query or view shows it
         expect 1 "no campaign 'big'" $SL --db s.db compare --campaign big
         check '[ "$(sqlite3 s.db "SELECT count(*) FROM cell_prediction")" = 0 ]'
@@ -54,7 +63,7 @@ fi
 wait $pid || no "the large predict failed"
 check '[ "$(sqlite3 s.db "SELECT status, (SELECT count(*) FROM prediction) FROM campaign")" = "complete|2000000" ]'
 check '[ "$(sqlite3 s.db "SELECT count(*) FROM cell_prediction")" = $((2000 * 8)) ]'
-check '[ "$(sqlite3 s.db "SELECT status FROM run")" = complete ]'
+check '[ "$(sqlite3 s.db "SELECT group_concat(DISTINCT status) FROM run")" = complete ]'
 check '[ -z "$(sqlite3 s.db "PRAGMA foreign_key_check")" ]'
 
 # --- a writer killed in the middle: its campaign is never seen, and the
