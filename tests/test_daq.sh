@@ -140,7 +140,10 @@ check '[ "$($SL --db "$DB" runs --csv | awk -F, -v id=$off "\$1 == id { print \$
 # 2 s run makes at least 2 besides the one at its close
 RT="sim:motion=$MOT,hpga=0.5,mu_d=0.2,post=30,adc_bits=16"
 if command -v strace >/dev/null && strace -o /dev/null true 2>/dev/null; then
-    TRACE=(strace -f -y -o fsync.txt -e trace=fsync,fdatasync)
+    # (LeakSanitizer cannot run under ptrace: an ASan build's leak check is
+    # left to the other runs)
+    TRACE=(env "ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0"
+        strace -f -y -o fsync.txt -e trace=fsync,fdatasync)
 else
     TRACE=(); echo "test_daq: strace cannot run here; the fsync count is skipped"
 fi
