@@ -32,6 +32,8 @@ static inline double half_sine_stop(double A, double t0, double mu)
     double v0 = half_sine_v(A, w, f, t1, t0);
     if (v0 < 0.0)
         return t0 - v0 / f;
+    /* v < 0 after breakaway, decreasing until a = f again at t0 - t1, then
+     * rising: the first sign change lies in (t0 - t1, t0] */
     double lo = t0 - t1, hi = t0;
     for (int i = 0; i < 200; i++) {
         double m = 0.5 * (lo + hi);
@@ -52,17 +54,8 @@ static inline double half_sine_peak(double A, double t0, double mu)
         double x0 = half_sine_x(A, w, f, t1, t0), ts = -v0 / f;
         return fabs(x0 + v0 * ts + 0.5 * f * ts * ts);
     }
-    /* v < 0 after breakaway, decreasing until a = f again at t0 - t1, then
-     * rising: the first sign change lies in (t0 - t1, t0] */
-    double lo = t0 - t1, hi = t0;
-    for (int i = 0; i < 200; i++) {
-        double m = 0.5 * (lo + hi);
-        if (half_sine_v(A, w, f, t1, m) < 0.0)
-            lo = m;
-        else
-            hi = m;
-    }
-    return fabs(half_sine_x(A, w, f, t1, 0.5 * (lo + hi)));
+    /* it stops inside the pulse */
+    return fabs(half_sine_x(A, w, f, t1, half_sine_stop(A, t0, mu)));
 }
 
 #endif
