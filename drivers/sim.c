@@ -78,8 +78,15 @@ static int parse_opts(const char *s, struct sim_opts *o, struct sl_err *err)
                 dst = numbers[i].v;
         if (!dst)
             return sl_err_set(err, "sim: unknown option '%s'", k);
+        /* a number as the command line takes it: a decimal or p/q */
         char *end;
         double x = strtod(v, &end);
+        if (*v && *end == '/' && end[1]) {
+            char *qend;
+            double q = strtod(end + 1, &qend);
+            x = *qend || q == 0 ? NAN : x / q;
+            end = qend;
+        }
         if (!*v || *end || !isfinite(x))
             return sl_err_set(err, "sim: %s: '%s' is not a number", k, v);
         *dst = x;

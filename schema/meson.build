@@ -1,7 +1,8 @@
 # The numbered migrations, in order; embed.py checks the numbering and turns
 # them into C strings that the binary applies under PRAGMA user_version.
 migrations = files('001_init.sql', '002_reduction_detail.sql', '003_compare_views.sql',
-  '004_cell_views.sql', '005_identity.sql', '006_lineage.sql', '007_campaign_status.sql')
+  '004_cell_views.sql', '005_identity.sql', '006_lineage.sql', '007_campaign_status.sql',
+  '008_runs_count.sql')
 
 python = find_program('python3')
 migrations_c = custom_target('migrations',

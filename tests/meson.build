@@ -34,6 +34,9 @@ test('reduce', find_program('test_reduce.sh'), args: [shakelab], env: test_env, 
 # the lab's commands at their edges: units, scaling, CSV, against python3
 test('labcli', find_program('test_lab.sh'), args: [shakelab], env: test_env, suite: 'cli',
   timeout: 300)
+# the command line a lab lives in: which runs count, runs corrected, campaigns
+test('runs', find_program('test_runs.sh'), args: [shakelab], env: test_env, suite: 'cli',
+  timeout: 300)
 # a hostile user: crafted, damaged, foreign and read-only stores
 test('attack', find_program('test_attack.sh'), args: [shakelab], env: test_env, suite: 'cli',
   timeout: 300)

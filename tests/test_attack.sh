@@ -51,13 +51,13 @@ untouched grid.db "campaign 1 is damaged: its HPGA grid" $SL --db grid.db report
 craft json.db "UPDATE campaign SET friction_estimate = '{not json'"
 untouched json.db "campaign 1 is damaged" $SL --db json.db report --campaign 1 --out r.html
 craft cell.db "UPDATE prediction_cell SET n = 0"
-untouched cell.db "campaign 1 is damaged: its cell at HPGA 0.5, k 0 has 0 motions" \
+untouched cell.db "campaign 1 is damaged: its cell at HPGA 0.3, k 0 has 0 motions" \
     $SL --db cell.db compare --campaign 1
 craft exceed.db "UPDATE prediction_exceed SET n_exceed = 5"
-untouched exceed.db "campaign 1 is damaged: its cell at HPGA 0.5, k 0 has 1 motions and P 5" \
+untouched exceed.db "campaign 1 is damaged: its cell at HPGA 0.3, k 0 has 1 motions and P 5" \
     $SL --db exceed.db compare --campaign 1
 craft exceed3.db "UPDATE prediction_exceed SET n_exceed = 5 WHERE cell_id = (SELECT cell_id FROM prediction_cell WHERE hpga_g = 0.3)"
-untouched exceed3.db "is damaged: at HPGA 0.3, 5 of 1 trials exceed" \
+untouched exceed3.db "campaign 1 is damaged: its cell at HPGA 0.3, k 0 has 1 motions and P 5" \
     $SL --db exceed3.db compare --campaign 1 --fits
 
 # --- item 2: a schema version no shakelab writes is refused, untouched
@@ -169,7 +169,7 @@ expect 1 "run 1 is still being recorded (its file is locked)" $SL --db live.db r
 sqlite3 live.db "UPDATE run SET status = 'interrupted'"   # as an older shakelab could
 expect 1 "run 1 is still being recorded (its file is locked)" $SL --db live.db recover 1
 kill -INT $pid; wait $pid
-check '[ "$(sqlite3 live.db "SELECT status, message FROM run")" = "complete|stopped by a signal" ]'
+check 'sqlite3 live.db "SELECT status, message FROM run" | grep -Eqx "stopped\|stopped by a signal after [0-9]+ of 3301 frames"'
 
 # --- item 5: what is written into the file's metadata reads back as written
 LBL=$'lab\nphys0 = 0 3 0 0 @ 0\n[run]\ntarget_hpga_g = 9'
@@ -284,18 +284,18 @@ expect 1 "channel 'lvdt' is input 4 of 4" $SL --db inp.db reduce 1
 # the terminal's tables keep one line a row
 LBL2=$'a,b "c"\nd'
 $SL --db csv.db record --quiet --driver "$SIM" --channels "$MAP" --out csvruns --label "$LBL2" \
-    --record-name 'x,y' --hpga 0.5 --k 0 --rep 1 || no "csv record"
+    --record-name 'x,y' --hpga 0.5 --k 1/4 --rep 1 || no "csv record"
 $SL --db csv.db motion import --name 'set, "one"' "$MOT" >/dev/null || no "csv import"
 check '$SL --db csv.db runs --csv >runs.csv && $SL --db csv.db motion list --csv >sets.csv'
 check 'python3 - "$LBL2" <<PY
 import csv, sys
 runs = list(csv.reader(open("runs.csv", newline="")))
 sets = list(csv.reader(open("sets.csv", newline="")))
-assert len(runs) == 2 and len(runs[1]) == len(runs[0]) == 17, runs
+assert len(runs) == 2 and len(runs[1]) == len(runs[0]) == 23, runs
 assert runs[1][1] == sys.argv[1] and runs[1][2] == "x,y" and runs[1][6] == "complete", runs
 assert len(sets) == 2 and len(sets[1]) == len(sets[0]) and sets[1][1] == "set, \"one\"", sets
 PY'
-check '[ "$($SL --db csv.db runs | wc -l)" = 2 ] && $SL --db csv.db runs | grep -q "a,b \"c\"?d"'
+check '[ "$($SL --db csv.db runs --wide | wc -l)" = 2 ] && $SL --db csv.db runs --wide | grep -q "a,b \"c\"?d"'
 # motion export keeps each motion's name and source, and import reads them back
 check '$SL --db good.db motion export m exp >/dev/null && [ -s "exp/000_halfsine-0.5g-0.5s.at2.txt" ]'
 check '$SL --db re.db motion import --name again exp/*.txt >/dev/null'

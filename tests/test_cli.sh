@@ -40,7 +40,7 @@ check 'SHAKELAB_DB="$DB" $SL motion list --csv | grep -q "^2,s6b,"'
 # --- predict: CSV contract, and the store's aggregates against sqlite3's own
 $SL --db "$DB" predict --motions s6 --mu-d 0.2,0.3 --hpga 0.3:0.5:0.1 --k 0,1/3 --threads 2 \
     --name two --csv >p2.csv || no "predict"
-check '[ "$(head -1 p2.csv)" = "hpga_g,k,mu_d,n,mean_peak_disp_in,mean_acc_at_peak_g,threshold_in,p_exceed" ]'
+check '[ "$(head -1 p2.csv)" = "hpga_g,k,mu_d,n_motions,mean_peak_disp_in,mean_acc_at_peak_g,threshold_in,p_exceed" ]'
 check '[ "$(tail -n +2 p2.csv | wc -l)" = 96 ]'
 check 'grep -q "^0.4,0.333333,0.2,6," p2.csv'
 check '[ "$(q "SELECT count(*) FROM prediction_full WHERE campaign_id = 1")" = 72 ]'
@@ -147,7 +147,7 @@ check '[ "$($SL slide p.at2 --mu-d 0.6 --csv | tail -1)" = "0.000000,0.500000,0.
 check '[ "$($SL slide p.at2 --mu-d 0.6 --hpga 0.25 --csv | tail -1)" = "0.000000,0.250000,0.000000,0.0000" ]'
 check '$SL slide p.at2 --mu-d 0.2 --b-over-h 0.3 --csv 2>&1 >/dev/null | grep -q "rocking can start"'
 $SL slide p.at2 --mu-d 0.1 --history h.csv >/dev/null
-check '[ "$(wc -l <h.csv)" = 7 ] && head -1 h.csv | grep -q "^time_s,floor_acc_ms2"'
+check '[ "$(wc -l <h.csv)" = 7 ] && head -1 h.csv | grep -q "^time_s,floor_acc_g,block_abs_acc_g,rel_disp_in,rel_vel_in_s$"'
 R=${SHAKELAB_SHARED:-}/records/Cape_Mendocino_1992__PET-000.txt
 if [ -r "$R" ]; then
     cm=$($SL slide "$R" --dt 0.02 --mu-d 0.1 --csv | tail -1 | cut -d, -f1)

@@ -15,8 +15,9 @@ view_csv() {
 }
 
 # --- a small store worked by hand: four runs at HPGA 0.5, k 0 with peaks 0.05,
-# 0.15, 0.6 and 2.4 in (mean 0.8; beyond 0.1: 3/4, beyond 0.5: 2/4, beyond 2: 1/4),
-# one at HPGA 0.3 (peak 0), one failed run that must not count
+# 0.15, 0.6 and 2.4 in, the 0.6 one aborted (a recorder that died: it does not
+# count), so three count (mean 0.866667; beyond 0.1: 2/3, beyond 0.5: 1/3, beyond
+# 2: 1/3), one at HPGA 0.3 (peak 0), one failed run that must not count
 $SL --db "$DB" reduce --all >/dev/null   # a writing command makes the store
 q "INSERT INTO run (run_id, target_hpga_g, target_k, driver_uri, rate_hz, started_at, status)
    VALUES (1, 0.5, 0, 'x', 100, 't', 'complete'), (2, 0.5, 0, 'x', 100, 't', 'complete'),
@@ -31,9 +32,11 @@ q "INSERT INTO run (run_id, target_hpga_g, target_k, driver_uri, rate_hz, starte
      (5, 1, '{}', 0.30 * 9.80665, 0.0, 0.0, 0.3 * 9.80665, ''),
      (6, 1, '{}', 0.50 * 9.80665, 0.0, 9.0 * 0.0254, 0.2 * 9.80665, '');"
 row=$(q "SELECT n_runs, printf('%.6f', mean_peak_disp_in), p_exceed, n_exceed, printf('%.4f', mean_hpga_achieved_g), n_flagged FROM cell_experiment WHERE hpga_g = 0.5 AND k = 0 AND threshold_in = 0.1")
-check '[ "$row" = "4|0.800000|0.75|3|0.5000|1" ]'
-check '[ "$(q "SELECT p_exceed FROM cell_experiment WHERE hpga_g = 0.5 AND k = 0 AND threshold_in = 0.5")" = 0.5 ]'
-check '[ "$(q "SELECT p_exceed FROM cell_experiment WHERE hpga_g = 0.5 AND k = 0 AND threshold_in = 2.0")" = 0.25 ]'
+check '[ "$row" = "3|0.866667|0.666666666666667|2|0.5000|1" ]'
+check '[ "$(q "SELECT n_exceed FROM cell_experiment WHERE hpga_g = 0.5 AND k = 0 AND threshold_in = 0.5")" = 1 ]'
+check '[ "$(q "SELECT n_exceed FROM cell_experiment WHERE hpga_g = 0.5 AND k = 0 AND threshold_in = 2.0")" = 1 ]'
+check '[ "$(q "SELECT reason, n_runs FROM cell_excluded WHERE hpga_g = 0.5")" = "aborted|1
+failed|1" ]'
 check '[ "$(q "SELECT n_runs, p_exceed FROM cell_experiment WHERE hpga_g = 0.3 AND threshold_in = 0.1")" = "1|0.0" ]'
 check '[ "$(q "SELECT count(DISTINCT threshold_in) FROM cell_experiment")" = 8 ]'
 # the model for the same cells, and the two side by side
@@ -43,22 +46,22 @@ check '[ "$(q "SELECT count(*) FROM cell_compare WHERE campaign_id = 1")" = 16 ]
 mp=$(q "SELECT printf('%.6f', avg(peak_disp_m) / 0.0254) FROM prediction_full WHERE campaign_id = 1 AND hpga_g = 0.5")
 check '[ "$(q "SELECT printf('"'"'%.6f'"'"', model_mean_peak_disp_in) FROM cell_compare WHERE hpga_g = 0.5 AND threshold_in = 1.0")" = "$mp" ]'
 $SL --db "$DB" compare --campaign small --csv >c.csv || no "compare"
-check '[ "$(head -1 c.csv)" = "hpga_g,k,n_runs,exp_mean_peak_disp_in,model_mean_peak_disp_in,threshold_in,exp_p,model_p" ]'
-check 'grep -q "^0.5,0.000000,4,0.800000,$mp,0.1,0.750000," c.csv'
+check '[ "$(head -1 c.csv)" = "hpga_g,k,n_runs,exp_mean_peak_disp_in,model_mean_peak_disp_in,threshold_in,exp_p,model_p,n_excluded,excluded,exp_mean_acc_at_peak_g,model_mean_acc_at_peak_g,n_motions,campaign_id,mu_d" ]'
+check 'grep -q "^0.5,0.000000,3,0.866667,$mp,0.1,0.666667,[0-9.]*,2,\"aborted 1, failed 1\",0.200000," c.csv'
 check '[ "$(tail -n +2 c.csv | wc -l)" = 16 ]'
-check '[ "$(tail -n +2 c.csv)" = "$(view_csv "$DB" 1)" ]'
+check '[ "$(tail -n +2 c.csv | cut -d, -f1-8)" = "$(view_csv "$DB" 1)" ]'
 $SL --db "$DB" compare --campaign 1 --thresholds 0.5 --csv >c5.csv
-check '[ "$(tail -n +2 c5.csv | wc -l)" = 2 ] && grep -q ",0.5,0.500000," c5.csv'
+check '[ "$(tail -n +2 c5.csv | wc -l)" = 2 ] && grep -q ",0.5,0.333333," c5.csv'
 $SL --db "$DB" compare --campaign small --fits --boot 50 --csv >f.csv || no "fits"
 check '[ "$(head -1 f.csv)" = "source,k,threshold_in,status,theta_g,beta,theta_lo_g,theta_hi_g,beta_lo,beta_hi,nll" ]'
-check 'grep -q "^experiment,0.000000,0.1,separated," f.csv'   # 0 of 1 at 0.3, then 3 of 4
+check 'grep -q "^experiment,0.000000,0.1,separated," f.csv'   # 0 of 1 at 0.3, then 2 of 3
 expect 1 "no campaign 'nope'" $SL --db "$DB" compare --campaign nope
 expect 1 "no friction tests for surface 'default'" $SL --db "$DB" compare
 $SL --db "$DB" friction add pull --force 20 --normal 100 >/dev/null
 expect 1 "no campaign at the current friction estimate" $SL --db "$DB" compare
 $SL --db "$DB" predict --motions m --mu-d 0.2,0.3 --hpga 0.5 --k 0 --name two >/dev/null
 expect 1 "has 2 values of mu_d: choose one with --mu-d" $SL --db "$DB" compare --campaign two
-check '$SL --db "$DB" compare --campaign two --mu-d 0.3 --csv | grep -q "^0.5,0.000000,4,"'
+check '$SL --db "$DB" compare --campaign two --mu-d 0.3 --csv | grep -q "^0.5,0.000000,3,"'
 # the default campaign is the latest whose mu_d came from the friction estimate
 $SL --db "$DB" predict --motions m --mu-d friction --hpga 0.3,0.5 --k 0 --name fa >/dev/null
 $SL --db "$DB" predict --motions m --mu-d friction --hpga 0.5 --k 0 --name fb >/dev/null
@@ -153,7 +156,7 @@ if [ -n "${SHAKELAB_SHARED:-}" ] && [ -r "$SHAKELAB_SHARED/paper/experimental_ru
     $SL --db "$D" friction add tilt --angle 20 --surface steel >/dev/null
     expect 1 "no friction tests for surface 'default'" $SL --db "$D" compare
     last=$(sqlite3 "$D" "SELECT max(campaign_id) FROM campaign")
-    check '[ "$(tail -n +2 dc.csv)" = "$(view_csv "$D" "$last")" ]'
+    check '[ "$(tail -n +2 dc.csv | cut -d, -f1-8)" = "$(view_csv "$D" "$last")" ]'
     # the report, rendered by headless Chromium: the page, its table and plots
     R=$T/demo-runs/report.html
     check 'grep -q "the report: demo-runs/report.html" demo.txt && [ -s "$R" ]'
@@ -164,7 +167,8 @@ if [ -n "${SHAKELAB_SHARED:-}" ] && [ -r "$SHAKELAB_SHARED/paper/experimental_ru
         check '[ "$(grep -o "<svg" dom.html | wc -l)" -ge 14 ]'      # 8 fragility, 5 runs, 1 spectrum
         # the comparison's tables, read back from the rendered page, against the
         # cell_compare view read by the sqlite3 shell: a table per k, a row per
-        # HPGA (runs, mean peaks, then exp and model P for each threshold)
+        # HPGA (runs, those not counted, mean peaks, then exp and model P for
+        # each threshold)
         sqlite3 -csv "$D" "SELECT k, printf('%g', hpga_g), n_runs, printf('%.3f', exp_mean_peak_disp_in),
             printf('%.3f', model_mean_peak_disp_in), printf('%.3f', exp_p), printf('%.3f', model_p)
             FROM cell_compare WHERE campaign_id = $last ORDER BY k, hpga_g, threshold_in" >want.csv
@@ -187,7 +191,8 @@ t = T(); t.feed(open(sys.argv[1]).read())
 want = {}
 for k, h, n, em, mm, ep, mp in csv.reader(open(sys.argv[2])):
     want.setdefault((float(k), h), [h, n, em, mm]).extend([ep, mp])
-got = {(k, r[0]): r for k, rows in t.tables for r in rows if r}
+# (the third cell says which runs do not count, and why: not in the view)
+got = {(k, r[0]): r[:2] + r[3:] for k, rows in t.tables for r in rows if r}
 rows = sum(1 for k, rs in t.tables for r in rs if r)
 ok = len(t.tables) == 4 and rows == len(want) == 20 and all(
     any(abs(k - gk) < 1e-12 and h == gh and r == g for (gk, gh), g in got.items())

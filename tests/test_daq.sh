@@ -69,7 +69,7 @@ check '[ "$roles" = "table_h:g,table_v:g,block_h:g,lvdt:in" ]'
 # that low) and +4 sigma (p ~ 3e-4 that one of ten passes it); seeded: 5007
 peak=$(sox $F1 -n remix 1 stat 2>&1 | awk '/Maximum amplitude/ { print $3 }')
 check 'awk -v p="$peak" "BEGIN { c = p * 32768; exit !(c > 4950 && c < 5080) }"'
-check '$SL --db "$DB" runs --csv | head -1 | grep -qx "run_id,label,record_name,target_hpga_g,target_k,rep,status,frames,file,hpga_g,vpga_g,k,peak_disp_in,acc_at_peak_g,residual_disp_in,mu_d_identified,flags"'
+check '$SL --db "$DB" runs --csv | head -1 | grep -qx "run_id,label,record_name,target_hpga_g,target_k,rep,status,frames,file,hpga_g,vpga_g,k,peak_disp_in,acc_at_peak_g,residual_disp_in,mu_d_identified,flags,surface,counts,not_counted_why,excluded_why,marker_left_in,marker_right_in"'
 check '$SL --db "$DB" runs --csv | grep -q "^1,,hs,0.5,0.250000,1,complete,501,$F1,"'
 
 # --- round trip: replay the run and record it again
@@ -108,17 +108,23 @@ for f in s16.wav s24.wav f32.wav s16.flac; do
 done
 
 # --- live status: on a terminal only (script(1) gives the recorder one)
-script -qec "$SL --db $DB record --driver '$SIM' --channels map.ini --speed 20 --out live" \
+# (a 200-column terminal shows it all; on a 60-column one each status line is
+# cut to 60 columns, the \r before it taking none)
+script -qec "stty cols 200; $SL --db $DB record --driver '$SIM' --channels map.ini --speed 20 --out live" \
     /dev/null >tty.txt 2>&1
 check 'grep -q "frames | table_h" tty.txt && grep -q "(peak " tty.txt && grep -q "overruns 0" tty.txt'
+script -qec "stty cols 60; $SL --db $DB record --driver '$SIM' --channels map.ini --speed 20 --out live" \
+    /dev/null >tty60.txt 2>&1
+check 'grep -q "frames | table_h" tty60.txt && [ "$(tr "\r" "\n" <tty60.txt | grep "frames |" | awk "length > 60" | wc -l)" = 0 ]'
 $SL --db "$DB" record --driver "$SIM" --channels map.ini --speed 20 --out live >/dev/null 2>notty.txt
 check '[ ! -s notty.txt ]'
 
-# --- a run deliberately off its targets: the sim drives 0.5 g and k = 0.25,
-# the run says 0.4 g and 0.3. The deviations are recomputed here from the
-# stored peaks, to 1e-12 (the same double operations in another order), as
-# recorded and as `reduce` makes them again from the stored run
-$SL --db "$DB" record --driver "$SIM" --channels map.ini --record-name off --hpga 0.4 --k 0.3 \
+# --- a run deliberately off its targets: the first run (the sim at 0.5 g and
+# k = 0.25) replayed as one that says 0.4 g and 0.3. The deviations are
+# recomputed here from the stored peaks, to 1e-12 (the same double
+# operations in another order), as recorded and as `reduce` makes them again
+# from the stored run
+$SL --db "$DB" record --driver "replay:$F1" --record-name off --hpga 0.4 --k 0.3 \
     --rep 1 --quiet || no "off-target record"
 off=$(q "SELECT max(run_id) FROM run")
 devs() { q "SELECT abs(hpga_deviation - (hpga_ms2 / (0.4 * 9.80665) - 1)) < 1e-12,
@@ -176,7 +182,8 @@ $SL --db "$DB" record --driver "sim:motion=$MOT,hpga=0.5,mu_d=0.2,post=30" --cha
 sleep 1.2; kill -INT $pid; wait $pid; rc=$?
 check '[ $rc = 0 ]'
 id=$(q "SELECT max(run_id) FROM run")
-check '[ "$(q "SELECT status, message FROM run WHERE run_id = $id")" = "complete|stopped by a signal" ]'
+# (the source had 3300 frames more: stopped short, the run is kept and counts nowhere)
+check 'q "SELECT status, message FROM run WHERE run_id = $id" | grep -Eqx "stopped\|stopped by a signal after [0-9]+ of 3301 frames"'
 nf=$(frames $(q "SELECT file_path FROM run WHERE run_id = $id"))
 # (1.2 s after the start at 100 S/s is 120 frames: less the recorder's start-up
 # before its first frame, up to 0.4 s, more the signal's delivery and the block

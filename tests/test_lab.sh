@@ -49,7 +49,7 @@ assert res == -pk, (res, pk)   # one way: the residual is the peak, printed the 
 assert acc == 0.2, acc         # stopped on a level floor: mu g
 "'
 # scaled to --hpga 0.4 g: the record's peak as printed, and the history's
-# floor column is the record scaled by 0.4 / 0.5, at t = i dt
+# floor column (g, as every output) is the record scaled by 0.4 / 0.5, at t = i dt
 $SL slide hs.txt --dt 0.001 --mu-d 0.2 --hpga 0.4 --history hist.csv >hs.txt.out ||
     no "slide --history"
 check 'grep -q "(1001 samples, dt 0.001 s, peak 0.4000 g)" hs.txt.out'
@@ -60,8 +60,8 @@ rows = list(csv.DictReader(open(\"hist.csv\")))
 assert len(rows) == len(rec)
 for i, (r, a) in enumerate(zip(rows, rec)):
     assert r[\"time_s\"] == \"%.6f\" % (i * 0.001), (i, r[\"time_s\"])
-    want = a * 0.4 / 0.5 * 9.80665          # printed to 9 significant digits
-    assert abs(float(r[\"floor_acc_ms2\"]) - want) <= 1e-8 * abs(want) + 1e-12, (i, r, want)
+    want = a * 0.4 / 0.5                    # g, printed to 9 significant digits
+    assert abs(float(r[\"floor_acc_g\"]) - want) <= 1e-8 * abs(want) + 1e-12, (i, r, want)
 "'
 # the negative peak counts as much as the positive: the pulse turned over
 # is scaled the same, and slides the same the other way
@@ -119,28 +119,32 @@ check 'grep -q "^1/3 " pred.txt && ! grep -q "0\.3333" pred.txt'
 $SL --db "$DB" compare --campaign third >cmp.txt || no "compare"
 $SL --db "$DB" compare --campaign third --csv >cmp.csv || no "compare --csv"
 check 'grep -qx "k = 1/3" cmp.txt'
-# the text table says what the CSV says: per HPGA, the runs, the means, and
-# exp / model for each threshold in the CSV's order
+# the text table says what the CSV says: per HPGA, the runs, those not
+# counted, the means (peak, then acceleration at the peak), and in a second
+# table exp/model P for each threshold in the CSV's order
 check 'python3 -c "
 import csv, re
 rows = list(csv.DictReader(open(\"cmp.csv\")))
-text = {}
+means, ps = {}, {}
 for line in open(\"cmp.txt\"):
     f = line.split()
     if f and re.fullmatch(r\"0\.[357]\", f[0]):
-        text[f[0]] = f
-assert sorted(text) == [\"0.3\", \"0.5\", \"0.7\"], text
-for h, f in text.items():
+        (ps if f[0] in means else means)[f[0]] = f
+assert sorted(means) == sorted(ps) == [\"0.3\", \"0.5\", \"0.7\"], (means, ps)
+for h, f in means.items():
     cell = [r for r in rows if r[\"hpga_g\"] == h]
-    assert f[1] == cell[0][\"n_runs\"], (f, cell[0])
-    assert abs(float(f[2]) - float(cell[0][\"exp_mean_peak_disp_in\"])) <= 5e-5, (f, cell[0])
-    assert abs(float(f[3]) - float(cell[0][\"model_mean_peak_disp_in\"])) <= 5e-5, (f, cell[0])
-    pairs = \" \".join(f[4:]).split()
-    pairs = [x for x in pairs if x != \"/\"]
-    assert len(pairs) == 2 * len(cell), (pairs, len(cell))
-    for j, r in enumerate(cell):   # printed to 3 decimals
-        assert abs(float(pairs[2 * j]) - float(r[\"exp_p\"])) <= 5e-4, (h, j, pairs, r)
-        assert abs(float(pairs[2 * j + 1]) - float(r[\"model_p\"])) <= 5e-4, (h, j, pairs, r)
+    c = cell[0]
+    assert f[1] == c[\"n_runs\"] and f[2] == c[\"n_excluded\"], (f, c)
+    for j, col in ((3, \"exp_mean_peak_disp_in\"), (4, \"model_mean_peak_disp_in\")):
+        assert abs(float(f[j]) - float(c[col])) <= 5e-5, (f, c)   # 4 decimals
+    for j, col in ((5, \"exp_mean_acc_at_peak_g\"), (6, \"model_mean_acc_at_peak_g\")):
+        assert abs(float(f[j]) - float(c[col])) <= 5e-4, (f, c)   # 3 decimals
+    pairs = ps[h][1:]
+    assert len(pairs) == len(cell), (pairs, len(cell))
+    for p, r in zip(pairs, cell):   # printed to 2 decimals
+        e, m = p.split(\"/\")
+        assert abs(float(e) - float(r[\"exp_p\"])) <= 5e-3, (h, p, r)
+        assert abs(float(m) - float(r[\"model_p\"])) <= 5e-3, (h, p, r)
 "'
 # a fit's 90 % band holds its estimate: theta_lo <= theta <= theta_hi, and
 # so for beta (the bootstrap's 5 % and 95 % quantiles, the fit in between)

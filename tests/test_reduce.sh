@@ -67,7 +67,7 @@ if [ -r "$R" ]; then
     check 'within "$got_m" 0.21 0.005'
     check '[ -z "$(flags)" ]'
     check 'within "$got_a" "$want_a" 0.03'
-    check '[ "$(red "json_extract(processing, '"'"'$.version'"'"')")" = 1 ]'
+    check '[ "$(red "json_extract(processing, '"'"'$.version'"'"')")" = 2 ]'
 else
     echo "test_reduce: $R absent, the real-record check is skipped"
 fi
@@ -152,7 +152,7 @@ check '[ "$(red "peak_disp_m IS NULL")" = 1 ]'
 # sqlite3 shell never beside shakelab, busy timeout or not)
 $SL --db "$DB" runs --csv >runs.csv || no "runs --csv"
 id=$(last)
-check 'grep "^$id," runs.csv | grep -q ",0.400[0-9]*,,,,,,,\"no_table_v,no_block_h,no_lvdt\"$"'
+check 'grep "^$id," runs.csv | grep -q ",0.400[0-9]*,,,,,,,\"no_table_v,no_block_h,no_lvdt\",default,0,no target,,,$"'
 
 # the reduction made while each run streamed in is, to the bit, that of its
 # file read back (reduce again); every column at 17 digits

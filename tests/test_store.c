@@ -433,16 +433,16 @@ static void reads(void)
         CHECK(cm[i].p_exceed == over / 2.0);
     }
     free(cm);
-    /* experiment beside model: the two counted runs at HPGA 0.4, k 0 (the
-     * recording one does not count): mean 1.0 in, 2 of 2 beyond 0.1 in, 1
-     * of 2 beyond 1 in */
+    /* experiment beside model: the one run that counts at HPGA 0.4, k 0 (the
+     * aborted and the recording ones do not): 0.5 in, beyond 0.1 in, not
+     * beyond 1 in */
     struct sl_cell_compare *cc;
     CHECK(sl_store_cells_compare(st, cid, 0.1, &cc, &n, &e) == 0 && n == 2);
     if (n == 2) {
         CHECK(cc[0].hpga_g == 0.4 && cc[0].k == 0 && cc[0].threshold_in == 0.1);
-        CHECK(cc[0].n_runs == 2 && cc[0].exp_p == 1.0 && cc[0].exp_n_exceed == 2);
-        CHECK_REL(cc[0].exp_mean_peak_disp_in, 1.0, 1e-12); /* SQL avg() and m/in */
-        CHECK(cc[1].threshold_in == 1.0 && cc[1].exp_p == 0.5 && cc[1].model_n == 2);
+        CHECK(cc[0].n_runs == 1 && cc[0].exp_p == 1.0 && cc[0].exp_n_exceed == 1);
+        CHECK_REL(cc[0].exp_mean_peak_disp_in, 0.5, 1e-12); /* SQL avg() and m/in */
+        CHECK(cc[1].threshold_in == 1.0 && cc[1].exp_p == 0.0 && cc[1].model_n == 2);
     }
     free(cc);
     CHECK(sl_store_cells_compare(st, cid, 0.2, &cc, &n, &e) == 0 && n == 0); /* no such mu_d */
@@ -456,7 +456,7 @@ static void reads(void)
     sl_stripes_free(&s);
     CHECK(sl_store_stripes_experiment(st, 0.0, 1.0, &s, &e) == 0 && s.m == 1);
     if (s.m == 1)
-        CHECK(s.hpga_g[0] == 0.4 && s.n[0] == 2 && s.n_exceed[0] == 1);
+        CHECK(s.hpga_g[0] == 0.4 && s.n[0] == 1 && s.n_exceed[0] == 0);
     sl_stripes_free(&s);
     CHECK(sl_store_stripes_experiment(st, 0.5, 1.0, &s, &e) == 0 && s.m == 0);
     sl_stripes_free(&s);
@@ -471,10 +471,9 @@ static void reads(void)
     struct sl_run_ref *refs;
     CHECK(sl_store_runs_recording(st, &refs, &n, &e) == 0 && n == 1 && refs[0].run_id == run[2]);
     sl_run_refs_free(refs, n);
-    CHECK(sl_store_runs_strongest(st, 0.0, 5, &refs, &n, &e) == 0 && n == 2);
-    if (n == 2)
-        CHECK(refs[0].run_id == run[0] && !strcmp(refs[0].record_name, "A") &&
-              !strcmp(refs[1].record_name, "B"));
+    CHECK(sl_store_runs_strongest(st, 0.0, 5, &refs, &n, &e) == 0 && n == 1); /* B aborted */
+    if (n == 1)
+        CHECK(refs[0].run_id == run[0] && !strcmp(refs[0].record_name, "A"));
     sl_run_refs_free(refs, n);
     CHECK(sl_store_runs_strongest(st, 0.0, 1, &refs, &n, &e) == 0 && n == 1);
     sl_run_refs_free(refs, n);
@@ -489,12 +488,30 @@ static void reads(void)
     CHECK(sl_store_run_mark_interrupted(st, run[2], &e) == 0);
     CHECK(sl_store_runs_recording(st, &refs, &n, &e) == 0 && n == 0);
     sl_run_refs_free(refs, n);
-    CHECK(sl_store_run_set_markers(st, run[0], 0.01, NAN, &e) == 1);
-    CHECK(sl_store_run_set_markers(st, run[0], NAN, 0.02, &e) == 1);
+    const struct sl_run_change mleft = {.field = "marker_left_m", .value = 0.01},
+                               mright = {.field = "marker_right_m", .value = 0.02},
+                               bad = {.field = "status", .text = "complete"},
+                               surf = {.field = "surface", .text = "steel"};
+    CHECK(sl_store_run_change(st, run[0], &mleft, 1, NULL, &e) == 1);
+    CHECK(sl_store_run_change(st, run[0], &mright, 1, "read again", &e) == 1);
+    CHECK(sl_store_run_change(st, run[0], &mright, 1, NULL, &e) == 1); /* the same: not kept */
+    CHECK(sl_store_run_change(st, run[0], &surf, 1, NULL, &e) == 1);
     CHECK(sl_store_run_get(st, run[0], &ri, &e) == 1 && ri.marker_left_m == 0.01 &&
           ri.marker_right_m == 0.02);
     sl_run_info_free(&ri);
-    CHECK(sl_store_run_set_markers(st, 999, 0.01, NAN, &e) == 0);
+    CHECK(sl_store_run_change(st, 999, &mleft, 1, NULL, &e) == 0);
+    CHECK(sl_store_run_change(st, run[0], &bad, 1, NULL, &e) < 0 && strstr(e.msg, "'status'"));
+    struct sl_run_edit *ed;
+    CHECK(sl_store_run_edits(st, run[0], &ed, &n, &e) == 0 && n == 3);
+    if (n == 3) {
+        CHECK(!strcmp(ed[0].field, "marker_left_m") && !strcmp(ed[0].old_value, "") &&
+              !strcmp(ed[0].new_value, "0.01") && !strcmp(ed[0].why, ""));
+        CHECK(!strcmp(ed[1].why, "read again"));
+        CHECK(!strcmp(ed[2].field, "surface") && !strcmp(ed[2].old_value, "default") &&
+              !strcmp(ed[2].new_value, "steel"));
+    }
+    sl_run_edits_free(ed, n);
+    CHECK(count(p, "SELECT count(*) FROM surface WHERE name = 'steel'") == 1);
     struct sl_run_row *rows;
     CHECK(sl_store_runs_list(st, &rows, &n, &e) == 0 && n == 3);
     if (n == 3) {
@@ -599,7 +616,8 @@ static void errors(void)
     FAILS(sl_store_runs_strongest(st, 0, 5, &refs, &n, &e));
     FAILS(sl_store_runs_reducible(st, &ids, &n, &e));
     FAILS(sl_store_runs_count_labelled(st, "x", &id, &e));
-    FAILS(sl_store_run_set_markers(st, 1, 0.1, 0.1, &e));
+    FAILS(sl_store_run_change(st, 1, &(struct sl_run_change){.field = "rep", .value = 1}, 1, NULL,
+                              &e));
     FAILS(sl_store_runs_list(st, &rows, &n, &e));
     FAILS(sl_store_surface_friction(st, "x", 0.7, &sf, &e));
     sl_surface_friction_free(&sf);

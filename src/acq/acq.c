@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/file.h>
+#include <sys/ioctl.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -49,6 +50,12 @@ static void live_status(const struct sl_acq_opts *o, const struct sl_stream_info
                         peak[c]);
     }
     snprintf(line + len, sizeof line - len, " | overruns %llu ", (unsigned long long)overruns);
+    /* one line of the terminal, never wrapped: cut to its width (the \r
+     * takes none) */
+    struct winsize ws;
+    size_t cols = ioctl(fileno(stderr), TIOCGWINSZ, &ws) == 0 && ws.ws_col > 1 ? ws.ws_col : 80;
+    if (strlen(line) > cols)
+        line[cols] = 0; /* the \r and cols - 1 characters */
     fputs(line, stderr);
 }
 
@@ -258,6 +265,9 @@ int sl_acq_record(struct sl_acq *a, struct sl_acq_result *res, struct sl_err *er
     a->buf = malloc(a->block * a->si.nchan *
                     (a->si.kind == SL_RAW_INT32 ? sizeof(int32_t) : sizeof(double)));
     uint64_t limit = o->duration_s > 0 ? (uint64_t)llround(o->duration_s * o->rate_hz) : 0;
+    res->planned = limit ? limit : a->si.frames;
+    if (limit && a->si.frames && a->si.frames < limit)
+        res->planned = a->si.frames;
     a->t0 = a->last_sync = now();
     if (!a->buf)
         res->failed = sl_err_set(err, "out of memory") < 0;

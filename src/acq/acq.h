@@ -38,8 +38,9 @@ struct sl_acq_result {
     uint64_t frames;
     double seconds; /* wall time */
     uint64_t overruns;
-    int stopped; /* ended by *stop */
-    int failed;  /* ended by an error (message in err) */
+    int stopped;      /* ended by *stop */
+    uint64_t planned; /* the frames planned (--duration, else the source's), 0: no end */
+    int failed;       /* ended by an error (message in err) */
 };
 
 /* A recording in three steps, so that nothing exists before the source is

@@ -125,4 +125,5 @@ int cmd_reduce(const struct cli *c, int argc, char **argv);
 int cmd_friction(const struct cli *c, int argc, char **argv);
 int cmd_compare(const struct cli *c, int argc, char **argv);
 int cmd_report(const struct cli *c, int argc, char **argv);
+int cmd_campaigns(const struct cli *c, int argc, char **argv);
 #endif

@@ -14,18 +14,27 @@
 
 static const char help[] =
     "usage: shakelab compare [--campaign C] [--surface S] [--mu-d M]\n"
-    "                        [--thresholds 0.1,...] [--fits [--boot 1000]] [--csv]\n"
+    "                        [--thresholds 0.1,...] [--include-flagged]\n"
+    "                        [--fits [--boot 1000]] [--csv] [--wide]\n"
     "\n"
-    "Experiment beside model per HPGA/k cell and threshold: the number of runs,\n"
-    "their mean peak displacement, the fraction beyond each threshold, and the\n"
-    "model's. Runs are binned by target HPGA and k. By default the campaign is\n"
-    "the latest whose mu_d came from the current friction estimate of the\n"
-    "surface (default 'default', or the one surface with friction tests). --fits adds lognormal "
-    "fragility fits (Baker\n"
-    "2015, maximum likelihood; theta in g, beta, 90 % bootstrap intervals).\n"
+    "Experiment beside model per HPGA/k cell and threshold: the runs that\n"
+    "count, those that do not and why, their mean peak displacement and\n"
+    "acceleration at the peak, the fraction beyond each threshold, and the\n"
+    "model's. Runs are binned by target HPGA and k. A run counts when it is\n"
+    "complete (not stopped, aborted or failed), not excluded (runs exclude), has\n"
+    "its targets and a peak, and is not flagged hpga_off_target (achieved HPGA\n"
+    "more than 10 % from the target), k_off_target (more than 0.05), clipped or\n"
+    "lvdt_stroke; --include-flagged brings the flagged back. --surface S keeps\n"
+    "the runs and the friction tests of surface S (default: every run; the\n"
+    "friction of 'default', or of the one surface with tests). By default the\n"
+    "campaign is the latest whose mu_d came from that friction estimate.\n"
+    "--fits adds lognormal fragility fits (Baker 2015, maximum likelihood; theta\n"
+    "in g, beta, 90 % bootstrap intervals). --wide: one row per HPGA with all.\n"
     "--csv: hpga_g,k,n_runs,exp_mean_peak_disp_in,model_mean_peak_disp_in,\n"
-    "threshold_in,exp_p,model_p; with --fits: source,k,threshold_in,status,\n"
-    "theta_g,beta,theta_lo_g,theta_hi_g,beta_lo,beta_hi,nll.\n";
+    "threshold_in,exp_p,model_p,n_excluded,excluded,exp_mean_acc_at_peak_g,\n"
+    "model_mean_acc_at_peak_g,n_motions,campaign_id,mu_d (empty: no value);\n"
+    "with --fits: source,k,threshold_in,status,theta_g,beta,theta_lo_g,\n"
+    "theta_hi_g,beta_lo,beta_hi,nll.\n";
 
 int cmd_compare(const struct cli *c, int argc, char **argv)
 {
@@ -33,15 +42,17 @@ int cmd_compare(const struct cli *c, int argc, char **argv)
     double muv = NAN;
     struct cli_list thr = {0};
     long boot = 1000;
-    int fits = 0, csv = 0;
+    int fits = 0, csv = 0, wide = 0, include_flagged = 0;
     const struct cli_opt opts[] = {
         CLI_OPT("campaign", CLI_STRING, &camp),
         CLI_OPT("surface", CLI_STRING, &surface),
         CLI_OPT_IN("mu-d", CLI_DOUBLE, &muv, &cli_mu_d),
         CLI_OPT_IN("thresholds", CLI_LIST, &thr, &cli_thresholds),
+        CLI_OPT("include-flagged", CLI_FLAG, &include_flagged),
         CLI_OPT("fits", CLI_FLAG, &fits),
         CLI_OPT_INT("boot", &boot, 0, 100000),
         CLI_OPT("csv", CLI_FLAG, &csv),
+        CLI_OPT("wide", CLI_FLAG, &wide),
         {0},
     };
     int next, rc = cli_parse("compare", help, opts, argc, argv, 1, &next);
@@ -60,15 +71,27 @@ int cmd_compare(const struct cli *c, int argc, char **argv)
     int64_t id = 0;
     rc = CLI_OK;
     struct sl_lab_compare cmp;
+    const struct sl_lab_count_rule rule = {surface, include_flagged};
     if (sl_lab_campaign(st, camp, surface, &id, &e) < 0 ||
-        sl_lab_compare(st, id, isnan(muv) ? NULL : &muv, thr.v, thr.n, fits ? (int)boot : -1, &cmp,
-                       &e) < 0) {
+        sl_lab_compare(st, id, isnan(muv) ? NULL : &muv, thr.v, thr.n, fits ? (int)boot : -1, &rule,
+                       &cmp, &e) < 0) {
         rc = cli_fail("compare", &e);
     } else {
+        if (cmp.n_surfaces > 1)
+            fprintf(stderr,
+                    "shakelab: compare: the runs of %zu surfaces are counted together; choose "
+                    "one with --surface\n",
+                    cmp.n_surfaces);
+        if (cmp.n_untargeted)
+            fprintf(stderr,
+                    "shakelab: compare: %zu run%s without a target HPGA or k %s in no cell "
+                    "(shakelab runs set RUN --hpga H --k K)\n",
+                    cmp.n_untargeted, cmp.n_untargeted == 1 ? "" : "s",
+                    cmp.n_untargeted == 1 ? "is" : "are");
         if (fits)
             sl_report_fits(stdout, cmp.campaign_id, cmp.mu_d, cmp.fits, cmp.nfits, csv);
         else
-            sl_report_compare(stdout, cmp.campaign_id, cmp.mu_d, cmp.cells, cmp.ncells, csv);
+            sl_report_compare(stdout, cmp.campaign_id, cmp.mu_d, cmp.cells, cmp.ncells, csv, wide);
         sl_lab_compare_free(&cmp);
     }
     cli_opts_free(opts);

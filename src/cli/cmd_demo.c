@@ -8,7 +8,7 @@
 #include "store/store.h"
 
 static const char help[] =
-    "usage: shakelab demo [--seed S] [--threads N] [--out DIR] [--records DIR]\n"
+    "usage: shakelab demo [--seed S] [--threads N] [--out-dir DIR] [--records DIR]\n"
     "\n"
     "The whole pipeline from nothing, into the store (--db, default ./shakelab.db):\n"
     " 1. the report's 90 SIMQKE motions (set 'demo-nehrp97-seed-S', reused if there)\n"
@@ -21,7 +21,9 @@ static const char help[] =
     "    records are El Centro, Taft, Pacoima, Kobe and Northridge from --records\n"
     "    (default ../shared/records) when there, else five generated motions;\n"
     " 4. a campaign at mu_d from the friction tests, and the comparison.\n"
-    "Run files and the report (report.html) go to --out (default shakelab-demo/).\n";
+    "Run files and the report (report.html) go to --out-dir (default\n"
+    "shakelab-demo/). The demo writes only into a store of its own: a new one, or\n"
+    "one an earlier demo made; a store with a lab's runs or campaigns is refused.\n";
 
 int cmd_demo(const struct cli *c, int argc, char **argv)
 {
@@ -30,7 +32,8 @@ int cmd_demo(const struct cli *c, int argc, char **argv)
     const struct cli_opt opts[] = {
         CLI_OPT_INT("seed", &seed, 0, 2147483647L),
         CLI_OPT_INT("threads", &threads, 1, 64),
-        CLI_OPT("out", CLI_STRING, &out),
+        CLI_OPT("out-dir", CLI_STRING, &out),
+        CLI_OPT("out", CLI_STRING, &out), /* --out-dir's old name */
         CLI_OPT("records", CLI_STRING, &recdir),
         {0},
     };

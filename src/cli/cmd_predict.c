@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "targets.h"
 #include "model/campaign.h"
 #include "model/err.h"
 #include "model/paper.h"
@@ -15,21 +16,21 @@
 
 static const char help[] =
     "usage: shakelab predict --motions SET --mu-d M[,M...]|friction [--surface S]\n"
-    "                        [--mu-s M]\n"
-    "                        [--hpga 0.3:1.0:0.1] [--k 0,1/4,1/3,1/2]\n"
-    "                        [--thresholds 0.1,0.2,0.5,0.75,1,2,2.5,3] [--name C]\n"
-    "                        [--threads N] [--csv]\n"
+    "                        [--mu-s M] [--hpga 0.3:1.0:0.1] [--k 0,1/4,1/3,1/2]\n"
+    "                        [--thresholds 0.1,0.2,0.5,0.75,1,2,2.5,3]\n"
+    "                        [--campaign NAME] [--threads N] [--high-g] [--csv]\n"
     "\n"
     "Solves every motion of SET at every HPGA (g; each motion scaled so its peak\n"
     "is HPGA), every k (vertical = k x horizontal) and every mu_d, stores every\n"
-    "solution and the campaign's parameters in one transaction, and prints per\n"
-    "cell the mean peak displacement, the mean acceleration at the peak and the\n"
-    "probability that the peak exceeds each threshold (in). mu_s defaults to\n"
-    "mu_d. --mu-d friction: mu_d from the surface's friction tests (shakelab friction\n"
-    "summary; the surface as there), stored with the campaign. --csv: "
-    "hpga_g,k,mu_d,n,mean_peak_disp_in,\n"
-    "mean_acc_at_peak_g,\n"
-    "threshold_in,p_exceed.\n";
+    "solution and the campaign's parameters in one transaction, named --campaign\n"
+    "(default: automatic), and prints per cell the mean peak displacement, the\n"
+    "mean acceleration at the peak and the probability that the peak exceeds\n"
+    "each threshold (in). predict is the only command that solves: 'shakelab\n"
+    "campaigns show C' prints a stored campaign again. mu_s defaults to mu_d.\n"
+    "--mu-d friction: mu_d from the surface's friction tests (shakelab friction\n"
+    "summary; the surface as there), stored with the campaign. An HPGA above\n"
+    "2.5 g needs --high-g. --csv: hpga_g,k,mu_d,n_motions,mean_peak_disp_in,\n"
+    "mean_acc_at_peak_g,threshold_in,p_exceed.\n";
 
 /* --mu-d: a list, or "friction" */
 struct mu_d_arg {
@@ -90,7 +91,7 @@ int cmd_predict(const struct cli *c, int argc, char **argv)
     double mu_s = 0;
     const char *set = NULL, *name = NULL, *surface = NULL;
     long threads = cli_threads_default();
-    int csv = 0;
+    int csv = 0, high_g = 0;
     const struct cli_opt opts[] = {
         CLI_OPT("motions", CLI_STRING, &set),
         CLI_OPT_CALL("mu-d", &mu, mu_d_of),
@@ -98,7 +99,9 @@ int cmd_predict(const struct cli *c, int argc, char **argv)
         CLI_OPT_IN("hpga", CLI_LIST, &hpga, &cli_hpga),
         CLI_OPT_IN("k", CLI_LIST, &k, &cli_k),
         CLI_OPT_IN("thresholds", CLI_LIST, &thr, &cli_thresholds),
-        CLI_OPT("name", CLI_STRING, &name),
+        CLI_OPT("campaign", CLI_STRING, &name),
+        CLI_OPT("name", CLI_STRING, &name), /* --campaign's old name */
+        CLI_OPT("high-g", CLI_FLAG, &high_g),
         CLI_OPT_INT("threads", &threads, 1, 64),
         CLI_OPT("csv", CLI_FLAG, &csv),
         CLI_OPT("surface", CLI_STRING, &surface),
@@ -144,6 +147,9 @@ int cmd_predict(const struct cli *c, int argc, char **argv)
     struct sl_grid g = {hpga.v, hpga.n, k.v, k.n, mu.list.v, mu.list.n, mu_s};
     if ((rc = check(&g)) != CLI_GO_ON)
         goto out;
+    for (size_t i = 0; i < hpga.n; i++)
+        if ((rc = cli_target_plausible("predict", "--hpga", hpga.v[i], high_g)) != CLI_OK)
+            goto out;
     rc = CLI_FAIL;
     if (!st && !(st = cli_open_store(c, "predict", SL_STORE_WRITE)))
         goto out;

@@ -7,36 +7,49 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "targets.h"
 #include "drivers/driver.h"
 #include "formats/chanmap.h"
 #include "lab/record.h"
 #include "lab/replay.h"
 #include "model/err.h"
+#include "model/units.h"
+#include "report/tables.h"
+#include "report/text.h"
+#include "store/runs.h"
 #include "store/store.h"
 
 static const char help[] =
     "usage: shakelab record --driver URI [--channels MAP] [--rate R] [--duration S]\n"
-    "                       [--speed max|realtime|FACTOR] [--record-name NAME --hpga G\n"
-    "                       --k K --rep N] [--label TEXT] [--out DIR] [--quiet]\n"
+    "                       [--speed max|realtime|FACTOR] [--record-name NAME]\n"
+    "                       [--hpga G] [--k K] [--rep N] [--surface S] [--label TEXT]\n"
+    "                       [--out-dir DIR] [--high-g] [--quiet]\n"
     "       shakelab record --driver list\n"
     "\n"
     "Streams a run from the driver into DIR/run-NNNNNN-ID.wav (default DIR runs/;\n"
-    "ID names the store) with the run's metadata inside the file, and logs it in\n"
-    "the store. --channels is required except when replaying a shakelab file,\n"
-    "which is read through the map stored inside it. URIs:\n"
-    "comedi:/dev/comedi0[,cal=FILE] (FILE: a soft calibration, as\n"
-    "comedi_soft_calibrate writes), replay:FILE, sim:motion=FILE,dt=S,hpga=G,k=K,\n"
-    "mu_s=M,mu_d=M[,noise=G][,seed=N][,adc_bits=16,adc_volts=10][,pre=1][,post=2].\n"
-    "The rate is --rate, else the map's [acquisition] rate, else 100. --speed\n"
-    "defaults to max for replay and sim. SIGINT/SIGTERM end the run cleanly;\n"
-    "after a kill, 'shakelab recover RUN' finalises it.\n";
+    "ID names the store) with the run's metadata inside the file, logs it in the\n"
+    "store, and ends with a summary: achieved HPGA and k, peak and residual, mu_d\n"
+    "identified, each flag, and whether the run counts in compare. --channels is\n"
+    "required except when replaying a shakelab file, which is read through the\n"
+    "map stored inside it. URIs: comedi:/dev/comedi0[,cal=FILE] (FILE: a soft\n"
+    "calibration, as comedi_soft_calibrate writes), replay:FILE,\n"
+    "sim:motion=FILE[,dt=S][,hpga=G][,k=K],mu_d=M[,mu_s=M][,noise=G][,seed=N]\n"
+    "[,adc_bits=16,adc_volts=10][,pre=1][,post=2] (dt= for a file of one value\n"
+    "per line). --hpga and --k are the run's targets (k as 1/3 or 0.333: a value\n"
+    "within 2 % of a grid value is taken as it); for sim they fill in what the\n"
+    "address leaves out, and must agree with what it gives. An HPGA above 2.5 g\n"
+    "needs --high-g. The run belongs to --surface (default 'default'). The rate is\n"
+    "--rate, else the map's [acquisition] rate, else 100. --speed defaults to max\n"
+    "for replay and sim. SIGINT/SIGTERM end the run cleanly: before --duration (or\n"
+    "the source's end) the run is kept as stopped and counts nowhere; after a\n"
+    "kill, 'shakelab recover RUN' finalises it.\n";
 
 /* the options, as given */
 struct record_args {
-    const char *uri, *mapfile, *name, *label, *out, *speed;
+    const char *uri, *mapfile, *name, *label, *out, *speed, *surface;
     double rate_hz, duration_s, hpga_g, k;
     long rep;
-    int quiet;
+    int quiet, high_g;
 };
 
 /* "max" | "realtime" | a factor; the default: real time for hardware */
@@ -103,7 +116,49 @@ static int replay_source(struct record_args *a, const char *path, struct sl_chan
     return 0;
 }
 
-static int report(const struct record_args *a, const struct sl_lab_recorded *res)
+/* The run at a glance, from the store: what was achieved against the
+ * targets, the sliding, mu_d, each flag in a sentence, and whether it
+ * counts. */
+static void summary(struct sl_store *st, int64_t run_id)
+{
+    struct sl_run_row r;
+    struct sl_err e;
+    if (sl_store_run_row(st, run_id, &r, &e) != 1)
+        return;
+    char kb[32], tb[32], buf[256];
+    if (!isnan(r.hpga_ms2)) {
+        printf("  achieved   hpga_g %.4f", r.hpga_ms2 / SL_G);
+        if (!isnan(r.target_hpga_g))
+            printf(" (target %g, %+.1f %%)", r.target_hpga_g, 100 * r.hpga_deviation);
+        if (!isnan(r.k)) {
+            printf("   k %.3f", r.k);
+            if (!isnan(r.target_k))
+                printf(" (target %s)", sl_report_k_label(r.target_k, tb, sizeof tb));
+        }
+        putchar('\n');
+    }
+    if (!isnan(r.peak_disp_m))
+        printf("  sliding    peak_disp_in %.4f   residual_disp_in %.4f\n",
+               r.peak_disp_m / SL_M_PER_IN, r.residual_disp_m / SL_M_PER_IN);
+    if (!isnan(r.mu_d))
+        printf("  friction   mu_d_identified %.4f (scatter %.4f)\n", r.mu_d, r.mu_d_scatter);
+    char *copy = *r.flags ? strdup(r.flags) : NULL, *save = NULL;
+    for (char *f = copy ? strtok_r(copy, ",", &save) : NULL; f; f = strtok_r(NULL, ",", &save))
+        printf("  flag       %s: %s\n", sl_text_shown(f, kb, sizeof kb),
+               sl_flag_meaning(f, buf, sizeof buf));
+    free(copy);
+    const char *why = *r.hard_reason ? r.hard_reason : r.flag_reason;
+    if (*why)
+        printf("  counts     no: %s%s\n", why,
+               !strcmp(why, "no target") ? " (give --hpga and --k, or runs set)" : "");
+    else
+        printf("  counts     yes, in the cell HPGA %g g, k %s\n", r.target_hpga_g,
+               sl_report_k_label(r.target_k, kb, sizeof kb));
+    sl_run_row_free(&r);
+}
+
+static int report(struct sl_store *st, const struct record_args *a,
+                  const struct sl_lab_recorded *res)
 {
     int rc = CLI_OK;
     if (!res->logged)
@@ -117,12 +172,74 @@ static int report(const struct record_args *a, const struct sl_lab_recorded *res
                          res->acq_err.msg, res->path);
     /* the file as the user named its folder */
     const char *base = strrchr(res->path, '/');
-    if (!a->quiet)
-        printf("run %lld %s: %llu frames (%.2f s at %g samples/s) in %s/%s, sha256 %s\n",
-               (long long)res->run_id, res->acq.stopped ? "stopped" : "complete",
-               (unsigned long long)res->acq.frames, res->acq.frames / a->rate_hz, a->rate_hz,
-               a->out, base ? base + 1 : res->path, res->sha256);
+    int short_ = res->acq.stopped && res->acq.frames < res->acq.planned;
+    if (!a->quiet) {
+        printf("run %lld %s: %llu frames (%.2f s at %g samples/s)", (long long)res->run_id,
+               short_ ? "stopped" : "complete", (unsigned long long)res->acq.frames,
+               res->acq.frames / a->rate_hz, a->rate_hz);
+        if (short_)
+            printf(" of %llu planned", (unsigned long long)res->acq.planned);
+        printf("\n  file       %s/%s\n  sha256     %s\n", a->out, base ? base + 1 : res->path,
+               res->sha256);
+        if (res->logged)
+            summary(st, res->run_id);
+    }
     return rc;
+}
+
+/* a key's value in a sim address, parsed as the command line parses
+ * numbers (k=1/3): 1 given, 0 not, -1 not a number */
+static int sim_key(const char *uri, const char *key, double *v)
+{
+    const char *p = strchr(uri, ':');
+    size_t kl = strlen(key);
+    for (p = p ? p + 1 : uri; *p;) {
+        size_t len = strcspn(p, ",");
+        if (len > kl && !strncmp(p, key, kl) && p[kl] == '=') {
+            char buf[64];
+            size_t vl = len - kl - 1;
+            struct sl_err e;
+            if (vl >= sizeof buf)
+                return -1;
+            memcpy(buf, p + kl + 1, vl);
+            buf[vl] = 0;
+            return cli_fraction(buf, key, v, &e) < 0 ? -1 : 1;
+        }
+        p += len + (p[len] == ',');
+    }
+    return 0;
+}
+
+/* The sim address and --hpga/--k: each fills in what the other leaves
+ * out; a disagreement is a usage error. *uri (malloc'd) the address to
+ * drive with. */
+static int sim_targets(struct record_args *a, char **uri)
+{
+    const struct {
+        const char *key, *opt;
+        double *v;
+    } t[] = {{"hpga", "--hpga", &a->hpga_g}, {"k", "--k", &a->k}};
+    size_t len = strlen(a->uri) + 2 * 40 + 1;
+    if (!(*uri = malloc(len)))
+        return cli_error("record", "out of memory");
+    snprintf(*uri, len, "%s", a->uri);
+    for (size_t i = 0; i < 2; i++) {
+        double av = NAN;
+        int given = sim_key(a->uri, t[i].key, &av);
+        if (given < 0)
+            return cli_usage("record", "the sim address's %s= is not a number", t[i].key);
+        /* the same to 1e-6: 0.333333333 in the address is --k 1/3 */
+        if (given && !isnan(*t[i].v) && fabs(av - *t[i].v) > 1e-6 * fmax(1e-3, fabs(av)))
+            return cli_usage("record",
+                             "the sim address gives %s=%.12g but %s is %.12g: give one of "
+                             "them, or the same",
+                             t[i].key, av, t[i].opt, *t[i].v);
+        if (given)
+            *t[i].v = av;
+        else if (!isnan(*t[i].v))
+            snprintf(*uri + strlen(*uri), len - strlen(*uri), ",%s=%.17g", t[i].key, *t[i].v);
+    }
+    return CLI_OK;
 }
 
 int cmd_record(const struct cli *c, int argc, char **argv)
@@ -139,7 +256,10 @@ int cmd_record(const struct cli *c, int argc, char **argv)
         CLI_OPT_IN("k", CLI_FRACTION, &a.k, &cli_k),
         CLI_OPT_INT("rep", &a.rep, 0, 1000000),
         CLI_OPT("label", CLI_STRING, &a.label),
-        CLI_OPT("out", CLI_STRING, &a.out),
+        CLI_OPT("out-dir", CLI_STRING, &a.out),
+        CLI_OPT("out", CLI_STRING, &a.out), /* --out-dir's old name */
+        CLI_OPT("surface", CLI_STRING, &a.surface),
+        CLI_OPT("high-g", CLI_FLAG, &a.high_g),
         CLI_OPT("quiet", CLI_FLAG, &a.quiet),
         {0},
     };
@@ -170,21 +290,37 @@ int cmd_record(const struct cli *c, int argc, char **argv)
         return cli_usage("record", "--rate must be > 0 (got %g)", a.rate_hz);
     if (a.duration_s < 0)
         return cli_usage("record", "--duration must be >= 0 (got %g)", a.duration_s);
+    char *uri = NULL;
+    if (!strcmp(drv->prefix, "sim") && (rc = sim_targets(&a, &uri)) != CLI_OK) {
+        free(uri);
+        return rc;
+    }
+    rc = cli_target_plausible("record", "--hpga", a.hpga_g, a.high_g);
+    if (rc != CLI_OK) {
+        free(uri);
+        return rc;
+    }
     struct sl_chanmap map;
     struct sl_err e;
-    if (a.mapfile && sl_chanmap_load(a.mapfile, &map, &e) < 0)
-        return cli_fail("record", &e);
     struct sl_lab_source src = {0};
+    struct sl_store *st = NULL;
+    rc = CLI_FAIL;
+    if (a.mapfile && sl_chanmap_load(a.mapfile, &map, &e) < 0) {
+        cli_fail("record", &e);
+        goto out;
+    }
     if (replay && *replay && replay_source(&a, replay, &map, &src) != CLI_OK)
-        return CLI_FAIL;
+        goto out;
     if (a.rate_hz == 0)
         a.rate_hz = map.rate_hz > 0 ? map.rate_hz : 100.0;
-    if (sl_lab_out_dir(a.out, &e) < 0)
-        return cli_fail("record", &e);
-    struct sl_store *st = cli_open_store(c, "record", SL_STORE_WRITE);
-    if (!st)
-        return CLI_FAIL;
-    struct sl_lab_record r = {.uri = a.uri,
+    if (sl_lab_out_dir(a.out, &e) < 0) {
+        cli_fail("record", &e);
+        goto out;
+    }
+    if (!(st = cli_open_store(c, "record", SL_STORE_WRITE)) ||
+        cli_targets_match("record", st, &a.hpga_g, &a.k) != CLI_OK)
+        goto out;
+    struct sl_lab_record r = {.uri = uri ? uri : a.uri,
                               .map = &map,
                               .rate_hz = a.rate_hz,
                               .duration_s = a.duration_s,
@@ -195,6 +331,7 @@ int cmd_record(const struct cli *c, int argc, char **argv)
                               .target_hpga_g = a.hpga_g,
                               .target_k = a.k,
                               .rep = a.rep,
+                              .surface = a.surface,
                               .stop = c->stop,
                               .live = !a.quiet && cli_is_tty(stderr),
                               .source_run_id = src.run_id,
@@ -204,9 +341,12 @@ int cmd_record(const struct cli *c, int argc, char **argv)
     if (sl_lab_record(st, &r, &res, &e) < 0) /* nothing was recorded, no file made */
         rc = cli_fail("record", &e);
     else
-        rc = report(&a, &res);
+        rc = report(st, &a, &res);
     sl_lab_recorded_free(&res);
+out:
+    free(uri);
     sl_lab_source_free(&src);
-    sl_store_close(st);
+    if (st)
+        sl_store_close(st);
     return rc;
 }

@@ -11,20 +11,24 @@
 #include "store/store.h"
 
 static const char help[] =
-    "usage: shakelab report [--campaign C] [--surface S] --out FILE.html\n"
+    "usage: shakelab report [--campaign C] [--surface S] [--include-flagged]\n"
+    "                       --out FILE.html\n"
     "\n"
     "Writes one self-contained page: the campaign (default: as compare chooses),\n"
     "the friction estimate, experiment beside model per HPGA/k cell, fragility\n"
     "curves for 1 and 2 in (experiment, model and both lognormal fits), the time\n"
     "histories of a run per record at the strongest shaking, and the motion\n"
-    "set's mean spectrum against the NEHRP target.\n";
+    "set's mean spectrum against the NEHRP target. Runs count as in compare:\n"
+    "--surface keeps the surface's runs, --include-flagged brings flagged runs back.\n";
 
 int cmd_report(const struct cli *c, int argc, char **argv)
 {
     const char *camp = NULL, *surface = NULL, *out = NULL;
+    int include_flagged = 0;
     const struct cli_opt opts[] = {
         CLI_OPT("campaign", CLI_STRING, &camp),
         CLI_OPT("surface", CLI_STRING, &surface),
+        CLI_OPT("include-flagged", CLI_FLAG, &include_flagged),
         CLI_OPT("out", CLI_STRING, &out),
         {0},
     };
@@ -41,7 +45,9 @@ int cmd_report(const struct cli *c, int argc, char **argv)
     struct sl_err e;
     int64_t id = 0;
     rc = CLI_OK;
-    if (sl_lab_campaign(st, camp, surface, &id, &e) < 0 || sl_lab_report(st, id, out, &e) < 0)
+    const struct sl_lab_count_rule rule = {surface, include_flagged};
+    if (sl_lab_campaign(st, camp, surface, &id, &e) < 0 ||
+        sl_lab_report(st, id, &rule, out, &e) < 0)
         rc = cli_fail("report", &e);
     else
         printf("report of campaign %lld written to %s\n", (long long)id, out);

@@ -4,20 +4,23 @@
 #include <string.h>
 
 #include "cli.h"
+#include "targets.h"
 #include "lab/slide.h"
 #include "model/err.h"
 #include "model/units.h"
 
 static const char help[] =
     "usage: shakelab slide FILE --mu-d M [--mu-s M] [--k K] [--hpga G] [--dt S]\n"
-    "                      [--unit g|m/s2] [--b-over-h X] [--history CSV] [--csv]\n"
+    "                      [--unit g|m/s2] [--b-over-h X] [--history CSV] [--high-g]\n"
+    "                      [--csv]\n"
     "\n"
     "Solves eq. 2.14 exactly for the record in FILE (PEER AT2, one value per line\n"
     "with --dt, or time,acceleration columns). Without --hpga the record is used\n"
     "as it is; with it, it is scaled so that its peak is HPGA (g). The vertical is\n"
     "k times the horizontal. mu_s defaults to mu_d. --b-over-h checks Table 1.1\n"
-    "(rocking). --history writes time_s,floor_acc_ms2,block_abs_acc_ms2,\n"
-    "rel_disp_m,rel_vel_ms for every sample.\n"
+    "(rocking). --history writes time_s,floor_acc_g,block_abs_acc_g,\n"
+    "rel_disp_in,rel_vel_in_s for every sample. A peak above 2.5 g (an HPGA, or\n"
+    "the record's own) needs --high-g: was the record in m/s2 (--unit m/s2)?\n"
     "\n"
     "Prints peak_disp_in,acc_at_peak_g,residual_disp_in,slide_time_s.\n";
 
@@ -26,7 +29,7 @@ int cmd_slide(const struct cli *c, int argc, char **argv)
     (void)c;
     double mu_d = NAN, mu_s = NAN, k = 0.0, hpga = NAN, dt = NAN, boh = INFINITY;
     const char *unit = NULL, *history = NULL;
-    int csv = 0;
+    int csv = 0, high_g = 0;
     const struct cli_opt opts[] = {
         CLI_OPT_IN("mu-d", CLI_DOUBLE, &mu_d, &cli_mu_d),
         CLI_OPT_IN("mu-s", CLI_DOUBLE, &mu_s, &cli_mu_s),
@@ -37,6 +40,7 @@ int cmd_slide(const struct cli *c, int argc, char **argv)
         CLI_OPT("b-over-h", CLI_DOUBLE, &boh),
         CLI_OPT("history", CLI_STRING, &history),
         CLI_OPT("csv", CLI_FLAG, &csv),
+        CLI_OPT("high-g", CLI_FLAG, &high_g),
         {0},
     };
     int next, rc = cli_parse("slide", help, opts, argc, argv, 1, &next);
@@ -50,6 +54,8 @@ int cmd_slide(const struct cli *c, int argc, char **argv)
         mu_s = mu_d;
     if (!isnan(dt) && !(dt > 0))
         return cli_usage("slide", "--dt must be > 0 (got %g)", dt);
+    if ((rc = cli_target_plausible("slide", "--hpga", hpga, high_g)) != CLI_OK)
+        return rc;
     struct sl_lab_slide s = {.record = argv[next],
                              .dt_s = dt,
                              .unit = unit,
@@ -72,6 +78,9 @@ int cmd_slide(const struct cli *c, int argc, char **argv)
                         "rocking can start (Table 1.1); pure sliding does not hold\n");
     if (rc < 0)
         return cli_fail("slide", &e);
+    if (isnan(hpga) &&
+        (rc = cli_target_plausible("slide", "the record's peak", out.peak_g, high_g)) != CLI_OK)
+        return rc;
     const struct sl_slide_result *r = &out.r;
     double pin = r->peak_disp_m / SL_M_PER_IN, acc = r->acc_at_peak_ms2 / SL_G;
     double rin = r->residual_disp_m / SL_M_PER_IN;

@@ -22,6 +22,7 @@ static const char usage[] =
     "  recover   finalise a run whose recorder died\n"
     "  reduce    reduce runs again (record reduces each run as it ends)\n"
     "  friction  pulling and tilting tests: mu_s, and mu_d for predict\n"
+    "  campaigns the stored campaigns; campaigns show C prints one's cells\n"
     "  compare   experiment beside model per HPGA/k cell, and fragility fits\n"
     "  report    one HTML page: tables, fragility curves, runs, spectra\n"
     "  demo      the report's analytical campaign into a store, with its tables\n"
@@ -86,7 +87,7 @@ int main(int argc, char **argv)
         {"motion", cmd_motion},   {"slide", cmd_slide},   {"predict", cmd_predict},
         {"demo", cmd_demo},       {"record", cmd_record}, {"runs", cmd_runs},
         {"recover", cmd_recover}, {"reduce", cmd_reduce}, {"friction", cmd_friction},
-        {"compare", cmd_compare}, {"report", cmd_report},
+        {"compare", cmd_compare}, {"report", cmd_report}, {"campaigns", cmd_campaigns},
     };
     for (size_t k = 0; k < sizeof cmds / sizeof cmds[0]; k++)
         if (!strcmp(argv[i], cmds[k].name))

@@ -397,7 +397,11 @@ int sl_record_read(const char *path, double dt_s, const char *unit, struct sl_re
             goto out;
         if (cols == 1) {
             if (!(dt_s > 0)) {
-                sl_err_set(err, "%s: one value per line: the time step must be given (--dt)", path);
+                sl_err_set(
+                    err,
+                    "%s: one value per line: the time step must be given (--dt S, or dt=S in a sim "
+                    "address)",
+                    path);
                 goto out;
             }
             file_dt = dt_s;

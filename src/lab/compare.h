@@ -10,15 +10,27 @@
 
 #include "model/cells.h"
 #include "model/err.h"
+#include "model/fragility.h"
 #include "report/tables.h"
 
 struct sl_store;
 
+/* which runs count: complete, ran to their planned end, not excluded, with
+ * targets and a peak, and not flagged as off target or clipped (the store's
+ * run_count view); include_flagged brings the flagged back */
+struct sl_lab_count_rule {
+    const char *surface; /* NULL: runs of every surface */
+    int include_flagged;
+};
+
 struct sl_lab_compare {
     int64_t campaign_id;
     double mu_d;
-    struct sl_cell_compare *cells; /* ordered by k, HPGA, threshold */
+    struct sl_cell_compare *cells; /* ordered by k, HPGA, threshold; has_model 0 for a
+                                      cell of runs that is not on the campaign's grid */
     size_t ncells;
+    size_t n_untargeted;        /* runs without a target HPGA or k: in no cell */
+    size_t n_surfaces;          /* the surfaces of the runs that count */
     struct sl_report_fit *fits; /* with fits asked for: per k, then threshold */
     size_t nfits;
 };
@@ -28,8 +40,13 @@ struct sl_lab_compare {
  * that many bootstrap samples. -1 also when no cell has both runs and
  * predictions. */
 int sl_lab_compare(struct sl_store *st, int64_t campaign_id, const double *mu_d,
-                   const double *thresholds_in, size_t nthr, int boot, struct sl_lab_compare *c,
+                   const double *thresholds_in, size_t nthr, int boot,
+                   const struct sl_lab_count_rule *rule, struct sl_lab_compare *c,
                    struct sl_err *err);
+/* the experiment's stripes at k and a threshold from a comparison's cells
+ * (those with runs that count), for a fit or a figure */
+int sl_lab_stripes_experiment(const struct sl_lab_compare *c, double k, double threshold_in,
+                              struct sl_stripes *out, struct sl_err *err);
 void sl_lab_compare_free(struct sl_lab_compare *c);
 
 #endif

@@ -235,6 +235,7 @@ static int experiment(struct sl_store *st, const struct sl_lab_demo *d,
                               .rate_hz = map->rate_hz,
                               .out_dir = d->out_dir,
                               .label = label,
+                              .surface = SURFACE,
                               .record_name = rec->name[which],
                               .target_hpga_g = hpga,
                               .target_k = k,
@@ -315,25 +316,47 @@ static int comparison(struct sl_store *st, const struct sl_lab_demo *d, const ch
     fprintf(d->out, "campaign %lld: the model at mu_d %.4f from the friction tests\n\n",
             (long long)*id, fe->est.mu_d);
     struct sl_lab_compare c;
-    if (sl_lab_compare(st, *id, NULL, NULL, 0, -1, &c, err) < 0)
+    if (sl_lab_compare(st, *id, NULL, NULL, 0, -1, NULL, &c, err) < 0)
         return -1;
-    sl_report_compare(d->out, c.campaign_id, c.mu_d, c.cells, c.ncells, 0);
+    sl_report_compare(d->out, c.campaign_id, c.mu_d, c.cells, c.ncells, 0, 0);
     sl_lab_compare_free(&c);
     char *report = join(d->out_dir, "report.html");
     if (!report)
         return sl_err_set(err, "out of memory");
-    int rc = sl_lab_report(st, *id, report, err);
+    int rc = sl_lab_report(st, *id, NULL, report, err);
     if (rc == 0)
         fprintf(d->out, "\nthe report: %s\n", report);
     free(report);
     return rc;
 }
 
+#define SET_PREFIX "demo-nehrp97-seed-"
+
+/* the demo writes into a store of its own (a new one, or one an earlier
+ * demo made), never among a lab's runs and campaigns */
+static int own_store(struct sl_store *st, struct sl_err *err)
+{
+    int64_t runs = 0, campaigns = 0;
+    if (sl_store_runs_count_others(st, RUN_LABEL, &runs, err) < 0 ||
+        sl_store_campaigns_count_others(st, SET_PREFIX, &campaigns, err) < 0)
+        return -1;
+    if (runs || campaigns)
+        return sl_err_set(err,
+                          "%s holds %lld run%s and %lld campaign%s that are not the demo's: the "
+                          "demo would mix 228 simulated runs into them. Give it a store of its "
+                          "own: shakelab --db demo.db demo",
+                          sl_store_path(st), (long long)runs, runs == 1 ? "" : "s",
+                          (long long)campaigns, campaigns == 1 ? "" : "s");
+    return 0;
+}
+
 int sl_lab_demo(struct sl_store *st, const struct sl_lab_demo *d, struct sl_err *err)
 {
     double t0 = seconds();
+    if (own_store(st, err) < 0)
+        return -1;
     char set[64];
-    snprintf(set, sizeof set, "demo-nehrp97-seed-%llu", (unsigned long long)d->seed);
+    snprintf(set, sizeof set, SET_PREFIX "%llu", (unsigned long long)d->seed);
     if (motions(st, d, set, err) < 0)
         return -1;
     double t1 = seconds();

@@ -14,6 +14,9 @@
 #include "formats/hash.h"
 #include "formats/runmeta.h"
 #include "lab/runs.h"
+#include "model/campaign.h"
+#include "model/paper.h"
+#include "store/campaigns.h"
 #include "store/runs.h"
 #include "store/store.h"
 
@@ -37,6 +40,41 @@ int sl_lab_out_dir(const char *dir, struct sl_err *err)
     free(buf);
     if (rc < 0 || access(dir, W_OK) != 0)
         return sl_err_set(err, "%s: cannot write there: %s", dir, strerror(errno));
+    return 0;
+}
+
+/* v matched over the paper's grid and the campaigns' */
+static int match_one(struct sl_store *st, int k, const double *paper, size_t np, double *v,
+                     int *changed, struct sl_err *err)
+{
+    if (isnan(*v))
+        return 0;
+    double *g;
+    size_t ng;
+    if (sl_store_campaign_grids(st, k, &g, &ng, err) < 0)
+        return -1;
+    double *all = malloc((ng + np) * sizeof *all);
+    if (!all) {
+        free(g);
+        return sl_err_set(err, "out of memory");
+    }
+    memcpy(all, paper, np * sizeof *all);
+    if (ng)
+        memcpy(all + np, g, ng * sizeof *all);
+    *changed = sl_grid_match(*v, all, np + ng, v);
+    free(all);
+    free(g);
+    return 0;
+}
+
+int sl_lab_match_targets(struct sl_store *st, double *hpga_g, double *k, int *changed,
+                         struct sl_err *err)
+{
+    int ch = 0, ck = 0;
+    if (match_one(st, 0, sl_paper_hpga_g, sl_paper_nhpga, hpga_g, &ch, err) < 0 ||
+        match_one(st, 1, sl_paper_k, sl_paper_nk, k, &ck, err) < 0)
+        return -1;
+    *changed = ch | ck << 1;
     return 0;
 }
 
@@ -101,12 +139,19 @@ static void log_end(struct sl_store *st, const struct sl_reduce_opts *ro, struct
     res->hashed = sl_sha256_file(res->path, res->sha256, &he) == 0;
     if (!res->hashed)
         res->sha256[0] = 0;
+    /* a signal before the planned end (--duration, or the source's end)
+     * stops the run short: it is kept, and counts nowhere */
+    int short_ = res->acq.stopped && res->acq.frames < res->acq.planned;
+    char why[128];
+    snprintf(why, sizeof why, "stopped by a signal after %llu of %llu frames",
+             (unsigned long long)res->acq.frames, (unsigned long long)res->acq.planned);
     const char *message = res->acq.failed    ? res->acq_err.msg
+                          : short_           ? why
                           : res->acq.stopped ? "stopped by a signal"
                                              : NULL;
-    res->logged =
-        sl_store_run_end(st, res->run_id, res->acq.failed ? "failed" : "complete", res->acq.frames,
-                         res->hashed ? res->sha256 : NULL, message, &res->log_err) == 0;
+    const char *status = res->acq.failed ? "failed" : short_ ? "stopped" : "complete";
+    res->logged = sl_store_run_end(st, res->run_id, status, res->acq.frames,
+                                   res->hashed ? res->sha256 : NULL, message, &res->log_err) == 0;
     res->reducible = res->acq.frames >= 3;
     struct sl_reduction red;
     if (res->reducible && sr->r && !sr->failed &&
@@ -163,6 +208,7 @@ int sl_lab_record(struct sl_store *st, const struct sl_lab_record *r, struct sl_
                             .target_hpga_g = r->target_hpga_g,
                             .target_k = r->target_k,
                             .rep = r->rep,
+                            .surface = r->surface,
                             .driver_uri = r->uri,
                             .rate_hz = r->rate_hz,
                             .channel_map = map_text,

@@ -31,6 +31,7 @@ struct sl_lab_record {
     const char *label, *record_name;     /* NULL: none */
     double target_hpga_g, target_k;      /* NAN: not given */
     long rep;                            /* < 0: not given */
+    const char *surface;                 /* NULL: 'default' */
     const struct sl_reduce_opts *reduce; /* NULL: the defaults */
     /* a replay of a run shakelab recorded: that run, its store, the
      * SHA-256 of its file (0: not a replay) */
@@ -59,6 +60,13 @@ struct sl_lab_recorded {
 int sl_lab_record(struct sl_store *st, const struct sl_lab_record *r, struct sl_lab_recorded *res,
                   struct sl_err *err);
 void sl_lab_recorded_free(struct sl_lab_recorded *res);
+
+/* The targets as the grids know them (sl_grid_match): the report's HPGA
+ * and k and those of every complete campaign. A target within
+ * SL_GRID_MATCH_REL of a grid value is replaced by it (NAN stays NAN);
+ * *changed says which: bit 0 HPGA, bit 1 k. */
+int sl_lab_match_targets(struct sl_store *st, double *hpga_g, double *k, int *changed,
+                         struct sl_err *err);
 
 /* The folder run files go to, made with its parents, and writable. */
 int sl_lab_out_dir(const char *dir, struct sl_err *err);

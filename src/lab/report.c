@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "lab/compare.h"
 #include "lab/runfile.h"
 #include "model/nehrp.h"
 #include "model/paper.h"
@@ -29,8 +30,7 @@ enum { SPECTRUM_PERIODS = 40 };
 
 struct assembly {
     struct sl_campaign_info ci;
-    struct sl_cell_compare *cells;
-    size_t ncells;
+    struct sl_lab_compare cmp;
     struct sl_report_fragility frag[2 * 8];
     size_t nfrag;
     struct sl_report_history hist[HISTORY_RUNS];
@@ -44,7 +44,7 @@ struct assembly {
 static void assembly_free(struct assembly *a)
 {
     sl_campaign_info_free(&a->ci);
-    free(a->cells);
+    sl_lab_compare_free(&a->cmp);
     for (size_t i = 0; i < a->nfrag; i++) {
         sl_stripes_free(&a->frag[i].experiment);
         sl_stripes_free(&a->frag[i].model);
@@ -67,7 +67,7 @@ static int fragility(struct sl_store *st, struct assembly *a, double k, double t
         .fit_experiment = {.theta = NAN, .beta = NAN},
         .fit_model = {.theta = NAN, .beta = NAN},
     };
-    if (sl_store_stripes_experiment(st, k, thr, &f->experiment, err) < 0)
+    if (sl_lab_stripes_experiment(&a->cmp, k, thr, &f->experiment, err) < 0)
         return -1;
     a->nfrag++;
     if (sl_store_stripes_model(st, a->ci.campaign_id, a->ci.mu_d[0], k, thr, &f->model, err) < 0)
@@ -154,7 +154,8 @@ static int spectrum(struct sl_store *st, struct assembly *a, struct sl_err *err)
     return rc;
 }
 
-static int assemble(struct sl_store *st, int64_t id, struct assembly *a, struct sl_err *err)
+static int assemble(struct sl_store *st, int64_t id, const struct sl_lab_count_rule *rule,
+                    struct assembly *a, struct sl_err *err)
 {
     int found = sl_store_campaign_get(st, id, &a->ci, err);
     if (found <= 0)
@@ -163,10 +164,8 @@ static int assemble(struct sl_store *st, int64_t id, struct assembly *a, struct 
                    : sl_err_set(err, "%s: no campaign %lld", sl_store_path(st), (long long)id);
     if (!a->ci.nmu)
         return sl_err_set(err, "campaign %lld has no mu_d", (long long)id);
-    if (sl_store_cells_compare(st, id, a->ci.mu_d[0], &a->cells, &a->ncells, err) < 0)
+    if (sl_lab_compare(st, id, &a->ci.mu_d[0], NULL, 0, -1, rule, &a->cmp, err) < 0)
         return -1;
-    if (a->ncells == 0)
-        return sl_err_set(err, "campaign %lld has no cell with runs to compare", (long long)id);
     for (size_t t = 0; t < sizeof figure_thresholds_in / sizeof figure_thresholds_in[0]; t++)
         for (size_t ik = 0; ik < sl_paper_nk; ik++)
             if (fragility(st, a, sl_paper_k[ik], figure_thresholds_in[t], err) < 0)
@@ -179,11 +178,12 @@ static int assemble(struct sl_store *st, int64_t id, struct assembly *a, struct 
     return spectrum(st, a, err);
 }
 
-int sl_lab_report(struct sl_store *st, int64_t campaign_id, const char *path, struct sl_err *err)
+int sl_lab_report(struct sl_store *st, int64_t campaign_id, const struct sl_lab_count_rule *rule,
+                  const char *path, struct sl_err *err)
 {
     struct assembly a;
     memset(&a, 0, sizeof a);
-    int rc = assemble(st, campaign_id, &a, err);
+    int rc = assemble(st, campaign_id, rule, &a, err);
     if (rc == 0) {
         const struct sl_campaign_info *ci = &a.ci;
         struct sl_report_page p = {
@@ -201,8 +201,8 @@ int sl_lab_report(struct sl_store *st, int64_t campaign_id, const char *path, st
                          .friction_surface = ci->friction_surface,
                          .scale_source = ci->scale_source,
                          .friction = ci->friction},
-            .cells = a.cells,
-            .ncells = a.ncells,
+            .cells = a.cmp.cells,
+            .ncells = a.cmp.ncells,
             .fragility = a.frag,
             .nfragility = a.nfrag,
             .histories = a.hist,

@@ -10,11 +10,13 @@
 
 #include <stdint.h>
 
+#include "lab/compare.h"
 #include "model/err.h"
 
 struct sl_store;
 
 /* -1 (and no page) when the campaign has no cell with runs to compare */
-int sl_lab_report(struct sl_store *st, int64_t campaign_id, const char *path, struct sl_err *err);
+int sl_lab_report(struct sl_store *st, int64_t campaign_id, const struct sl_lab_count_rule *rule,
+                  const char *path, struct sl_err *err);
 
 #endif

@@ -1,8 +1,10 @@
 /* runs.c — runs after they were recorded (see runs.h). */
 #include "runs.h"
 
+#include <errno.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "acq/acq.h"
 #include "formats/chanfile.h"
@@ -110,18 +112,40 @@ int sl_lab_reduce_runs(struct sl_store *st, const int64_t *ids, size_t n,
     return rc;
 }
 
-int sl_lab_set_markers(struct sl_store *st, int64_t run_id, double left_m, double right_m,
-                       struct sl_err *err)
+int sl_lab_run_change(struct sl_store *st, int64_t run_id, const struct sl_run_change *c, size_t n,
+                      const char *why, struct sl_err *err)
 {
+    int reduce = 0;
+    for (size_t i = 0; i < n; i++)
+        reduce |= !strncmp(c[i].field, "target_", 7) || !strncmp(c[i].field, "marker_", 7);
     if (sl_store_begin(st, err) < 0)
         return -1;
-    int found = sl_store_run_set_markers(st, run_id, left_m, right_m, err);
-    struct sl_reduce_opts ro;
-    sl_reduce_defaults(&ro);
-    if (found == 1 && (sl_lab_reduce(st, run_id, &ro, err) < 0 || sl_store_commit(st, err) < 0))
+    int found = sl_store_run_change(st, run_id, c, n, why, err);
+    struct sl_run_info ri;
+    if (found == 1 && reduce && sl_store_run_get(st, run_id, &ri, err) == 1) {
+        /* a run with a file and finished: its deviations, flags and the
+         * markers' check follow its targets and markers */
+        int has_file = *ri.file_path && strcmp(ri.status, "recording");
+        sl_run_info_free(&ri);
+        struct sl_reduce_opts ro;
+        sl_reduce_defaults(&ro);
+        if (has_file && sl_lab_reduce(st, run_id, &ro, err) < 0)
+            found = -1;
+    }
+    if (found == 1 && sl_store_commit(st, err) < 0)
         found = -1;
     if (found != 1)
-        sl_store_rollback(st); /* the markers are not kept without their reduction */
+        sl_store_rollback(st); /* nothing is kept without its reduction */
+    return found;
+}
+
+int sl_lab_run_delete(struct sl_store *st, int64_t run_id, int files, char **file,
+                      struct sl_err *err)
+{
+    int found = sl_store_run_delete(st, run_id, file, err);
+    if (found == 1 && files && **file && unlink(*file) < 0 && errno != ENOENT)
+        return sl_err_set(err, "run %lld deleted from the store, but its file %s stays: %s",
+                          (long long)run_id, *file, strerror(errno));
     return found;
 }
 

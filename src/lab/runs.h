@@ -37,11 +37,17 @@ int sl_lab_reduce_runs(struct sl_store *st, const int64_t *ids, size_t n,
                        void (*failed)(void *user, int64_t run_id, const char *msg), void *user,
                        size_t *done, struct sl_err *err);
 
-/* The permanent markers' readings (m; NAN: leave it) stored, and the run
- * reduced again with the defaults, in one transaction: when the reduction
- * fails the markers are not kept. 1 done, 0 no such run, -1. */
-int sl_lab_set_markers(struct sl_store *st, int64_t run_id, double left_m, double right_m,
-                       struct sl_err *err);
+/* Changes to a run with their history (store/runs.h), and, when its targets
+ * or markers change, the run reduced again with the defaults, in one
+ * transaction: when the reduction fails nothing is kept. 1 done, 0 no such
+ * run, -1. */
+struct sl_run_change;
+int sl_lab_run_change(struct sl_store *st, int64_t run_id, const struct sl_run_change *c, size_t n,
+                      const char *why, struct sl_err *err);
+/* A failed or aborted run deleted from the store; with files its file too.
+ * *file (malloc'd) names it. 1, 0 no such run, -1. */
+int sl_lab_run_delete(struct sl_store *st, int64_t run_id, int files, char **file,
+                      struct sl_err *err);
 
 /* An interrupted run finalised: the frames its file holds counted, the
  * file hashed, the run marked aborted, and what it holds reduced. */

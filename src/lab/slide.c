@@ -17,10 +17,10 @@ static int write_history(const char *path, const struct sl_record *r, double sca
     FILE *f = fopen(path, "w");
     if (!f)
         return sl_err_set(err, "%s: cannot write: %s", path, strerror(errno));
-    fprintf(f, "time_s,floor_acc_ms2,block_abs_acc_ms2,rel_disp_m,rel_vel_ms\n");
+    fprintf(f, "time_s,floor_acc_g,block_abs_acc_g,rel_disp_in,rel_vel_in_s\n");
     for (size_t i = 0; i < r->n; i++)
-        fprintf(f, "%.6f,%.9g,%.9g,%.9g,%.9g\n", i * r->dt_s, scale * r->acc_ms2[i],
-                h->abs_acc_ms2[i], h->x_m[i], h->v_ms[i]);
+        fprintf(f, "%.6f,%.9g,%.9g,%.9g,%.9g\n", i * r->dt_s, scale * r->acc_ms2[i] / SL_G,
+                h->abs_acc_ms2[i] / SL_G, h->x_m[i] / SL_M_PER_IN, h->v_ms[i] / SL_M_PER_IN);
     int bad = ferror(f);
     if (fclose(f) != 0 || bad) {
         int e = errno;

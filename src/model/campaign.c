@@ -242,3 +242,17 @@ void sl_campaign_cells(const struct sl_prediction *out, size_t nm, const struct 
     for (size_t ic = 0; ic < g->nmu * g->nh * g->nk; ic++)
         sl_campaign_cell(out, nm, g, ic, thresholds_m, nthr, &cells[ic]);
 }
+
+int sl_grid_match(double v, const double *grid, size_t n, double *out)
+{
+    double best = v, gap = INFINITY;
+    for (size_t i = 0; i < n; i++) {
+        double d = fabs(v - grid[i]);
+        if (d <= SL_GRID_MATCH_REL * fabs(grid[i]) && d < gap) {
+            best = grid[i];
+            gap = d;
+        }
+    }
+    *out = best;
+    return best != v;
+}

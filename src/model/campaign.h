@@ -60,6 +60,16 @@ static inline size_t sl_grid_size(const struct sl_grid *g, size_t nmotions)
 #define SL_THRESHOLD_MAX_IN 1000.0
 int sl_grid_check(const struct sl_grid *g, struct sl_err *err);
 
+/* A target as the grid knows it: the grid value nearest v when it lies
+ * within SL_GRID_MATCH_REL of that value (relative: 0.333 is 1/3, 0 only
+ * 0), else v. 1 when v was taken as another value, 0 when kept. The
+ * tolerance is far below the step of any grid the report uses (1/4 to 1/3
+ * is 33 %). An HPGA above SL_HPGA_PLAUSIBLE_G is more likely m/s² typed as
+ * g than a table test: commands refuse it unless confirmed. */
+#define SL_GRID_MATCH_REL 0.02
+#define SL_HPGA_PLAUSIBLE_G 2.5
+int sl_grid_match(double v, const double *grid, size_t n, double *out);
+
 /* Solve the whole grid with `threads` threads (>= 1); out has
  * sl_grid_size() slots. */
 int sl_campaign_run(const struct sl_motion_ref *m, size_t nm, const struct sl_grid *g, int threads,

@@ -15,12 +15,17 @@ struct sl_cell_model {
     double p_exceed; /* the fraction of motions sliding beyond the threshold */
 };
 
-/* experiment beside model for a cell that has runs (the cell_compare view) */
+/* experiment beside model for a cell that has runs (the cell_compare view,
+ * or compare's own count with its options) */
 struct sl_cell_compare {
     double hpga_g, k, threshold_in;
-    int n_runs;
+    int n_runs;        /* the runs that count */
+    int n_excluded;    /* the cell's runs that do not */
+    char excluded[96]; /* why, e.g. "aborted 1, stopped 2"; "" when none */
+    int has_model;     /* 0: the campaign has no prediction here (model_* NAN) */
     double exp_mean_peak_disp_in, model_mean_peak_disp_in;
-    double exp_p, model_p;
+    double exp_mean_acc_at_peak_g, model_mean_acc_at_peak_g;
+    double exp_p, model_p; /* exp NAN when no run counts */
     int exp_n_exceed, model_n;
 };
 

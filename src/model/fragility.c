@@ -47,6 +47,7 @@ int sl_fragility_fit(const double *x, const int *n, const int *z, size_t m, stru
     f->status = SL_FIT_OK;
     f->theta = f->beta = f->nll = NAN;
     f->theta_lo = f->theta_hi = f->beta_lo = f->beta_hi = NAN;
+    f->step_lo = f->step_hi = NAN;
     if (m == 0 || m > 4096)
         return sl_err_set(err, "fragility: 1 to 4096 intensity levels (got %zu)", m);
     double u[4096];
@@ -60,12 +61,20 @@ int sl_fragility_fit(const double *x, const int *n, const int *z, size_t m, stru
     }
     if (tot == 0)
         return sl_err_set(err, "fragility: no trials");
+    double xmin = INFINITY, xmax = -INFINITY;
+    for (size_t j = 0; j < m; j++)
+        if (n[j]) {
+            xmin = fmin(xmin, x[j]);
+            xmax = fmax(xmax, x[j]);
+        }
     if (exc == 0) {
         f->status = SL_FIT_NONE_EXCEED;
+        f->step_lo = xmax;
         return 0;
     }
     if (exc == tot) {
         f->status = SL_FIT_ALL_EXCEED;
+        f->step_hi = xmin;
         return 0;
     }
     /* separation: every level with a zero below every level with a one */
@@ -82,6 +91,8 @@ int sl_fragility_fit(const double *x, const int *n, const int *z, size_t m, stru
     if (max0 <= min1) {
         f->status = SL_FIT_SEPARATED;
         f->theta = exp(0.5 * (max0 + min1));
+        f->step_lo = exp(max0);
+        f->step_hi = exp(min1);
         return 0;
     }
     /* start: theta at the mean ln x, beta 0.5 */

@@ -29,6 +29,11 @@ struct sl_fragility {
     double theta, beta;                          /* NAN unless SL_FIT_OK */
     double nll;                                  /* -ln L with the binomial coefficients */
     double theta_lo, theta_hi, beta_lo, beta_hi; /* 90 % bootstrap, NAN if not run */
+    /* no transition: where the step lies, in x's units. NONE_EXCEED: above
+     * step_lo (the highest level); ALL_EXCEED: below step_hi (the lowest);
+     * SEPARATED: between the highest level with a trial below and the
+     * lowest with one above (equal at quasi-separation). NAN otherwise. */
+    double step_lo, step_hi;
 };
 
 /* Fragility data at one k and threshold: at each HPGA level (g), the trials

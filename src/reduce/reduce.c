@@ -23,6 +23,7 @@ void sl_reduce_defaults(struct sl_reduce_opts *o)
         .pre_noise_g = 0.01,
         .pre_noise_lvdt_m = 0.0005,
         .hpga_tolerance = 0.10,
+        .k_tolerance = 0.05,
         .marker_tolerance = 0.10,
         .slide_speed_ms = 0.005,
     };
@@ -42,11 +43,11 @@ int sl_reduce_processing_json(const struct sl_reduce_opts *o, char *buf, size_t 
                      "\"offsets\":\"pre-event mean, accelerometers\",\"lvdt_zero\":\"pre-event "
                      "mean\",\"highpass\":null,\"lowpass\":%s,\"spike_fraction\":%.17g,"
                      "\"clip_fraction\":%.17g,\"pre_noise_g\":%.17g,\"pre_noise_lvdt_m\":%.17g,"
-                     "\"hpga_tolerance\":%.17g,\"marker_tolerance\":%.17g,"
+                     "\"hpga_tolerance\":%.17g,\"k_tolerance\":%.17g,\"marker_tolerance\":%.17g,"
                      "\"slide_speed_ms\":%.17g}",
                      SL_REDUCE_VERSION, o->pre_event_s, o->onset_g, lp, o->spike_fraction,
                      o->clip_fraction, o->pre_noise_g, o->pre_noise_lvdt_m, o->hpga_tolerance,
-                     o->marker_tolerance, o->slide_speed_ms);
+                     o->k_tolerance, o->marker_tolerance, o->slide_speed_ms);
     return n > 0 && (size_t)n < len ? 0 : -1;
 }
 
@@ -608,8 +609,11 @@ int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
         res->vpga_time_s = r->tv_at * r->dt;
         if (th && res->hpga_ms2 > 0) {
             res->k = res->vpga_ms2 / res->hpga_ms2;
-            if (isfinite(t->target_k))
+            if (isfinite(t->target_k)) {
                 res->k_deviation = res->k - t->target_k;
+                if (fabs(res->k_deviation) > o->k_tolerance)
+                    flag(res, "k_off_target", NULL);
+            }
         }
     } else {
         flag(res, "no_table_v", NULL);

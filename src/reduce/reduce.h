@@ -16,7 +16,7 @@
  *    absolute acceleration is mu_d (g + yg), so mu_d = |a_block| / (g + yg)
  *    per sliding sample, summarised by the median with 1.4826 MAD as scatter;
  *  - quality flags, comma-separated: clipped:CH, flat:CH, spike:CH,
- *    nonfinite:CH, lvdt_stroke, noisy_pre:CH, hpga_off_target,
+ *    nonfinite:CH, lvdt_stroke, noisy_pre:CH, hpga_off_target, k_off_target,
  *    markers_disagree, no_table_h, no_table_v, no_lvdt, no_block_h,
  *    mu_d_unidentified. */
 #ifndef SL_REDUCE_H
@@ -38,7 +38,8 @@ struct sl_reduce_opts {
     double clip_fraction;    /* 0.005 of full scale */
     double pre_noise_g;      /* 0.01 g rms in the pre-event window */
     double pre_noise_lvdt_m; /* 0.0005 m rms */
-    double hpga_tolerance;   /* 0.10 */
+    double hpga_tolerance;   /* 0.10: relative */
+    double k_tolerance;      /* 0.05: absolute */
     double marker_tolerance; /* 0.10 */
     double slide_speed_ms;   /* 0.005 m/s at least */
 };

@@ -8,7 +8,7 @@
 
 /* the reducer's version: stored with each reduction, raised whenever the
  * same file and options would give other numbers */
-#define SL_REDUCE_VERSION 1
+#define SL_REDUCE_VERSION 2 /* 2: k_off_target */
 
 /* room for every flag of a 64-channel run with 63-byte names: five flags a
  * channel ("nonfinite:" and the like, 10 bytes, the name and a comma) and

@@ -105,6 +105,15 @@ static void friction_table(FILE *o, const struct sl_report_campaign *c)
     fprintf(o, ").</p>\n");
 }
 
+/* a table cell: a number, or a dash where there is none */
+static void cell(FILE *o, double v)
+{
+    if (isnan(v))
+        fputs("<td>&ndash;</td>", o);
+    else
+        fprintf(o, "<td>%.3f</td>", v);
+}
+
 /* experiment beside model: a table per k, a row per HPGA, the mean peak
  * and the fraction beyond each threshold side by side */
 static int compare_tables(FILE *o, const struct sl_cell_compare *c, size_t n)
@@ -124,8 +133,9 @@ static int compare_tables(FILE *o, const struct sl_cell_compare *c, size_t n)
         thr[j] = c[i].threshold_in;
         nt++;
     }
-    fprintf(o, "<h2>Experiment beside model</h2>\n<p>Runs binned by target HPGA and k: their "
-               "number, the mean peak sliding and the fraction sliding beyond each threshold, "
+    fprintf(o, "<h2>Experiment beside model</h2>\n<p>Runs binned by target HPGA and k: the "
+               "number that count and why the others do not (shakelab runs), the mean peak sliding "
+               "and the fraction sliding beyond each threshold, "
                "the experiment's (exp) beside the model's.</p>\n");
     double k_at = NAN, h_at = NAN;
     char kb[32];
@@ -137,8 +147,8 @@ static int compare_tables(FILE *o, const struct sl_cell_compare *c, size_t n)
             fprintf(o,
                     "<h3>k = %s</h3>\n<div class=\"wide\"><table class=\"compare\" "
                     "data-k=\"%.17g\"><tr><th "
-                    "rowspan=\"2\">HPGA, g</th><th rowspan=\"2\">runs</th><th colspan=\"2\">mean "
-                    "peak, in</th>",
+                    "rowspan=\"2\">HPGA, g</th><th rowspan=\"2\">runs</th><th "
+                    "rowspan=\"2\">not counted</th><th colspan=\"2\">mean peak, in</th>",
                     sl_report_k_label(k, kb, sizeof kb), k);
             for (size_t t = 0; t < nt; t++)
                 fprintf(o, "<th colspan=\"2\">P &gt; %g in</th>", thr[t]);
@@ -150,12 +160,19 @@ static int compare_tables(FILE *o, const struct sl_cell_compare *c, size_t n)
             h_at = NAN;
         }
         if (h != h_at) {
-            fprintf(o, "%s<tr><td>%g</td><td>%d</td><td>%.3f</td><td>%.3f</td>",
-                    isnan(h_at) ? "\n" : "</tr>\n", h, c[i].n_runs, c[i].exp_mean_peak_disp_in,
-                    c[i].model_mean_peak_disp_in);
+            fprintf(o, "%s<tr><td>%g</td><td>%d</td><td>", isnan(h_at) ? "\n" : "</tr>\n", h,
+                    c[i].n_runs);
+            if (c[i].n_excluded) {
+                fprintf(o, "%d: ", c[i].n_excluded);
+                esc(o, c[i].excluded);
+            }
+            fputs("</td>", o);
+            cell(o, c[i].exp_mean_peak_disp_in);
+            cell(o, c[i].model_mean_peak_disp_in);
             h_at = h;
         }
-        fprintf(o, "<td>%.3f</td><td>%.3f</td>", c[i].exp_p, c[i].model_p);
+        cell(o, c[i].exp_p);
+        cell(o, c[i].model_p);
     }
     if (!isnan(k_at))
         fprintf(o, "</tr></table></div>\n");
@@ -178,11 +195,14 @@ static int fragility_figure(FILE *o, const struct sl_report_fragility *f, double
     if (sl_plot_fragility(path, title, se->m ? &pe : NULL, se->m ? &f->fit_experiment : NULL,
                           sm->m ? &pm : NULL, sm->m ? &f->fit_model : NULL, err) < 0)
         return -1;
+    char we[128] = "no runs", wm[128] = "no predictions";
+    if (se->m)
+        sl_report_fit_words(&f->fit_experiment, we, sizeof we);
+    if (sm->m)
+        sl_report_fit_words(&f->fit_model, wm, sizeof wm);
     snprintf(cap, sizeof cap,
-             "Fragility, %s. Experiment: theta %.3f g, beta %.3f; model: theta %.3f g, beta %.3f "
-             "(maximum likelihood, Baker 2015; NaN where the data have no transition).",
-             title, f->fit_experiment.theta, f->fit_experiment.beta, f->fit_model.theta,
-             f->fit_model.beta);
+             "Fragility, %s. Experiment: %s; model: %s (maximum likelihood, Baker 2015).", title,
+             we, wm);
     return inline_svg(o, path, cap) < 0 ? sl_err_set(err, "%s: no SVG drawn", path) : 0;
 }
 

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 
 #include "model/paper.h"
+#include "report/text.h"
 
 const char *sl_report_k_label(double k, char *buf, size_t len)
 {
@@ -48,7 +49,7 @@ static const struct sl_cell_model *cell_at(const struct sl_cell_model *c, size_t
 int sl_report_model_cells(FILE *out, const struct sl_cell_model *c, size_t n, int csv)
 {
     if (csv) {
-        fprintf(out, "hpga_g,k,mu_d,n,mean_peak_disp_in,mean_acc_at_peak_g,threshold_in,"
+        fprintf(out, "hpga_g,k,mu_d,n_motions,mean_peak_disp_in,mean_acc_at_peak_g,threshold_in,"
                      "p_exceed\n");
         for (size_t i = 0; i < n; i++)
             fprintf(out, "%g,%.6f,%g,%d,%.6f,%.6f,%g,%.6f\n", c[i].hpga_g, c[i].k, c[i].mu_d,
@@ -106,46 +107,172 @@ int sl_report_model_cells(FILE *out, const struct sl_cell_model *c, size_t n, in
     return rc;
 }
 
-void sl_report_compare(FILE *out, int64_t campaign_id, double mu_d, const struct sl_cell_compare *c,
-                       size_t n, int csv)
+/* a number, or an empty field (CSV) / a dash (text) for NAN */
+static void num(FILE *out, const char *fmt, int width, double v)
 {
-    if (csv) {
-        fprintf(out, "hpga_g,k,n_runs,exp_mean_peak_disp_in,model_mean_peak_disp_in,"
-                     "threshold_in,exp_p,model_p\n");
-        for (size_t i = 0; i < n; i++)
-            fprintf(out, "%g,%.6f,%d,%.6f,%.6f,%g,%.6f,%.6f\n", c[i].hpga_g, c[i].k, c[i].n_runs,
-                    c[i].exp_mean_peak_disp_in, c[i].model_mean_peak_disp_in, c[i].threshold_in,
-                    c[i].exp_p, c[i].model_p);
-        return;
-    }
-    char kb[32];
-    fprintf(out, "campaign %lld, mu_d = %g: experiment (exp) beside model\n",
-            (long long)campaign_id, mu_d);
+    if (isnan(v))
+        fprintf(out, "%*s", width, width ? "-" : "");
+    else if (width)
+        fprintf(out, fmt, width, v);
+    else
+        fprintf(out, fmt, v);
+}
+
+static void compare_csv(FILE *out, int64_t campaign_id, double mu_d,
+                        const struct sl_cell_compare *c, size_t n)
+{
+    fprintf(out, "hpga_g,k,n_runs,exp_mean_peak_disp_in,model_mean_peak_disp_in,threshold_in,"
+                 "exp_p,model_p,n_excluded,excluded,exp_mean_acc_at_peak_g,"
+                 "model_mean_acc_at_peak_g,n_motions,campaign_id,mu_d\n");
     for (size_t i = 0; i < n; i++) {
-        if (i == 0 || c[i].k != c[i - 1].k) {
-            /* two header lines: the thresholds, then exp / model under each */
-            fprintf(out, "\nk = %s\n%-6s %4s %21s", sl_report_k_label(c[i].k, kb, sizeof kb), "",
-                    "", "mean peak, in");
-            size_t nt = 0;
-            while (i + nt < n && c[i + nt].k == c[i].k && c[i + nt].hpga_g == c[i].hpga_g)
-                nt++;
-            for (size_t j = i; j < i + nt; j++) {
+        const struct sl_cell_compare *x = &c[i];
+        fprintf(out, "%g,%.6f,%d,", x->hpga_g, x->k, x->n_runs);
+        num(out, "%.6f", 0, x->exp_mean_peak_disp_in);
+        fputc(',', out);
+        num(out, "%.6f", 0, x->model_mean_peak_disp_in);
+        fprintf(out, ",%g,", x->threshold_in);
+        num(out, "%.6f", 0, x->exp_p);
+        fputc(',', out);
+        num(out, "%.6f", 0, x->model_p);
+        fprintf(out, ",%d,", x->n_excluded);
+        sl_csv_text(out, x->excluded);
+        fputc(',', out);
+        num(out, "%.6f", 0, x->exp_mean_acc_at_peak_g);
+        fputc(',', out);
+        num(out, "%.6f", 0, x->model_mean_acc_at_peak_g);
+        fputc(',', out);
+        if (x->has_model)
+            fprintf(out, "%d", x->model_n);
+        fprintf(out, ",%lld,%.6g\n", (long long)campaign_id, mu_d);
+    }
+}
+
+/* the rows of one k: [i, j) */
+static size_t k_end(const struct sl_cell_compare *c, size_t n, size_t i)
+{
+    size_t j = i;
+    while (j < n && c[j].k == c[i].k)
+        j++;
+    return j;
+}
+
+/* the cells of one HPGA at one k: [i, j), a threshold each */
+static size_t h_end(const struct sl_cell_compare *c, size_t n, size_t i)
+{
+    size_t j = i;
+    while (j < n && c[j].k == c[i].k && c[j].hpga_g == c[i].hpga_g)
+        j++;
+    return j;
+}
+
+/* a table per k in two parts that fit 100 columns: the runs and the means,
+ * then P beyond each threshold (exp/model); wide: one row per HPGA */
+static void compare_text(FILE *out, const struct sl_cell_compare *c, size_t n, int wide)
+{
+    char kb[32];
+    for (size_t i = 0; i < n;) {
+        size_t j = k_end(c, n, i), nt = h_end(c, n, i) - i;
+        fprintf(out, "\nk = %s\n", sl_report_k_label(c[i].k, kb, sizeof kb));
+        fprintf(out, "%-7s %4s %4s  %-19s  %-19s%s\n", "", "", "", "    mean peak, in",
+                "mean acc at peak, g", wide ? "" : "  not counted");
+        fprintf(out, "%-7s %4s %4s  %9s %9s  %9s %9s", "HPGA, g", "runs", "not", "exp", "model",
+                "exp", "model");
+        if (wide)
+            for (size_t t = i; t < i + nt; t++) {
                 char th[32];
-                int w = snprintf(th, sizeof th, "P > %g in", c[j].threshold_in), pad = (17 - w) / 2;
-                fprintf(out, "   %*s%-*s", pad > 0 ? pad : 0, "", 17 - (pad > 0 ? pad : 0), th);
+                snprintf(th, sizeof th, "P > %g in", c[t].threshold_in);
+                fprintf(out, "  %-17s", th);
             }
-            fprintf(out, "\n%-6s %4s %10s %10s", "HPGA", "runs", "exp", "model");
-            for (size_t j = 0; j < nt; j++)
-                fprintf(out, "   %7s / %-7s", "exp", "model");
+        fputc('\n', out);
+        for (size_t h = i; h < j; h = h_end(c, n, h)) {
+            const struct sl_cell_compare *x = &c[h];
+            fprintf(out, "%-7g %4d %4d  ", x->hpga_g, x->n_runs, x->n_excluded);
+            num(out, "%*.4f", 9, x->exp_mean_peak_disp_in);
+            fputc(' ', out);
+            num(out, "%*.4f", 9, x->model_mean_peak_disp_in);
+            fputs("  ", out);
+            num(out, "%*.3f", 9, x->exp_mean_acc_at_peak_g);
+            fputc(' ', out);
+            num(out, "%*.3f", 9, x->model_mean_acc_at_peak_g);
+            if (wide) {
+                for (size_t t = h; t < h_end(c, n, h); t++) {
+                    fputs("  ", out);
+                    num(out, "%*.3f", 7, c[t].exp_p);
+                    fputs(" / ", out);
+                    num(out, "%-*.3f", 7, c[t].model_p);
+                }
+                if (*x->excluded)
+                    fprintf(out, "  %s", x->excluded);
+            } else if (*x->excluded) {
+                fprintf(out, "  %.38s", x->excluded);
+            }
             fputc('\n', out);
         }
-        if (i == 0 || c[i].hpga_g != c[i - 1].hpga_g || c[i].k != c[i - 1].k)
-            fprintf(out, "%-6g %4d %10.4f %10.4f", c[i].hpga_g, c[i].n_runs,
-                    c[i].exp_mean_peak_disp_in, c[i].model_mean_peak_disp_in);
-        fprintf(out, "   %7.3f / %-7.3f", c[i].exp_p, c[i].model_p);
-        if (i + 1 == n || c[i + 1].hpga_g != c[i].hpga_g || c[i + 1].k != c[i].k)
+        if (!wide) {
+            fprintf(out, "\n%-7s P(peak > threshold), exp/model\n%-7s", "", "HPGA, g");
+            for (size_t t = i; t < i + nt; t++) {
+                char th[32];
+                snprintf(th, sizeof th, "%g in", c[t].threshold_in);
+                fprintf(out, " %10s", th);
+            }
             fputc('\n', out);
+            for (size_t h = i; h < j; h = h_end(c, n, h)) {
+                fprintf(out, "%-7g", c[h].hpga_g);
+                for (size_t t = h; t < h_end(c, n, h); t++) {
+                    char e[16] = "-", m[16] = "-", cell[40];
+                    if (!isnan(c[t].exp_p))
+                        snprintf(e, sizeof e, "%.2f", c[t].exp_p);
+                    if (!isnan(c[t].model_p))
+                        snprintf(m, sizeof m, "%.2f", c[t].model_p);
+                    snprintf(cell, sizeof cell, "%s/%s", e, m);
+                    fprintf(out, " %10s", cell);
+                }
+                fputc('\n', out);
+            }
+        }
+        i = j;
     }
+}
+
+void sl_report_compare(FILE *out, int64_t campaign_id, double mu_d, const struct sl_cell_compare *c,
+                       size_t n, int csv, int wide)
+{
+    if (csv) {
+        compare_csv(out, campaign_id, mu_d, c, n);
+        return;
+    }
+    fprintf(out, "campaign %lld, mu_d = %g: experiment (exp) beside model\n",
+            (long long)campaign_id, mu_d);
+    size_t nomodel = 0;
+    for (size_t i = 0; i < n; i++)
+        nomodel +=
+            !c[i].has_model && (i == 0 || c[i].hpga_g != c[i - 1].hpga_g || c[i].k != c[i - 1].k);
+    compare_text(out, c, n, wide);
+    if (nomodel)
+        fprintf(out, "\n%zu cell%s of runs %s not on the campaign's grid (model '-')\n", nomodel,
+                nomodel == 1 ? "" : "s", nomodel == 1 ? "is" : "are");
+}
+
+const char *sl_report_fit_words(const struct sl_fragility *f, char *buf, size_t len)
+{
+    switch (f->status) {
+    case SL_FIT_OK:
+        snprintf(buf, len, "theta %.3f g, beta %.3f", f->theta, f->beta);
+        break;
+    case SL_FIT_NONE_EXCEED:
+        snprintf(buf, len, "none beyond the threshold: theta above %g g", f->step_lo);
+        break;
+    case SL_FIT_ALL_EXCEED:
+        snprintf(buf, len, "all beyond the threshold: theta below %g g", f->step_hi);
+        break;
+    case SL_FIT_SEPARATED:
+        if (f->step_lo < f->step_hi)
+            snprintf(buf, len, "a step between %g and %g g (beta -> 0)", f->step_lo, f->step_hi);
+        else
+            snprintf(buf, len, "a step at %g g (beta -> 0)", f->step_lo);
+        break;
+    }
+    return buf;
 }
 
 static void print_fit(FILE *out, int csv, const char *src, double k, double t,
@@ -153,18 +280,23 @@ static void print_fit(FILE *out, int csv, const char *src, double k, double t,
 {
     static const char *const st[] = {"ok", "no_exceedance", "all_exceed", "separated"};
     if (csv) {
-        fprintf(out, "%s,%.6f,%g,%s,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", src, k, t, st[f->status],
-                f->theta, f->beta, f->theta_lo, f->theta_hi, f->beta_lo, f->beta_hi, f->nll);
+        fprintf(out, "%s,%.6f,%g,%s", src, k, t, st[f->status]);
+        const double v[] = {f->theta,   f->beta,    f->theta_lo, f->theta_hi,
+                            f->beta_lo, f->beta_hi, f->nll};
+        for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) {
+            fputc(',', out);
+            num(out, "%.6g", 0, v[i]); /* empty where the fit has no value */
+        }
+        fputc('\n', out);
         return;
     }
     if (f->status == SL_FIT_OK)
         fprintf(out, "  %-10s theta %6.3f g [%6.3f, %6.3f]  beta %6.3f [%6.3f, %6.3f]\n", src,
                 f->theta, f->theta_lo, f->theta_hi, f->beta, f->beta_lo, f->beta_hi);
-    else
-        fprintf(out, "  %-10s %s\n", src,
-                f->status == SL_FIT_NONE_EXCEED  ? "no run exceeds: theta above the HPGA tested"
-                : f->status == SL_FIT_ALL_EXCEED ? "every run exceeds: theta below the HPGA tested"
-                                                 : "a clean step between HPGA levels: beta -> 0");
+    else {
+        char w[128];
+        fprintf(out, "  %-10s %s\n", src, sl_report_fit_words(f, w, sizeof w));
+    }
 }
 
 void sl_report_fits(FILE *out, int64_t campaign_id, double mu_d, const struct sl_report_fit *f,
@@ -181,7 +313,8 @@ void sl_report_fits(FILE *out, int64_t campaign_id, double mu_d, const struct sl
         if (!csv)
             fprintf(out, "\nk = %s, threshold %g in\n", sl_report_k_label(f[i].k, kb, sizeof kb),
                     f[i].threshold_in);
-        print_fit(out, csv, "experiment", f[i].k, f[i].threshold_in, &f[i].experiment);
+        if (f[i].have_experiment)
+            print_fit(out, csv, "experiment", f[i].k, f[i].threshold_in, &f[i].experiment);
         if (f[i].have_model)
             print_fit(out, csv, "model", f[i].k, f[i].threshold_in, &f[i].model);
     }

@@ -19,21 +19,30 @@ const char *sl_report_k_label(double k, char *buf, size_t len);
 /* A campaign's cells, ordered by mu_d, HPGA, k and threshold: per mu_d the
  * mean peak and the mean acceleration at the peak (rows k, columns HPGA),
  * then per k P(peak > threshold) (rows HPGA, columns thresholds). CSV:
- * hpga_g,k,mu_d,n,mean_peak_disp_in,mean_acc_at_peak_g,threshold_in,p_exceed */
+ * hpga_g,k,mu_d,n_motions,mean_peak_disp_in,mean_acc_at_peak_g,threshold_in,
+ * p_exceed */
 int sl_report_model_cells(FILE *out, const struct sl_cell_model *c, size_t n, int csv);
 
-/* Experiment beside model, ordered by k, HPGA and threshold: a table per k,
- * a row per HPGA. CSV: hpga_g,k,n_runs,exp_mean_peak_disp_in,
- * model_mean_peak_disp_in,threshold_in,exp_p,model_p */
+/* Experiment beside model, ordered by k, HPGA and threshold: per k a table
+ * of the runs that count, those that do not and why, and the means, then
+ * P beyond each threshold, within 100 columns (wide: one row per HPGA with
+ * everything). CSV: hpga_g,k,n_runs,exp_mean_peak_disp_in,
+ * model_mean_peak_disp_in,threshold_in,exp_p,model_p,n_excluded,excluded,
+ * exp_mean_acc_at_peak_g,model_mean_acc_at_peak_g,n_motions,campaign_id,mu_d
+ * (a value the cell does not have is empty) */
 void sl_report_compare(FILE *out, int64_t campaign_id, double mu_d, const struct sl_cell_compare *c,
-                       size_t n, int csv);
+                       size_t n, int csv, int wide);
+
+/* a fit in words: theta and beta, or where the step lies when the data
+ * have no transition (never "nan") */
+const char *sl_report_fit_words(const struct sl_fragility *f, char *buf, size_t len);
 
 /* the fits at one k and threshold: the experiment's, and the model's when
  * it has stripes there */
 struct sl_report_fit {
     double k, threshold_in;
     struct sl_fragility experiment, model;
-    int have_model;
+    int have_experiment, have_model;
 };
 /* CSV: source,k,threshold_in,status,theta_g,beta,theta_lo_g,theta_hi_g,
  * beta_lo,beta_hi,nll */

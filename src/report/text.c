@@ -29,3 +29,40 @@ const char *sl_text_shown(const char *s, char *buf, size_t len)
         buf[i] = 0;
     return buf;
 }
+
+const char *sl_flag_meaning(const char *flag, char *buf, size_t len)
+{
+    static const struct {
+        const char *flag, *says;
+    } m[] = {
+        {"clipped", "%s reached its full scale or the converter's end: its peaks are cut, and "
+                    "the run does not count"},
+        {"flat", "%s never changed: is it connected?"},
+        {"spike", "%s jumped by more than a quarter of its range from one sample to the next"},
+        {"nonfinite", "%s has samples that are not numbers: the run does not count"},
+        {"noisy_pre", "%s was noisy before the motion started (rms above the limit)"},
+        {"lvdt_stroke", "the LVDT reached the end of its stroke: the run does not count"},
+        {"hpga_off_target", "the achieved HPGA is more than 10 %% from the target: the run "
+                            "does not count (compare --include-flagged)"},
+        {"k_off_target", "the achieved k is more than 0.05 from the target: the run does not "
+                         "count (compare --include-flagged)"},
+        {"markers_disagree", "the permanent markers and the LVDT's residual differ by more "
+                             "than 10 %%"},
+        {"no_table_h", "there is no table_h channel: no HPGA"},
+        {"no_table_v", "there is no table_v channel: no VPGA and no k"},
+        {"no_lvdt", "there is no LVDT channel: no sliding, and the run does not count"},
+        {"no_block_h", "there is no block_h channel: no acceleration at the peak and no mu_d"},
+        {"mu_d_unidentified", "the block did not slide long enough to identify mu_d"},
+    };
+    const char *colon = strchr(flag, ':');
+    size_t n = colon ? (size_t)(colon - flag) : strlen(flag);
+    for (size_t i = 0; i < sizeof m / sizeof m[0]; i++)
+        if (strlen(m[i].flag) == n && !strncmp(m[i].flag, flag, n)) {
+            char ch[80];
+            snprintf(ch, sizeof ch, "channel %s", colon ? colon + 1 : "?");
+            snprintf(buf, len, m[i].says, ch);
+            return buf;
+        }
+    snprintf(buf, len, "(a flag this shakelab does not know)");
+    return buf;
+}

@@ -14,4 +14,8 @@ void sl_csv_text(FILE *out, const char *s);
 /* s with its control characters as '?', into buf (cut to len - 1 bytes) */
 const char *sl_text_shown(const char *s, char *buf, size_t len);
 
+/* what a reduction's flag (reduce.h; "clipped:CH" and the like) means,
+ * in one sentence, into buf */
+const char *sl_flag_meaning(const char *flag, char *buf, size_t len);
+
 #endif

@@ -567,39 +567,62 @@ void sl_campaign_info_free(struct sl_campaign_info *ci)
     memset(ci, 0, sizeof *ci);
 }
 
-int sl_store_campaign_mu_d(struct sl_store *st, int64_t id, double **mu_d, size_t *n,
-                           struct sl_err *err)
+/* the first column of every row, as doubles */
+static int doubles(struct sl_store *st, sqlite3_stmt *s, double **v, size_t *n, const char *what,
+                   struct sl_err *err)
 {
-    *mu_d = NULL;
+    *v = NULL;
     *n = 0;
-    sqlite3_stmt *s;
-    if (sl_db_prepare(st, "SELECT DISTINCT mu_d FROM prediction_cell WHERE campaign_id = ?", &s,
-                      err) < 0)
-        return -1;
-    sqlite3_bind_int64(s, 1, id);
     size_t cap = 0;
     int rc;
     while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
         if (*n == cap) {
             cap = cap ? 2 * cap : 8;
-            double *nv = realloc(*mu_d, cap * sizeof *nv);
+            double *nv = realloc(*v, cap * sizeof *nv);
             if (!nv) {
                 rc = SQLITE_NOMEM;
                 break;
             }
-            *mu_d = nv;
+            *v = nv;
         }
-        (*mu_d)[(*n)++] = sqlite3_column_double(s, 0);
+        (*v)[(*n)++] = sqlite3_column_double(s, 0);
     }
     sqlite3_finalize(s);
     if (rc != SQLITE_DONE) {
-        free(*mu_d);
-        *mu_d = NULL;
+        free(*v);
+        *v = NULL;
         *n = 0;
-        return rc == SQLITE_NOMEM ? sl_err_set(err, "out of memory")
-                                  : sl_db_err(st, err, "cannot read the campaign's mu_d");
+        return rc == SQLITE_NOMEM ? sl_err_set(err, "out of memory") : sl_db_err(st, err, what);
     }
     return 0;
+}
+
+int sl_store_campaign_mu_d(struct sl_store *st, int64_t id, double **mu_d, size_t *n,
+                           struct sl_err *err)
+{
+    sqlite3_stmt *s;
+    *mu_d = NULL;
+    *n = 0;
+    if (sl_db_prepare(st, "SELECT DISTINCT mu_d FROM prediction_cell WHERE campaign_id = ?", &s,
+                      err) < 0)
+        return -1;
+    sqlite3_bind_int64(s, 1, id);
+    return doubles(st, s, mu_d, n, "cannot read the campaign's mu_d", err);
+}
+
+int sl_store_campaign_grids(struct sl_store *st, int k, double **v, size_t *n, struct sl_err *err)
+{
+    sqlite3_stmt *s;
+    *v = NULL;
+    *n = 0;
+    if (sl_db_prepare(st,
+                      k ? "SELECT DISTINCT j.value FROM campaign c, json_each(c.k_grid) j WHERE "
+                          "c.status = 'complete'"
+                        : "SELECT DISTINCT j.value FROM campaign c, json_each(c.hpga_grid_g) j "
+                          "WHERE c.status = 'complete'",
+                      &s, err) < 0)
+        return -1;
+    return doubles(st, s, v, n, "cannot read the campaigns' grids", err);
 }
 
 /* rows of a statement into a growing array of size-byte elements, each
@@ -676,6 +699,9 @@ static void compare_row(sqlite3_stmt *s, void *out)
         .model_p = sqlite3_column_double(s, 7),
         .exp_n_exceed = sqlite3_column_int(s, 8),
         .model_n = sqlite3_column_int(s, 9),
+        .exp_mean_acc_at_peak_g = sl_db_col_opt_double(s, 10),
+        .model_mean_acc_at_peak_g = sl_db_col_opt_double(s, 11),
+        .has_model = 1,
     };
 }
 
@@ -685,8 +711,9 @@ int sl_store_cells_compare(struct sl_store *st, int64_t id, double mu_d,
     sqlite3_stmt *s;
     if (sl_db_prepare(st,
                       "SELECT hpga_g, k, threshold_in, n_runs, exp_mean_peak_disp_in, "
-                      "model_mean_peak_disp_in, exp_p, model_p, exp_n_exceed, model_n FROM "
-                      "cell_compare WHERE campaign_id = ?1 AND mu_d BETWEEN ?2 - ?3 AND ?2 + ?3 "
+                      "model_mean_peak_disp_in, exp_p, model_p, exp_n_exceed, model_n, "
+                      "exp_mean_acc_at_peak_g, model_mean_acc_at_peak_g FROM cell_compare WHERE "
+                      "campaign_id = ?1 AND mu_d BETWEEN ?2 - ?3 AND ?2 + ?3 "
                       "ORDER BY k, hpga_g, threshold_in",
                       &s, err) < 0)
         return -1;
@@ -787,4 +814,85 @@ int sl_store_stripes_experiment(struct sl_store *st, double k, double threshold_
     sqlite3_bind_double(s, 2, threshold_in);
     sqlite3_bind_double(s, 3, SL_GRID_EPS);
     return stripes(st, s, out, err);
+}
+
+int sl_store_campaigns_list(struct sl_store *st, struct sl_campaign_row **rows, size_t *n,
+                            struct sl_err *err)
+{
+    *rows = NULL;
+    *n = 0;
+    sqlite3_stmt *s;
+    if (sl_db_prepare(st,
+                      "SELECT c.campaign_id, c.name, m.name, c.mu_d_source, c.created_at, "
+                      "c.hpga_grid_g, c.k_grid, c.mu_d_grid, (SELECT count(*) FROM motion x "
+                      "WHERE x.set_id = c.set_id), (SELECT count(*) FROM prediction_cell p WHERE "
+                      "p.campaign_id = c.campaign_id) FROM campaign c JOIN motion_set m ON "
+                      "m.set_id = c.set_id WHERE c.status = 'complete' ORDER BY c.campaign_id",
+                      &s, err) < 0)
+        return -1;
+    size_t cap = 0;
+    int rc, oom = 0;
+    while (!oom && (rc = sqlite3_step(s)) == SQLITE_ROW) {
+        if (*n == cap) {
+            cap = cap ? 2 * cap : 16;
+            struct sl_campaign_row *nr = realloc(*rows, cap * sizeof *nr);
+            if (!nr) {
+                oom = 1;
+                break;
+            }
+            *rows = nr;
+        }
+        (*rows)[(*n)++] = (struct sl_campaign_row){
+            .campaign_id = sqlite3_column_int64(s, 0),
+            .name = sl_db_col_strdup(s, 1, &oom),
+            .set_name = sl_db_col_strdup(s, 2, &oom),
+            .mu_d_source = sl_db_col_strdup(s, 3, &oom),
+            .created_at = sl_db_col_strdup(s, 4, &oom),
+            .hpga_grid_g = sl_db_col_strdup(s, 5, &oom),
+            .k_grid = sl_db_col_strdup(s, 6, &oom),
+            .mu_d_grid = sl_db_col_strdup(s, 7, &oom),
+            .n_motions = sqlite3_column_int64(s, 8),
+            .n_cells = sqlite3_column_int64(s, 9),
+        };
+    }
+    sqlite3_finalize(s);
+    if (oom || rc != SQLITE_DONE) {
+        sl_campaign_rows_free(*rows, *n);
+        *rows = NULL;
+        *n = 0;
+        return oom ? sl_err_set(err, "out of memory")
+                   : sl_db_err(st, err, "cannot read the campaigns");
+    }
+    return 0;
+}
+
+void sl_campaign_rows_free(struct sl_campaign_row *rows, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        free(rows[i].name);
+        free(rows[i].set_name);
+        free(rows[i].mu_d_source);
+        free(rows[i].created_at);
+        free(rows[i].hpga_grid_g);
+        free(rows[i].k_grid);
+        free(rows[i].mu_d_grid);
+    }
+    free(rows);
+}
+
+int sl_store_campaigns_count_others(struct sl_store *st, const char *prefix, int64_t *n,
+                                    struct sl_err *err)
+{
+    sqlite3_stmt *s;
+    if (sl_db_prepare(st,
+                      "SELECT count(*) FROM campaign c JOIN motion_set m ON m.set_id = c.set_id "
+                      "WHERE substr(m.name, 1, length(?1)) != ?1",
+                      &s, err) < 0)
+        return -1;
+    sqlite3_bind_text(s, 1, prefix, -1, SQLITE_STATIC);
+    int rc = sqlite3_step(s);
+    if (rc == SQLITE_ROW)
+        *n = sqlite3_column_int64(s, 0);
+    sqlite3_finalize(s);
+    return rc == SQLITE_ROW ? 0 : sl_db_err(st, err, "cannot count the campaigns");
 }

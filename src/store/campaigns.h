@@ -69,9 +69,26 @@ int sl_store_campaign_get(struct sl_store *st, int64_t id, struct sl_campaign_in
                           struct sl_err *err);
 void sl_campaign_info_free(struct sl_campaign_info *ci);
 
+/* the campaigns (any status) whose motion set's name does not start with
+ * prefix */
+int sl_store_campaigns_count_others(struct sl_store *st, const char *prefix, int64_t *n,
+                                    struct sl_err *err);
+
+/* The complete campaigns, in order: what each is, for a list. The grids
+ * are JSON arrays as stored. */
+struct sl_campaign_row {
+    int64_t campaign_id, n_motions, n_cells;
+    char *name, *set_name, *mu_d_source, *created_at, *hpga_grid_g, *k_grid, *mu_d_grid;
+};
+int sl_store_campaigns_list(struct sl_store *st, struct sl_campaign_row **rows, size_t *n,
+                            struct sl_err *err);
+void sl_campaign_rows_free(struct sl_campaign_row *rows, size_t n);
+
 /* the mu_d values the campaign has predictions at (malloc'd) */
 int sl_store_campaign_mu_d(struct sl_store *st, int64_t id, double **mu_d, size_t *n,
                            struct sl_err *err);
+/* every HPGA (k 0) or k (k 1) value of the complete campaigns' grids */
+int sl_store_campaign_grids(struct sl_store *st, int k, double **v, size_t *n, struct sl_err *err);
 
 /* Its cells (the cell_prediction view), ordered by mu_d, HPGA, k and
  * threshold. */

@@ -25,8 +25,8 @@ static int surface_id(struct sl_store *st, const char *name, int64_t *id, struct
     return found;
 }
 
-static int add_tests(struct sl_store *st, const char *surface, const char *description,
-                     const struct sl_friction_test *t, size_t n, struct sl_err *err)
+int sl_store_surface_make(struct sl_store *st, const char *surface, const char *description,
+                          int64_t *id, struct sl_err *err)
 {
     sqlite3_stmt *s;
     if (sl_db_prepare(st, "INSERT OR IGNORE INTO surface (name, description) VALUES (?, ?)", &s,
@@ -36,9 +36,20 @@ static int add_tests(struct sl_store *st, const char *surface, const char *descr
     sl_db_bind_opt_text(s, 2, description);
     int rc = sl_db_step_done(st, s, err, "cannot add the surface");
     sqlite3_finalize(s);
-    int64_t sid = 0;
-    if (rc < 0 || surface_id(st, surface, &sid, err) != 1)
+    if (rc < 0)
         return -1;
+    int found = surface_id(st, surface, id, err);
+    return found == 1 ? 0 : found < 0 ? -1 : sl_err_set(err, "cannot add the surface");
+}
+
+static int add_tests(struct sl_store *st, const char *surface, const char *description,
+                     const struct sl_friction_test *t, size_t n, struct sl_err *err)
+{
+    sqlite3_stmt *s;
+    int64_t sid = 0;
+    if (sl_store_surface_make(st, surface, description, &sid, err) < 0)
+        return -1;
+    int rc = 0;
     if (sl_db_prepare(st,
                       "INSERT INTO friction_test (surface_id, method, force_n, normal_n, "
                       "angle_deg, mu_s, note) VALUES (?, ?, ?, ?, ?, ?, ?)",

@@ -25,6 +25,11 @@ struct sl_friction_test {
 int sl_store_friction_add(struct sl_store *st, const char *surface, const char *description,
                           const struct sl_friction_test *t, size_t n, struct sl_err *err);
 
+/* The surface's id, the surface made when it is new (inside the caller's
+ * transaction, if any). */
+int sl_store_surface_make(struct sl_store *st, const char *surface, const char *description,
+                          int64_t *id, struct sl_err *err);
+
 /* A surface's tests, summarised. */
 struct sl_surface_friction {
     int64_t surface_id;               /* 0: there is no such surface */

@@ -12,18 +12,22 @@
 #include "model/err.h"
 #include "model/paper.h"
 #include "store/db.h"
+#include "store/friction.h"
 #include "store/store.h"
 
 static int run_row(struct sl_store *st, const struct sl_run_new *r, int64_t *id, struct sl_err *err)
 {
     sqlite3_stmt *s;
-    if (sl_db_prepare(st,
+    int64_t surface = 0;
+    if (sl_store_surface_make(st, r->surface ? r->surface : "default", NULL, &surface, err) < 0 ||
+        sl_db_prepare(st,
                       "INSERT INTO run (label, record_name, target_hpga_g, target_k, rep, "
                       "driver_uri, rate_hz, channel_map, started_at, status, source_run_id, "
-                      "source_store, source_sha256) VALUES (?, ?, ?, ?, ?, ?, ?, ?, "
-                      "strftime('%Y-%m-%dT%H:%M:%fZ', 'now'), 'recording', ?, ?, ?)",
+                      "source_store, source_sha256, surface_id) VALUES (?, ?, ?, ?, ?, ?, ?, ?, "
+                      "strftime('%Y-%m-%dT%H:%M:%fZ', 'now'), 'recording', ?, ?, ?, ?)",
                       &s, err) < 0)
         return -1;
+    sqlite3_bind_int64(s, 12, surface);
     sl_db_bind_opt_text(s, 1, r->label);
     sl_db_bind_opt_text(s, 2, r->record_name);
     sl_db_bind_opt_double(s, 3, r->target_hpga_g);
@@ -366,12 +370,11 @@ int sl_store_runs_reducible(struct sl_store *st, int64_t **ids, size_t *n, struc
     return 0;
 }
 
-int sl_store_runs_count_labelled(struct sl_store *st, const char *prefix, int64_t *n,
-                                 struct sl_err *err)
+static int count_labelled(struct sl_store *st, const char *sql, const char *prefix, int64_t *n,
+                          struct sl_err *err)
 {
     sqlite3_stmt *s;
-    if (sl_db_prepare(st, "SELECT count(*) FROM run WHERE substr(label, 1, length(?1)) = ?1", &s,
-                      err) < 0)
+    if (sl_db_prepare(st, sql, &s, err) < 0)
         return -1;
     sqlite3_bind_text(s, 1, prefix, -1, SQLITE_STATIC);
     int rc = sqlite3_step(s);
@@ -381,37 +384,43 @@ int sl_store_runs_count_labelled(struct sl_store *st, const char *prefix, int64_
     return rc == SQLITE_ROW ? 0 : sl_db_err(st, err, "cannot count the runs");
 }
 
-int sl_store_run_set_markers(struct sl_store *st, int64_t run_id, double left_m, double right_m,
-                             struct sl_err *err)
+int sl_store_runs_count_labelled(struct sl_store *st, const char *prefix, int64_t *n,
+                                 struct sl_err *err)
 {
-    sqlite3_stmt *s;
-    if (sl_db_prepare(st,
-                      "UPDATE run SET marker_left_m = coalesce(?, marker_left_m), "
-                      "marker_right_m = coalesce(?, marker_right_m) WHERE run_id = ?",
-                      &s, err) < 0)
-        return -1;
-    sl_db_bind_opt_double(s, 1, left_m);
-    sl_db_bind_opt_double(s, 2, right_m);
-    sqlite3_bind_int64(s, 3, run_id);
-    int rc = sl_db_step_done(st, s, err, "cannot store the markers");
-    sqlite3_finalize(s);
-    if (rc < 0)
-        return -1;
-    return sqlite3_changes(st->db) > 0;
+    return count_labelled(st, "SELECT count(*) FROM run WHERE substr(label, 1, length(?1)) = ?1",
+                          prefix, n, err);
 }
 
-int sl_store_runs_list(struct sl_store *st, struct sl_run_row **rows, size_t *n, struct sl_err *err)
+int sl_store_runs_count_others(struct sl_store *st, const char *prefix, int64_t *n,
+                               struct sl_err *err)
+{
+    return count_labelled(st,
+                          "SELECT count(*) FROM run WHERE label IS NULL OR substr(label, 1, "
+                          "length(?1)) != ?1",
+                          prefix, n, err);
+}
+
+static int rows_of(struct sl_store *st, int64_t only, struct sl_run_row **rows, size_t *n,
+                   struct sl_err *err)
 {
     *rows = NULL;
     *n = 0;
     sqlite3_stmt *s;
-    if (sl_db_prepare(st,
-                      "SELECT run_id, label, record_name, target_hpga_g, target_k, rep, status, "
-                      "coalesce(frames, 0), file_path, r.hpga_ms2, r.vpga_ms2, r.k, "
-                      "r.peak_disp_m, r.acc_at_peak_ms2, r.residual_disp_m, r.mu_d_identified, "
-                      "r.flags FROM run LEFT JOIN reduction r USING (run_id) ORDER BY run_id",
-                      &s, err) < 0)
+    if (sl_db_prepare(
+            st,
+            "SELECT r.run_id, r.label, r.record_name, r.target_hpga_g, r.target_k, "
+            "r.rep, r.status, coalesce(r.frames, 0), r.file_path, d.hpga_ms2, "
+            "d.vpga_ms2, d.k, d.peak_disp_m, d.acc_at_peak_ms2, d.residual_disp_m, "
+            "d.mu_d_identified, d.flags, c.surface, r.excluded_why, r.message, "
+            "r.started_at, r.sha256, r.driver_uri, d.processing, d.reduced_at, "
+            "r.rate_hz, d.mu_d_scatter, d.hpga_deviation, d.k_deviation, "
+            "d.peak_disp_time_s, d.slide_time_s, r.marker_left_m, r.marker_right_m, "
+            "coalesce(c.hard_reason, ''), coalesce(c.flag_reason, ''), r.channel_map FROM run r "
+            "LEFT JOIN reduction d USING (run_id) JOIN run_count c USING (run_id) "
+            "WHERE ?1 = 0 OR r.run_id = ?1 ORDER BY r.run_id",
+            &s, err) < 0)
         return -1;
+    sqlite3_bind_int64(s, 1, only);
     size_t cap = 0;
     int rc, oom = 0;
     while (!oom && (rc = sqlite3_step(s)) == SQLITE_ROW) {
@@ -424,7 +433,8 @@ int sl_store_runs_list(struct sl_store *st, struct sl_run_row **rows, size_t *n,
             }
             *rows = nr;
         }
-        (*rows)[(*n)++] = (struct sl_run_row){
+        struct sl_run_row *r = &(*rows)[(*n)++];
+        *r = (struct sl_run_row){
             .run_id = sqlite3_column_int64(s, 0),
             .label = sl_db_col_strdup(s, 1, &oom),
             .record_name = sl_db_col_strdup(s, 2, &oom),
@@ -442,7 +452,26 @@ int sl_store_runs_list(struct sl_store *st, struct sl_run_row **rows, size_t *n,
             .residual_disp_m = sl_db_col_opt_double(s, 14),
             .mu_d = sl_db_col_opt_double(s, 15),
             .flags = sl_db_col_strdup(s, 16, &oom),
+            .surface = sl_db_col_strdup(s, 17, &oom),
+            .excluded_why = sl_db_col_strdup(s, 18, &oom),
+            .message = sl_db_col_strdup(s, 19, &oom),
+            .started_at = sl_db_col_strdup(s, 20, &oom),
+            .sha256 = sl_db_col_strdup(s, 21, &oom),
+            .driver_uri = sl_db_col_strdup(s, 22, &oom),
+            .processing = sl_db_col_strdup(s, 23, &oom),
+            .reduced_at = sl_db_col_strdup(s, 24, &oom),
+            .rate_hz = sqlite3_column_double(s, 25),
+            .mu_d_scatter = sl_db_col_opt_double(s, 26),
+            .hpga_deviation = sl_db_col_opt_double(s, 27),
+            .k_deviation = sl_db_col_opt_double(s, 28),
+            .peak_disp_time_s = sl_db_col_opt_double(s, 29),
+            .slide_time_s = sl_db_col_opt_double(s, 30),
+            .marker_left_m = sl_db_col_opt_double(s, 31),
+            .marker_right_m = sl_db_col_opt_double(s, 32),
+            .channel_map = sl_db_col_strdup(s, 35, &oom),
         };
+        snprintf(r->hard_reason, sizeof r->hard_reason, "%s", sqlite3_column_text(s, 33));
+        snprintf(r->flag_reason, sizeof r->flag_reason, "%s", sqlite3_column_text(s, 34));
     }
     sqlite3_finalize(s);
     if (oom || rc != SQLITE_DONE) {
@@ -454,16 +483,41 @@ int sl_store_runs_list(struct sl_store *st, struct sl_run_row **rows, size_t *n,
     return 0;
 }
 
+int sl_store_runs_list(struct sl_store *st, struct sl_run_row **rows, size_t *n, struct sl_err *err)
+{
+    return rows_of(st, 0, rows, n, err);
+}
+
+int sl_store_run_row(struct sl_store *st, int64_t run_id, struct sl_run_row *row,
+                     struct sl_err *err)
+{
+    struct sl_run_row *rows;
+    size_t n;
+    if (run_id <= 0)
+        return 0;
+    if (rows_of(st, run_id, &rows, &n, err) < 0)
+        return -1;
+    if (n == 1)
+        *row = rows[0];
+    free(rows);
+    return n == 1;
+}
+
 void sl_run_rows_free(struct sl_run_row *rows, size_t n)
 {
-    for (size_t i = 0; i < n; i++) {
-        free(rows[i].label);
-        free(rows[i].record_name);
-        free(rows[i].status);
-        free(rows[i].file_path);
-        free(rows[i].flags);
-    }
+    for (size_t i = 0; i < n; i++)
+        sl_run_row_free(&rows[i]);
     free(rows);
+}
+
+void sl_run_row_free(struct sl_run_row *r)
+{
+    char *const f[] = {r->label,      r->record_name, r->status,       r->file_path,  r->flags,
+                       r->surface,    r->message,     r->excluded_why, r->started_at, r->sha256,
+                       r->driver_uri, r->processing,  r->reduced_at,   r->channel_map};
+    for (size_t i = 0; i < sizeof f / sizeof f[0]; i++)
+        free(f[i]);
+    memset(r, 0, sizeof *r);
 }
 
 int sl_store_reduction_save(struct sl_store *st, int64_t run_id, const struct sl_reduction *r,
@@ -505,4 +559,289 @@ int sl_store_reduction_save(struct sl_store *st, int64_t run_id, const struct sl
     int rc = sl_db_step_done(st, s, err, "cannot store the reduction");
     sqlite3_finalize(s);
     return rc;
+}
+
+int sl_store_run_counts(struct sl_store *st, const char *surface, struct sl_run_count **rows,
+                        size_t *n, struct sl_err *err)
+{
+    *rows = NULL;
+    *n = 0;
+    sqlite3_stmt *s;
+    if (sl_db_prepare(st,
+                      "SELECT c.run_id, r.surface_id, c.target_hpga_g, c.target_k, c.hpga_g, c.k, "
+                      "c.peak_disp_in, c.acc_at_peak_g, coalesce(c.hard_reason, ''), "
+                      "coalesce(c.flag_reason, '') FROM run_count c JOIN run r USING (run_id) "
+                      "WHERE ?1 IS NULL OR c.surface = ?1 ORDER BY c.run_id",
+                      &s, err) < 0)
+        return -1;
+    sl_db_bind_opt_text(s, 1, surface);
+    size_t cap = 0;
+    int rc, oom = 0;
+    while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
+        if (*n == cap) {
+            cap = cap ? 2 * cap : 256;
+            struct sl_run_count *nr = realloc(*rows, cap * sizeof *nr);
+            if (!nr) {
+                oom = 1;
+                break;
+            }
+            *rows = nr;
+        }
+        struct sl_run_count *r = &(*rows)[(*n)++];
+        *r = (struct sl_run_count){
+            .run_id = sqlite3_column_int64(s, 0),
+            .surface_id = sqlite3_column_int64(s, 1),
+            .target_hpga_g = sl_db_col_opt_double(s, 2),
+            .target_k = sl_db_col_opt_double(s, 3),
+            .hpga_g = sl_db_col_opt_double(s, 4),
+            .k = sl_db_col_opt_double(s, 5),
+            .peak_disp_in = sl_db_col_opt_double(s, 6),
+            .acc_at_peak_g = sl_db_col_opt_double(s, 7),
+        };
+        snprintf(r->hard_reason, sizeof r->hard_reason, "%s", sqlite3_column_text(s, 8));
+        snprintf(r->flag_reason, sizeof r->flag_reason, "%s", sqlite3_column_text(s, 9));
+    }
+    sqlite3_finalize(s);
+    if (oom || rc != SQLITE_DONE) {
+        free(*rows);
+        *rows = NULL;
+        *n = 0;
+        return oom ? sl_err_set(err, "out of memory") : sl_db_err(st, err, "cannot read the runs");
+    }
+    return 0;
+}
+
+/* a column's value as the history keeps it: NULL, a whole number, a double
+ * to 17 digits, or the text */
+static char *value_text(sqlite3_stmt *s, int col, int *oom)
+{
+    char buf[64];
+    switch (sqlite3_column_type(s, col)) {
+    case SQLITE_NULL:
+        return NULL;
+    case SQLITE_INTEGER:
+        snprintf(buf, sizeof buf, "%lld", (long long)sqlite3_column_int64(s, col));
+        break;
+    case SQLITE_FLOAT:
+        snprintf(buf, sizeof buf, "%.17g", sqlite3_column_double(s, col));
+        break;
+    default:
+        return sl_db_col_strdup(s, col, oom);
+    }
+    char *t = strdup(buf);
+    *oom |= !t;
+    return t;
+}
+
+static int edit_row(struct sl_store *st, int64_t run_id, const char *field, const char *old_value,
+                    const char *new_value, const char *why, struct sl_err *err)
+{
+    sqlite3_stmt *s;
+    if (sl_db_prepare(st,
+                      "INSERT INTO run_edit (run_id, field, old_value, new_value, why) VALUES "
+                      "(?, ?, ?, ?, ?)",
+                      &s, err) < 0)
+        return -1;
+    sqlite3_bind_int64(s, 1, run_id);
+    sqlite3_bind_text(s, 2, field, -1, SQLITE_STATIC);
+    sl_db_bind_opt_text(s, 3, old_value);
+    sl_db_bind_opt_text(s, 4, new_value);
+    sl_db_bind_opt_text(s, 5, why);
+    int rc = sl_db_step_done(st, s, err, "cannot keep the run's history");
+    sqlite3_finalize(s);
+    return rc;
+}
+
+/* the fields a change may touch, their columns and how they read */
+static const struct {
+    const char *field, *read, *column;
+    int text;
+} change_fields[] = {
+    {"label", "label", "label", 1},
+    {"record_name", "record_name", "record_name", 1},
+    {"target_hpga_g", "target_hpga_g", "target_hpga_g", 0},
+    {"target_k", "target_k", "target_k", 0},
+    {"rep", "rep", "rep", 0},
+    {"surface", "(SELECT name FROM surface s WHERE s.surface_id = run.surface_id)", "surface_id",
+     1},
+    {"marker_left_m", "marker_left_m", "marker_left_m", 0},
+    {"marker_right_m", "marker_right_m", "marker_right_m", 0},
+    {"excluded_why", "excluded_why", "excluded_why", 1},
+};
+
+static int change_one(struct sl_store *st, int64_t run_id, const struct sl_run_change *c,
+                      const char *why, struct sl_err *err)
+{
+    size_t f = 0, nf = sizeof change_fields / sizeof change_fields[0];
+    while (f < nf && strcmp(change_fields[f].field, c->field))
+        f++;
+    if (f == nf)
+        return sl_err_set(err, "a run has no field '%s' to change", c->field);
+    char sql[256];
+    snprintf(sql, sizeof sql, "SELECT %s FROM run WHERE run_id = ?", change_fields[f].read);
+    sqlite3_stmt *s;
+    if (sl_db_prepare(st, sql, &s, err) < 0)
+        return -1;
+    sqlite3_bind_int64(s, 1, run_id);
+    int rc = sqlite3_step(s), oom = 0;
+    if (rc != SQLITE_ROW) {
+        sqlite3_finalize(s);
+        return rc == SQLITE_DONE ? 0 : sl_db_err(st, err, "cannot read the run");
+    }
+    char *old = value_text(s, 0, &oom);
+    sqlite3_finalize(s);
+    char num[64], *new_value = NULL;
+    if (!c->clear && change_fields[f].text) {
+        new_value = (char *)c->text;
+    } else if (!c->clear) {
+        if (!strcmp(c->field, "rep"))
+            snprintf(num, sizeof num, "%lld", (long long)llround(c->value));
+        else
+            snprintf(num, sizeof num, "%.17g", c->value);
+        new_value = num;
+    }
+    int same = (!old && !new_value) || (old && new_value && !strcmp(old, new_value));
+    int64_t surface = 0;
+    rc = oom ? sl_err_set(err, "out of memory") : same ? 1 : 0;
+    if (rc == 0 && !strcmp(c->field, "surface") && !c->clear &&
+        sl_store_surface_make(st, c->text, NULL, &surface, err) < 0)
+        rc = -1;
+    if (rc == 0) {
+        snprintf(sql, sizeof sql, "UPDATE run SET %s = ? WHERE run_id = ?",
+                 change_fields[f].column);
+        if (sl_db_prepare(st, sql, &s, err) < 0) {
+            rc = -1;
+        } else {
+            if (c->clear)
+                sqlite3_bind_null(s, 1);
+            else if (!strcmp(c->field, "surface"))
+                sqlite3_bind_int64(s, 1, surface);
+            else if (change_fields[f].text)
+                sqlite3_bind_text(s, 1, c->text, -1, SQLITE_STATIC);
+            else if (!strcmp(c->field, "rep"))
+                sqlite3_bind_int64(s, 1, llround(c->value));
+            else
+                sqlite3_bind_double(s, 1, c->value);
+            sqlite3_bind_int64(s, 2, run_id);
+            rc = sl_db_step_done(st, s, err, "cannot change the run");
+            sqlite3_finalize(s);
+        }
+        if (rc == 0)
+            rc = edit_row(st, run_id, c->field, old, new_value, why, err) < 0 ? -1 : 1;
+    }
+    free(old);
+    return rc;
+}
+
+int sl_store_run_change(struct sl_store *st, int64_t run_id, const struct sl_run_change *c,
+                        size_t n, const char *why, struct sl_err *err)
+{
+    int own = sl_store_in_transaction(st) ? 0 : 1;
+    if (own && sl_store_begin(st, err) < 0)
+        return -1;
+    int rc = 1;
+    for (size_t i = 0; i < n && rc == 1; i++)
+        rc = change_one(st, run_id, &c[i], why, err);
+    if (n == 0) { /* is there such a run? */
+        struct sl_run_info ri;
+        rc = sl_store_run_get(st, run_id, &ri, err);
+        if (rc == 1)
+            sl_run_info_free(&ri);
+    }
+    if (own && rc == 1 && sl_store_commit(st, err) < 0)
+        rc = -1;
+    if (own && rc != 1)
+        sl_store_rollback(st);
+    return rc;
+}
+
+int sl_store_run_delete(struct sl_store *st, int64_t run_id, char **file, struct sl_err *err)
+{
+    *file = NULL;
+    struct sl_run_info ri;
+    if (sl_store_begin(st, err) < 0)
+        return -1;
+    int rc = sl_store_run_get(st, run_id, &ri, err);
+    if (rc == 1) {
+        if (strcmp(ri.status, "failed") && strcmp(ri.status, "aborted"))
+            rc = sl_err_set(err,
+                            "run %lld is %s: only a failed or aborted run can be deleted (runs "
+                            "exclude keeps it out of the counts)",
+                            (long long)run_id, ri.status);
+        sqlite3_stmt *s;
+        if (rc == 1 && sl_db_prepare(st, "DELETE FROM run WHERE run_id = ?", &s, err) == 0) {
+            sqlite3_bind_int64(s, 1, run_id);
+            rc = sl_db_step_done(st, s, err, "cannot delete the run") < 0 ? -1 : 1;
+            sqlite3_finalize(s);
+        } else if (rc == 1) {
+            rc = -1;
+        }
+        if (rc == 1 && edit_row(st, run_id, "deleted", ri.status, NULL, NULL, err) < 0)
+            rc = -1;
+        if (rc == 1) {
+            *file = ri.file_path;
+            ri.file_path = NULL;
+        }
+        sl_run_info_free(&ri);
+    }
+    if (rc == 1 && sl_store_commit(st, err) < 0)
+        rc = -1;
+    if (rc != 1) {
+        sl_store_rollback(st);
+        free(*file);
+        *file = NULL;
+    }
+    return rc;
+}
+
+int sl_store_run_edits(struct sl_store *st, int64_t run_id, struct sl_run_edit **edits, size_t *n,
+                       struct sl_err *err)
+{
+    *edits = NULL;
+    *n = 0;
+    sqlite3_stmt *s;
+    if (sl_db_prepare(st,
+                      "SELECT at, field, old_value, new_value, why FROM run_edit WHERE run_id = ? "
+                      "ORDER BY edit_id",
+                      &s, err) < 0)
+        return -1;
+    sqlite3_bind_int64(s, 1, run_id);
+    size_t cap = 0;
+    int rc, oom = 0;
+    while (!oom && (rc = sqlite3_step(s)) == SQLITE_ROW) {
+        if (*n == cap) {
+            cap = cap ? 2 * cap : 16;
+            struct sl_run_edit *ne = realloc(*edits, cap * sizeof *ne);
+            if (!ne) {
+                oom = 1;
+                break;
+            }
+            *edits = ne;
+        }
+        (*edits)[(*n)++] =
+            (struct sl_run_edit){sl_db_col_strdup(s, 0, &oom), sl_db_col_strdup(s, 1, &oom),
+                                 sl_db_col_strdup(s, 2, &oom), sl_db_col_strdup(s, 3, &oom),
+                                 sl_db_col_strdup(s, 4, &oom)};
+    }
+    sqlite3_finalize(s);
+    if (oom || rc != SQLITE_DONE) {
+        sl_run_edits_free(*edits, *n);
+        *edits = NULL;
+        *n = 0;
+        return oom ? sl_err_set(err, "out of memory")
+                   : sl_db_err(st, err, "cannot read the run's history");
+    }
+    return 0;
+}
+
+void sl_run_edits_free(struct sl_run_edit *edits, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        free(edits[i].at);
+        free(edits[i].field);
+        free(edits[i].old_value);
+        free(edits[i].new_value);
+        free(edits[i].why);
+    }
+    free(edits);
 }

@@ -17,6 +17,7 @@ struct sl_run_new {
     const char *label, *record_name; /* NULL: none */
     double target_hpga_g, target_k;  /* NAN: not given */
     long rep;                        /* < 0: not given */
+    const char *surface;             /* NULL: 'default'; made when new */
     const char *driver_uri;
     double rate_hz;
     const char *channel_map; /* INI text */
@@ -77,26 +78,79 @@ int sl_store_runs_strongest(struct sl_store *st, double k, size_t max, struct sl
 
 /* the runs that have a file and are not being recorded, in order */
 int sl_store_runs_reducible(struct sl_store *st, int64_t **ids, size_t *n, struct sl_err *err);
-/* the runs whose label starts with prefix */
+/* the runs whose label starts with prefix, and (others) those whose label
+ * does not */
 int sl_store_runs_count_labelled(struct sl_store *st, const char *prefix, int64_t *n,
                                  struct sl_err *err);
+int sl_store_runs_count_others(struct sl_store *st, const char *prefix, int64_t *n,
+                               struct sl_err *err);
 
-/* the permanent markers' readings (NAN: leave as it is); 1, or 0 no run */
-int sl_store_run_set_markers(struct sl_store *st, int64_t run_id, double left_m, double right_m,
-                             struct sl_err *err);
+/* A change to a run, kept in its history (run_edit): a field set to a
+ * number (value), a text (text), or cleared (clear). Fields: label,
+ * record_name, target_hpga_g, target_k, rep, surface (text, made when
+ * new), marker_left_m, marker_right_m, excluded_why. */
+struct sl_run_change {
+    const char *field;
+    double value;
+    const char *text;
+    int clear;
+};
+/* The changes in one transaction (the caller's, when it holds one), each
+ * with its old and new value and why: 1, 0 no such run, -1 (a field not
+ * above, a value the table refuses). A change to the value a field holds
+ * already is not kept. */
+int sl_store_run_change(struct sl_store *st, int64_t run_id, const struct sl_run_change *c,
+                        size_t n, const char *why, struct sl_err *err);
+/* A failed or aborted run, its channels and reduction deleted, the deletion
+ * kept in its history; *file (malloc'd) the path to its file, "" none. 1,
+ * 0 no such run, -1 (a run of another status is refused). */
+int sl_store_run_delete(struct sl_store *st, int64_t run_id, char **file, struct sl_err *err);
+/* A run's history, oldest first. */
+struct sl_run_edit {
+    char *at, *field, *old_value, *new_value, *why; /* "" when empty */
+};
+int sl_store_run_edits(struct sl_store *st, int64_t run_id, struct sl_run_edit **edits, size_t *n,
+                       struct sl_err *err);
+void sl_run_edits_free(struct sl_run_edit *edits, size_t n);
 
-/* The run log: every run with its reduction, in order. */
+/* The run log: every run with its reduction, in order, and why it does
+ * not count (as sl_run_count). */
 struct sl_run_row {
     int64_t run_id;
     char *label, *record_name, *status, *file_path, *flags; /* "" when empty */
+    char *surface, *excluded_why, *message, *started_at;    /* "" when empty */
+    char *sha256, *driver_uri, *processing, *reduced_at;    /* "" when empty */
+    char *channel_map;                                      /* INI, as recorded */
     double target_hpga_g, target_k;                         /* NAN: not given */
     int64_t rep;                                            /* < 0: not given */
     int64_t frames;
+    double rate_hz;
     double hpga_ms2, vpga_ms2, k, peak_disp_m, acc_at_peak_ms2, residual_disp_m, mu_d;
+    double mu_d_scatter, hpga_deviation, k_deviation, peak_disp_time_s, slide_time_s;
+    double marker_left_m, marker_right_m; /* NAN: none */
+    char hard_reason[24], flag_reason[24];
 };
 int sl_store_runs_list(struct sl_store *st, struct sl_run_row **rows, size_t *n,
                        struct sl_err *err);
+/* one run's row: 1, or 0 when there is no such run */
+int sl_store_run_row(struct sl_store *st, int64_t run_id, struct sl_run_row *row,
+                     struct sl_err *err);
 void sl_run_rows_free(struct sl_run_row *rows, size_t n);
+void sl_run_row_free(struct sl_run_row *row);
+
+/* Every run as the experiment counts it (the run_count view), in report
+ * units (g, in) as the cells are: why it does not count, "" when it does.
+ * hard_reason: not complete (its status), excluded, no target, not
+ * reduced, no peak; flag_reason: hpga off target, k off target, clipped
+ * (brought back by compare --include-flagged). surface NULL: every run. */
+struct sl_run_count {
+    int64_t run_id, surface_id;
+    double target_hpga_g, target_k;                /* NAN: not given */
+    double hpga_g, k, peak_disp_in, acc_at_peak_g; /* NAN: not reduced */
+    char hard_reason[24], flag_reason[24];
+};
+int sl_store_run_counts(struct sl_store *st, const char *surface, struct sl_run_count **rows,
+                        size_t *n, struct sl_err *err);
 
 /* A run's reduction, replacing the one it had, with the processing (JSON)
  * that made it and SL_REDUCE_VERSION. */

@@ -169,6 +169,11 @@ int sl_store_commit(struct sl_store *st, struct sl_err *err)
     return sl_db_exec(st, "COMMIT", err);
 }
 
+int sl_store_in_transaction(struct sl_store *st)
+{
+    return !sqlite3_get_autocommit(st->db);
+}
+
 void sl_store_rollback(struct sl_store *st)
 {
     if (!sqlite3_get_autocommit(st->db))
@@ -192,6 +197,21 @@ static int pragma_int(struct sl_store *st, const char *pragma, int *v, struct sl
                : sl_err_set(err, "%s: not a shakelab store: %s", st->path, sqlite3_errmsg(st->db));
 }
 
+/* 1 when the store's rows hold together (PRAGMA foreign_key_check finds
+ * nothing), 0 when not, -1 error */
+static int keys_hold(struct sl_store *st)
+{
+    sqlite3_stmt *s;
+    if (sqlite3_prepare_v2(st->db, "PRAGMA foreign_key_check", -1, &s, NULL) != SQLITE_OK)
+        return -1;
+    int rc = sqlite3_step(s);
+    sqlite3_finalize(s);
+    return rc == SQLITE_DONE ? 1 : rc == SQLITE_ROW ? 0 : -1;
+}
+
+/* Each migration in its own transaction, with foreign keys off (a table
+ * rebuilt must not cascade into the tables that refer to it) and checked
+ * before it commits; the caller turns them on afterwards. */
 static int migrate(struct sl_store *st, int from, struct sl_err *err)
 {
     for (int v = from; v < sl_migrations_count; v++) {
@@ -205,6 +225,12 @@ static int migrate(struct sl_store *st, int from, struct sl_err *err)
             sl_err_set(err, "%s: migration %03d failed: %s", st->path, v + 1,
                        msg ? msg : "out of memory");
             sqlite3_free(msg);
+            sl_store_rollback(st);
+            return -1;
+        }
+        if (keys_hold(st) != 1) {
+            sl_err_set(err, "%s: migration %03d failed: its rows do not hold together", st->path,
+                       v + 1);
             sl_store_rollback(st);
             return -1;
         }
@@ -374,10 +400,11 @@ struct sl_store *sl_store_open(const char *path, enum sl_store_mode mode, struct
             goto fail;
         return st;
     }
-    if (sl_db_locks_open(st, err) < 0 || sl_db_exec(st, "PRAGMA foreign_keys = ON", err) < 0 ||
+    if (sl_db_locks_open(st, err) < 0 || sl_db_exec(st, "PRAGMA foreign_keys = OFF", err) < 0 ||
         sl_db_exec(st, "PRAGMA journal_mode = WAL", err) < 0 ||
         sl_db_exec(st, "PRAGMA synchronous = NORMAL", err) < 0 ||
-        sl_db_exec(st, "PRAGMA cache_size = -131072", err) < 0 || migrate(st, v, err) < 0)
+        sl_db_exec(st, "PRAGMA cache_size = -131072", err) < 0 || migrate(st, v, err) < 0 ||
+        sl_db_exec(st, "PRAGMA foreign_keys = ON", err) < 0)
         goto fail;
     return st;
 fail:

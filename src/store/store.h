@@ -52,6 +52,8 @@ char *sl_store_resolve(const struct sl_store *st, const char *stored);
 /* A write transaction around several calls (BEGIN IMMEDIATE): a call that
  * fails inside it leaves the rest for the caller to roll back. */
 int sl_store_begin(struct sl_store *st, struct sl_err *err);
+/* 1 while a transaction is open */
+int sl_store_in_transaction(struct sl_store *st);
 int sl_store_commit(struct sl_store *st, struct sl_err *err);
 void sl_store_rollback(struct sl_store *st);
 
