@@ -118,10 +118,26 @@ check '[ "$(q "SELECT count(*) FROM run WHERE run_id = 4")" = 0 ] && [ -e "$f4" 
 check '[ "$(q "SELECT field, old_value FROM run_edit WHERE run_id = 4")" = "deleted|aborted" ]'
 check '[ -z "$(q "PRAGMA foreign_key_check")" ]'
 
+# a change reduces the run again with the processing it had (a low-pass kept)
+S reduce 1 --lowpass 20 >/dev/null || no "reduce --lowpass"
+S runs set 1 --marker-left-in 7 >/dev/null || no "marker after a low-pass"
+check '[ "$(q "SELECT json_extract(processing, '"'"'$.lowpass.cutoff_hz'"'"') FROM reduction WHERE run_id = 1")" = 20 ]'
+S runs set 1 --clear-markers >/dev/null && S reduce 1 >/dev/null
+
+# --- a table peak no table gives: the first run's counts read through a map
+# ten times too large (sox keeps the samples, not shakelab's chunks)
+sox "$(q "SELECT file_path FROM run WHERE run_id = 1")" plain.wav
+sed 's/^scale = 0.0001$/scale = 0.001/' "$MAP" >big.ini
+S record --driver replay:plain.wav --channels big.ini --hpga 0.5 --k 1/3 >big.txt || no "big record"
+big=$(q "SELECT max(run_id) FROM run")
+check 'grep -q "flag       hpga_implausible: the table.s peak is above 2.5 g" big.txt'
+check 'grep -q "^  counts     no: hpga implausible" big.txt'
+S runs exclude "$big" --why "the map was wrong" >/dev/null
+
 # --- runs belong to a surface
 S record --driver "$SIM,seed=6" --channels "$MAP" --record-name hs --hpga 0.5 --k 1/3 \
     --surface steel --quiet || no "record on steel"
-check '[ "$(q "SELECT s.name FROM run r JOIN surface s USING (surface_id) WHERE run_id = 6")" = steel ]'
+check '[ "$(q "SELECT s.name FROM run r JOIN surface s USING (surface_id) WHERE run_id = (SELECT max(run_id) FROM run)")" = steel ]'
 S compare --campaign 1 --csv >all.csv 2>all.err
 check 'grep -q "^0.5,0.333333,4," all.csv && grep -q "the runs of 2 surfaces are counted together" all.err'
 check 'S compare --campaign 1 --surface steel --csv | grep -q "^0.5,0.333333,1,"'
@@ -129,7 +145,7 @@ check 'S compare --campaign 1 --surface default --csv | grep -q "^0.5,0.333333,3
 
 # --- the demo never mixes into a lab's store
 expect 1 "Give it a store of its own: shakelab --db demo.db demo" S demo
-check '[ "$(q "SELECT count(*) FROM run")" = 5 ]'
+check '[ "$(q "SELECT count(*) FROM run")" = 6 ]'
 
 # --- campaigns read back, never solved again
 S campaigns >camps.txt || no "campaigns"
@@ -149,7 +165,7 @@ check 'head -1 after.csv | grep -q ",n_excluded,excluded,exp_mean_acc_at_peak_g,
 # fill in what it leaves out; a disagreement is a usage error
 S record --driver "$SIM,seed=7,hpga=0.5,k=1/3" --channels "$MAP" --record-name hs --quiet ||
     no "sim k=1/3"
-check '[ "$(q "SELECT target_hpga_g, target_k = 1.0 / 3 FROM run WHERE run_id = 7")" = "0.5|1" ]'
+check '[ "$(q "SELECT target_hpga_g, target_k = 1.0 / 3 FROM run ORDER BY run_id DESC LIMIT 1")" = "0.5|1" ]'
 expect 2 "the sim address gives hpga=0.6 but --hpga is 0.5" \
     S record --driver "$SIM,hpga=0.6" --channels "$MAP" --hpga 0.5
 expect 2 "the sim address's k= is not a number" S record --driver "$SIM,k=1/0" --channels "$MAP" --hpga 0.5

@@ -2,6 +2,7 @@
 #include "runs.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -112,6 +113,36 @@ int sl_lab_reduce_runs(struct sl_store *st, const int64_t *ids, size_t n,
     return rc;
 }
 
+/* the processing the run was last reduced with (the defaults where it says
+ * nothing, as an older reduction may), so that a change reduces it as
+ * before */
+static int processing_of(struct sl_store *st, int64_t run_id, struct sl_reduce_opts *o,
+                         struct sl_err *err)
+{
+    sl_reduce_defaults(o);
+    static const char *const paths[] = {
+        "$.pre_event_s",    "$.onset_g",       "$.lowpass.cutoff_hz", "$.lowpass.order",
+        "$.spike_fraction", "$.clip_fraction", "$.pre_noise_g",       "$.pre_noise_lvdt_m",
+        "$.hpga_tolerance", "$.k_tolerance",   "$.marker_tolerance",  "$.slide_speed_ms"};
+    enum { N = sizeof paths / sizeof paths[0] };
+    double v[N];
+    int found = sl_store_reduction_numbers(st, run_id, paths, N, v, err);
+    if (found <= 0)
+        return found;
+    double *dst[N] = {
+        &o->pre_event_s,    &o->onset_g,       &o->lowpass_hz,       NULL,
+        &o->spike_fraction, &o->clip_fraction, &o->pre_noise_g,      &o->pre_noise_lvdt_m,
+        &o->hpga_tolerance, &o->k_tolerance,   &o->marker_tolerance, &o->slide_speed_ms};
+    for (size_t i = 0; i < N; i++)
+        if (dst[i] && !isnan(v[i]))
+            *dst[i] = v[i];
+    if (!isnan(v[3]))
+        o->lowpass_order = (int)v[3];
+    if (isnan(v[2])) /* "lowpass": null */
+        o->lowpass_hz = 0;
+    return 1;
+}
+
 int sl_lab_run_change(struct sl_store *st, int64_t run_id, const struct sl_run_change *c, size_t n,
                       const char *why, struct sl_err *err)
 {
@@ -128,8 +159,8 @@ int sl_lab_run_change(struct sl_store *st, int64_t run_id, const struct sl_run_c
         int has_file = *ri.file_path && strcmp(ri.status, "recording");
         sl_run_info_free(&ri);
         struct sl_reduce_opts ro;
-        sl_reduce_defaults(&ro);
-        if (has_file && sl_lab_reduce(st, run_id, &ro, err) < 0)
+        if (has_file &&
+            (processing_of(st, run_id, &ro, err) < 0 || sl_lab_reduce(st, run_id, &ro, err) < 0))
             found = -1;
     }
     if (found == 1 && sl_store_commit(st, err) < 0)

@@ -38,7 +38,8 @@ int sl_lab_reduce_runs(struct sl_store *st, const int64_t *ids, size_t n,
                        size_t *done, struct sl_err *err);
 
 /* Changes to a run with their history (store/runs.h), and, when its targets
- * or markers change, the run reduced again with the defaults, in one
+ * or markers change, the run reduced again with the processing it was
+ * reduced with (reduce's options, as stored with its reduction), in one
  * transaction: when the reduction fails nothing is kept. 1 done, 0 no such
  * run, -1. */
 struct sl_run_change;

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "model/campaign.h"
 #include "model/err.h"
 #include "model/units.h"
 #include "signal.h"
@@ -596,6 +597,9 @@ int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
     if (th) {
         res->hpga_ms2 = r->th_peak;
         res->hpga_time_s = r->th_at * r->dt;
+        /* no shaking table gives this: a map in m/s2 read as g, most likely */
+        if (res->hpga_ms2 > SL_HPGA_PLAUSIBLE_G * SL_G)
+            flag(res, "hpga_implausible", NULL);
         if (isfinite(t->target_hpga_g) && t->target_hpga_g > 0) {
             res->hpga_deviation = res->hpga_ms2 / (t->target_hpga_g * SL_G) - 1.0;
             if (fabs(res->hpga_deviation) > o->hpga_tolerance)

@@ -17,6 +17,7 @@
  *    per sliding sample, summarised by the median with 1.4826 MAD as scatter;
  *  - quality flags, comma-separated: clipped:CH, flat:CH, spike:CH,
  *    nonfinite:CH, lvdt_stroke, noisy_pre:CH, hpga_off_target, k_off_target,
+ *    hpga_implausible (above SL_HPGA_PLAUSIBLE_G),
  *    markers_disagree, no_table_h, no_table_v, no_lvdt, no_block_h,
  *    mu_d_unidentified. */
 #ifndef SL_REDUCE_H

@@ -35,8 +35,8 @@ const char *sl_flag_meaning(const char *flag, char *buf, size_t len)
     static const struct {
         const char *flag, *says;
     } m[] = {
-        {"clipped", "%s reached its full scale or the converter's end: its peaks are cut, and "
-                    "the run does not count"},
+        {"clipped", "%s reached the map's full_scale: its peaks are cut, and the run does not "
+                    "count"},
         {"flat", "%s never changed: is it connected?"},
         {"spike", "%s jumped by more than a quarter of its range from one sample to the next"},
         {"nonfinite", "%s has samples that are not numbers: the run does not count"},
@@ -44,6 +44,9 @@ const char *sl_flag_meaning(const char *flag, char *buf, size_t len)
         {"lvdt_stroke", "the LVDT reached the end of its stroke: the run does not count"},
         {"hpga_off_target", "the achieved HPGA is more than 10 %% from the target: the run "
                             "does not count (compare --include-flagged)"},
+        {"hpga_implausible", "the table's peak is above 2.5 g, more than any shaking table "
+                             "gives: is the channel map's unit m/s2 read as g? The run does not "
+                             "count"},
         {"k_off_target", "the achieved k is more than 0.05 from the target: the run does not "
                          "count (compare --include-flagged)"},
         {"markers_disagree", "the permanent markers and the LVDT's residual differ by more "

@@ -845,3 +845,29 @@ void sl_run_edits_free(struct sl_run_edit *edits, size_t n)
     }
     free(edits);
 }
+
+int sl_store_reduction_numbers(struct sl_store *st, int64_t run_id, const char *const *paths,
+                               size_t n, double *out, struct sl_err *err)
+{
+    sqlite3_stmt *s;
+    if (sl_db_prepare(st,
+                      "SELECT json_extract(processing, ?2) FROM reduction WHERE run_id = ?1 AND "
+                      "json_valid(processing)",
+                      &s, err) < 0)
+        return -1;
+    int found = 1;
+    for (size_t i = 0; i < n && found == 1; i++) {
+        sqlite3_reset(s);
+        sqlite3_bind_int64(s, 1, run_id);
+        sqlite3_bind_text(s, 2, paths[i], -1, SQLITE_STATIC);
+        int rc = sqlite3_step(s);
+        if (rc == SQLITE_ROW) {
+            int t = sqlite3_column_type(s, 0);
+            out[i] = t == SQLITE_INTEGER || t == SQLITE_FLOAT ? sqlite3_column_double(s, 0) : NAN;
+        } else {
+            found = rc == SQLITE_DONE ? 0 : sl_db_err(st, err, "cannot read the reduction");
+        }
+    }
+    sqlite3_finalize(s);
+    return found;
+}

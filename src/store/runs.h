@@ -152,6 +152,12 @@ struct sl_run_count {
 int sl_store_run_counts(struct sl_store *st, const char *surface, struct sl_run_count **rows,
                         size_t *n, struct sl_err *err);
 
+/* Numbers from the processing (JSON) of a run's stored reduction, each at
+ * its JSON path (NAN where it has none): 1, or 0 when the run has no
+ * reduction. */
+int sl_store_reduction_numbers(struct sl_store *st, int64_t run_id, const char *const *paths,
+                               size_t n, double *out, struct sl_err *err);
+
 /* A run's reduction, replacing the one it had, with the processing (JSON)
  * that made it and SL_REDUCE_VERSION. */
 int sl_store_reduction_save(struct sl_store *st, int64_t run_id, const struct sl_reduction *r,
