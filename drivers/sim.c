@@ -176,7 +176,7 @@ static void *rig(const struct sim_opts *op, const struct sl_channel *ch, size_t 
         goto fail;
     }
     /* the table: the record resampled to the rate, scaled to HPGA */
-    double scale = o.hpga * SL_G / peak;
+    double scale = sl_scale_to(peak, o.hpga * SL_G);
     for (size_t i = 0; i < n; i++) {
         double t = ((double)i - (double)npre) * h, a = 0.0;
         if (i >= npre && t <= dur + 1e-12) {

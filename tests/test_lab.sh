@@ -71,6 +71,16 @@ $SL slide hs.txt --dt 0.001 --mu-d 0.2 --hpga 0.4 --csv >pos.csv || no "slide"
 check '[ "$(tail -1 neg.csv | cut -d, -f1)" = "$(tail -1 pos.csv | cut -d, -f1)" ]'
 check '[ "$(tail -1 neg.csv | cut -d, -f3)" = "$(tail -1 pos.csv | cut -d, -f3 | tr -d -)" ]'
 
+# --- the breakaway rule as written, stuck while |a| <= mu_s g: scaled to
+# HPGA = mu_s g nothing slides, a millionth above it does (the fixture, and
+# the report's records when ../shared is there)
+for rd in hs.txt:0.001 ${SHAKELAB_SHARED:+$SHAKELAB_SHARED/records/Cape_Mendocino_1992__PET-000.txt:0.02}; do
+    r=${rd%:*} dt=${rd##*:}
+    [ -r "$r" ] || continue
+    check '[ "$($SL slide "$r" --dt $dt --mu-s 0.3 --mu-d 0.21 --hpga 0.3 --csv | tail -1 | cut -d, -f1)" = 0.000000 ]'
+    check '[ "$($SL slide "$r" --dt $dt --mu-s 0.3 --mu-d 0.21 --hpga 0.300001 --csv | tail -1 | cut -d, -f4)" != 0.0000 ]'
+done
+
 # --- motion export: a motion's name becomes part of a file name, and a '/'
 # in it must not make (or write into) a folder
 mkdir rec

@@ -427,6 +427,58 @@ static void abs_acc_history(void)
     }
 }
 
+/* The breakaway rule as written, stuck while |a| <= mu_s (g + k a): a record
+ * scaled to HPGA = mu_s g (the report's grid has HPGA 0.3 with mu_s 0.3)
+ * does not move on either path, under either sign of the scale, for rough
+ * and smooth records of any peak; HPGA a millionth above it slides. The
+ * scale puts the peak sample at exactly the target where a double can (for
+ * 10,000 random peaks and targets), else an ulp below, never above. */
+static void breakaway_exact(void)
+{
+    enum { N = 2001 };
+    static double a[N];
+    unsigned seed = 7;
+    int exact = 0;
+    for (int i = 0; i < 10000; i++) {
+        seed = seed * 1103515245u + 12345u;
+        double peak = 0.01 + (double)(seed >> 8) / (1u << 24) * 30.0;
+        seed = seed * 1103515245u + 12345u;
+        double target = 0.1 + (double)(seed >> 8) / (1u << 24) * 10.0;
+        double sc = sl_scale_to(peak, target);
+        /* exactly the target, or (when no double times peak rounds to it)
+         * the closest product below it */
+        CHECK(sc * peak == target ||
+              (sc * peak < target && nextafter(sc, INFINITY) * peak > target));
+        exact += sc * peak == target;
+    }
+    printf("breakaway_exact: %d of 10000 scales give the target exactly, the rest an ulp below\n",
+           exact);
+    CHECK(exact >= 8500); /* measured 9050: most products can be hit */
+    for (int r = 0; r < 6; r++) {
+        double peak = 0.37 + 1.9 * r;
+        if (r % 2)
+            rough_record(a, N, 0.01, peak, 11u + (unsigned)r);
+        else
+            smooth_record(a, N, 0.01, peak);
+        struct sl_record_stats st;
+        struct sl_err e;
+        CHECK(sl_record_check(a, N, 0.01, &st, &e) == 0);
+        for (int sign = -1; sign <= 1; sign += 2) {
+            struct sl_slide_params p = {.mu_s = 0.3, .mu_d = 0.21, .k = 0.0, .g = SL_G};
+            double sc = sign * sl_scale_to(st.peak_abs, 0.3 * SL_G);
+            CHECK(fabs(sc) * st.peak_abs == 0.3 * SL_G);
+            struct sl_slide_result fast, hist;
+            sl_slide_fast(a, N, 0.01, sc, &st, &p, &fast);
+            CHECK(sl_slide(a, N, 0.01, sc, &p, &hist, NULL, &e) == 0);
+            CHECK(fast.peak_disp_m == 0.0 && hist.peak_disp_m == 0.0);
+            double up = sign * sl_scale_to(st.peak_abs, (0.3 + 1e-6) * SL_G);
+            sl_slide_fast(a, N, 0.01, up, &st, &p, &fast);
+            CHECK(sl_slide(a, N, 0.01, up, &p, &hist, NULL, &e) == 0);
+            CHECK(fast.peak_disp_m > 0.0 && hist.peak_disp_m > 0.0);
+        }
+    }
+}
+
 static void bad_input(void)
 {
     double a[] = {0, 1, 0};
@@ -484,6 +536,7 @@ int main(void)
     acc_at_peak_stop(0.3 * SL_G, 0.5, 0.2, 0.5);
     acc_at_peak_stop(0.35 * SL_G, 0.5, 0.25, 0.5);
     abs_acc_history();
+    breakaway_exact();
     bad_input();
     motion_type();
     return check_done("test_solver");

@@ -78,7 +78,7 @@ static void solve_stripe(struct sl_campaign_solve *c, size_t stripe, size_t im)
     const struct sl_grid *g = c->g;
     const struct sl_motion_ref *m = &c->m[im];
     size_t ih = stripe % g->nh, iu = stripe / g->nh;
-    double scale = g->hpga_g[ih] * SL_G / c->stats[im].peak_abs; /* max |xg''| = HPGA */
+    double scale = sl_scale_to(c->stats[im].peak_abs, g->hpga_g[ih] * SL_G); /* max = HPGA */
     for (size_t ik = 0; ik < g->nk; ik++) {
         struct sl_slide_params p = {
             .mu_s = g->mu_s > 0.0 ? g->mu_s : g->mu_d[iu],

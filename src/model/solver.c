@@ -200,6 +200,30 @@ int sl_record_check(const double *acc, size_t n, double dt, struct sl_record_sta
     return 0;
 }
 
+double sl_scale_to(double peak, double target)
+{
+    double s = target / peak;
+    for (int i = 0; i < 4 && s * peak > target; i++)
+        s = nextafter(s, 0.0);
+    for (int i = 0; i < 4 && nextafter(s, INFINITY) * peak <= target && s * peak < target; i++)
+        s = nextafter(s, INFINITY);
+    return s;
+}
+
+/* The largest raw sample r with scale * r <= thr (scale > 0), so that the
+ * raw scan decides exactly as scale * r <= thr would */
+static double raw_limit(double thr, double scale)
+{
+    double r = thr / scale;
+    if (!isfinite(r))
+        return r;
+    for (int i = 0; i < 4 && scale * r > thr; i++)
+        r = nextafter(r, -INFINITY);
+    for (int i = 0; i < 4 && scale * nextafter(r, INFINITY) <= thr; i++)
+        r = nextafter(r, INFINITY);
+    return r;
+}
+
 void sl_slide_fast(const double *acc, size_t n, double dt, double scale,
                    const struct sl_record_stats *st, const struct sl_slide_params *p,
                    struct sl_slide_result *r)
@@ -217,11 +241,11 @@ void sl_slide_fast(const double *acc, size_t n, double dt, double scale,
     /* While stuck, scan raw samples against thresholds divided by the scale. */
     double hi = INFINITY, lo = -INFINITY;
     if (scale > 0.0) {
-        hi = c.a_pos / scale;
-        lo = c.a_neg / scale;
+        hi = raw_limit(c.a_pos, scale);
+        lo = -raw_limit(-c.a_neg, scale);
     } else if (scale < 0.0) {
-        hi = c.a_neg / scale;
-        lo = c.a_pos / scale;
+        hi = raw_limit(-c.a_neg, -scale);
+        lo = -raw_limit(c.a_pos, -scale);
     }
     double h = dt;
     size_t i = 1;

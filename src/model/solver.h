@@ -45,10 +45,19 @@ struct sl_slide_history {
 int sl_slide_params_check(const struct sl_slide_params *p, struct sl_err *err);
 
 /* Uniformly sampled floor acceleration acc[0..n-1] (m/s²) times scale, step
- * dt. The block starts at rest. Returns 0, or -1 on bad input (n < 2,
+ * dt. The block starts at rest and stays stuck while |a| <= mu_s (g + k a),
+ * with a = scale * acc[i] as computed in floating point: at k = 0 a sample
+ * of exactly mu_s g does not move it. Returns 0, or -1 on bad input (n < 2,
  * dt <= 0, non-finite samples, bad parameters) with err set. */
 int sl_slide(const double *acc, size_t n, double dt, double scale, const struct sl_slide_params *p,
              struct sl_slide_result *r, struct sl_slide_history *hist, struct sl_err *err);
+
+/* The scale that puts a record's peak |acc| exactly at target (both > 0):
+ * scale * peak == target in floating point where some double does it (the
+ * quotient, moved by an ulp or two), else the largest scale whose product
+ * is below target, so that a record scaled to HPGA = mu_s g never
+ * overshoots the breakaway level by an ulp. */
+double sl_scale_to(double peak, double target);
 
 /* What the hot path needs to know about a record, found once per record. */
 struct sl_record_stats {
