@@ -247,11 +247,13 @@ static void *cdev_open(const char *options, const struct sl_channel *ch, size_t 
     comedi_set_global_oor_behavior(COMEDI_OOR_NUMBER);
     int failed;
     comedi_calibration_t *cal = calibration(d, calfile, calpath, sizeof calpath, &failed, err);
-    lsampl_t maxdata = 0;
+    lsampl_t maxdata = 0, chan_max[SL_DRIVER_MAX_CHANNELS] = {0};
     size_t at = 0;
     memset(info, 0, sizeof *info);
-    for (size_t c = 0; c < nchan && !failed; c++)
+    for (size_t c = 0; c < nchan && !failed; c++) {
         failed = channel(d, &ch[c], c, cal, calfile, calpath, info, &at, &maxdata, err) < 0;
+        chan_max[c] = maxdata;
+    }
     if (cal)
         comedi_cleanup_calibration(cal);
     d->nchan = nchan;
@@ -261,8 +263,11 @@ static void *cdev_open(const char *options, const struct sl_channel *ch, size_t 
     }
     /* 16-bit boards: counts 0..65535 stored as signed 16-bit */
     d->offset = !d->lsampl && maxdata == 65535 ? 32768 : 0;
-    for (size_t c = 0; c < nchan; c++) /* the conversion applies to the stored value */
+    for (size_t c = 0; c < nchan; c++) { /* the conversion applies to the stored value */
         info->phys_origin[c] -= d->offset;
+        info->code_lo[c] = -d->offset; /* counts 0 and maxdata */
+        info->code_hi[c] = (int32_t)((int64_t)chan_max[c] - d->offset);
+    }
     d->fd = comedi_fileno(d->dev);
     fcntl(d->fd, F_SETFL, fcntl(d->fd, F_GETFL) | O_NONBLOCK);
     info->rate_hz = rate;

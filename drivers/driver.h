@@ -39,6 +39,9 @@ struct sl_stream_info {
      * for replay and sim): sum of phys[c][k] (x - phys_origin[c])^k */
     double phys[SL_DRIVER_MAX_CHANNELS][4];
     double phys_origin[SL_DRIVER_MAX_CHANNELS];
+    /* per channel, the converter's end codes as stored (integer samples):
+     * a sample at either is saturated. lo == hi: not known */
+    int32_t code_lo[SL_DRIVER_MAX_CHANNELS], code_hi[SL_DRIVER_MAX_CHANNELS];
     /* INI lines the driver adds about its conversion: two short lines for
      * each of 64 channels and a few of its own, a path among them */
     char calibration[16384];

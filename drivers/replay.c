@@ -74,6 +74,8 @@ static void *replay_open(const char *path, const struct sl_channel *ch, size_t n
     info->count_offset = sl_runmeta_count_offset(r->info.run_ini);
     for (size_t c = 0; c < nchan; c++) {
         struct sl_err why;
+        sl_runmeta_codes(r->info.run_ini, ch[c].input, r->info.bits, &info->code_lo[c],
+                         &info->code_hi[c]);
         if (sl_runmeta_phys(r->info.run_ini, ch[c].input, info->phys[c], &info->phys_origin[c],
                             &why) < 0) {
             sl_err_set(err, "replay: %s: %s", path, why.msg);

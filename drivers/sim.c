@@ -258,6 +258,10 @@ static void *rig(const struct sim_opts *op, const struct sl_channel *ch, size_t 
                                     .bits = s->is_int ? (int)o.adc_bits : 0,
                                     .frames = n};
     sl_stream_phys_identity(info);
+    for (size_t c = 0; s->is_int && c < nchan; c++) { /* the ADC's end codes */
+        info->code_lo[c] = (int32_t)-cmax;
+        info->code_hi[c] = (int32_t)(cmax - 1);
+    }
     snprintf(info->calibration, sizeof info->calibration,
              "sim_peak_disp_m = %.17g\nsim_residual_disp_m = %.17g\nsim_slide_time_s = %.17g\n",
              res.peak_disp_m, res.residual_disp_m, res.slide_time_s);

@@ -6,7 +6,8 @@
 -- targets, a reduction with a peak, and no flag saying its measurement is
 -- off: hpga_off_target (achieved HPGA more than the reduction's tolerance,
 -- 10 %, from the target), k_off_target (achieved k more than 0.05 from the
--- target), hpga_implausible (above 2.5 g: a unit mistaken), clipped:CH,
+-- target), hpga_implausible (above 2.5 g: a unit mistaken), saturated:CH (at
+-- the converter's end codes), clipped:CH,
 -- lvdt_stroke, nonfinite:CH. run_count says for every
 -- run why it does not count; compare --include-flagged brings the flagged
 -- ones back. Runs belong to a surface; a run's edits are kept in run_edit.
@@ -101,6 +102,7 @@ SELECT run_id, label, record_name, target_hpga_g, target_k, rep, status, surface
        CASE WHEN f LIKE '%,hpga_implausible,%' THEN 'hpga implausible'
             WHEN f LIKE '%,hpga_off_target,%' THEN 'hpga off target'
             WHEN f LIKE '%,k_off_target,%' THEN 'k off target'
+            WHEN f LIKE '%,saturated:%' THEN 'saturated'
             WHEN f LIKE '%,clipped:%' OR f LIKE '%,lvdt_stroke,%' OR f LIKE '%,nonfinite:%'
             THEN 'clipped'
        END AS flag_reason

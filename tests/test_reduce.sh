@@ -220,4 +220,35 @@ check 'echo "$mud" | grep -q "|friction|0.209[0-9]*|Table C1"'
 check 'awk -F, "NR == 2 { exit !(sprintf(\"%.4f\", \$3) == \"0.2093\") }" pf.csv'
 expect 1 "no friction tests for surface 'other'" $SL --db "$FDB" predict --motions m --mu-d friction --surface other
 
+# --- saturation: raw codes at the converter's end are no measurement. The
+# sim rig's 12-bit ADC at 1e-4 g a count ends at 0.2048 g: a 0.5 g run
+# saturates the table and the block (issue 13's case); HPGA, k and mu_d are
+# refused, not reported as 0.2048 g and 0.81
+MOTF=$SRC/fixtures/halfsine-0.5g-0.5s.at2
+$SL --db "$DB" record --quiet --channels map.ini --hpga 0.5 --k 1/4 \
+    --driver "sim:motion=$MOTF,mu_s=0.3,mu_d=0.21,noise=0.002,adc_bits=12" || no "12-bit record"
+check 'flags | grep -q "saturated:table_h" && flags | grep -q "saturated:block_h"'
+check '! flags | grep -q "hpga_off_target\|k_off_target"'
+check '[ "$(red "hpga_ms2 IS NULL AND k IS NULL AND mu_d_identified IS NULL")" = 1 ]'
+check '[ "$(q "SELECT flag_reason FROM run_count WHERE run_id = $(last)")" = saturated ]'
+# the same file reduced again from its file (its codes line) says the same
+$SL --db "$DB" reduce "$(last)" >/dev/null || no "reduce the 12-bit run"
+check 'flags | grep -q "saturated:table_h" && [ "$(red "hpga_ms2 IS NULL")" = 1 ]'
+check 'grep -aq "codes0 = -2048 2047" "$(q "SELECT file_path FROM run WHERE run_id = $(last)")"'
+# at 16 bits the same run is clean of it
+$SL --db "$DB" record --quiet --channels map.ini --hpga 0.5 --k 1/4 \
+    --driver "sim:motion=$MOTF,mu_s=0.3,mu_d=0.21,noise=0.002,adc_bits=16" || no "16-bit record"
+check '! flags | grep -q saturated && [ "$(red "hpga_ms2 IS NOT NULL")" = 1 ]'
+# a file made by sox, clipped at its 16-bit full scale (a sine driven 6 dB
+# over): saturated at the end codes, and clipped at the map's full_scale
+# (3.2767 g = 32767 counts of 1e-4 g); the same sine 6 dB under is neither
+sox -q -n -r 100 -b 16 -c 4 hot.wav synth 6 sine 2 gain -h 6 2>/dev/null ||
+    sox -q -n -r 100 -b 16 -c 4 hot.wav synth 6 sine 2 gain 6 2>/dev/null
+sox -q -n -r 100 -b 16 -c 4 cool.wav synth 6 sine 2 gain -6
+sed 's/^full_scale = 2.0$/full_scale = 3.2767/' map.ini >fs.ini
+$SL --db "$DB" record --quiet --channels fs.ini --driver replay:hot.wav || no "replay hot"
+check 'flags | grep -q "saturated:table_h" && flags | grep -q "clipped:table_h"'
+$SL --db "$DB" record --quiet --channels fs.ini --driver replay:cool.wav || no "replay cool"
+check '! flags | grep -q "saturated\|clipped"'
+
 finish test_reduce

@@ -111,7 +111,9 @@ static int create_file(struct sl_acq *a, const char *run_ini_in, struct sl_err *
                                .nchan = si->nchan,
                                .phys = (const double(*)[4])si->phys,
                                .origin = si->phys_origin,
-                               .driver_input = inputs};
+                               .driver_input = inputs,
+                               .code_lo = si->code_lo,
+                               .code_hi = si->code_hi};
     char *run_ini = sl_runmeta_append_stream(run_ini_in, &rs), *map_ini = NULL;
     struct sl_chanmap *fmap = malloc(sizeof *fmap);
     if (fmap) {

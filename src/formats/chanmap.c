@@ -75,6 +75,13 @@ void sl_si_conv_init(struct sl_si_conv *k, const struct sl_channel *q, const dou
     double s1 = sl_unit_to_si(q->unit, 1.0);
     k->B = s1 * c1 * p[1];
     k->A = s1 * (c0 + c1 * (p[0] - p[1] * origin));
+    k->code_lo = k->code_hi = 0;
+}
+
+void sl_si_conv_codes(struct sl_si_conv *k, int32_t lo, int32_t hi)
+{
+    k->code_lo = lo;
+    k->code_hi = hi;
 }
 
 void sl_si_conv_apply(const struct sl_si_conv *k, const void *raw, int is_int, size_t stride,

@@ -21,6 +21,7 @@
 #define SL_CHANMAP_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 struct sl_err;
 
@@ -93,9 +94,12 @@ struct sl_si_conv {
     double p[4], origin;
     int linear;
     double A, B;
+    int32_t code_lo, code_hi; /* the converter's end codes (lo == hi: not known) */
 };
 void sl_si_conv_init(struct sl_si_conv *k, const struct sl_channel *q, const double p[4],
                      double origin);
+/* the converter's end codes of integer samples (sl_si_conv_init: none) */
+void sl_si_conv_codes(struct sl_si_conv *k, int32_t lo, int32_t hi);
 /* n samples, stride apart, from int32_t (is_int) or double raw samples */
 void sl_si_conv_apply(const struct sl_si_conv *k, const void *raw, int is_int, size_t stride,
                       size_t n, double *out);

@@ -103,10 +103,13 @@ char *sl_runmeta_append_stream(const char *run_ini, const struct sl_run_stream *
     put(&t, "%s%scount_offset = %d\nbits = %d\n%s", run_ini,
         n && run_ini[n - 1] != '\n' ? "\n" : "", (int)s->count_offset, s->bits,
         s->driver_lines ? s->driver_lines : "");
-    for (size_t c = 0; c < s->nchan; c++)
+    for (size_t c = 0; c < s->nchan; c++) {
         put(&t, "phys%zu = %.17g %.17g %.17g %.17g @ %.17g\ndriver_input%zu = %d\n", c,
             s->phys[c][0], s->phys[c][1], s->phys[c][2], s->phys[c][3], s->origin[c], c,
             s->driver_input[c]);
+        if (s->code_lo && s->code_lo[c] < s->code_hi[c])
+            put(&t, "codes%zu = %ld %ld\n", c, (long)s->code_lo[c], (long)s->code_hi[c]);
+    }
     return text_done(&t);
 }
 
@@ -159,6 +162,27 @@ int32_t sl_runmeta_count_offset(const char *run_ini)
 {
     char v[64];
     return sl_runmeta_get(run_ini, "count_offset", v, sizeof v) == 0 ? (int32_t)atoi(v) : 0;
+}
+
+void sl_runmeta_codes(const char *run_ini, int c, int file_bits, int32_t *lo, int32_t *hi)
+{
+    *lo = *hi = 0;
+    char key[32], v[64];
+    long a, b;
+    snprintf(key, sizeof key, "codes%d", c);
+    if (sl_runmeta_get(run_ini, key, v, sizeof v) == 0 && sscanf(v, "%ld %ld", &a, &b) == 2 &&
+        a < b && a >= INT32_MIN && b <= INT32_MAX) {
+        *lo = (int32_t)a;
+        *hi = (int32_t)b;
+        return;
+    }
+    int bits = sl_runmeta_get(run_ini, "bits", v, sizeof v) == 0 ? atoi(v) : 0;
+    if (!(bits > 1 && bits <= 32))
+        bits = file_bits;
+    if (bits > 1 && bits <= 32) {
+        *lo = (int32_t) - (INT64_C(1) << (bits - 1));
+        *hi = (int32_t)((INT64_C(1) << (bits - 1)) - 1);
+    }
 }
 
 int sl_runmeta_phys(const char *run_ini, int c, double p[4], double *origin, struct sl_err *err)

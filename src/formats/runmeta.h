@@ -20,6 +20,7 @@
  *   phys0 = c0 c1 c2 c3 @ origin  ; file channel 0: stored sample x -> physical
  *                                 ; value sum c_k (x - origin)^k
  *   driver_input0 = 3             ; the driver channel it came from
+ *   codes0 = -32768 32767         ; its converter's end codes, as stored
  *
  *   source_run_id = 3             ; a replay: the run it replays,
  *   source_store = 9c1d...        ; that run's store
@@ -59,11 +60,12 @@ char *sl_runmeta_format(const struct sl_run_meta *m);
 struct sl_run_stream {
     int32_t count_offset;
     int bits;
-    const char *driver_lines; /* INI lines of the driver's own, or "" */
-    size_t nchan;             /* file channels */
-    const double (*phys)[4];  /* per file channel: the conversion's c0..c3 */
-    const double *origin;     /* and its origin */
-    const int *driver_input;  /* the driver channel of each */
+    const char *driver_lines;         /* INI lines of the driver's own, or "" */
+    size_t nchan;                     /* file channels */
+    const double (*phys)[4];          /* per file channel: the conversion's c0..c3 */
+    const double *origin;             /* and its origin */
+    const int *driver_input;          /* the driver channel of each */
+    const int32_t *code_lo, *code_hi; /* the converter's end codes (NULL, or lo == hi: none) */
 };
 /* run_ini followed by the stream's lines (malloc'd), NULL out of memory */
 char *sl_runmeta_append_stream(const char *run_ini, const struct sl_run_stream *s);
@@ -76,6 +78,10 @@ int sl_runmeta_get(const char *run_ini, const char *key, char *buf, size_t len);
 char *sl_runmeta_text(const char *run_ini, const char *key);
 /* the count offset; 0 when not given */
 int32_t sl_runmeta_count_offset(const char *run_ini);
+/* File channel c's converter end codes as stored: its codesC line, else
+ * the run's bits (a signed range), else the file's bits (file_bits, PCM),
+ * else none (lo = hi = 0). */
+void sl_runmeta_codes(const char *run_ini, int c, int file_bits, int32_t *lo, int32_t *hi);
 /* File channel c's conversion, the identity (0 1 0 0 @ 0) when the file has
  * none: 0, or -1 when the line is there but is not five numbers. */
 int sl_runmeta_phys(const char *run_ini, int c, double p[4], double *origin, struct sl_err *err);

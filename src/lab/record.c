@@ -101,6 +101,7 @@ static void stream_reduce_block(void *user, const struct sl_stream_info *si, con
         sl_reduce_channels(s->map, ch);
         for (size_t c = 0; c < s->map->n; c++) {
             sl_si_conv_init(&s->conv[c], &s->map->ch[c], si->phys[c], si->phys_origin[c]);
+            sl_si_conv_codes(&s->conv[c], si->code_lo[c], si->code_hi[c]);
             s->col[c] = c;
         }
         if (!(s->r = sl_reducer_new(si->rate_hz, ch, s->map->n, s->o, s->err))) {

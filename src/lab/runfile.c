@@ -33,6 +33,9 @@ static int conversions(struct sl_lab_runfile *rf, struct sl_err *err)
         if (sl_runmeta_phys(rf->info.run_ini, q->input, p, &origin, &why) < 0)
             return sl_err_set(err, "%s: %s", rf->path, why.msg);
         sl_si_conv_init(&rf->conv[c], q, p, origin);
+        int32_t lo, hi;
+        sl_runmeta_codes(rf->info.run_ini, q->input, rf->info.bits, &lo, &hi);
+        sl_si_conv_codes(&rf->conv[c], lo, hi);
         rf->col[c] = (size_t)q->input;
     }
     return 0;

@@ -156,8 +156,9 @@ struct chan_track {
     double lo, hi;
     size_t run, bad;
     int clipped;
-    double a, b;  /* the two samples before the next (NAN: none, or not finite) */
-    double spike; /* largest min(|v - a|, |v - b|) of a sample leaving both the same way */
+    size_t saturated; /* samples at the converter's end codes */
+    double a, b;      /* the two samples before the next (NAN: none, or not finite) */
+    double spike;     /* largest min(|v - a|, |v - b|) of a sample leaving both the same way */
     double pre_mu, pre_rms;
 };
 
@@ -539,11 +540,43 @@ int sl_reducer_feed_raw(struct sl_reducer *r, const struct sl_si_conv *conv, con
                                      : (const void *)((const double *)raw + off);
             sl_si_conv_apply(&conv[c], src, is_int, stride, m, r->conv + c * B);
             x[c] = r->conv + c * B;
+            if (is_int && conv[c].code_lo < conv[c].code_hi) {
+                const int32_t *q = src;
+                int32_t lo = conv[c].code_lo, hi = conv[c].code_hi;
+                for (size_t i = 0; i < m; i++)
+                    r->ch[c].saturated += q[i * stride] <= lo || q[i * stride] >= hi;
+            }
         }
         if (sl_reducer_feed(r, x, m, err) < 0)
             return -1;
     }
     return 0;
+}
+
+/* A peak at the converter's end is no measurement: the numbers that depend
+ * on a saturated role channel are refused (empty), its flag says why. */
+static void refuse_saturated(const struct sl_reducer *r, struct sl_reduction *res)
+{
+    int th = r->idx[SL_ROLE_TABLE_H], tv = r->idx[SL_ROLE_TABLE_V];
+    int ab = r->idx[SL_ROLE_BLOCK_H], x = r->idx[SL_ROLE_LVDT];
+    int sh = th >= 0 && r->ch[th].saturated, sv = tv >= 0 && r->ch[tv].saturated;
+    int sb = ab >= 0 && r->ch[ab].saturated, sx = x >= 0 && r->ch[x].saturated;
+    if (sh)
+        res->hpga_ms2 = res->hpga_time_s = res->hpga_deviation = NAN;
+    if (sv)
+        res->vpga_ms2 = res->vpga_time_s = NAN;
+    if (sh || sv)
+        res->k = res->k_deviation = NAN;
+    if (sx)
+        res->peak_disp_m = res->peak_disp_time_s = res->residual_disp_m = res->slide_time_s = NAN;
+    if (sb)
+        res->peak_block_acc_ms2 = NAN;
+    if (sb || sx)
+        res->acc_at_peak_ms2 = NAN;
+    if (sb || sv || sx) { /* mu_d = |a_block| / (g + yg) while the LVDT says it slides */
+        res->mu_d = res->mu_d_scatter = NAN;
+        res->mu_d_samples = 0;
+    }
 }
 
 int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
@@ -576,6 +609,8 @@ int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
     const struct sl_reduce_opts *o = &r->o;
     for (size_t c = 0; c < r->nchan; c++) {
         const struct chan_track *k = &r->ch[c];
+        if (k->saturated)
+            flag(res, "saturated", k->name);
         if (k->clipped)
             flag(res, k->role == SL_ROLE_LVDT ? "lvdt_stroke" : "clipped",
                  k->role == SL_ROLE_LVDT ? NULL : k->name);
@@ -597,12 +632,14 @@ int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
     if (th) {
         res->hpga_ms2 = r->th_peak;
         res->hpga_time_s = r->th_at * r->dt;
-        /* no shaking table gives this: a map in m/s2 read as g, most likely */
-        if (res->hpga_ms2 > SL_HPGA_PLAUSIBLE_G * SL_G)
+        /* no shaking table gives this: a map in m/s2 read as g, most likely;
+         * a saturated peak is judged no further (saturated:CH says it) */
+        int sat = r->ch[r->idx[SL_ROLE_TABLE_H]].saturated > 0;
+        if (!sat && res->hpga_ms2 > SL_HPGA_PLAUSIBLE_G * SL_G)
             flag(res, "hpga_implausible", NULL);
         if (isfinite(t->target_hpga_g) && t->target_hpga_g > 0) {
             res->hpga_deviation = res->hpga_ms2 / (t->target_hpga_g * SL_G) - 1.0;
-            if (fabs(res->hpga_deviation) > o->hpga_tolerance)
+            if (!sat && fabs(res->hpga_deviation) > o->hpga_tolerance)
                 flag(res, "hpga_off_target", NULL);
         }
     } else {
@@ -615,7 +652,9 @@ int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
             res->k = res->vpga_ms2 / res->hpga_ms2;
             if (isfinite(t->target_k)) {
                 res->k_deviation = res->k - t->target_k;
-                if (fabs(res->k_deviation) > o->k_tolerance)
+                if (fabs(res->k_deviation) > o->k_tolerance &&
+                    !r->ch[r->idx[SL_ROLE_TABLE_H]].saturated &&
+                    !r->ch[r->idx[SL_ROLE_TABLE_V]].saturated)
                     flag(res, "k_off_target", NULL);
             }
         }
@@ -659,6 +698,7 @@ int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
         if (fabs(rd - m) > o->marker_tolerance * fmax(m, rd))
             flag(res, "markers_disagree", NULL);
     }
+    refuse_saturated(r, res);
     return 0;
 }
 

@@ -15,7 +15,9 @@
  *  - mu_d identified (the report's §4.2.3): while the block slides its
  *    absolute acceleration is mu_d (g + yg), so mu_d = |a_block| / (g + yg)
  *    per sliding sample, summarised by the median with 1.4826 MAD as scatter;
- *  - quality flags, comma-separated: clipped:CH, flat:CH, spike:CH,
+ *  - quality flags, comma-separated: saturated:CH (raw codes at the
+ *    converter's end: HPGA, VPGA, k, mu_d, the sliding and the acceleration
+ *    at the peak that depend on the channel are refused, NAN), clipped:CH, flat:CH, spike:CH,
  *    nonfinite:CH, lvdt_stroke, noisy_pre:CH, hpga_off_target, k_off_target,
  *    hpga_implausible (above SL_HPGA_PLAUSIBLE_G),
  *    markers_disagree, no_table_h, no_table_v, no_lvdt, no_block_h,

@@ -37,6 +37,9 @@ const char *sl_flag_meaning(const char *flag, char *buf, size_t len)
     } m[] = {
         {"clipped", "%s reached the map's full_scale: its peaks are cut, and the run does not "
                     "count"},
+        {"saturated", "%s reached the converter's end codes: its peak is no measurement, "
+                      "the numbers that depend on it are left empty, and the run does not "
+                      "count"},
         {"flat", "%s never changed: is it connected?"},
         {"spike", "%s jumped by more than a quarter of its range from one sample to the next"},
         {"nonfinite", "%s has samples that are not numbers: the run does not count"},
