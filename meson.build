@@ -56,6 +56,7 @@ subdir('schema')
 formats_lib = static_library('sl_formats',
   'src/formats/record.c', 'src/formats/chanmap.c', 'src/formats/chanfile.c',
   'src/formats/hash.c', 'src/formats/runmeta.c', 'src/formats/ini.c', 'src/formats/escape.c',
+  'src/formats/config.c',
   include_directories: inc, dependencies: [model_dep, inih_dep, sndfile_dep, nettle_dep])
 formats_dep = declare_dependency(link_with: formats_lib,
   dependencies: [model_dep, inih_dep, sndfile_dep, nettle_dep])
