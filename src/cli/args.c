@@ -41,6 +41,74 @@ int cli_error(const char *cmd, const char *fmt, ...)
     return CLI_FAIL;
 }
 
+/* Damerau-Levenshtein distance (the optimal string alignment form: each
+ * letter edited at most once), or SIZE_MAX for names longer than any a
+ * command has */
+enum { NAME_MAX_LEN = 63 };
+static size_t edits(const char *a, const char *b)
+{
+    size_t la = strlen(a), lb = strlen(b);
+    if (la > NAME_MAX_LEN || lb > NAME_MAX_LEN)
+        return SIZE_MAX;
+    unsigned char d[NAME_MAX_LEN + 1][NAME_MAX_LEN + 1];
+    for (size_t i = 0; i <= la; i++)
+        d[i][0] = (unsigned char)i;
+    for (size_t j = 0; j <= lb; j++)
+        d[0][j] = (unsigned char)j;
+    for (size_t i = 1; i <= la; i++)
+        for (size_t j = 1; j <= lb; j++) {
+            unsigned v = d[i - 1][j - 1] + (a[i - 1] != b[j - 1]);
+            if (d[i - 1][j] + 1u < v)
+                v = d[i - 1][j] + 1u;
+            if (d[i][j - 1] + 1u < v)
+                v = d[i][j - 1] + 1u;
+            if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] &&
+                d[i - 2][j - 2] + 1u < v)
+                v = d[i - 2][j - 2] + 1u;
+            d[i][j] = (unsigned char)v;
+        }
+    return d[la][lb];
+}
+
+const char *cli_suggest(const char *got, const char *const *cands, size_t n)
+{
+    size_t len = strlen(got), best = SIZE_MAX, nbest = 0, nprefix = 0;
+    const char *near = NULL, *prefix = NULL;
+    for (size_t i = 0; i < n; i++) {
+        size_t d = edits(got, cands[i]);
+        if (d < best)
+            best = d, near = cands[i], nbest = 1;
+        else if (d == best)
+            nbest++;
+        if (len && !strncmp(got, cands[i], len))
+            prefix = cands[i], nprefix++;
+    }
+    if (best <= 2 && best < len)
+        return nbest == 1 ? near : NULL;
+    return nprefix == 1 ? prefix : NULL;
+}
+
+int cli_unknown(const char *cmd, const char *what, const char *pre, const char *got,
+                const char *const *cands, size_t n)
+{
+    const char *hint = cli_suggest(got, cands, n);
+    fprintf(stderr, "shakelab: %s%sunknown %s '%s%s'", cmd ? cmd : "", cmd ? ": " : "", what, pre,
+            got);
+    if (hint)
+        fprintf(stderr, " (did you mean '%s%s'?)\n", pre, hint);
+    else
+        fprintf(stderr, " (see 'shakelab%s%s --help')\n", cmd ? " " : "", cmd ? cmd : "");
+    return CLI_USAGE;
+}
+
+int cli_help_asked(int argc, char **argv, int first)
+{
+    for (int i = first; i < argc && strcmp(argv[i], "--"); i++)
+        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h"))
+            return 1;
+    return 0;
+}
+
 int cli_double(const char *s, const char *what, double *out, struct sl_err *e)
 {
     char *end;
@@ -189,6 +257,51 @@ int cli_in_range(double v, const struct cli_range *r, const char *what, struct s
                       r->hi, r->open_hi ? ')' : ']', *r->unit ? " " : "", r->unit);
 }
 
+/* What getopt_long stopped at ('?' or ':'), said in the contract's form:
+ * lo holds the n options of the table and then --help. */
+static int bad_option(const char *cmd, const struct option *lo, size_t n, int o, int argc,
+                      char **argv)
+{
+    const char *tok = optind > 0 && optind <= argc ? argv[optind - 1] : "";
+    if (o == ':') /* optopt: the option's value, 256 + its index */
+        return cli_usage(cmd, "option '--%s' needs a value",
+                         optopt >= 256 && optopt < 256 + (int)n ? lo[optopt - 256].name : tok);
+    /* a short option (getopt leaves optind inside a cluster, so optopt says
+     * which); a long one always moves optind past itself */
+    if (optopt > 0 && optopt < 256 && optopt != 'h')
+        return cli_usage(cmd, "unknown option '-%c'", optopt);
+    if (strncmp(tok, "--", 2))
+        return cli_usage(cmd, "unknown option '%s'", tok);
+    size_t len = strcspn(tok + 2, "=");
+    if (optopt) /* a known option given a value it does not take */
+        return cli_usage(cmd, "option '--%.*s' takes no value", (int)len, tok + 2);
+    /* unknown, or an abbreviation of several */
+    const char **names = malloc((n + 1) * sizeof *names);
+    if (!names)
+        return cli_error(cmd, "out of memory");
+    size_t k = 0;
+    for (size_t i = 0; i <= n; i++)
+        if (!strncmp(lo[i].name, tok + 2, len))
+            names[k++] = lo[i].name;
+    int rc;
+    if (k > 1 && len) {
+        fprintf(stderr, "shakelab: %s: option '--%.*s' is ambiguous:", cmd, (int)len, tok + 2);
+        for (size_t i = 0; i < k; i++)
+            fprintf(stderr, " --%s", names[i]);
+        fputc('\n', stderr);
+        rc = CLI_USAGE;
+    } else {
+        char *got = strndup(tok + 2, len);
+        for (size_t i = 0; i <= n; i++)
+            names[i] = lo[i].name;
+        rc = got ? cli_unknown(cmd, "option", "--", got, names, n + 1)
+                 : cli_error(cmd, "out of memory");
+        free(got);
+    }
+    free(names);
+    return rc;
+}
+
 int cli_parse(const char *cmd, const char *help, const struct cli_opt *opts, int argc, char **argv,
               int first, int *next)
 {
@@ -204,15 +317,16 @@ int cli_parse(const char *cmd, const char *help, const struct cli_opt *opts, int
                                 256 + (int)i};
     lo[n] = (struct option){"help", no_argument, NULL, 'h'};
     optind = first;
+    opterr = 0; /* every message is ours, in the shakelab: CMD: form */
     int o, rc = CLI_GO_ON;
-    while (rc == CLI_GO_ON && (o = getopt_long(argc, argv, "h", lo, NULL)) != -1) {
+    while (rc == CLI_GO_ON && (o = getopt_long(argc, argv, ":h", lo, NULL)) != -1) {
         if (o == 'h') {
             fputs(help, stdout);
             rc = CLI_OK;
             break;
         }
         if (o < 256 || o >= 256 + (int)n) {
-            rc = cli_usage(cmd, "bad option");
+            rc = bad_option(cmd, lo, n, o, argc, argv);
             break;
         }
         const struct cli_opt *q = &opts[o - 256];

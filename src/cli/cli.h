@@ -1,7 +1,8 @@
 /* cli.h — what the command files share: the global options, error and usage
- * reporting in the contract's form ("shakelab: COMMAND: message" on stderr,
- * exit 1 for a failure, 2 for a usage error), strict number parsing, and the
- * grid syntaxes (lists "0,1/4,1/3" and ranges "0.3:1.0:0.1"). */
+ * reporting in the contract's form
+ * ("shakelab: COMMAND: message" on stderr, exit 1 for a failure, 2 for a
+ * usage error) with a suggestion for a mistyped name, strict number parsing,
+ * and the grid syntaxes (lists "0,1/4,1/3" and ranges "0.3:1.0:0.1"). */
 #ifndef SL_CLI_H
 #define SL_CLI_H
 
@@ -30,6 +31,20 @@ int cli_usage(const char *cmd, const char *fmt, ...);
 __attribute__((format(printf, 2, 3)))
 #endif
 int cli_error(const char *cmd, const char *fmt, ...);
+
+/* The candidate among cands[0..n) that got was most likely meant to be:
+ * the nearest within two edits (Damerau-Levenshtein: a swap of neighbours
+ * is one edit) and fewer edits than got has letters, else the one candidate
+ * got begins; NULL when none is, or two are equally near. */
+const char *cli_suggest(const char *got, const char *const *cands, size_t n);
+/* "shakelab: CMD: unknown WHAT 'PREgot' (did you mean 'PREx'?)", or with
+ * no suggestion "(see 'shakelab CMD --help')"; cmd NULL: "shakelab:
+ * unknown WHAT ...". pre is put before every name ("--" for options).
+ * Returns CLI_USAGE. */
+int cli_unknown(const char *cmd, const char *what, const char *pre, const char *got,
+                const char *const *cands, size_t n);
+/* 1 when argv[first..] asks for help (--help or -h, before any "--") */
+int cli_help_asked(int argc, char **argv, int first);
 
 /* Strict parsing: the whole string, finite. 0 ok, -1 bad (message set). */
 int cli_double(const char *s, const char *what, double *out, struct sl_err *e);
@@ -67,7 +82,10 @@ int cli_list_check(const double *v, size_t n, const struct cli_range *r, const c
  *   CLI_CALL      call(arg, dst, err): whatever the option needs
  * A number, or each of a list, must lie in `range` when one is given; a
  * list holds no value twice.
- * --help prints help. A bad value is a usage error naming the option. */
+ * --help (or -h) prints help to stdout. A bad value is a usage error naming
+ * the option; an unknown option is one with a suggestion (cli_unknown), an
+ * ambiguous abbreviation names what it could be, and a missing value says
+ * "option '--X' needs a value": getopt's own messages are never printed. */
 enum cli_kind { CLI_FLAG, CLI_STRING, CLI_DOUBLE, CLI_FRACTION, CLI_INT, CLI_LIST, CLI_CALL };
 struct cli_list {
     double *v;

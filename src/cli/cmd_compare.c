@@ -20,9 +20,9 @@ static const char help[] =
     "their mean peak displacement, the fraction beyond each threshold, and the\n"
     "model's. Runs are binned by target HPGA and k. By default the campaign is\n"
     "the latest whose mu_d came from the current friction estimate of the\n"
-    "surface (default 'default', or the one surface with friction tests). --fits adds lognormal "
-    "fragility fits (Baker\n"
-    "2015, maximum likelihood; theta in g, beta, 90 % bootstrap intervals).\n"
+    "surface (default 'default', or the one surface with friction tests).\n"
+    "--fits adds lognormal fragility fits (Baker 2015, maximum likelihood; theta\n"
+    "in g, beta, 90 % bootstrap intervals).\n"
     "--csv: hpga_g,k,n_runs,exp_mean_peak_disp_in,model_mean_peak_disp_in,\n"
     "threshold_in,exp_p,model_p; with --fits: source,k,threshold_in,status,\n"
     "theta_g,beta,theta_lo_g,theta_hi_g,beta_lo,beta_hi,nll.\n";

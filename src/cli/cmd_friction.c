@@ -15,16 +15,35 @@
 #include "store/store.h"
 
 static const char help[] =
-    "usage: shakelab friction add pull --force N --normal N [--surface S] [--note TEXT]\n"
+    "usage: shakelab friction add pull --force N --normal N [--surface S]\n"
+    "                             [--note TEXT]\n"
     "       shakelab friction add tilt --angle DEG [--surface S] [--note TEXT]\n"
     "       shakelab friction summary [--surface S] [--scale 0.7] [--csv]\n"
     "\n"
-    "Pulling test: mu_s = F / N (eq. 3.1); tilting test: mu_s = tan(angle) (eq. 3.2).\n"
-    "The summary gives each method's mean and the row 'all': mu_s, the mean of the\n"
-    "method means (as the report, §3.2.3), and mu_d = scale x mu_s; the default\n"
-    "scale 0.7 is the report's reading of Table C1 (static/kinetic ratios,\n"
-    "Dimarogonas 1996). The surface defaults to 'default' (summary: to 'default'\n"
-    "or, if it has no tests, to the one surface that has).\n"
+    "Static friction from pulling tests (mu_s = F / N, eq. 3.1) and tilting\n"
+    "tests (mu_s = tan(angle), eq. 3.2), and from them mu_d for predict.\n"
+    "'shakelab help friction add' and 'shakelab help friction summary' say more.\n";
+
+static const char add_help[] =
+    "usage: shakelab friction add pull --force N --normal N [--surface S]\n"
+    "                             [--note TEXT]\n"
+    "       shakelab friction add tilt --angle DEG [--surface S] [--note TEXT]\n"
+    "\n"
+    "Stores one friction test of a surface. A pulling test: mu_s = F / N\n"
+    "(eq. 3.1), with --force the force that starts the block sliding and\n"
+    "--normal the normal force, both in newtons. A tilting test: mu_s =\n"
+    "tan(angle) (eq. 3.2), with --angle the tilt in degrees at which it starts.\n"
+    "--surface: the surface tested (default 'default'); --note: any text, kept\n"
+    "with the test.\n";
+
+static const char summary_help[] =
+    "usage: shakelab friction summary [--surface S] [--scale 0.7] [--csv]\n"
+    "\n"
+    "Each method's mean and the row 'all': mu_s, the mean of the method means\n"
+    "(as the report, §3.2.3), and mu_d = scale x mu_s; the default scale 0.7 is\n"
+    "the report's reading of Table C1 (static/kinetic ratios, Dimarogonas 1996).\n"
+    "The surface is --surface, else 'default' or, if it has no tests, the one\n"
+    "surface that has.\n"
     "--csv: method,n,mu_s,scale,mu_d.\n";
 
 /* a pull's forces in N, a tilt's angle in degrees, the mu_d / mu_s scale */
@@ -33,8 +52,12 @@ static const struct cli_range force_n = {0, 1e9, 0, 0, "N"}, normal_n = {0, 1e9,
 
 static int add(const struct cli *c, int argc, char **argv)
 {
+    if (cli_help_asked(argc, argv, 1)) { /* before the method */
+        fputs(add_help, stdout);
+        return CLI_OK;
+    }
     if (argc < 2)
-        return cli_usage("friction add", "pull or tilt");
+        return cli_usage("friction add", "give the method: pull or tilt");
     const char *method = argv[1];
     if (strcmp(method, "pull") && strcmp(method, "tilt"))
         return cli_usage("friction add", "the method is pull or tilt (got '%s')", method);
@@ -48,7 +71,7 @@ static int add(const struct cli *c, int argc, char **argv)
         CLI_OPT("note", CLI_STRING, &note),
         {0},
     };
-    int next, rc = cli_parse("friction add", help, opts, argc, argv, 2, &next);
+    int next, rc = cli_parse("friction add", add_help, opts, argc, argv, 2, &next);
     if (rc != CLI_GO_ON)
         return rc;
     if (next != argc)
@@ -84,7 +107,7 @@ static int add(const struct cli *c, int argc, char **argv)
 
 static int summary(const struct cli *c, int argc, char **argv)
 {
-    const char *surface = NULL;
+    const char *surface = NULL; /* sl_lab_friction's fallback */
     double scale = SL_PAPER_MU_D_OVER_MU_S;
     int csv = 0;
     const struct cli_opt opts[] = {
@@ -93,7 +116,7 @@ static int summary(const struct cli *c, int argc, char **argv)
         CLI_OPT("csv", CLI_FLAG, &csv),
         {0},
     };
-    int next, rc = cli_parse("friction summary", help, opts, argc, argv, 1, &next);
+    int next, rc = cli_parse("friction summary", summary_help, opts, argc, argv, 1, &next);
     if (rc != CLI_GO_ON)
         return rc;
     if (next != argc)
@@ -133,7 +156,7 @@ static int summary(const struct cli *c, int argc, char **argv)
 
 int cmd_friction(const struct cli *c, int argc, char **argv)
 {
-    if (argc < 2 || !strcmp(argv[1], "--help")) {
+    if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
         fputs(help, argc < 2 ? stderr : stdout);
         return argc < 2 ? CLI_USAGE : CLI_OK;
     }
@@ -141,5 +164,6 @@ int cmd_friction(const struct cli *c, int argc, char **argv)
         return add(c, argc - 1, argv + 1);
     if (!strcmp(argv[1], "summary"))
         return summary(c, argc - 1, argv + 1);
-    return cli_usage("friction", "unknown subcommand '%s'", argv[1]);
+    static const char *const subs[] = {"add", "summary"};
+    return cli_unknown("friction", "subcommand", "", argv[1], subs, 2);
 }

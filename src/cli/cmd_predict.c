@@ -25,11 +25,10 @@ static const char help[] =
     "solution and the campaign's parameters in one transaction, and prints per\n"
     "cell the mean peak displacement, the mean acceleration at the peak and the\n"
     "probability that the peak exceeds each threshold (in). mu_s defaults to\n"
-    "mu_d. --mu-d friction: mu_d from the surface's friction tests (shakelab friction\n"
-    "summary; the surface as there), stored with the campaign. --csv: "
-    "hpga_g,k,mu_d,n,mean_peak_disp_in,\n"
-    "mean_acc_at_peak_g,\n"
-    "threshold_in,p_exceed.\n";
+    "mu_d. --mu-d friction: mu_d from the surface's friction tests (shakelab\n"
+    "friction summary; the surface as there), stored with the campaign.\n"
+    "--csv: hpga_g,k,mu_d,n,mean_peak_disp_in,mean_acc_at_peak_g,threshold_in,\n"
+    "p_exceed.\n";
 
 /* --mu-d: a list, or "friction" */
 struct mu_d_arg {

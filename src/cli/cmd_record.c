@@ -16,8 +16,9 @@
 
 static const char help[] =
     "usage: shakelab record --driver URI [--channels MAP] [--rate R] [--duration S]\n"
-    "                       [--speed max|realtime|FACTOR] [--record-name NAME --hpga G\n"
-    "                       --k K --rep N] [--label TEXT] [--out DIR] [--quiet]\n"
+    "                       [--speed max|realtime|FACTOR] [--record-name NAME\n"
+    "                       --hpga G --k K --rep N] [--label TEXT] [--out DIR]\n"
+    "                       [--quiet]\n"
     "       shakelab record --driver list\n"
     "\n"
     "Streams a run from the driver into DIR/run-NNNNNN-ID.wav (default DIR runs/;\n"

@@ -18,10 +18,10 @@ static const char runs_help[] =
     "The runs in the store. A run still marked recording whose recorder is gone\n"
     "is shown, and stored, as interrupted; 'shakelab recover RUN' finalises it.\n"
     "--csv: run_id,label,record_name,target_hpga_g,target_k,rep,status,frames,file,\n"
-    "hpga_g,vpga_g,k,peak_disp_in,acc_at_peak_g,residual_disp_in,mu_d_identified,flags\n"
-    "(the reduction; empty until a run is reduced). 'runs set' stores the permanent\n"
-    "markers' readings and reduces the run again, flagging markers_disagree when\n"
-    "they and the LVDT differ by more than 10 %%.\n";
+    "hpga_g,vpga_g,k,peak_disp_in,acc_at_peak_g,residual_disp_in,mu_d_identified,\n"
+    "flags (the reduction; empty until a run is reduced). 'runs set' stores the\n"
+    "permanent markers' readings and reduces the run again, flagging\n"
+    "markers_disagree when they and the LVDT differ by more than 10 %.\n";
 
 static const char recover_help[] =
     "usage: shakelab recover RUN\n"

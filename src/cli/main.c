@@ -1,13 +1,16 @@
-/* main.c — shakelab's entry point: global options, then one command, git-style. */
+/* main.c — shakelab's entry point: global options, then one
+ * command, git-style; `shakelab help CMD [SUB]` and `--help` anywhere. */
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
+#include "model/err.h"
 
 static const char usage[] =
     "usage: shakelab [--db FILE] COMMAND [ARGS]\n"
+    "       shakelab help [COMMAND [SUBCOMMAND]]\n"
     "\n"
     "Shaking-table tests of unanchored equipment, and the Coulomb sliding model\n"
     "they are compared with (Chong & Soong, Sliding Fragility of Unrestrained\n"
@@ -16,20 +19,28 @@ static const char usage[] =
     "commands:\n"
     "  motion    generate (SIMQKE), import, list and export input motions\n"
     "  slide     solve one record with the exact sliding solver\n"
-    "  predict   Monte-Carlo campaign: every motion x HPGA x k x mu_d, into the store\n"
+    "  predict   Monte-Carlo campaign: every motion x HPGA x k x mu_d, stored\n"
     "  record    a shaking-table run from a driver (comedi, replay, sim)\n"
-    "  runs      the run log and reductions; runs set RUN --marker-left-in X ...\n"
+    "  runs      the run log with each run's reduction; runs set: markers\n"
     "  recover   finalise a run whose recorder died\n"
     "  reduce    reduce runs again (record reduces each run as it ends)\n"
     "  friction  pulling and tilting tests: mu_s, and mu_d for predict\n"
     "  compare   experiment beside model per HPGA/k cell, and fragility fits\n"
     "  report    one HTML page: tables, fragility curves, runs, spectra\n"
     "  demo      the report's analytical campaign into a store, with its tables\n"
+    "  help      this text, or a command's: shakelab help COMMAND [SUBCOMMAND]\n"
     "\n"
-    "options:\n"
-    "  --db FILE     the store (default $SHAKELAB_DB, else ./shakelab.db)\n"
-    "  --help        this text; 'shakelab COMMAND --help' for a command\n"
-    "  --version     the version\n";
+    "options (before or after the command):\n"
+    "  --db FILE    the store (default: $SHAKELAB_DB, else ./shakelab.db)\n"
+    "  --help, -h   this text; 'shakelab COMMAND --help' for a command\n"
+    "  --version    the version\n";
+
+static const char help_usage[] =
+    "usage: shakelab help [COMMAND [SUBCOMMAND]]\n"
+    "\n"
+    "Prints the help of shakelab (as 'shakelab --help' does), of a command (as\n"
+    "'shakelab COMMAND --help') or of a subcommand (as 'shakelab COMMAND\n"
+    "SUBCOMMAND --help').\n";
 
 /* The one mutable global: what the signal handler may touch. */
 static volatile sig_atomic_t stop_requested;
@@ -40,9 +51,157 @@ static void on_signal(int sig)
     stop_requested = 1;
 }
 
+/* A command and its subcommands. sub_help: 'CMD SUB --help' prints the
+ * subcommand's own help (the command file reads --help before operands);
+ * otherwise it prints the command's, which covers its subcommands. */
+struct command {
+    const char *name;
+    int (*fn)(const struct cli *, int, char **);
+    const char *const *subs; /* NULL-terminated; NULL: none */
+    int sub_help;
+};
+static const char *const motion_subs[] = {"generate", "import", "list", "export", NULL};
+static const char *const friction_subs[] = {"add", "summary", NULL};
+static const char *const runs_subs[] = {"set", NULL};
+static const struct command commands[] = {
+    {"motion", cmd_motion, motion_subs, 1},
+    {"slide", cmd_slide, NULL, 0},
+    {"predict", cmd_predict, NULL, 0},
+    {"record", cmd_record, NULL, 0},
+    {"runs", cmd_runs, runs_subs, 0},
+    {"recover", cmd_recover, NULL, 0},
+    {"reduce", cmd_reduce, NULL, 0},
+    {"friction", cmd_friction, friction_subs, 1},
+    {"compare", cmd_compare, NULL, 0},
+    {"report", cmd_report, NULL, 0},
+    {"demo", cmd_demo, NULL, 0},
+    {"help", NULL, NULL, 0}, /* main's own */
+};
+enum { NCOMMANDS = sizeof commands / sizeof commands[0] };
+
+static const struct command *command_named(const char *name)
+{
+    for (size_t k = 0; k < NCOMMANDS; k++)
+        if (!strcmp(name, commands[k].name))
+            return &commands[k];
+    return NULL;
+}
+
+static int unknown_command(const char *cmd, const char *name)
+{
+    const char *names[NCOMMANDS];
+    for (size_t k = 0; k < NCOMMANDS; k++)
+        names[k] = commands[k].name;
+    return cli_unknown(cmd, "command", "", name, names, NCOMMANDS);
+}
+
+/* sub among k's subcommands: 1, or 0 after saying it is not */
+static int known_sub(const struct command *k, const char *sub)
+{
+    size_t n = 0;
+    while (k->subs && k->subs[n])
+        if (!strcmp(k->subs[n++], sub))
+            return 1;
+    if (!n) {
+        fprintf(stderr, "shakelab: %s: '%s' has no subcommands (see 'shakelab %s --help')\n",
+                k->name, k->name, k->name);
+        return 0;
+    }
+    cli_unknown(k->name, "subcommand", "", sub, k->subs, n);
+    return 0;
+}
+
+/* k's help, or its subcommand's, on stdout: the command file prints it when
+ * asked with CMD [SUB] --help */
+static int command_help(const struct command *k, const char *sub)
+{
+    if (!k->fn) { /* help itself */
+        fputs(help_usage, stdout);
+        return CLI_OK;
+    }
+    if (sub && !known_sub(k, sub))
+        return CLI_USAGE;
+    char *av[4] = {(char *)k->name};
+    int ac = 1;
+    if (sub && k->sub_help)
+        av[ac++] = (char *)sub;
+    av[ac++] = "--help";
+    struct cli c = {.db_path = "shakelab.db", .stop = &stop_requested};
+    return k->fn(&c, ac, av);
+}
+
+/* shakelab help [COMMAND [SUBCOMMAND]] */
+static int help(int argc, char **argv)
+{
+    if (cli_help_asked(argc, argv, 1)) {
+        fputs(help_usage, stdout);
+        return CLI_OK;
+    }
+    int i = 1;
+    if (i < argc && !strcmp(argv[i], "--"))
+        i++;
+    if (i >= argc) {
+        fputs(usage, stdout);
+        return CLI_OK;
+    }
+    if (argc - i > 2) {
+        fprintf(stderr, "shakelab: help: unexpected argument '%s' (see 'shakelab --help')\n",
+                argv[i + 2]);
+        return CLI_USAGE;
+    }
+    const struct command *k = command_named(argv[i]);
+    if (!k)
+        return unknown_command("help", argv[i]);
+    return command_help(k, argc - i == 2 ? argv[i + 1] : NULL);
+}
+
+/* --db FILE or --db=FILE among a command's arguments, up to a "--": kept
+ * in c and taken out of argv. The new argc, or -1 after saying why. */
+static int take_db(struct cli *c, const char *cmd, int argc, char **argv)
+{
+    int out = 1, i = 1;
+    for (; i < argc && strcmp(argv[i], "--"); i++) {
+        if (!strcmp(argv[i], "--db")) {
+            if (i + 1 >= argc) {
+                fprintf(stderr,
+                        "shakelab: %s: option '--db' needs a value (see 'shakelab --help')\n", cmd);
+                return -1;
+            }
+            c->db_path = argv[++i];
+        } else if (!strncmp(argv[i], "--db=", 5)) {
+            c->db_path = argv[i] + 5;
+        } else {
+            argv[out++] = argv[i];
+        }
+    }
+    while (i < argc)
+        argv[out++] = argv[i++];
+    argv[out] = NULL;
+    return out;
+}
+
+static int run(struct cli *c, const struct command *k, int argc, char **argv)
+{
+    if ((argc = take_db(c, k->name, argc, argv)) < 0)
+        return CLI_USAGE;
+    /* help before anything else: before operands or the store */
+    if (cli_help_asked(argc, argv, 1)) {
+        const char *sub = NULL;
+        if (k->subs && argc > 1 && argv[1][0] != '-') {
+            if (!known_sub(k, argv[1]))
+                return CLI_USAGE;
+            sub = argv[1];
+        }
+        return command_help(k, sub);
+    }
+    return k->fn(c, argc, argv);
+}
+
 int main(int argc, char **argv)
 {
     struct cli c = {.db_path = getenv("SHAKELAB_DB"), .stop = &stop_requested};
+    if (!c.db_path || !*c.db_path)
+        c.db_path = "shakelab.db";
     /* SIGINT and SIGTERM end a recording cleanly; no SA_RESTART, so a
      * blocking read returns */
     struct sigaction sa = {.sa_handler = on_signal};
@@ -51,12 +210,13 @@ int main(int argc, char **argv)
     sigaction(SIGTERM, &sa, NULL);
     /* a file-size limit (or a full disk) must fail the write, not kill us */
     signal(SIGXFSZ, SIG_IGN);
-    if (!c.db_path || !*c.db_path)
-        c.db_path = "shakelab.db";
     int i = 1;
     for (; i < argc && argv[i][0] == '-'; i++) {
         const char *a = argv[i];
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+        if (!strcmp(a, "--")) { /* the command follows */
+            i++;
+            break;
+        } else if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
             fputs(usage, stdout);
             return CLI_OK;
         } else if (!strcmp(a, "--version")) {
@@ -64,33 +224,31 @@ int main(int argc, char **argv)
             return CLI_OK;
         } else if (!strcmp(a, "--db")) {
             if (++i >= argc) {
-                fprintf(stderr, "shakelab: --db needs a file\n");
+                fprintf(stderr, "shakelab: option '--db' needs a value (see 'shakelab --help')\n");
                 return CLI_USAGE;
             }
             c.db_path = argv[i];
         } else if (!strncmp(a, "--db=", 5)) {
             c.db_path = a + 5;
         } else {
-            fprintf(stderr, "shakelab: unknown option '%s' (see 'shakelab --help')\n", a);
-            return CLI_USAGE;
+            static const char *const globals[] = {"db", "help", "version"};
+            if (a[1] != '-')
+                return cli_unknown(NULL, "option", "-", a + 1, globals, 0);
+            char *name = strndup(a + 2, strcspn(a + 2, "="));
+            int rc = name ? cli_unknown(NULL, "option", "--", name, globals, 3)
+                          : cli_error("shakelab", "out of memory");
+            free(name);
+            return rc;
         }
     }
     if (i >= argc) {
         fputs(usage, stderr);
         return CLI_USAGE;
     }
-    static const struct {
-        const char *name;
-        int (*fn)(const struct cli *, int, char **);
-    } cmds[] = {
-        {"motion", cmd_motion},   {"slide", cmd_slide},   {"predict", cmd_predict},
-        {"demo", cmd_demo},       {"record", cmd_record}, {"runs", cmd_runs},
-        {"recover", cmd_recover}, {"reduce", cmd_reduce}, {"friction", cmd_friction},
-        {"compare", cmd_compare}, {"report", cmd_report},
-    };
-    for (size_t k = 0; k < sizeof cmds / sizeof cmds[0]; k++)
-        if (!strcmp(argv[i], cmds[k].name))
-            return cmds[k].fn(&c, argc - i, argv + i); /* it parses its own options */
-    fprintf(stderr, "shakelab: unknown command '%s' (see 'shakelab --help')\n", argv[i]);
-    return CLI_USAGE;
+    const struct command *k = command_named(argv[i]);
+    if (!k)
+        return unknown_command(NULL, argv[i]);
+    if (!k->fn)
+        return help(argc - i, argv + i);
+    return run(&c, k, argc - i, argv + i);
 }
