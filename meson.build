@@ -112,7 +112,7 @@ shakelab = executable('shakelab',
   'src/cli/main.c', 'src/cli/args.c', 'src/cli/cmd_motion.c', 'src/cli/cmd_slide.c',
   'src/cli/cmd_predict.c', 'src/cli/cmd_demo.c', 'src/cli/cmd_record.c', 'src/cli/cmd_runs.c',
   'src/cli/cmd_reduce.c', 'src/cli/cmd_friction.c', 'src/cli/cmd_compare.c',
-  'src/cli/cmd_report.c',
+  'src/cli/cmd_report.c', 'src/cli/cmd_config.c',
   include_directories: inc,
   dependencies: [lab_dep],
   install: true)

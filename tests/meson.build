@@ -1,6 +1,11 @@
 test_env = environment()
 test_env.set('SHAKELAB_SHARED', meson.project_source_root() / '..' / 'shared')
 test_env.set('SHAKELAB_SOURCE', meson.project_source_root())
+# no test reads the settings of whoever runs it: an XDG folder that is not
+# there, and none of shakelab's variables (test_config.sh sets its own)
+test_env.set('XDG_CONFIG_HOME', meson.project_build_root() / 'tests-no-xdg-config')
+test_env.set('SHAKELAB_SURFACE', '')
+test_env.set('SHAKELAB_OUT_DIR', '')
 
 # the C tests, one per module, each linked with the module it tests
 c_tests = {
@@ -30,6 +35,9 @@ test('compare', find_program('test_compare.sh'), args: [shakelab], env: test_env
 test('daq', find_program('test_daq.sh'), args: [shakelab], env: test_env, suite: 'daq',
   timeout: 300)
 test('reduce', find_program('test_reduce.sh'), args: [shakelab], env: test_env, suite: 'daq',
+  timeout: 300)
+# the settings: command line > environment > ./shakelab.ini > XDG > default
+test('config', find_program('test_config.sh'), args: [shakelab], env: test_env, suite: 'cli',
   timeout: 300)
 # the lab's commands at their edges: units, scaling, CSV, against python3
 test('labcli', find_program('test_lab.sh'), args: [shakelab], env: test_env, suite: 'cli',

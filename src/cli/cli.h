@@ -1,5 +1,6 @@
-/* cli.h — what the command files share: the global options, error and usage
- * reporting in the contract's form
+/* cli.h — what the command files share: the global options and settings
+ * (command line > environment > config file > built-in default, each with
+ * where it came from), error and usage reporting in the contract's form
  * ("shakelab: COMMAND: message" on stderr, exit 1 for a failure, 2 for a
  * usage error) with a suggestion for a mistyped name, strict number parsing,
  * and the grid syntaxes (lists "0,1/4,1/3" and ranges "0.3:1.0:0.1"). */
@@ -11,14 +12,57 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "formats/config.h"
 #include "store/store.h"
 
 struct sl_err;
 
-struct cli {
-    const char *db_path;         /* --db, SHAKELAB_DB, or ./shakelab.db */
-    volatile sig_atomic_t *stop; /* set by SIGINT/SIGTERM (main.c) */
+/* where a setting came from (`shakelab config` shows it) */
+enum cli_source { CLI_FROM_DEFAULT, CLI_FROM_CONFIG, CLI_FROM_ENV, CLI_FROM_ARGV };
+struct cli_origin {
+    enum cli_source from;
+    const char *where; /* the file (CONFIG), the variable (ENV), the option (ARGV) */
+    int line;          /* CONFIG: the file's line */
 };
+/* the config files, the first winning over the second key by key */
+enum { CLI_CONFIG_FILES = 2 };
+struct cli_config_file {
+    const char *path; /* NULL: no such place (no HOME) */
+    int read;         /* 1 read, 0 absent */
+};
+
+struct cli {
+    const char *db_path;         /* --db, SHAKELAB_DB, config, or ./shakelab.db */
+    volatile sig_atomic_t *stop; /* set by SIGINT/SIGTERM (main.c) */
+    const char *surface;         /* default surface: config/env, else "default" */
+    const char *out_dir;         /* folder for run files: config/env, else "runs" */
+    struct cli_origin db_from, surface_from, out_dir_from;
+    struct cli_config_file config[CLI_CONFIG_FILES]; /* ./shakelab.ini, the XDG file */
+};
+
+/* The built-in defaults, and the variables that override the config */
+#define CLI_DEFAULT_DB "shakelab.db"
+#define CLI_DEFAULT_SURFACE "default"
+#define CLI_DEFAULT_OUT_DIR "runs"
+#define CLI_ENV_DB "SHAKELAB_DB"
+#define CLI_ENV_SURFACE "SHAKELAB_SURFACE"
+#define CLI_ENV_OUT_DIR "SHAKELAB_OUT_DIR"
+
+/* What main keeps alive for struct cli's strings until it exits. */
+struct cli_settings {
+    struct sl_config file[CLI_CONFIG_FILES];
+    char *xdg_path;
+};
+/* c's settings: a --db main already set (db_from CLI_FROM_ARGV) stays;
+ * then the environment (a variable set and not empty), ./shakelab.ini,
+ * $XDG_CONFIG_HOME/shakelab/config.ini (default ~/.config), and the
+ * built-in default, each key from the first that has it. 0, or -1 with e
+ * naming the file and line at fault. cli_settings_free in either case. */
+int cli_settings_load(struct cli *c, struct cli_settings *s, struct sl_err *e);
+void cli_settings_free(struct cli_settings *s);
+/* the surface configured (command line aside), or NULL when none was: for
+ * a command whose own fallback is 'the one surface with tests' */
+const char *cli_surface_configured(const struct cli *c);
 
 enum { CLI_OK = 0, CLI_FAIL = 1, CLI_USAGE = 2 };
 
@@ -143,4 +187,5 @@ int cmd_reduce(const struct cli *c, int argc, char **argv);
 int cmd_friction(const struct cli *c, int argc, char **argv);
 int cmd_compare(const struct cli *c, int argc, char **argv);
 int cmd_report(const struct cli *c, int argc, char **argv);
+int cmd_config(const struct cli *c, int argc, char **argv);
 #endif

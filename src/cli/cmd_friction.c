@@ -33,8 +33,8 @@ static const char add_help[] =
     "(eq. 3.1), with --force the force that starts the block sliding and\n"
     "--normal the normal force, both in newtons. A tilting test: mu_s =\n"
     "tan(angle) (eq. 3.2), with --angle the tilt in degrees at which it starts.\n"
-    "--surface: the surface tested (default 'default'); --note: any text, kept\n"
-    "with the test.\n";
+    "--surface: the surface tested (default: the configured surface, see\n"
+    "'shakelab config', else 'default'); --note: any text, kept with the test.\n";
 
 static const char summary_help[] =
     "usage: shakelab friction summary [--surface S] [--scale 0.7] [--csv]\n"
@@ -42,8 +42,8 @@ static const char summary_help[] =
     "Each method's mean and the row 'all': mu_s, the mean of the method means\n"
     "(as the report, §3.2.3), and mu_d = scale x mu_s; the default scale 0.7 is\n"
     "the report's reading of Table C1 (static/kinetic ratios, Dimarogonas 1996).\n"
-    "The surface is --surface, else 'default' or, if it has no tests, the one\n"
-    "surface that has.\n"
+    "The surface is --surface, else the configured one (see 'shakelab config'),\n"
+    "else 'default' or, if it has no tests, the one surface that has.\n"
     "--csv: method,n,mu_s,scale,mu_d.\n";
 
 /* a pull's forces in N, a tilt's angle in degrees, the mu_d / mu_s scale */
@@ -62,7 +62,7 @@ static int add(const struct cli *c, int argc, char **argv)
     if (strcmp(method, "pull") && strcmp(method, "tilt"))
         return cli_usage("friction add", "the method is pull or tilt (got '%s')", method);
     double force = NAN, normal = NAN, angle = NAN;
-    const char *surface = "default", *note = NULL;
+    const char *surface = c->surface, *note = NULL;
     const struct cli_opt opts[] = {
         CLI_OPT_IN("force", CLI_DOUBLE, &force, &force_n),
         CLI_OPT_IN("normal", CLI_DOUBLE, &normal, &normal_n),
@@ -107,7 +107,7 @@ static int add(const struct cli *c, int argc, char **argv)
 
 static int summary(const struct cli *c, int argc, char **argv)
 {
-    const char *surface = NULL; /* sl_lab_friction's fallback */
+    const char *surface = cli_surface_configured(c); /* NULL: sl_lab_friction's fallback */
     double scale = SL_PAPER_MU_D_OVER_MU_S;
     int csv = 0;
     const struct cli_opt opts[] = {

@@ -13,7 +13,8 @@
 static const char help[] =
     "usage: shakelab report [--campaign C] [--surface S] --out FILE.html\n"
     "\n"
-    "Writes one self-contained page: the campaign (default: as compare chooses),\n"
+    "Writes one self-contained page: the campaign (default: as compare chooses;\n"
+    "the surface: --surface, else the configured one, see 'shakelab config'),\n"
     "the friction estimate, experiment beside model per HPGA/k cell, fragility\n"
     "curves for 1 and 2 in (experiment, model and both lognormal fits), the time\n"
     "histories of a run per record at the strongest shaking, and the motion\n"
@@ -21,7 +22,8 @@ static const char help[] =
 
 int cmd_report(const struct cli *c, int argc, char **argv)
 {
-    const char *camp = NULL, *surface = NULL, *out = NULL;
+    /* the surface configured, else NULL: as compare chooses */
+    const char *camp = NULL, *surface = cli_surface_configured(c), *out = NULL;
     const struct cli_opt opts[] = {
         CLI_OPT("campaign", CLI_STRING, &camp),
         CLI_OPT("surface", CLI_STRING, &surface),

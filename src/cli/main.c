@@ -1,4 +1,4 @@
-/* main.c — shakelab's entry point: global options, then one
+/* main.c — shakelab's entry point: global options, the settings, then one
  * command, git-style; `shakelab help CMD [SUB]` and `--help` anywhere. */
 #include <signal.h>
 #include <stdio.h>
@@ -28,12 +28,16 @@ static const char usage[] =
     "  compare   experiment beside model per HPGA/k cell, and fragility fits\n"
     "  report    one HTML page: tables, fragility curves, runs, spectra\n"
     "  demo      the report's analytical campaign into a store, with its tables\n"
+    "  config    the settings in effect (store, surface, run folder), and why\n"
     "  help      this text, or a command's: shakelab help COMMAND [SUBCOMMAND]\n"
     "\n"
     "options (before or after the command):\n"
-    "  --db FILE    the store (default: $SHAKELAB_DB, else ./shakelab.db)\n"
+    "  --db FILE    the store (default: $SHAKELAB_DB, the config, ./shakelab.db)\n"
     "  --help, -h   this text; 'shakelab COMMAND --help' for a command\n"
-    "  --version    the version\n";
+    "  --version    the version\n"
+    "\n"
+    "Defaults can be set in ./shakelab.ini or ~/.config/shakelab/config.ini:\n"
+    "see 'shakelab config --help'.\n";
 
 static const char help_usage[] =
     "usage: shakelab help [COMMAND [SUBCOMMAND]]\n"
@@ -75,6 +79,7 @@ static const struct command commands[] = {
     {"compare", cmd_compare, NULL, 0},
     {"report", cmd_report, NULL, 0},
     {"demo", cmd_demo, NULL, 0},
+    {"config", cmd_config, NULL, 0},
     {"help", NULL, NULL, 0}, /* main's own */
 };
 enum { NCOMMANDS = sizeof commands / sizeof commands[0] };
@@ -126,7 +131,10 @@ static int command_help(const struct command *k, const char *sub)
     if (sub && k->sub_help)
         av[ac++] = (char *)sub;
     av[ac++] = "--help";
-    struct cli c = {.db_path = "shakelab.db", .stop = &stop_requested};
+    struct cli c = {.db_path = CLI_DEFAULT_DB,
+                    .surface = CLI_DEFAULT_SURFACE,
+                    .out_dir = CLI_DEFAULT_OUT_DIR,
+                    .stop = &stop_requested};
     return k->fn(&c, ac, av);
 }
 
@@ -168,8 +176,10 @@ static int take_db(struct cli *c, const char *cmd, int argc, char **argv)
                 return -1;
             }
             c->db_path = argv[++i];
+            c->db_from = (struct cli_origin){CLI_FROM_ARGV, "--db", 0};
         } else if (!strncmp(argv[i], "--db=", 5)) {
             c->db_path = argv[i] + 5;
+            c->db_from = (struct cli_origin){CLI_FROM_ARGV, "--db", 0};
         } else {
             argv[out++] = argv[i];
         }
@@ -184,7 +194,7 @@ static int run(struct cli *c, const struct command *k, int argc, char **argv)
 {
     if ((argc = take_db(c, k->name, argc, argv)) < 0)
         return CLI_USAGE;
-    /* help before anything else: before operands or the store */
+    /* help before anything else: before operands, settings or the store */
     if (cli_help_asked(argc, argv, 1)) {
         const char *sub = NULL;
         if (k->subs && argc > 1 && argv[1][0] != '-') {
@@ -194,14 +204,22 @@ static int run(struct cli *c, const struct command *k, int argc, char **argv)
         }
         return command_help(k, sub);
     }
-    return k->fn(c, argc, argv);
+    struct cli_settings s;
+    struct sl_err e;
+    int rc;
+    if (cli_settings_load(c, &s, &e) < 0) {
+        fprintf(stderr, "shakelab: %s: %s (see 'shakelab config --help')\n", k->name, e.msg);
+        rc = CLI_USAGE;
+    } else {
+        rc = k->fn(c, argc, argv);
+    }
+    cli_settings_free(&s);
+    return rc;
 }
 
 int main(int argc, char **argv)
 {
-    struct cli c = {.db_path = getenv("SHAKELAB_DB"), .stop = &stop_requested};
-    if (!c.db_path || !*c.db_path)
-        c.db_path = "shakelab.db";
+    struct cli c = {.stop = &stop_requested};
     /* SIGINT and SIGTERM end a recording cleanly; no SA_RESTART, so a
      * blocking read returns */
     struct sigaction sa = {.sa_handler = on_signal};
@@ -228,8 +246,10 @@ int main(int argc, char **argv)
                 return CLI_USAGE;
             }
             c.db_path = argv[i];
+            c.db_from = (struct cli_origin){CLI_FROM_ARGV, "--db", 0};
         } else if (!strncmp(a, "--db=", 5)) {
             c.db_path = a + 5;
+            c.db_from = (struct cli_origin){CLI_FROM_ARGV, "--db", 0};
         } else {
             static const char *const globals[] = {"db", "help", "version"};
             if (a[1] != '-')
