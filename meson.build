@@ -117,6 +117,18 @@ shakelab = executable('shakelab',
   dependencies: [lab_dep],
   install: true)
 
+# the manual page, and bash completion where bash-completion looks (its
+# pkg-config variable, under this prefix; else the usual place)
+install_man('src/cli/shakelab.1')
+bash_completion_dep = dependency('bash-completion', required: false)
+if bash_completion_dep.found()
+  bash_completions_dir = bash_completion_dep.get_variable(pkgconfig: 'completionsdir',
+    pkgconfig_define: ['datadir', get_option('prefix') / get_option('datadir')])
+else
+  bash_completions_dir = get_option('datadir') / 'bash-completion' / 'completions'
+endif
+install_data('src/cli/shakelab.bash', install_dir: bash_completions_dir, rename: 'shakelab')
+
 subdir('tests')
 subdir('bench')
 
@@ -124,4 +136,5 @@ summary({
   'sqlite3': sqlite_dep.version(),
   'sndfile': sndfile_dep.version(),
   'comedi driver': comedi_dep.found(),
+  'bash completions': bash_completions_dir,
 }, section: 'shakelab')

@@ -36,6 +36,10 @@ test('daq', find_program('test_daq.sh'), args: [shakelab], env: test_env, suite:
   timeout: 300)
 test('reduce', find_program('test_reduce.sh'), args: [shakelab], env: test_env, suite: 'daq',
   timeout: 300)
+# help, the man page and bash completion against what --help lists
+test('help', find_program('test_help.sh'),
+  args: [shakelab, meson.project_source_root(), meson.project_build_root()], env: test_env,
+  suite: 'cli', timeout: 300)
 # the settings: command line > environment > ./shakelab.ini > XDG > default
 test('config', find_program('test_config.sh'), args: [shakelab], env: test_env, suite: 'cli',
   timeout: 300)

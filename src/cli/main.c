@@ -37,7 +37,7 @@ static const char usage[] =
     "  --version    the version\n"
     "\n"
     "Defaults can be set in ./shakelab.ini or ~/.config/shakelab/config.ini:\n"
-    "see 'shakelab config --help'.\n";
+    "see 'shakelab config --help'. The manual: 'man shakelab'.\n";
 
 static const char help_usage[] =
     "usage: shakelab help [COMMAND [SUBCOMMAND]]\n"
