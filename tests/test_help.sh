@@ -73,6 +73,9 @@ for c in $CMDS; do
     done
 done
 echo "help: $pages help pages walked"
+# a --db beside help changes nothing
+page help-db $SL help --db x.db friction --db=y.db add
+same help-db friction-add "shakelab help --db x.db friction add" "shakelab help friction add"
 # the subcommands the issue names are found, each with a page of its own
 # where its command file has one
 for cs in "motion generate" "motion import" "motion list" "motion export" "friction add" \

@@ -268,7 +268,9 @@ int main(int argc, char **argv)
     const struct command *k = command_named(argv[i]);
     if (!k)
         return unknown_command(NULL, argv[i]);
-    if (!k->fn)
-        return help(argc - i, argv + i);
+    if (!k->fn) { /* help: a --db there changes nothing, but is no command */
+        int n = take_db(&c, "help", argc - i, argv + i);
+        return n < 0 ? CLI_USAGE : help(n, argv + i);
+    }
     return run(&c, k, argc - i, argv + i);
 }
