@@ -56,6 +56,7 @@ subdir('schema')
 formats_lib = static_library('sl_formats',
   'src/formats/record.c', 'src/formats/chanmap.c', 'src/formats/chanfile.c',
   'src/formats/hash.c', 'src/formats/runmeta.c', 'src/formats/ini.c', 'src/formats/escape.c',
+  'src/formats/config.c',
   include_directories: inc, dependencies: [model_dep, inih_dep, sndfile_dep, nettle_dep])
 formats_dep = declare_dependency(link_with: formats_lib,
   dependencies: [model_dep, inih_dep, sndfile_dep, nettle_dep])
@@ -111,10 +112,23 @@ shakelab = executable('shakelab',
   'src/cli/main.c', 'src/cli/args.c', 'src/cli/cmd_motion.c', 'src/cli/cmd_slide.c',
   'src/cli/cmd_predict.c', 'src/cli/cmd_demo.c', 'src/cli/cmd_record.c', 'src/cli/cmd_runs.c',
   'src/cli/cmd_reduce.c', 'src/cli/cmd_friction.c', 'src/cli/cmd_compare.c',
-  'src/cli/cmd_report.c', 'src/cli/targets.c', 'src/cli/cmd_campaigns.c',
+  'src/cli/cmd_report.c', 'src/cli/cmd_config.c', 'src/cli/targets.c',
+  'src/cli/cmd_campaigns.c',
   include_directories: inc,
   dependencies: [lab_dep],
   install: true)
+
+# the manual page, and bash completion where bash-completion looks (its
+# pkg-config variable, under this prefix; else the usual place)
+install_man('src/cli/shakelab.1')
+bash_completion_dep = dependency('bash-completion', required: false)
+if bash_completion_dep.found()
+  bash_completions_dir = bash_completion_dep.get_variable(pkgconfig: 'completionsdir',
+    pkgconfig_define: ['datadir', get_option('prefix') / get_option('datadir')])
+else
+  bash_completions_dir = get_option('datadir') / 'bash-completion' / 'completions'
+endif
+install_data('src/cli/shakelab.bash', install_dir: bash_completions_dir, rename: 'shakelab')
 
 subdir('tests')
 subdir('bench')
@@ -123,4 +137,5 @@ summary({
   'sqlite3': sqlite_dep.version(),
   'sndfile': sndfile_dep.version(),
   'comedi driver': comedi_dep.found(),
+  'bash completions': bash_completions_dir,
 }, section: 'shakelab')

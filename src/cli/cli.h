@@ -1,7 +1,9 @@
-/* cli.h — what the command files share: the global options, error and usage
- * reporting in the contract's form ("shakelab: COMMAND: message" on stderr,
- * exit 1 for a failure, 2 for a usage error), strict number parsing, and the
- * grid syntaxes (lists "0,1/4,1/3" and ranges "0.3:1.0:0.1"). */
+/* cli.h — what the command files share: the global options and settings
+ * (command line > environment > config file > built-in default, each with
+ * where it came from), error and usage reporting in the contract's form
+ * ("shakelab: COMMAND: message" on stderr, exit 1 for a failure, 2 for a
+ * usage error) with a suggestion for a mistyped name, strict number parsing,
+ * and the grid syntaxes (lists "0,1/4,1/3" and ranges "0.3:1.0:0.1"). */
 #ifndef SL_CLI_H
 #define SL_CLI_H
 
@@ -10,14 +12,57 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "formats/config.h"
 #include "store/store.h"
 
 struct sl_err;
 
-struct cli {
-    const char *db_path;         /* --db, SHAKELAB_DB, or ./shakelab.db */
-    volatile sig_atomic_t *stop; /* set by SIGINT/SIGTERM (main.c) */
+/* where a setting came from (`shakelab config` shows it) */
+enum cli_source { CLI_FROM_DEFAULT, CLI_FROM_CONFIG, CLI_FROM_ENV, CLI_FROM_ARGV };
+struct cli_origin {
+    enum cli_source from;
+    const char *where; /* the file (CONFIG), the variable (ENV), the option (ARGV) */
+    int line;          /* CONFIG: the file's line */
 };
+/* the config files, the first winning over the second key by key */
+enum { CLI_CONFIG_FILES = 2 };
+struct cli_config_file {
+    const char *path; /* NULL: no such place (no HOME) */
+    int read;         /* 1 read, 0 absent */
+};
+
+struct cli {
+    const char *db_path;         /* --db, SHAKELAB_DB, config, or ./shakelab.db */
+    volatile sig_atomic_t *stop; /* set by SIGINT/SIGTERM (main.c) */
+    const char *surface;         /* default surface: config/env, else "default" */
+    const char *out_dir;         /* folder for run files: config/env, else "runs" */
+    struct cli_origin db_from, surface_from, out_dir_from;
+    struct cli_config_file config[CLI_CONFIG_FILES]; /* ./shakelab.ini, the XDG file */
+};
+
+/* The built-in defaults, and the variables that override the config */
+#define CLI_DEFAULT_DB "shakelab.db"
+#define CLI_DEFAULT_SURFACE "default"
+#define CLI_DEFAULT_OUT_DIR "runs"
+#define CLI_ENV_DB "SHAKELAB_DB"
+#define CLI_ENV_SURFACE "SHAKELAB_SURFACE"
+#define CLI_ENV_OUT_DIR "SHAKELAB_OUT_DIR"
+
+/* What main keeps alive for struct cli's strings until it exits. */
+struct cli_settings {
+    struct sl_config file[CLI_CONFIG_FILES];
+    char *xdg_path;
+};
+/* c's settings: a --db main already set (db_from CLI_FROM_ARGV) stays;
+ * then the environment (a variable set and not empty), ./shakelab.ini,
+ * $XDG_CONFIG_HOME/shakelab/config.ini (default ~/.config), and the
+ * built-in default, each key from the first that has it. 0, or -1 with e
+ * naming the file and line at fault. cli_settings_free in either case. */
+int cli_settings_load(struct cli *c, struct cli_settings *s, struct sl_err *e);
+void cli_settings_free(struct cli_settings *s);
+/* the surface configured (command line aside), or NULL when none was: for
+ * a command whose own fallback is 'the one surface with tests' */
+const char *cli_surface_configured(const struct cli *c);
 
 enum { CLI_OK = 0, CLI_FAIL = 1, CLI_USAGE = 2 };
 
@@ -30,6 +75,20 @@ int cli_usage(const char *cmd, const char *fmt, ...);
 __attribute__((format(printf, 2, 3)))
 #endif
 int cli_error(const char *cmd, const char *fmt, ...);
+
+/* The candidate among cands[0..n) that got was most likely meant to be:
+ * the nearest within two edits (Damerau-Levenshtein: a swap of neighbours
+ * is one edit) and fewer edits than got has letters, else the one candidate
+ * got begins; NULL when none is, or two are equally near. */
+const char *cli_suggest(const char *got, const char *const *cands, size_t n);
+/* "shakelab: CMD: unknown WHAT 'PREgot' (did you mean 'PREx'?)", or with
+ * no suggestion "(see 'shakelab CMD --help')"; cmd NULL: "shakelab:
+ * unknown WHAT ...". pre is put before every name ("--" for options).
+ * Returns CLI_USAGE. */
+int cli_unknown(const char *cmd, const char *what, const char *pre, const char *got,
+                const char *const *cands, size_t n);
+/* 1 when argv[first..] asks for help (--help or -h, before any "--") */
+int cli_help_asked(int argc, char **argv, int first);
 
 /* Strict parsing: the whole string, finite. 0 ok, -1 bad (message set). */
 int cli_double(const char *s, const char *what, double *out, struct sl_err *e);
@@ -67,7 +126,10 @@ int cli_list_check(const double *v, size_t n, const struct cli_range *r, const c
  *   CLI_CALL      call(arg, dst, err): whatever the option needs
  * A number, or each of a list, must lie in `range` when one is given; a
  * list holds no value twice.
- * --help prints help. A bad value is a usage error naming the option. */
+ * --help (or -h) prints help to stdout. A bad value is a usage error naming
+ * the option; an unknown option is one with a suggestion (cli_unknown), an
+ * ambiguous abbreviation names what it could be, and a missing value says
+ * "option '--X' needs a value": getopt's own messages are never printed. */
 enum cli_kind { CLI_FLAG, CLI_STRING, CLI_DOUBLE, CLI_FRACTION, CLI_INT, CLI_LIST, CLI_CALL };
 struct cli_list {
     double *v;
@@ -126,4 +188,5 @@ int cmd_friction(const struct cli *c, int argc, char **argv);
 int cmd_compare(const struct cli *c, int argc, char **argv);
 int cmd_report(const struct cli *c, int argc, char **argv);
 int cmd_campaigns(const struct cli *c, int argc, char **argv);
+int cmd_config(const struct cli *c, int argc, char **argv);
 #endif

@@ -39,7 +39,9 @@ static const char help[] =
 
 int cmd_compare(const struct cli *c, int argc, char **argv)
 {
-    const char *camp = NULL, *surface = NULL;
+    /* the surface configured, else NULL: every run, and the friction as
+     * sl_lab_friction chooses */
+    const char *camp = NULL, *surface = cli_surface_configured(c);
     double muv = NAN;
     struct cli_list thr = {0};
     long boot = 1000;

@@ -22,11 +22,12 @@
 static const char help[] =
     "usage: shakelab record --driver URI [--channels MAP] [--rate R] [--duration S]\n"
     "                       [--speed max|realtime|FACTOR] [--record-name NAME]\n"
-    "                       [--hpga G] [--k K] [--rep N] [--surface S] [--label TEXT]\n"
-    "                       [--out-dir DIR] [--high-g] [--quiet]\n"
+    "                       [--hpga G] [--k K] [--rep N] [--surface S]\n"
+    "                       [--label TEXT] [--out-dir DIR] [--high-g] [--quiet]\n"
     "       shakelab record --driver list\n"
     "\n"
-    "Streams a run from the driver into DIR/run-NNNNNN-ID.wav (default DIR runs/;\n"
+    "Streams a run from the driver into DIR/run-NNNNNN-ID.wav (default DIR: the\n"
+    "configured out_dir, else runs/; see 'shakelab config';\n"
     "ID names the store) with the run's metadata inside the file, logs it in the\n"
     "store, and ends with a summary: achieved HPGA and k, peak and residual, mu_d\n"
     "identified, each flag, and whether the run counts in compare. --channels is\n"
@@ -38,7 +39,8 @@ static const char help[] =
     "per line). --hpga and --k are the run's targets (k as 1/3 or 0.333: a value\n"
     "within 2 % of a grid value is taken as it); for sim they fill in what the\n"
     "address leaves out, and must agree with what it gives. An HPGA above 2.5 g\n"
-    "needs --high-g. The run belongs to --surface (default 'default'). The rate is\n"
+    "needs --high-g. The run belongs to --surface (default: the configured one,\n"
+    "else 'default'). The rate is\n"
     "--rate, else the map's [acquisition] rate, else 100. --speed defaults to max\n"
     "for replay and sim. SIGINT/SIGTERM end the run cleanly: before --duration (or\n"
     "the source's end) the run is kept as stopped and counts nowhere; after a\n"
@@ -244,7 +246,9 @@ static int sim_targets(struct record_args *a, char **uri)
 
 int cmd_record(const struct cli *c, int argc, char **argv)
 {
-    struct record_args a = {.out = "runs", .hpga_g = NAN, .k = NAN, .rep = -1};
+    /* the run folder and the surface: as configured, else runs/ and 'default' */
+    struct record_args a = {
+        .out = c->out_dir, .surface = c->surface, .hpga_g = NAN, .k = NAN, .rep = -1};
     const struct cli_opt opts[] = {
         CLI_OPT("driver", CLI_STRING, &a.uri),
         CLI_OPT("channels", CLI_STRING, &a.mapfile),
