@@ -211,4 +211,9 @@ S compare --campaign 1 --fits --csv >fits.csv
 check '! grep -qi nan fits.csv && grep -q ",all_exceed,,,,,,,$" fits.csv'   # all slide beyond 3 in at 0.5 g
 check 'S compare --campaign 1 --fits | grep -q "none beyond the threshold: theta above 0.5 g\|all beyond the threshold: theta below 0.5 g"'
 
+# --campaign names a campaign where one is made, and chooses it where one is
+S predict --motions hs --mu-d 0.3 --hpga 0.5 --k 1/3 --campaign named >/dev/null || no "predict --campaign"
+check 'S campaigns --csv | grep -q "^2,named,hs,1,value,"'
+check 'S compare --campaign named --csv | tail -1 | grep -q ",2,0.3$"'
+
 finish test_runs
