@@ -62,6 +62,19 @@ SELECT 'default' WHERE EXISTS (SELECT 1 FROM run WHERE surface_id IS NULL);
 UPDATE run SET surface_id = (SELECT surface_id FROM surface WHERE name = 'default')
 WHERE surface_id IS NULL;
 
+-- a reduction's noise floors (SI: m/s2, the LVDT's m), from the pre-event
+-- window: the rms about its mean and the largest excursion from it, per
+-- tracked role; and VPGA / HPGA beside k, now the least-squares ratio
+ALTER TABLE reduction ADD COLUMN noise_rms_table_h REAL;
+ALTER TABLE reduction ADD COLUMN noise_rms_table_v REAL;
+ALTER TABLE reduction ADD COLUMN noise_rms_block_h REAL;
+ALTER TABLE reduction ADD COLUMN noise_rms_lvdt REAL;
+ALTER TABLE reduction ADD COLUMN noise_peak_table_h REAL;
+ALTER TABLE reduction ADD COLUMN noise_peak_table_v REAL;
+ALTER TABLE reduction ADD COLUMN noise_peak_block_h REAL;
+ALTER TABLE reduction ADD COLUMN noise_peak_lvdt REAL;
+ALTER TABLE reduction ADD COLUMN k_peaks REAL;
+
 -- every change to a run: what, old -> new (as text), when and why. Not a
 -- foreign key: the history of a deleted run stays.
 CREATE TABLE run_edit (

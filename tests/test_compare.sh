@@ -138,7 +138,8 @@ if [ -n "${SHAKELAB_SHARED:-}" ] && [ -r "$SHAKELAB_SHARED/paper/experimental_ru
     # no flag on a run that slid; a run that did not slide has a still LVDT and no mu_d
     # (a slide too short to have 10 samples inside it cannot give mu_d: flagged)
     check '[ "$(sqlite3 "$D" "SELECT count(*) FROM reduction WHERE peak_disp_m > 0 AND flags != '"'"''"'"' AND NOT (flags = '"'"'mu_d_unidentified'"'"' AND peak_disp_m < 0.25 * 0.0254)")" = 0 ]'
-    check '[ "$(sqlite3 "$D" "SELECT count(*) FROM reduction WHERE peak_disp_m = 0 AND flags != '"'"'flat:lvdt,mu_d_unidentified'"'"'")" = 0 ]'
+    # (a block that did not slide is an observation, never a flag)
+    check '[ "$(sqlite3 "$D" "SELECT count(*) FROM reduction WHERE peak_disp_m = 0 AND flags != '"'"''"'"'")" = 0 ]'
     # the rig's true mu_d (the sim's 0.21), identified from the runs: the mean
     # of 190 runs is 0.20999 with a scatter of 3.6e-4 a run, so a standard error
     # of 2.6e-5; 1e-3 (0.5 %) is 38 of those, left for changes in the reduction's

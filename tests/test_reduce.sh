@@ -67,7 +67,7 @@ if [ -r "$R" ]; then
     check 'within "$got_m" 0.21 0.005'
     check '[ -z "$(flags)" ]'
     check 'within "$got_a" "$want_a" 0.03'
-    check '[ "$(red "json_extract(processing, '"'"'$.version'"'"')")" = 2 ]'
+    check '[ "$(red "json_extract(processing, '"'"'$.version'"'"')")" = 3 ]'
 else
     echo "test_reduce: $R absent, the real-record check is skipped"
 fi
@@ -152,7 +152,7 @@ check '[ "$(red "peak_disp_m IS NULL")" = 1 ]'
 # sqlite3 shell never beside shakelab, busy timeout or not)
 $SL --db "$DB" runs --csv >runs.csv || no "runs --csv"
 id=$(last)
-check 'grep "^$id," runs.csv | grep -q ",0.400[0-9]*,,,,,,,\"no_table_v,no_block_h,no_lvdt\",default,0,no target,,,$"'
+check 'grep "^$id," runs.csv | grep -q ",0.400[0-9]*,,,,,,,\"no_table_v,no_block_h,no_lvdt\",default,0,no target,,,,,[0-9.e-]*,,,,$"'
 
 # the reduction made while each run streamed in is, to the bit, that of its
 # file read back (reduce again); every column at 17 digits
@@ -250,5 +250,43 @@ $SL --db "$DB" record --quiet --channels fs.ini --driver replay:hot.wav || no "r
 check 'flags | grep -q "saturated:table_h" && flags | grep -q "clipped:table_h"'
 $SL --db "$DB" record --quiet --channels fs.ini --driver replay:cool.wav || no "replay cool"
 check '! flags | grep -q "saturated\|clipped"'
+
+# --- noise floors (issue 13, item 2): the pre-event window's rms per
+# sensor, in runs --csv; k by least squares, so that noise does not raise it:
+# at 0.002 g of noise the reduced k at k = 0 is within 0.01 and at k = 1/3
+# within 2 % (VPGA / HPGA, k_peaks, is about 0.025 and 0.3345); no clean run
+# at noise 0 to 0.01 g raises a flag; a table peak within 3 times its noise
+# is below_noise
+for nz in 0 0.002 0.01; do
+    for k in 0 1/3; do
+        $SL --db "$DB" record --quiet --channels map.ini --hpga 0.5 --k $k \
+            --driver "sim:motion=$MOTF,mu_s=0.3,mu_d=0.21,noise=$nz,seed=8,adc_bits=16" ||
+            no "noise $nz k $k"
+        check '[ -z "$(flags)" ]'
+        if [ "$nz" = 0.002 ]; then
+            got=$(red k)
+            if [ "$k" = 0 ]; then
+                check 'awk -v k="$got" "BEGIN { exit !(k < 0.01 && k > -0.01) }"'
+            else
+                check 'within "$got" 0.333333333 0.02'
+            fi
+        fi
+    done
+done
+$SL --db "$DB" runs --csv >noise.csv
+check 'python3 - noise.csv <<"PY"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))[-6:]
+for r, nz in zip(rows, [0, 0, 0.002, 0.002, 0.01, 0.01]):
+    for ch in ("table_h", "table_v", "block_h"):
+        got = float(r["noise_rms_g:" + ch])
+        # the rms of ~100 samples of the noise: 7 % a standard error
+        assert (got == 0) if nz == 0 else abs(got / nz - 1) < 0.3, (ch, got, nz)
+    assert r["slid"] == "1" and float(r["noise_rms_in:lvdt"]) == 0, r
+PY'
+$SL --db "$DB" record --quiet --channels map.ini --hpga 0.005 --k 0 \
+    --driver "sim:motion=$MOTF,mu_s=0.3,mu_d=0.21,noise=0.002,seed=8,adc_bits=16" || no "tiny"
+check 'flags | grep -q "below_noise:table_h" && [ "$(red "slide_time_s")" = 0.0 ]'
+check '$SL --db "$DB" runs --csv | python3 -c "import csv, sys; assert list(csv.DictReader(sys.stdin))[-1][\"slid\"] == \"0\""'
 
 finish test_reduce

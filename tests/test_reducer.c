@@ -181,9 +181,22 @@ static void onset_window(void)
     CHECK_ABS(r.hpga_time_s, 1.48, 1e-12);
     CHECK_REL(r.vpga_ms2, vpga, 1e-12);
     CHECK_ABS(r.vpga_time_s, 1.48, 1e-12);
-    CHECK_REL(r.k, vpga / hpga, 1e-12);
+    CHECK_REL(r.k_peaks, vpga / hpga, 1e-12);
+    /* k: the least-squares ratio of the offset vertical to the offset
+     * horizontal over the run, the horizontal's pre-event variance (its
+     * noise) taken out of the denominator, recomputed here as defined */
+    double shh = 0, shv = 0, s2 = 0;
+    for (int i = 0; i < 75; i++)
+        s2 += (th[i] - mh) * (th[i] - mh) / 75;
+    for (int i = 0; i < N; i++) {
+        shh += (th[i] - mh) * (th[i] - mh);
+        shv += (th[i] - mh) * (tv[i] - mv);
+    }
+    double kls = shv / (shh - N * s2);
+    CHECK_REL(r.k, kls, 1e-12);
+    CHECK(fabs(r.k - k) < 1e-3); /* the sine's own k, to the window's bias */
     CHECK_ABS(r.hpga_deviation, hpga / A - 1.0, 1e-12);
-    CHECK_ABS(r.k_deviation, vpga / hpga - 0.25, 1e-12); /* achieved - target: > 0 */
+    CHECK_ABS(r.k_deviation, kls - 0.25, 1e-12); /* achieved - target: > 0 */
     CHECK(!flagged(&r, "noisy_pre:th") && !flagged(&r, "hpga_off_target"));
     /* the pre-event window for a run shorter than twice it: half the run,
      * and 2 samples at least */
@@ -337,11 +350,13 @@ static void lvdt(void)
     sl_reduce_defaults(&o);
     struct sl_reduction r;
     struct sl_err e;
-    /* flat: said, and nothing slides */
+    /* flat: a block that did not slide, an observation and no flag (nor
+     * mu_d, with nothing to identify it from) */
     for (int i = 0; i < N; i++)
         lv[i] = 0.01;
     CHECK(sl_reduce(&in, &o, &r, &e) == 0);
-    CHECK(flagged(&r, "flat:lv") && flagged(&r, "mu_d_unidentified") && r.slide_time_s == 0);
+    CHECK(!flagged(&r, "flat:lv") && !flagged(&r, "mu_d_unidentified") && r.slide_time_s == 0);
+    CHECK(isnan(r.mu_d) && r.acc_at_peak_ms2 == r.hpga_ms2); /* moved with the floor */
     /* +-1 mm before the motion (1 mm rms, over the 0.5 mm limit; its mean, the
      * zero, is 0, its first sample +1 mm), then a slide of 0.05 m */
     for (int i = 0; i < N; i++) {

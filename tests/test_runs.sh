@@ -99,7 +99,7 @@ S runs show 2 >show2.txt || no "runs show"
 check 'grep -q "excluded_why: (none) -> block touched the rail" show2.txt'
 check 'grep -q "excluded_why: block touched the rail -> (none)" show2.txt'
 check 'grep -q "^channel map, as recorded:" show2.txt && grep -q "^\[channel lvdt\]" show2.txt'
-check 'grep -q "processing {\"version\":2," show2.txt'
+check 'grep -q "processing {\"version\":3," show2.txt'
 # markers: stored in inches, compared with the LVDT's residual
 S runs set 1 --marker-left-in 99 --marker-right-in 99 >/dev/null || no "markers"
 check 'q "SELECT flags FROM reduction WHERE run_id = 1" | grep -q markers_disagree'

@@ -32,8 +32,10 @@ static const char runs_help[] =
     "--wide: every column. --csv: run_id,label,record_name,target_hpga_g,\n"
     "target_k,rep,status,frames,file,hpga_g,vpga_g,k,peak_disp_in,acc_at_peak_g,\n"
     "residual_disp_in,mu_d_identified,flags,surface,counts,not_counted_why,\n"
-    "excluded_why,marker_left_in,marker_right_in (target_*: as given; the others\n"
-    "achieved, from the reduction; empty until a run is reduced).\n"
+    "excluded_why,marker_left_in,marker_right_in,slid,noise_rms_g:table_h,\n"
+    "noise_rms_g:table_v,noise_rms_g:block_h,noise_rms_in:lvdt,k_peaks (target_*:\n"
+    "as given; the others achieved, from the reduction; empty until a run is\n"
+    "reduced; k by least squares of table_v on table_h, k_peaks VPGA / HPGA).\n"
     "'runs show' gives a run's metadata, channel map, reduction and processing,\n"
     "flags, markers and edits; with --csv its time series (time_s, then each\n"
     "channel: accelerometers in g, the LVDT in in, others in their SI unit).\n"
@@ -406,7 +408,9 @@ static void list_csv(const struct sl_run_row *rows, size_t n)
 {
     printf("run_id,label,record_name,target_hpga_g,target_k,rep,status,frames,file,hpga_g,"
            "vpga_g,k,peak_disp_in,acc_at_peak_g,residual_disp_in,mu_d_identified,flags,surface,"
-           "counts,not_counted_why,excluded_why,marker_left_in,marker_right_in\n");
+           "counts,not_counted_why,excluded_why,marker_left_in,marker_right_in,slid,"
+           "noise_rms_g:table_h,noise_rms_g:table_v,noise_rms_g:block_h,noise_rms_in:lvdt,"
+           "k_peaks\n");
     for (size_t i = 0; i < n; i++) {
         const struct sl_run_row *r = &rows[i];
         char h[32], k[32], rep[32] = "", red[9][32];
@@ -437,7 +441,17 @@ static void list_csv(const struct sl_run_row *rows, size_t n)
         sl_csv_text(stdout, r->surface);
         printf(",%d,%s,", !*not_counted(r), not_counted(r));
         sl_csv_text(stdout, r->excluded_why);
-        printf(",%s,%s\n", red[7], red[8]);
+        printf(",%s,%s,", red[7], red[8]);
+        if (!isnan(r->slide_time_s))
+            printf("%d", r->slide_time_s > 0);
+        const double nz[5] = {r->noise_rms[0] / SL_G, r->noise_rms[1] / SL_G,
+                              r->noise_rms[2] / SL_G, r->noise_rms[3] / SL_M_PER_IN, r->k_peaks};
+        for (int j = 0; j < 5; j++) {
+            char b[32];
+            opt_num(b, sizeof b, nz[j], "%.6g");
+            printf(",%s", b);
+        }
+        putchar('\n');
     }
 }
 

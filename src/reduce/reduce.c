@@ -159,7 +159,9 @@ struct chan_track {
     size_t saturated; /* samples at the converter's end codes */
     double a, b;      /* the two samples before the next (NAN: none, or not finite) */
     double spike;     /* largest min(|v - a|, |v - b|) of a sample leaving both the same way */
-    double pre_mu, pre_rms;
+    double pre_mu, pre_rms, pre_peak;
+    double pre_jitter; /* 1.4826 MAD of the pre-event window's steps: the noise
+                          a sample-to-sample jump is judged against */
 };
 
 /* the last few samples, for the velocity's neighbours and the look back
@@ -189,6 +191,8 @@ struct sl_reducer {
     /* the tracked quantities, over the offset (and filtered) role channels */
     size_t i; /* frames tracked */
     double th_peak, tv_peak, ab_peak, x_peak;
+    double shh, shv; /* sums of th^2 and th tv: k by least squares */
+    size_t nhv;
     size_t th_at, tv_at, x_at;
     double acc_at_peak;
     double x1, x2; /* x[i - 1], x[i - 2] */
@@ -343,6 +347,11 @@ static int track(struct sl_reducer *r, const double *th, const double *tv, const
             r->th_peak = fabs(th[f]), r->th_at = i;
         if (tv && (i == 0 || fabs(tv[f]) > r->tv_peak))
             r->tv_peak = fabs(tv[f]), r->tv_at = i;
+        if (th && tv) {
+            r->shh += th[f] * th[f];
+            r->shv += th[f] * tv[f];
+            r->nhv++;
+        }
         if (ab && (i == 0 || fabs(ab[f]) > r->ab_peak))
             r->ab_peak = fabs(ab[f]);
         if (!x)
@@ -463,6 +472,19 @@ static int start(struct sl_reducer *r, struct sl_err *err)
         const double *x = r->held + c * H;
         t->pre_mu = mean_of(x, 0, npre);
         t->pre_rms = rms_about(x, 0, npre, t->pre_mu);
+        t->pre_peak = 0.0;
+        for (size_t i = 0; i < npre; i++)
+            if (isfinite(x[i]) && fabs(x[i] - t->pre_mu) > t->pre_peak)
+                t->pre_peak = fabs(x[i] - t->pre_mu);
+        double *d = malloc(npre * sizeof *d);
+        if (!d)
+            return sl_err_set(err, "out of memory");
+        size_t m = 0;
+        for (size_t i = 1; i < npre; i++)
+            if (isfinite(x[i]) && isfinite(x[i - 1]))
+                d[m++] = fabs(x[i] - x[i - 1]);
+        t->pre_jitter = m ? 1.4826 * median(d, m) : 0.0;
+        free(d);
     }
     for (int k = 0; k < SL_ROLE_COUNT; k++)
         if (r->idx[k] >= 0)
@@ -553,6 +575,11 @@ int sl_reducer_feed_raw(struct sl_reducer *r, const struct sl_si_conv *conv, con
     return 0;
 }
 
+/* a spike is this many times the channel's pre-event jitter at least, and a
+ * peak below this many times its pre-event noise peak is noise */
+#define SPIKE_NOISE 10.0
+#define PEAK_OVER_NOISE 3.0
+
 /* A peak at the converter's end is no measurement: the numbers that depend
  * on a saturated role channel are refused (empty), its flag says why. */
 static void refuse_saturated(const struct sl_reducer *r, struct sl_reduction *res)
@@ -606,6 +633,12 @@ int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
             return -1;
     }
     res->pre_event_used_s = r->npre * r->dt;
+    res->k_peaks = NAN;
+    for (int q = 0; q < 4; q++) {
+        int c = r->idx[tracked[q]];
+        res->noise_rms[q] = c >= 0 ? r->ch[c].pre_rms : NAN;
+        res->noise_peak[q] = c >= 0 ? r->ch[c].pre_peak : NAN;
+    }
     const struct sl_reduce_opts *o = &r->o;
     for (size_t c = 0; c < r->nchan; c++) {
         const struct chan_track *k = &r->ch[c];
@@ -617,11 +650,17 @@ int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
         if (k->bad)
             flag(res, "nonfinite", k->name);
         if (!(k->hi > k->lo)) {
-            flag(res, "flat", k->name);
+            /* a still LVDT is a block that did not slide, a still vertical
+             * at a target k of 0 the motion asked for: observations */
+            if (k->role != SL_ROLE_LVDT && !(k->role == SL_ROLE_TABLE_V && t->target_k == 0))
+                flag(res, "flat", k->name);
             continue;
         }
+        /* a spike leaves its neighbours by a fraction of the range and by
+         * far more than the noise: a channel that carries only noise (the
+         * vertical at k = 0) has no spikes */
         double range = k->fs > 0 ? 2.0 * k->fs : k->hi - k->lo;
-        if (k->spike > o->spike_fraction * range)
+        if (k->spike > o->spike_fraction * range && k->spike > SPIKE_NOISE * k->pre_jitter)
             flag(res, "spike", k->name);
         double lim = k->role == SL_ROLE_LVDT ? o->pre_noise_lvdt_m : o->pre_noise_g * SL_G;
         if (k->role != SL_ROLE_OTHER && k->pre_rms > lim)
@@ -649,7 +688,14 @@ int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
         res->vpga_ms2 = r->tv_peak;
         res->vpga_time_s = r->tv_at * r->dt;
         if (th && res->hpga_ms2 > 0) {
-            res->k = res->vpga_ms2 / res->hpga_ms2;
+            /* k by least squares over the run, tv = k th: the vertical's
+             * noise averages out, and the horizontal's (whose variance the
+             * pre-event window measures) is taken out of the denominator;
+             * the sign says in phase or not. VPGA / HPGA stands beside. */
+            double s_h = r->ch[r->idx[SL_ROLE_TABLE_H]].pre_rms;
+            double den = r->shh - (double)r->nhv * s_h * s_h;
+            res->k_peaks = res->vpga_ms2 / res->hpga_ms2;
+            res->k = den > 0.5 * r->shh ? r->shv / den : res->k_peaks;
             if (isfinite(t->target_k)) {
                 res->k_deviation = res->k - t->target_k;
                 if (fabs(res->k_deviation) > o->k_tolerance &&
@@ -665,8 +711,19 @@ int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
         res->peak_block_acc_ms2 = r->ab_peak;
     else
         flag(res, "no_block_h", NULL);
+    /* a peak within a few times its channel's pre-event noise is noise; the
+     * vertical at a target k of 0 is meant to be */
+    const double peaks[3] = {r->th_peak, r->tv_peak, r->ab_peak};
+    for (int q = 0; q < 3; q++) {
+        int c = r->idx[tracked[q]];
+        if (c < 0 || !(r->ch[c].hi > r->ch[c].lo) || (q == 1 && t->target_k == 0))
+            continue;
+        if (peaks[q] < PEAK_OVER_NOISE * r->ch[c].pre_peak)
+            flag(res, "below_noise", r->ch[c].name);
+    }
     if (!x) {
         flag(res, "no_lvdt", NULL);
+        refuse_saturated(r, res);
         return 0;
     }
     res->peak_disp_m = r->x_peak;
@@ -680,13 +737,17 @@ int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
     res->slide_time_s = r->nslide * r->dt;
     if (ab)
         res->acc_at_peak_ms2 = r->acc_at_peak;
+    /* a block that did not slide moves with the floor: its acceleration at
+     * the peak is the floor's peak, HPGA, as the model's (solver.h) */
+    if (r->nslide == 0 && th)
+        res->acc_at_peak_ms2 = res->hpga_ms2;
     if (r->nmu >= 10) {
         res->mu_d = median(r->mu, r->nmu);
         for (size_t i = 0; i < r->nmu; i++)
             r->mu[i] = fabs(r->mu[i] - res->mu_d);
         res->mu_d_scatter = 1.4826 * median(r->mu, r->nmu);
         res->mu_d_samples = r->nmu;
-    } else {
+    } else if (r->nslide > 0) { /* it slid, too briefly to tell mu_d */
         flag(res, "mu_d_unidentified", NULL);
     }
     /* permanent markers against the LVDT's residual */

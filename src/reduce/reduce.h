@@ -5,11 +5,19 @@
  *  - a pre-event window: the first pre_event_s, cut where motion starts (the
  *    table leaves its starting level by onset_g); accelerometer offsets and
  *    the LVDT's zero come from it; nothing is high-passed;
- *  - HPGA and VPGA from the table accelerometers with their times, k, and the
- *    deviation from the targets;
+ *  - HPGA and VPGA from the table accelerometers with their times; k by least
+ *    squares of the vertical on the horizontal over the run (tv = k th), the
+ *    horizontal's pre-event variance taken out of the denominator, so that
+ *    noise neither raises it nor hides its sign (in phase > 0); VPGA / HPGA
+ *    beside it as k_peaks; the deviations from the targets;
+ *  - each tracked sensor's noise floor from the pre-event window: the rms
+ *    about its mean and its largest excursion (below_noise:CH when a peak is
+ *    within 3 times it; the vertical at a target k of 0 is meant to be);
  *  - peak relative displacement (LVDT), the block's absolute horizontal
  *    acceleration at that instant on the sliding side (the last sliding
- *    sample before the peak, as the model's), the peak block acceleration, the residual
+ *    sample before the peak, as the model's; a block that did not slide moves
+ *    with the floor, and its acceleration at the peak is HPGA, as the
+ *    model's), the peak block acceleration, the residual
  *    (mean of the last 0.5 s) and the time spent sliding (LVDT velocity above
  *    a noise-aware threshold);
  *  - mu_d identified (the report's §4.2.3): while the block slides its
@@ -21,7 +29,10 @@
  *    nonfinite:CH, lvdt_stroke, noisy_pre:CH, hpga_off_target, k_off_target,
  *    hpga_implausible (above SL_HPGA_PLAUSIBLE_G),
  *    markers_disagree, no_table_h, no_table_v, no_lvdt, no_block_h,
- *    mu_d_unidentified. */
+ *    below_noise:CH, mu_d_unidentified (it slid, too briefly). A spike is a
+ *    jump over spike_fraction of the range and 10 times the pre-event
+ *    jitter. A block that did not slide (slide_time 0) is an observation,
+ *    not a flag: no flat:lvdt, no mu_d. */
 #ifndef SL_REDUCE_H
 #define SL_REDUCE_H
 

@@ -8,12 +8,14 @@
 
 /* the reducer's version: stored with each reduction, raised whenever the
  * same file and options would give other numbers */
-#define SL_REDUCE_VERSION 2 /* 2: k_off_target */
+#define SL_REDUCE_VERSION 3 /* 2: k_off_target; 3: k by least squares, noise floors */
 
 /* room for every flag of a 64-channel run with 63-byte names: five flags a
  * channel ("nonfinite:" and the like, 10 bytes, the name and a comma) and
  * the run's own */
 #define SL_REDUCE_FLAGS_LEN (64 * 5 * (10 + 63 + 1) + 512)
+
+enum { SL_NOISE_TABLE_H, SL_NOISE_TABLE_V, SL_NOISE_BLOCK_H, SL_NOISE_LVDT };
 
 struct sl_reduction {
     double hpga_ms2, hpga_time_s, vpga_ms2, vpga_time_s, k;
@@ -23,6 +25,11 @@ struct sl_reduction {
     double mu_d, mu_d_scatter;
     size_t mu_d_samples;
     double pre_event_used_s;
+    /* the noise floor of each tracked role (table_h, table_v, block_h, the
+     * LVDT: SL_NOISE_*), from the pre-event window: the rms about its mean
+     * and the largest excursion from it, SI; NAN without the channel */
+    double noise_rms[4], noise_peak[4];
+    double k_peaks; /* VPGA / HPGA, beside k (the least-squares ratio) */
     char flags[SL_REDUCE_FLAGS_LEN];
 };
 

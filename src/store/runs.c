@@ -415,7 +415,9 @@ static int rows_of(struct sl_store *st, int64_t only, struct sl_run_row **rows, 
             "r.started_at, r.sha256, r.driver_uri, d.processing, d.reduced_at, "
             "r.rate_hz, d.mu_d_scatter, d.hpga_deviation, d.k_deviation, "
             "d.peak_disp_time_s, d.slide_time_s, r.marker_left_m, r.marker_right_m, "
-            "coalesce(c.hard_reason, ''), coalesce(c.flag_reason, ''), r.channel_map FROM run r "
+            "coalesce(c.hard_reason, ''), coalesce(c.flag_reason, ''), r.channel_map, "
+                      "d.noise_rms_table_h, d.noise_rms_table_v, d.noise_rms_block_h, "
+                      "d.noise_rms_lvdt, d.k_peaks FROM run r "
             "LEFT JOIN reduction d USING (run_id) JOIN run_count c USING (run_id) "
             "WHERE ?1 = 0 OR r.run_id = ?1 ORDER BY r.run_id",
             &s, err) < 0)
@@ -469,6 +471,9 @@ static int rows_of(struct sl_store *st, int64_t only, struct sl_run_row **rows, 
             .marker_left_m = sl_db_col_opt_double(s, 31),
             .marker_right_m = sl_db_col_opt_double(s, 32),
             .channel_map = sl_db_col_strdup(s, 35, &oom),
+            .noise_rms = {sl_db_col_opt_double(s, 36), sl_db_col_opt_double(s, 37),
+                          sl_db_col_opt_double(s, 38), sl_db_col_opt_double(s, 39)},
+            .k_peaks = sl_db_col_opt_double(s, 40),
         };
         snprintf(r->hard_reason, sizeof r->hard_reason, "%s", sqlite3_column_text(s, 33));
         snprintf(r->flag_reason, sizeof r->flag_reason, "%s", sqlite3_column_text(s, 34));
@@ -529,8 +534,11 @@ int sl_store_reduction_save(struct sl_store *st, int64_t run_id, const struct sl
                       "hpga_ms2, hpga_time_s, vpga_ms2, vpga_time_s, k, peak_disp_m, "
                       "peak_disp_time_s, acc_at_peak_ms2, peak_block_acc_ms2, residual_disp_m, "
                       "slide_time_s, mu_d_identified, mu_d_scatter, flags, hpga_deviation, "
-                      "k_deviation, mu_d_samples, pre_event_s) VALUES (?, ?, ?, ?, ?, ?, ?, ?, "
-                      "?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                      "k_deviation, mu_d_samples, pre_event_s, noise_rms_table_h, "
+                      "noise_rms_table_v, noise_rms_block_h, noise_rms_lvdt, noise_peak_table_h, "
+                      "noise_peak_table_v, noise_peak_block_h, noise_peak_lvdt, k_peaks) VALUES "
+                      "(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
+                      "?, ?, ?, ?, ?)",
                       &s, err) < 0)
         return -1;
     sqlite3_bind_int64(s, 1, run_id);
@@ -556,6 +564,11 @@ int sl_store_reduction_save(struct sl_store *st, int64_t run_id, const struct sl
     sl_db_bind_opt_double(s, 19, r->k_deviation);
     sqlite3_bind_int64(s, 20, (sqlite3_int64)r->mu_d_samples);
     sqlite3_bind_double(s, 21, r->pre_event_used_s);
+    for (int q = 0; q < 4; q++) {
+        sl_db_bind_opt_double(s, 22 + q, r->noise_rms[q]);
+        sl_db_bind_opt_double(s, 26 + q, r->noise_peak[q]);
+    }
+    sl_db_bind_opt_double(s, 30, r->k_peaks);
     int rc = sl_db_step_done(st, s, err, "cannot store the reduction");
     sqlite3_finalize(s);
     return rc;

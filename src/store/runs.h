@@ -128,6 +128,7 @@ struct sl_run_row {
     double hpga_ms2, vpga_ms2, k, peak_disp_m, acc_at_peak_ms2, residual_disp_m, mu_d;
     double mu_d_scatter, hpga_deviation, k_deviation, peak_disp_time_s, slide_time_s;
     double marker_left_m, marker_right_m; /* NAN: none */
+    double noise_rms[4], k_peaks;         /* reduction.h's SL_NOISE_*, SI */
     char hard_reason[24], flag_reason[24];
 };
 int sl_store_runs_list(struct sl_store *st, struct sl_run_row **rows, size_t *n,
