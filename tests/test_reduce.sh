@@ -289,4 +289,29 @@ $SL --db "$DB" record --quiet --channels map.ini --hpga 0.005 --k 0 \
 check 'flags | grep -q "below_noise:table_h" && [ "$(red "slide_time_s")" = 0.0 ]'
 check '$SL --db "$DB" runs --csv | python3 -c "import csv, sys; assert list(csv.DictReader(sys.stdin))[-1][\"slid\"] == \"0\""'
 
+# --- a low-pass never changes the sliding side (issue 13, item 3): on
+# noise-free sim runs (the fixture, and Kobe when ../shared is there) at
+# 20 and 10 Hz the acceleration at the peak moves by <= 0.01 g and mu_d by
+# <= 0.002 (the block is read as recorded; only mu_d's g + yg is filtered)
+LP=$T/lp.db
+for m in "$MOTF" ${SHAKELAB_SHARED:+"$SHAKELAB_SHARED/records/Kobe_Japan_1995__KJM-000.txt,dt=0.02"}; do
+    [ -r "${m%%,*}" ] || continue
+    $SL --db "$LP" record --quiet --channels map.ini --hpga 0.5 --k 1/3 \
+        --driver "sim:motion=$m,mu_s=0.3,mu_d=0.21" || no "lowpass run"
+done
+lpv() { sqlite3 -csv "$LP" "SELECT acc_at_peak_ms2 / 9.80665, mu_d_identified FROM reduction ORDER BY run_id"; }
+lpv >lp0.csv
+for hz in 20 10; do
+    $SL --db "$LP" reduce --all --lowpass $hz >/dev/null || no "reduce --lowpass $hz"
+    lpv >lp$hz.csv
+    check 'python3 - lp0.csv lp$hz.csv <<"PY"
+import csv, sys
+a, b = (list(csv.reader(open(p))) for p in sys.argv[1:3])
+assert len(a) == len(b) > 0
+for x, y in zip(a, b):
+    assert abs(float(x[0]) - float(y[0])) <= 0.01 and abs(float(x[1]) - float(y[1])) <= 0.002, (x, y)
+PY'
+done
+check '[ "$(sqlite3 "$LP" "SELECT DISTINCT json_extract(processing, '"'"'$.lowpass.cutoff_hz'"'"') FROM reduction")" = 10 ]'
+
 finish test_reduce

@@ -623,7 +623,11 @@ int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
     if (!r->started && start(r, err) < 0)
         return -1;
     if (r->o.lowpass_hz > 0) {
-        for (int q = 0; q < 3; q++) /* the accelerometers */
+        /* the table's accelerometers only: the block's acceleration at the
+         * peak and mu_d are read across the stop instant, where the block's
+         * acceleration jumps from mu_d (g + yg) to the floor's, a jump a
+         * filter smears; they come from the block signal as recorded */
+        for (int q = 0; q < 2; q++)
             if (r->keep[tracked[q]] &&
                 sl_lowpass_zero_phase(r->keep[tracked[q]], r->nkeep, r->rate, r->o.lowpass_hz,
                                       r->o.lowpass_order, err) < 0)

@@ -46,7 +46,8 @@ struct sl_err;
 struct sl_reduce_opts {
     double pre_event_s;      /* 1.0 */
     double onset_g;          /* 0.02 */
-    double lowpass_hz;       /* 0: off; else a zero-phase Butterworth on accelerometers */
+    double lowpass_hz;       /* 0: off; else a zero-phase Butterworth on the table's
+                                accelerometers (HPGA, VPGA, k), never the block's */
     int lowpass_order;       /* 4 */
     double spike_fraction;   /* 0.25 of the channel's range */
     double clip_fraction;    /* 0.005 of full scale */
