@@ -103,7 +103,7 @@ store_dep = declare_dependency(link_with: store_lib, dependencies: [formats_dep,
 # reduced again and recovered, motion sets, campaigns, the demo
 lab_lib = static_library('sl_lab', 'src/lab/runfile.c', 'src/lab/record.c', 'src/lab/runs.c',
   'src/lab/motions.c', 'src/lab/campaign.c', 'src/lab/compare.c', 'src/lab/report.c',
-  'src/lab/demo.c', 'src/lab/slide.c', 'src/lab/replay.c',
+  'src/lab/demo.c', 'src/lab/slide.c', 'src/lab/replay.c', 'src/lab/spectrum.c',
   include_directories: inc, dependencies: [acq_dep, reduce_dep, store_dep, report_dep])
 lab_dep = declare_dependency(link_with: lab_lib,
   dependencies: [acq_dep, reduce_dep, store_dep, report_dep])
@@ -113,7 +113,7 @@ shakelab = executable('shakelab',
   'src/cli/cmd_predict.c', 'src/cli/cmd_demo.c', 'src/cli/cmd_record.c', 'src/cli/cmd_runs.c',
   'src/cli/cmd_reduce.c', 'src/cli/cmd_friction.c', 'src/cli/cmd_compare.c',
   'src/cli/cmd_report.c', 'src/cli/cmd_config.c', 'src/cli/targets.c',
-  'src/cli/cmd_campaigns.c',
+  'src/cli/cmd_campaigns.c', 'src/cli/cmd_spectrum.c',
   include_directories: inc,
   dependencies: [lab_dep],
   install: true)

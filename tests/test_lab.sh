@@ -170,4 +170,49 @@ assert r[\"beta_lo\"] <= r[\"beta\"] <= r[\"beta_hi\"], r
 assert r[\"theta_lo_g\"] < r[\"theta_hi_g\"], r
 "'
 
+# --- shakelab spectrum (issue 13, item 9): closed forms through the CLI. A
+# step of 0.3 g from rest: PSA = 0.6 g undamped, 0.3 (1 + exp(-pi 0.05 /
+# sqrt(1 - 0.05^2))) = 0.5562 g at 5 %, at every period, to 0.1 %; psv and
+# sd are w sd and sd of the same peak; NEHRP's target at the report's site
+# (D, Ss 3 g, S1 1 g: SDS 2 g, SD1 1 g) is 2 g on its plateau and 1 g at 1 s
+awk 'BEGIN { for (i = 0; i < 600; i++) print 0.3 }' >step.txt
+$SL spectrum step.txt --dt 0.01 --damping 0 --periods 0.1,0.5,1 --target nehrp97 --csv >sp0.csv ||
+    no "spectrum of a step"
+$SL spectrum step.txt --dt 0.01 --periods 0.05:2:7 --csv >sp5.csv || no "spectrum, damped"
+check '[ "$(head -1 sp0.csv)" = "period_s,psa_g,psv_m_s,sd_m,target_psa_g" ]'
+check 'python3 - sp0.csv sp5.csv <<"PY"
+import csv, math, sys
+for path, want in ((sys.argv[1], 0.6), (sys.argv[2], 0.3 * (1 + math.exp(-math.pi * 0.05 / math.sqrt(1 - 0.05 ** 2))))):
+    rows = list(csv.DictReader(open(path)))
+    assert len(rows) == (3 if path == sys.argv[1] else 7), rows
+    for r in rows:
+        T = float(r["period_s"]); w = 2 * math.pi / T
+        assert abs(float(r["psa_g"]) / want - 1) <= 1e-3, (r, want)
+        assert abs(float(r["psv_m_s"]) / (w * float(r["sd_m"])) - 1) <= 1e-5, r
+        assert abs(float(r["psa_g"]) * 9.80665 / (w * w * float(r["sd_m"])) - 1) <= 1e-5, r
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert [r["target_psa_g"] for r in rows] == ["2", "2", "1"], rows
+t = [float(r["period_s"]) for r in csv.DictReader(open(sys.argv[2]))]
+assert abs(t[0] - 0.05) < 1e-12 and abs(t[-1] - 2) < 1e-12 and abs(t[1] / t[0] - t[2] / t[1]) < 1e-5, t   # printed to 6 digits
+PY'
+# a set: every motion, and their mean and standard deviation, which python
+# recomputes from the motions' rows
+$SL --db "$DB" spectrum --set m --periods 0.2,1 --csv >spm.csv || no "spectrum --set"
+$SL --db "$DB" spectrum --set m --mean --periods 0.2,1 --csv >spmean.csv || no "spectrum --mean"
+check 'python3 - spm.csv spmean.csv <<"PY"
+import csv, statistics, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+mean = list(csv.DictReader(open(sys.argv[2])))
+assert len({r["motion"] for r in rows}) == 4 and len(mean) == 2, (rows, mean)
+for m in mean:
+    v = [float(r["psa_g"]) for r in rows if r["period_s"] == m["period_s"]]
+    assert abs(float(m["psa_g"]) - statistics.mean(v)) <= 1e-5 * statistics.mean(v), (m, v)
+    assert abs(float(m["psa_sd_g"]) - statistics.stdev(v)) <= 1e-5 * statistics.mean(v), (m, v)
+PY'
+name=$(head -2 spm.csv | tail -1 | cut -d, -f1)
+check '[ "$($SL --db "$DB" spectrum "$name" --periods 0.2,1 --csv | tail -n +2)" = "$(grep "^$name," spm.csv | cut -d, -f2-)" ]'
+expect 2 "--mean is the mean of a --set's motions" $SL --db "$DB" spectrum "$name" --mean
+expect 2 "--periods: A:B:N" $SL spectrum step.txt --dt 0.01 --periods 1:0.5:3
+expect 1 "no motion 'nope'" $SL --db "$DB" spectrum nope
+
 finish test_lab

@@ -314,8 +314,85 @@ static void resampled(void)
     resampled_x20(r, n, 0.01, "ELC-180");
 }
 
+/* The spectrum's fine sub-steps (h/T <= 0.02) read the peak between
+ * samples within 0.1 %, against closed forms: a step of a0 from rest gives
+ * PSA = a0 (1 + exp(-pi zeta / sqrt(1 - zeta^2))) (2 a0 undamped); a ramp
+ * r t, undamped, u = -(r / w^2)(t - sin(w t) / w), growing, so PSA at the
+ * record's end L is r (L - sin(w L) / w). Coarse steps (0.1 s a sample) at
+ * periods down to 0.15 s leave the peak between samples. */
+static void fine_closed_forms(void)
+{
+    enum { N = 61 };
+    static const double T[] = {0.15, 0.23, 0.37, 0.5, 0.9, 1.3};
+    enum { NT = sizeof T / sizeof T[0] };
+    double a[N], psa[NT], dt = 0.1, a0 = 0.3 * SL_G, r = 0.2 * SL_G, L = (N - 1) * dt;
+    struct sl_err e;
+    for (int z = 0; z < 2; z++) {
+        double zeta = z ? 0.05 : 0.0;
+        for (int i = 0; i < N; i++)
+            a[i] = a0;
+        CHECK(sl_response_spectrum_h(a, N, dt, T, NT, zeta, 0.0, SL_SPECTRUM_FINE, psa, NULL, &e) ==
+              0);
+        double want = a0 * (1.0 + exp(-SL_PI * zeta / sqrt(1.0 - zeta * zeta)));
+        for (int k = 0; k < NT; k++)
+            CHECK_REL(psa[k], want, 1e-3);
+    }
+    for (int i = 0; i < N; i++)
+        a[i] = r * i * dt;
+    CHECK(sl_response_spectrum_h(a, N, dt, T, NT, 0.0, 0.0, SL_SPECTRUM_FINE, psa, NULL, &e) == 0);
+    for (int k = 0; k < NT; k++) {
+        double w = 2.0 * SL_PI / T[k];
+        CHECK_REL(psa[k], r * (L - sin(w * L) / w), 1e-9); /* at a sample: exact */
+    }
+    CHECK(sl_response_spectrum_h(a, N, dt, T, NT, 0.0, 0.0, 0.0, psa, NULL, &e) < 0);
+}
+
+/* Against a recurrence of our own run to convergence: RK4 on the piecewise
+ * linear input, 2000 steps a sample, its peak sampled at each; on a rough
+ * record at 5 % damping, periods 0.05-2 s. The fine spectrum within 0.1 %
+ * (SIMQKE's h/T 0.1, printed beside, misses by up to a few %). */
+static void fine_against_rk4(void)
+{
+    enum { N = 401, M = 2000 };
+    static double a[N];
+    rough_record(a, N, 21u);
+    static const double T[] = {0.05, 0.08, 0.1, 0.13, 0.2, 0.5, 1.0, 2.0};
+    enum { NT = sizeof T / sizeof T[0] };
+    double fine[NT], coarse[NT], dt = 0.01, zeta = 0.05, worst_f = 0, worst_c = 0;
+    struct sl_err e;
+    CHECK(sl_response_spectrum_h(a, N, dt, T, NT, zeta, 0.0, SL_SPECTRUM_FINE, fine, NULL, &e) ==
+          0);
+    CHECK(sl_response_spectrum(a, N, dt, T, NT, zeta, 0.0, coarse, NULL, &e) == 0);
+    for (int k = 0; k < NT; k++) {
+        double w = 2.0 * SL_PI / T[k], u = 0, v = 0, peak = 0, h = dt / M;
+        for (int i = 0; i + 1 < N; i++)
+            for (int j = 0; j < M; j++) {
+                double t0 = (double)j / M, t1 = (j + 0.5) / M, t2 = (j + 1.0) / M;
+                double g0 = a[i] + (a[i + 1] - a[i]) * t0, g1 = a[i] + (a[i + 1] - a[i]) * t1;
+                double g2 = a[i] + (a[i + 1] - a[i]) * t2;
+#define ACC(uu, vv, gg) (-(gg)-2.0 * zeta * w * (vv)-w * w * (uu))
+                double k1u = v, k1v = ACC(u, v, g0);
+                double k2u = v + 0.5 * h * k1v, k2v = ACC(u + 0.5 * h * k1u, k2u, g1);
+                double k3u = v + 0.5 * h * k2v, k3v = ACC(u + 0.5 * h * k2u, k3u, g1);
+                double k4u = v + h * k3v, k4v = ACC(u + h * k3u, k4u, g2);
+#undef ACC
+                u += h / 6.0 * (k1u + 2 * k2u + 2 * k3u + k4u);
+                v += h / 6.0 * (k1v + 2 * k2v + 2 * k3v + k4v);
+                peak = fabs(u) > peak ? fabs(u) : peak;
+            }
+        double want = w * w * peak;
+        CHECK_REL(fine[k], want, 1e-3);
+        worst_f = fmax(worst_f, fabs(fine[k] / want - 1));
+        worst_c = fmax(worst_c, fabs(coarse[k] / want - 1));
+    }
+    printf("spectrum against RK4: h/T 0.02 worst %.3f %%, SIMQKE's 0.1 worst %.2f %%\n",
+           100 * worst_f, 100 * worst_c);
+}
+
 int main(void)
 {
+    fine_closed_forms();
+    fine_against_rk4();
     ramp();
     harmonic_resonance();
     nehrp();

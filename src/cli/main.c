@@ -19,6 +19,7 @@ static const char usage[] =
     "commands:\n"
     "  motion    generate (SIMQKE), import, list and export input motions\n"
     "  slide     solve one record with the exact sliding solver\n"
+    "  spectrum  response spectra of a record, a motion, a set or a run\n"
     "  predict   Monte-Carlo campaign: every motion x HPGA x k x mu_d, stored\n"
     "  record    a shaking-table run from a driver (comedi, replay, sim)\n"
     "  runs      the run log; runs show, set, exclude, include, delete RUN\n"
@@ -72,6 +73,7 @@ static const char *const campaigns_subs[] = {"show", NULL};
 static const struct command commands[] = {
     {"motion", cmd_motion, motion_subs, 1},
     {"slide", cmd_slide, NULL, 0},
+    {"spectrum", cmd_spectrum, NULL, 0},
     {"predict", cmd_predict, NULL, 0},
     {"record", cmd_record, NULL, 0},
     {"runs", cmd_runs, runs_subs, 1},

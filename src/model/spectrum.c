@@ -104,9 +104,9 @@ static void peak_response(const double *acc, size_t n, const struct sl_nj *m, in
         peak[l] = pk[l];
 }
 
-static int substeps(double dt, double T)
+static int substeps(double dt, double T, double h_over_t)
 {
-    int nsub = (int)ceil(dt / (0.1 * T) - 1e-9); /* h / T <= 0.1 */
+    int nsub = (int)ceil(dt / (h_over_t * T) - 1e-9); /* h / T <= h_over_t */
     return nsub < 1 ? 1 : nsub;
 }
 
@@ -114,15 +114,26 @@ int sl_response_spectrum(const double *acc, size_t n, double dt, const double *p
                          double zeta, double tail_periods, double *psa, double *sd,
                          struct sl_err *err)
 {
+    return sl_response_spectrum_h(acc, n, dt, periods, np, zeta, tail_periods, 0.1, psa, sd, err);
+}
+
+int sl_response_spectrum_h(const double *acc, size_t n, double dt, const double *periods, size_t np,
+                           double zeta, double tail_periods, double h_over_t, double *psa,
+                           double *sd, struct sl_err *err)
+{
+    if (!(h_over_t > 0.0 && h_over_t <= 1.0))
+        return sl_err_set(err, "spectrum: the sub-step ratio h/T must be in (0, 1] (got %g)",
+                          h_over_t);
     for (size_t k = 0; k < np; k++)
         if (check_args(n, dt, periods[k], zeta, err) < 0)
             return -1;
     /* consecutive periods with the same sub-step count go through together */
     for (size_t k = 0; k < np;) {
-        int nsub = substeps(dt, periods[k]), lanes = 0;
+        int nsub = substeps(dt, periods[k], h_over_t), lanes = 0;
         struct sl_nj m[LANES];
         size_t tail = 0;
-        while (k + lanes < np && lanes < LANES && substeps(dt, periods[k + lanes]) == nsub) {
+        while (k + lanes < np && lanes < LANES &&
+               substeps(dt, periods[k + lanes], h_over_t) == nsub) {
             double T = periods[k + lanes];
             nj_init(&m[lanes], T, zeta, dt / nsub);
             size_t tl = tail_periods > 0.0 ? (size_t)ceil(tail_periods * T / dt) : 0;

@@ -22,5 +22,13 @@ int sl_sdof_response(const double *acc, size_t n, double dt, double period_s, do
 int sl_response_spectrum(const double *acc, size_t n, double dt, const double *periods, size_t np,
                          double zeta, double tail_periods, double *psa, double *sd,
                          struct sl_err *err);
+/* The same with each step divided so that h/T <= h_over_t (SIMQKE's SPECT:
+ * 0.1, which reads the peak between sub-steps up to about 1 % low near
+ * T = 10 dt; SL_SPECTRUM_FINE, 0.02, reads it within 0.1 %: the largest
+ * miss of a sampled 1 - cos is 1 - cos(pi h / T) / 2 of the peak). */
+#define SL_SPECTRUM_FINE 0.02
+int sl_response_spectrum_h(const double *acc, size_t n, double dt, const double *periods,
+                           size_t np, double zeta, double tail_periods, double h_over_t,
+                           double *psa, double *sd, struct sl_err *err);
 
 #endif

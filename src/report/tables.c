@@ -6,6 +6,7 @@
 #include <stdlib.h>
 
 #include "model/paper.h"
+#include "model/units.h"
 #include "report/text.h"
 
 const char *sl_report_k_label(double k, char *buf, size_t len)
@@ -318,4 +319,45 @@ void sl_report_fits(FILE *out, int64_t campaign_id, double mu_d, const struct sl
         if (f[i].have_model)
             print_fit(out, csv, "model", f[i].k, f[i].threshold_in, &f[i].model);
     }
+}
+
+void sl_report_spectrum(FILE *out, char *const *names, size_t nm, const double *periods_s,
+                        size_t np, const double *psa, const double *sd, const double *psa_sd,
+                        const double *target_g, int csv)
+{
+    int many = nm > 1;
+    if (csv)
+        fprintf(out, "%speriod_s,psa_g,psv_m_s,sd_m%s%s\n", many ? "motion," : "",
+                psa_sd ? ",psa_sd_g" : "", target_g ? ",target_psa_g" : "");
+    else
+        fprintf(out, "%s%10s %10s %10s %12s%s%s\n", many ? "motion               " : "", "period_s",
+                "psa_g", "psv_m_s", "sd_m", psa_sd ? "   psa_sd_g" : "",
+                target_g ? " target_psa_g" : "");
+    for (size_t i = 0; i < nm; i++)
+        for (size_t k = 0; k < np; k++) {
+            double T = periods_s[k], w = 2.0 * SL_PI / T, a = psa[i * np + k] / SL_G;
+            double d = sd[i * np + k], v = w * d;
+            if (csv) {
+                if (many) {
+                    sl_csv_text(out, names[i]);
+                    fputc(',', out);
+                }
+                fprintf(out, "%.6g,%.6g,%.6g,%.6g", T, a, v, d);
+                if (psa_sd)
+                    fprintf(out, ",%.6g", psa_sd[k] / SL_G);
+                if (target_g)
+                    fprintf(out, ",%.6g", target_g[k]);
+                fputc('\n', out);
+            } else {
+                char nb[24];
+                if (many)
+                    fprintf(out, "%-20s ", sl_text_shown(names[i], nb, sizeof nb));
+                fprintf(out, "%10.4g %10.4f %10.4f %12.6f", T, a, v, d);
+                if (psa_sd)
+                    fprintf(out, " %10.4f", psa_sd[k] / SL_G);
+                if (target_g)
+                    fprintf(out, " %12.4f", target_g[k]);
+                fputc('\n', out);
+            }
+        }
 }

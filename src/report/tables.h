@@ -33,6 +33,15 @@ int sl_report_model_cells(FILE *out, const struct sl_cell_model *c, size_t n, in
 void sl_report_compare(FILE *out, int64_t campaign_id, double mu_d, const struct sl_cell_compare *c,
                        size_t n, int csv, int wide);
 
+/* Response spectra: per motion (names[i], nm of them) at each of np
+ * periods, psa (m/s2) and sd (m), motion-major; psa_sd (the set's standard
+ * deviation, with its mean) and target_g (NEHRP) may be NULL. CSV:
+ * [motion,]period_s,psa_g,psv_m_s,sd_m[,psa_sd_g][,target_psa_g] (motion
+ * only for more than one). */
+void sl_report_spectrum(FILE *out, char *const *names, size_t nm, const double *periods_s,
+                        size_t np, const double *psa, const double *sd, const double *psa_sd,
+                        const double *target_g, int csv);
+
 /* a fit in words: theta and beta, or where the step lies when the data
  * have no transition (never "nan") */
 const char *sl_report_fit_words(const struct sl_fragility *f, char *buf, size_t len);
