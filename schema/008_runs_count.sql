@@ -23,7 +23,7 @@ CREATE TABLE run_new (
     label         TEXT,
     record_name   TEXT,
     target_hpga_g REAL CHECK (target_hpga_g > 0),
-    target_k      REAL CHECK (target_k >= 0 AND target_k < 1),
+    target_k      REAL CHECK (target_k BETWEEN -10 AND 10),
     rep           INTEGER,
     surface_id    INTEGER REFERENCES surface(surface_id),
     driver_uri    TEXT NOT NULL,

@@ -172,12 +172,14 @@ expect 2 "--dt must be > 0" $SL slide p.at2 --mu-d 0.2 --dt -0.01
 expect 2 "--mu-d: -0.1 is outside [0, 5]" $SL slide p.at2 --mu-d -0.1
 expect 2 "mu_s must be >= mu_d" $SL slide p.at2 --mu-d 0.2 --mu-s 0.1
 expect 2 "--hpga: 0 is outside [0.001, 10] g" $SL slide p.at2 --mu-d 0.2 --hpga 0
-expect 2 "--k: 1 is outside [0, 1)" $SL slide p.at2 --mu-d 0.2 --k 1
+expect 2 "--k: 11 is outside [-10, 10]" $SL slide p.at2 --mu-d 0.2 --k 11
 expect 2 "--mu-d: -0.1 is outside [0, 5]" $SL --db "$DB" predict --motions s6 --mu-d -0.1
 expect 2 "mu_s must be in [mu_d, 5] (got mu_s 0.1, mu_d 0.2)" $SL --db "$DB" predict --motions s6 --mu-d 0.2 --mu-s 0.1
 expect 2 "--hpga: 0 is outside [0.001, 10] g" $SL --db "$DB" predict --motions s6 --mu-d 0.2 --hpga 0,0.3
-expect 2 "--k: 1 is outside [0, 1)" $SL --db "$DB" predict --motions s6 --mu-d 0.2 --k 0,1
-expect 2 "--k: -0.1 is outside [0, 1)" $SL --db "$DB" predict --motions s6 --mu-d 0.2 --k -0.1
+# k is any value for which g + k a stays positive (Table 1.1): the instant
+# it would vanish is named, and nothing is stored
+expect 1 "k = 1 makes the normal force g + k a vanish at t = " $SL --db "$DB" predict --motions s6 --mu-d 0.2 --k 0,1
+expect 2 "--k: -11 is outside [-10, 10]" $SL --db "$DB" predict --motions s6 --mu-d 0.2 --k -11
 expect 2 "is not a number" $SL --db "$DB" predict --motions s6 --mu-d 0.2x
 expect 2 "--hpga: 0.3 is given twice" $SL --db "$DB" predict --motions s6 --mu-d 0.2 --hpga 0.3,0.3
 expect 1 "no motion set named 'nope'" $SL --db "$DB" predict --motions nope --mu-d 0.2

@@ -248,7 +248,7 @@ else   # a build without libcomedi says so
     expect 1 "comedi was not built" $SL --db "$DB" record --driver comedi:/dev/comedi0 --channels map.ini
 fi
 expect 1 "sim: hpga=G (> 0) is required" $SL --db "$DB" record --driver "sim:motion=$MOT,mu_d=0.2" --channels map.ini
-expect 2 "--k: 1 is outside [0, 1)" $SL --db "$DB" record --driver replay:s16.wav --channels map.ini --k 1
+expect 2 "--k: 11 is outside [-10, 10]" $SL --db "$DB" record --driver replay:s16.wav --channels map.ini --k 11
 # a full disk: the file-size limit stops the writes; the run fails, the file reads
 # (a fresh store, far below the 2 MB limit; the run would be 19 MB)
 big="sim:motion=$MOT,hpga=0.5,mu_d=0.2,post=6000"

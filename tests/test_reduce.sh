@@ -289,6 +289,16 @@ $SL --db "$DB" record --quiet --channels map.ini --hpga 0.005 --k 0 \
 check 'flags | grep -q "below_noise:table_h" && [ "$(red "slide_time_s")" = 0.0 ]'
 check '$SL --db "$DB" runs --csv | python3 -c "import csv, sys; assert list(csv.DictReader(sys.stdin))[-1][\"slid\"] == \"0\""'
 
+# --- k in its physical range (issue 13, item 6): the vertical in opposite
+# phase is recorded and reduced with its sign (k_peaks, a ratio of peaks,
+# has none); the solver at k = -1/4 gives what the sim rig's LVDT shows
+$SL --db "$DB" record --quiet --channels map.ini --hpga 0.5 --k -1/4 \
+    --driver "sim:motion=$MOTF,mu_s=0.3,mu_d=0.21,adc_bits=16" || no "record at k = -1/4"
+check 'within "$(red k)" -0.25 0.002 && within "$(red k_peaks)" 0.25 0.002 && [ -z "$(flags)" ]'
+want=$($SL slide "$MOTF" --hpga 0.5 --k -1/4 --mu-s 0.3 --mu-d 0.21 --csv | tail -1 | cut -d, -f1)
+check 'within "$(red "peak_disp_m / 0.0254")" "$want" 2e-4'
+expect 1 "makes the normal force g + k a vanish at t = " $SL slide "$MOTF" --hpga 0.5 --k -3 --mu-d 0.2
+
 # --- a low-pass never changes the sliding side (issue 13, item 3): on
 # noise-free sim runs (the fixture, and Kobe when ../shared is there) at
 # 20 and 10 Hz the acceleration at the peak moves by <= 0.01 g and mu_d by

@@ -187,12 +187,12 @@ static void never_slides(void)
 }
 
 /* With mu_s = mu_d and sliding one way, g + k a in the normal force is the
- * same as scaling the input by (1 - mu k) with k = 0. */
-static void vertical_metamorphic(void)
+ * same as scaling the input by (1 - mu k) with k = 0, for k of either sign. */
+static void vertical_metamorphic(double k)
 {
     enum { N = 300 };
     double a[N], b[N];
-    double mu = 0.2, k = 1.0 / 3.0;
+    double mu = 0.2;
     for (int i = 0; i < N; i++) {
         double t = i * 0.01;
         a[i] = t < 2.0 ? 0.6 * SL_G * sin(SL_PI * t / 2.0) * (1 + 0.3 * sin(9 * t)) : 0.0;
@@ -492,10 +492,17 @@ static void bad_input(void)
     CHECK(sl_slide(a, 3, 0.01, 1.0, &p, &r, NULL, &e) < 0 && strstr(e.msg, "mu_d"));
     p = par(0.1, 0.2, 0.0);
     CHECK(sl_slide(a, 3, 0.01, 1.0, &p, &r, NULL, &e) < 0 && strstr(e.msg, "mu_s"));
-    p = par(0.2, 0.2, 1.0);
+    p = par(0.2, 0.2, 11.0);
     CHECK(sl_slide(a, 3, 0.01, 1.0, &p, &r, NULL, &e) < 0 && strstr(e.msg, "k"));
-    p = par(0.2, 0.2, -0.1);
+    p = par(0.2, 0.2, -11.0);
     CHECK(sl_slide(a, 3, 0.01, 1.0, &p, &r, NULL, &e) < 0);
+    /* a normal force that vanishes: refused, naming the instant (the block
+     * would jump, Table 1.1): 2 g down at t = 0.01 s with k = 0.5 */
+    double jump[] = {0, -2.0 * SL_G, 0};
+    p = par(0.2, 0.2, 0.5);
+    CHECK(sl_slide(jump, 3, 0.01, 1.0, &p, &r, NULL, &e) < 0 && strstr(e.msg, "t = 0.010 s"));
+    p = par(0.2, 0.2, -0.5); /* in opposite phase the same pulse presses it down */
+    CHECK(sl_slide(jump, 3, 0.01, 1.0, &p, &r, NULL, &e) == 0);
     double nan_a[] = {0, NAN, 0};
     p = par(0.2, 0.2, 0.0);
     CHECK(sl_slide(nan_a, 3, 0.01, 1.0, &p, &r, NULL, &e) < 0 && strstr(e.msg, "sample 1"));
@@ -529,7 +536,12 @@ int main(void)
     den_hartog(0.4 * SL_G, 2 * SL_PI * 2.5, 0.5);
     frictionless();
     never_slides();
-    vertical_metamorphic();
+    vertical_metamorphic(1.0 / 3.0);
+    vertical_metamorphic(-0.25); /* in opposite phase: the input scaled by 1.05 */
+    /* the vertical in opposite phase (k < 0) against the same closed form:
+     * the friction during the pulse mu (g + k A) is the larger one way */
+    rect_pulse(0.5 * SL_G, 0.3, 0.2, -0.25);
+    rect_pulse(0.7 * SL_G, 0.2, 0.21, -0.5);
     resampling();
     paths_agree();
     rough_resampling();

@@ -9,6 +9,7 @@
 
 #include "cli.h"
 #include "model/campaign.h"
+#include "model/solver.h"
 #include "model/err.h"
 #include "model/paper.h"
 #include "store/store.h"
@@ -245,7 +246,7 @@ int cli_list_check(const double *v, size_t n, const struct cli_range *r, const c
 }
 
 const struct cli_range cli_hpga = {SL_HPGA_MIN_G, SL_HPGA_MAX_G, 0, 0, "g"},
-                       cli_k = {0, 1, 0, 1, ""}, cli_mu_d = {0, SL_MU_MAX, 0, 0, ""},
+                       cli_k = {-SL_K_MAX, SL_K_MAX, 0, 0, ""}, cli_mu_d = {0, SL_MU_MAX, 0, 0, ""},
                        cli_mu_s = {0, SL_MU_MAX, 1, 0, ""},
                        cli_thresholds = {SL_THRESHOLD_MIN_IN, SL_THRESHOLD_MAX_IN, 0, 0, "in"};
 

@@ -70,10 +70,8 @@ int cmd_slide(const struct cli *c, int argc, char **argv)
         return cli_usage("slide", "--b-over-h must be > 0");
     struct sl_lab_slid out;
     rc = sl_lab_slide(&s, &out, &e);
-    if (out.motion & SL_MOTION_JUMP)
-        fprintf(stderr, "shakelab: slide: warning: g + k xg'' < 0 somewhere: the block would "
-                        "jump (Table 1.1); pure sliding does not hold\n");
-    if (out.motion & SL_MOTION_ROCK)
+    /* (a normal force that vanishes is refused by the solver, naming when) */
+    if (rc == 0 && (out.motion & SL_MOTION_ROCK))
         fprintf(stderr, "shakelab: slide: warning: |xg''| > (b/h)(g + k xg'') somewhere: "
                         "rocking can start (Table 1.1); pure sliding does not hold\n");
     if (rc < 0)

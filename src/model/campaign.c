@@ -30,8 +30,8 @@ int sl_grid_check(const struct sl_grid *g, struct sl_err *err)
             return sl_err_set(err, "HPGA must be in [%g, %g] g (got %g)", SL_HPGA_MIN_G,
                               SL_HPGA_MAX_G, g->hpga_g[i]);
     for (size_t i = 0; i < g->nk; i++)
-        if (!(g->k[i] >= 0.0 && g->k[i] < 1.0))
-            return sl_err_set(err, "k must be in [0, 1) (got %g)", g->k[i]);
+        if (!(fabs(g->k[i]) <= SL_K_MAX))
+            return sl_err_set(err, "k must be in [-%g, %g] (got %g)", SL_K_MAX, SL_K_MAX, g->k[i]);
     for (size_t i = 0; i < g->nmu; i++) {
         if (!(g->mu_d[i] >= 0.0 && g->mu_d[i] <= SL_MU_MAX))
             return sl_err_set(err, "mu_d must be in [0, %g] (got %g)", SL_MU_MAX, g->mu_d[i]);
@@ -163,6 +163,16 @@ struct sl_campaign_solve *sl_campaign_solve_start(const struct sl_motion_ref *m,
             solve_free(c);
             return NULL;
         }
+        /* the normal force g + k a stays positive at every HPGA and k */
+        for (size_t ih = 0; ih < g->nh; ih++)
+            for (size_t ik = 0; ik < g->nk; ik++) {
+                double sc = sl_scale_to(c->stats[im].peak_abs, g->hpga_g[ih] * SL_G);
+                if (sl_normal_check(m[im].acc, m[im].n, m[im].dt_s, sc, g->k[ik], SL_G, &why) < 0) {
+                    sl_err_set(err, "motion %zu at HPGA %g g: %s", im, g->hpga_g[ih], why.msg);
+                    solve_free(c);
+                    return NULL;
+                }
+            }
     }
     /* a unit solves 32 or more predictions of one motion, which stays in
      * cache for them */

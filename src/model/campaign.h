@@ -49,8 +49,9 @@ static inline size_t sl_grid_size(const struct sl_grid *g, size_t nmotions)
 }
 
 /* What a grid may hold: HPGA in [SL_HPGA_MIN_G, SL_HPGA_MAX_G] (a shaking
- * table's 0.3-0.7 g, and every earthquake recorded, well inside), k in
- * [0, 1), mu_d in [0, SL_MU_MAX] and mu_s (when given) in [mu_d,
+ * table's 0.3-0.7 g, and every earthquake recorded, well inside), |k| <=
+ * SL_K_MAX with g + k a > 0 throughout (checked per motion when solving),
+ * mu_d in [0, SL_MU_MAX] and mu_s (when given) in [mu_d,
  * SL_MU_MAX]; no value twice (to SL_GRID_EPS, paper.h). Sliding thresholds
  * are in [SL_THRESHOLD_MIN_IN, SL_THRESHOLD_MAX_IN]. */
 #define SL_HPGA_MIN_G 1e-3

@@ -27,7 +27,7 @@ static void coef_init(struct coef *c, const struct sl_slide_params *p)
     c->k = p->k;
     c->g = p->g;
     c->a_pos = (p->mu_s * p->k < 1.0) ? p->mu_s * p->g / (1.0 - p->mu_s * p->k) : INFINITY;
-    c->a_neg = -p->mu_s * p->g / (1.0 + p->mu_s * p->k);
+    c->a_neg = (p->mu_s * p->k > -1.0) ? -p->mu_s * p->g / (1.0 + p->mu_s * p->k) : -INFINITY;
     for (int sg = -1; sg <= 1; sg++) {
         c->p[sg + 1] = 1.0 + sg * p->mu_d * p->k;
         c->f[sg + 1] = sg * p->mu_d * p->g;
@@ -40,8 +40,8 @@ int sl_slide_params_check(const struct sl_slide_params *p, struct sl_err *err)
         return sl_err_set(err, "mu_d must be >= 0 (got %g)", p->mu_d);
     if (!(p->mu_s >= p->mu_d) || !isfinite(p->mu_s))
         return sl_err_set(err, "mu_s must be >= mu_d (got mu_s %g, mu_d %g)", p->mu_s, p->mu_d);
-    if (!(p->k >= 0.0 && p->k < 1.0))
-        return sl_err_set(err, "k must be in [0, 1) (got %g)", p->k);
+    if (!(fabs(p->k) <= SL_K_MAX))
+        return sl_err_set(err, "k must be in [-%g, %g] (got %g)", SL_K_MAX, SL_K_MAX, p->k);
     if (!(p->g > 0.0) || !isfinite(p->g))
         return sl_err_set(err, "g must be > 0 (got %g)", p->g);
     return 0;
@@ -231,7 +231,7 @@ void sl_slide_fast(const double *acc, size_t n, double dt, double scale,
     /* the promise of solver.h: a checked record, checked parameters and a
      * finite scale; nothing slides on anything else */
     if (SL_NEVER(n < 2 || !(dt > 0) || !isfinite(scale) || !(p->mu_s >= p->mu_d) ||
-                 !(p->mu_d >= 0) || !(p->k >= 0 && p->k < 1) || !(p->g > 0))) {
+                 !(p->mu_d >= 0) || !(fabs(p->k) <= SL_K_MAX) || !(p->g > 0))) {
         *r = (struct sl_slide_result){0};
         return;
     }
@@ -329,8 +329,10 @@ void sl_slide_fast(const double *acc, size_t n, double dt, double scale,
     }
     double a_end = scale * acc[n - 1];
     double pk = fabs(scale) * st->peak_abs;
+    /* the normal force's least: at the lowest a for k >= 0, the highest else */
     double amin = scale >= 0.0 ? scale * st->min : scale * st->max;
-    finish(&s, &c, a_end, pk, amin, r);
+    double amax = scale >= 0.0 ? scale * st->max : scale * st->min;
+    finish(&s, &c, a_end, pk, p->k >= 0.0 ? amin : amax, r);
 }
 
 int sl_slide(const double *acc, size_t n, double dt, double scale, const struct sl_slide_params *p,
@@ -343,6 +345,8 @@ int sl_slide(const double *acc, size_t n, double dt, double scale, const struct 
         return -1;
     if (!isfinite(scale) || !isfinite(scale * st.peak_abs))
         return sl_err_set(err, "scale must be finite");
+    if (sl_normal_check(acc, n, dt, scale, p->k, p->g, err) < 0)
+        return -1;
     if (!hist) {
         sl_slide_fast(acc, n, dt, scale, &st, p, r);
         return 0;
@@ -360,8 +364,9 @@ int sl_slide(const double *acc, size_t n, double dt, double scale, const struct 
         record_history(hist, i, &s, &c, a1);
         a0 = a1;
     }
-    double amin = scale >= 0.0 ? scale * st.min : scale * st.max;
-    finish(&s, &c, a0, fabs(scale) * st.peak_abs, amin, r);
+    double lo = scale >= 0.0 ? scale * st.min : scale * st.max;
+    double hi = scale >= 0.0 ? scale * st.max : scale * st.min;
+    finish(&s, &c, a0, fabs(scale) * st.peak_abs, p->k >= 0.0 ? lo : hi, r);
     return 0;
 }
 
@@ -372,7 +377,7 @@ int sl_slide_pl(const double *t, const double *a, size_t n, const struct sl_slid
         return -1;
     if (n < 2)
         return sl_err_set(err, "a record needs at least 2 samples (got %zu)", n);
-    double peak_a = 0.0, min_a = INFINITY;
+    double peak_a = 0.0, min_a = p->k >= 0.0 ? INFINITY : -INFINITY;
     for (size_t i = 0; i < n; i++) {
         if (!isfinite(a[i]) || !isfinite(t[i]))
             return sl_err_set(err, "sample %zu is not a finite number", i);
@@ -380,7 +385,7 @@ int sl_slide_pl(const double *t, const double *a, size_t n, const struct sl_slid
             return sl_err_set(err, "time goes backwards at sample %zu", i);
         if (fabs(a[i]) > peak_a)
             peak_a = fabs(a[i]);
-        if (a[i] < min_a)
+        if (p->k >= 0.0 ? a[i] < min_a : a[i] > min_a) /* where g + k a is least */
             min_a = a[i];
     }
     struct coef c;
@@ -398,6 +403,20 @@ int sl_slide_pl(const double *t, const double *a, size_t n, const struct sl_slid
         record_history(hist, i, &s, &c, a[i]);
     }
     finish(&s, &c, a[n - 1], peak_a, min_a, r);
+    return 0;
+}
+
+int sl_normal_check(const double *acc, size_t n, double dt, double scale, double k, double g,
+                    struct sl_err *err)
+{
+    for (size_t i = 0; i < n; i++) {
+        double a = scale * acc[i];
+        if (!(g + k * a > 0.0))
+            return sl_err_set(err,
+                              "k = %g makes the normal force g + k a vanish at t = %.3f s (a = "
+                              "%.4g g): the block would jump (Table 1.1), no pure sliding",
+                              k, (double)i * dt, a / g);
+    }
     return 0;
 }
 

@@ -20,7 +20,8 @@ struct sl_err;
 struct sl_slide_params {
     double mu_s; /* static friction, >= mu_d */
     double mu_d; /* dynamic friction, >= 0 */
-    double k;    /* vertical = k * horizontal, 0 <= k < 1 */
+    double k;    /* vertical = k * horizontal, |k| <= SL_K_MAX: negative is the
+                    vertical in opposite phase; g + k a must stay > 0 */
     double g;    /* gravity, m/s² (SL_G) */
 };
 
@@ -41,7 +42,11 @@ struct sl_slide_history {
     double *abs_acc_ms2; /* block absolute acceleration (x'' + xg'') */
 };
 
-/* Check the parameters: mu_d >= 0, mu_s >= mu_d, 0 <= k < 1, g > 0. */
+/* k may be any value for which the normal force g + k a stays positive
+ * (Table 1.1: otherwise the block jumps); this bounds it far outside that */
+#define SL_K_MAX 10.0
+
+/* Check the parameters: mu_d >= 0, mu_s >= mu_d, |k| <= SL_K_MAX, g > 0. */
 int sl_slide_params_check(const struct sl_slide_params *p, struct sl_err *err);
 
 /* Uniformly sampled floor acceleration acc[0..n-1] (m/s²) times scale, step
@@ -58,6 +63,11 @@ int sl_slide(const double *acc, size_t n, double dt, double scale, const struct 
  * is below target, so that a record scaled to HPGA = mu_s g never
  * overshoots the breakaway level by an ulp. */
 double sl_scale_to(double peak, double target);
+
+/* 0 when g + k scale acc[i] > 0 at every sample, else -1 naming the first
+ * instant where the normal force vanishes (sl_slide checks it itself). */
+int sl_normal_check(const double *acc, size_t n, double dt, double scale, double k, double g,
+                    struct sl_err *err);
 
 /* What the hot path needs to know about a record, found once per record. */
 struct sl_record_stats {

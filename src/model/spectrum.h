@@ -27,8 +27,8 @@ int sl_response_spectrum(const double *acc, size_t n, double dt, const double *p
  * T = 10 dt; SL_SPECTRUM_FINE, 0.02, reads it within 0.1 %: the largest
  * miss of a sampled 1 - cos is 1 - cos(pi h / T) / 2 of the peak). */
 #define SL_SPECTRUM_FINE 0.02
-int sl_response_spectrum_h(const double *acc, size_t n, double dt, const double *periods,
-                           size_t np, double zeta, double tail_periods, double h_over_t,
-                           double *psa, double *sd, struct sl_err *err);
+int sl_response_spectrum_h(const double *acc, size_t n, double dt, const double *periods, size_t np,
+                           double zeta, double tail_periods, double h_over_t, double *psa,
+                           double *sd, struct sl_err *err);
 
 #endif
