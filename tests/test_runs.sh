@@ -211,6 +211,20 @@ S compare --campaign 1 --fits --csv >fits.csv
 check '! grep -qi nan fits.csv && grep -q ",all_exceed,,,,,,,$" fits.csv'   # all slide beyond 3 in at 0.5 g
 check 'S compare --campaign 1 --fits | grep -q "none beyond the threshold: theta above 0.5 g\|all beyond the threshold: theta below 0.5 g"'
 
+# mu_d identified against the surface's friction tests (issue 13, item 8):
+# their ratio, as python recomputes it from a tilt test of 16.7 degrees
+S friction add tilt --angle 16.7 >/dev/null || no "friction add"
+S runs --csv >mr.csv
+check 'python3 - mr.csv <<"PY"
+import csv, math, sys
+want = 0.7 * math.tan(math.radians(16.7))
+rows = [r for r in csv.DictReader(open(sys.argv[1])) if r["surface"] == "default" and r["mu_d_identified"]]
+assert rows
+for r in rows:
+    assert abs(float(r["mu_d_vs_friction"]) - float(r["mu_d_identified"]) / want) <= 1e-5, r
+assert all(r["mu_d_vs_friction"] == "" for r in csv.DictReader(open(sys.argv[1])) if r["surface"] == "steel")
+PY'
+
 # --campaign names a campaign where one is made, and chooses it where one is
 S predict --motions hs --mu-d 0.3 --hpga 0.5 --k 1/3 --campaign named >/dev/null || no "predict --campaign"
 check 'S campaigns --csv | grep -q "^2,named,hs,1,value,"'

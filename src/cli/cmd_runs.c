@@ -33,9 +33,11 @@ static const char runs_help[] =
     "target_k,rep,status,frames,file,hpga_g,vpga_g,k,peak_disp_in,acc_at_peak_g,\n"
     "residual_disp_in,mu_d_identified,flags,surface,counts,not_counted_why,\n"
     "excluded_why,marker_left_in,marker_right_in,slid,noise_rms_g:table_h,\n"
-    "noise_rms_g:table_v,noise_rms_g:block_h,noise_rms_in:lvdt,k_peaks (target_*:\n"
-    "as given; the others achieved, from the reduction; empty until a run is\n"
-    "reduced; k by least squares of table_v on table_h, k_peaks VPGA / HPGA).\n"
+    "noise_rms_g:table_v,noise_rms_g:block_h,noise_rms_in:lvdt,k_peaks,\n"
+    "mu_d_vs_friction (target_*: as given; the others achieved, from the\n"
+    "reduction; empty until a run is reduced; k by least squares of table_v on\n"
+    "table_h, k_peaks VPGA / HPGA; mu_d_vs_friction mu_d identified over the\n"
+    "run's surface's mu_d from its friction tests).\n"
     "'runs show' gives a run's metadata, channel map, reduction and processing,\n"
     "flags, markers and edits; with --csv its time series (time_s, then each\n"
     "channel: accelerometers in g, the LVDT in in, others in their SI unit).\n"
@@ -410,7 +412,7 @@ static void list_csv(const struct sl_run_row *rows, size_t n)
            "vpga_g,k,peak_disp_in,acc_at_peak_g,residual_disp_in,mu_d_identified,flags,surface,"
            "counts,not_counted_why,excluded_why,marker_left_in,marker_right_in,slid,"
            "noise_rms_g:table_h,noise_rms_g:table_v,noise_rms_g:block_h,noise_rms_in:lvdt,"
-           "k_peaks\n");
+           "k_peaks,mu_d_vs_friction\n");
     for (size_t i = 0; i < n; i++) {
         const struct sl_run_row *r = &rows[i];
         char h[32], k[32], rep[32] = "", red[9][32];
@@ -444,9 +446,10 @@ static void list_csv(const struct sl_run_row *rows, size_t n)
         printf(",%s,%s,", red[7], red[8]);
         if (!isnan(r->slide_time_s))
             printf("%d", r->slide_time_s > 0);
-        const double nz[5] = {r->noise_rms[0] / SL_G, r->noise_rms[1] / SL_G,
-                              r->noise_rms[2] / SL_G, r->noise_rms[3] / SL_M_PER_IN, r->k_peaks};
-        for (int j = 0; j < 5; j++) {
+        const double nz[6] = {r->noise_rms[0] / SL_G,        r->noise_rms[1] / SL_G,
+                              r->noise_rms[2] / SL_G,        r->noise_rms[3] / SL_M_PER_IN,
+                              r->k_peaks, r->mu_d / r->mu_d_friction};
+        for (int j = 0; j < 6; j++) {
             char b[32];
             opt_num(b, sizeof b, nz[j], "%.6g");
             printf(",%s", b);

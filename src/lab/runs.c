@@ -11,6 +11,8 @@
 #include "formats/chanfile.h"
 #include "formats/hash.h"
 #include "lab/runfile.h"
+#include "model/paper.h"
+#include "store/friction.h"
 #include "store/runs.h"
 #include "store/store.h"
 
@@ -36,10 +38,42 @@ int sl_lab_runs_refresh(struct sl_store *st, struct sl_err *err)
     return rc;
 }
 
+/* each run's surface's mu_d from its friction tests (the report's scale),
+ * where it has tests: what mu_d identified is compared with */
+static int friction_mu_d(struct sl_store *st, struct sl_run_row *rows, size_t n,
+                         struct sl_err *err)
+{
+    for (size_t i = 0; i < n; i++) {
+        if (!*rows[i].surface || !isnan(rows[i].mu_d_friction))
+            continue;
+        struct sl_surface_friction f;
+        int found = sl_store_surface_friction(st, rows[i].surface, SL_PAPER_MU_D_OVER_MU_S, &f, err);
+        if (found < 0)
+            return -1;
+        double mu = found ? f.est.mu_d : NAN;
+        sl_surface_friction_free(&f);
+        for (size_t j = i; j < n; j++) /* the same surface, once */
+            if (!strcmp(rows[j].surface, rows[i].surface))
+                rows[j].mu_d_friction = mu;
+        if (isnan(mu))
+            for (size_t j = i; j < n; j++)
+                if (!strcmp(rows[j].surface, rows[i].surface))
+                    rows[j].mu_d_friction = -1.0; /* looked: none */
+    }
+    for (size_t i = 0; i < n; i++)
+        if (rows[i].mu_d_friction < 0)
+            rows[i].mu_d_friction = NAN;
+    return 0;
+}
+
 int sl_lab_runs_list(struct sl_store *st, struct sl_run_row **rows, size_t *n, struct sl_err *err)
 {
     if (sl_lab_runs_refresh(st, err) < 0 || sl_store_runs_list(st, rows, n, err) < 0)
         return -1;
+    if (friction_mu_d(st, *rows, *n, err) < 0) {
+        sl_run_rows_free(*rows, *n);
+        return -1;
+    }
     for (size_t i = 0; i < *n; i++)
         if (!strcmp((*rows)[i].status, "recording") && recorder_gone((*rows)[i].file_path)) {
             char *s = strdup("interrupted");

@@ -474,6 +474,7 @@ static int rows_of(struct sl_store *st, int64_t only, struct sl_run_row **rows, 
             .noise_rms = {sl_db_col_opt_double(s, 36), sl_db_col_opt_double(s, 37),
                           sl_db_col_opt_double(s, 38), sl_db_col_opt_double(s, 39)},
             .k_peaks = sl_db_col_opt_double(s, 40),
+            .mu_d_friction = NAN,
         };
         snprintf(r->hard_reason, sizeof r->hard_reason, "%s", sqlite3_column_text(s, 33));
         snprintf(r->flag_reason, sizeof r->flag_reason, "%s", sqlite3_column_text(s, 34));

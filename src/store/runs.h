@@ -129,6 +129,7 @@ struct sl_run_row {
     double mu_d_scatter, hpga_deviation, k_deviation, peak_disp_time_s, slide_time_s;
     double marker_left_m, marker_right_m; /* NAN: none */
     double noise_rms[4], k_peaks;         /* reduction.h's SL_NOISE_*, SI */
+    double mu_d_friction; /* the surface's friction-test mu_d (lab/runs.h fills it), NAN */
     char hard_reason[24], flag_reason[24];
 };
 int sl_store_runs_list(struct sl_store *st, struct sl_run_row **rows, size_t *n,
