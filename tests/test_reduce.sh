@@ -82,7 +82,24 @@ mk th.wav synth 1 sine 0 synth 0 sine 0 : synth 4 sine 1 vol 0.1220703125
 mk tv.wav synth 1 sine 0 : synth 4 sine 1 vol 0.03662109375      # 0.12 g: k = 0.3
 mk bh.wav synth 1 sine 0 : synth 4 square 1 vol 0.06408691406    # +-0.21 g
 mk lv.wav synth 1 sine 0 : synth 4 sine 0.25 vol 0.0762939453    # 2.5 in at 0.001 in/count
-sox -M th.wav tv.wav bh.wav lv.wav clean.wav
+# the clean run holds together: the LVDT goes out and back from rest, x =
+# 2.5 in (1 - cos(pi t / 2)) / 2 over the 4 s, and the block's acceleration
+# is the table's plus x'' (python writes the counts, sox the file)
+python3 - <<'P'
+import math, struct
+s = []
+for i in range(500):
+    t = i / 100
+    u = max(0.0, t - 1)
+    th = 0.4 * math.sin(2 * math.pi * u) if t >= 1 else 0.0
+    tv = 0.12 * math.sin(2 * math.pi * u) if t >= 1 else 0.0
+    x = 2.5 * (1 - math.cos(math.pi * u / 2)) / 2 if t >= 1 else 0.0
+    xdd = 2.5 * 0.0254 * (math.pi / 2) ** 2 / 2 * math.cos(math.pi * u / 2) if t >= 1 else 0.0
+    bh = th + xdd / 9.80665
+    s += [round(th / 1e-4), round(tv / 1e-4), round(bh / 1e-4), round(x / 0.001)]
+open("clean.raw", "wb").write(struct.pack("<%dh" % len(s), *s))
+P
+sox -t raw -r 100 -e signed -b 16 -c 4 clean.raw clean.wav
 rec() { $SL --db "$DB" record --quiet --channels map.ini --driver "replay:$1" "${@:2}"; }
 rec clean.wav --hpga 0.4 --k 0.3 || no "record clean"
 check 'within "$(red "hpga_ms2 / 9.80665")" 0.4 0.001'
@@ -298,6 +315,23 @@ check 'within "$(red k)" -0.25 0.002 && within "$(red k_peaks)" 0.25 0.002 && [ 
 want=$($SL slide "$MOTF" --hpga 0.5 --k -1/4 --mu-s 0.3 --mu-d 0.21 --csv | tail -1 | cut -d, -f1)
 check 'within "$(red "peak_disp_m / 0.0254")" "$want" 2e-4'
 expect 1 "makes the normal force g + k a vanish at t = " $SL slide "$MOTF" --hpga 0.5 --k -3 --mu-d 0.2
+
+# --- the LVDT against the accelerometers (issue 13, item 8): each slide's
+# travel, the double integral of (block - table) from rest, agrees with the
+# LVDT's on a clean run; the same counts read through a map whose LVDT scale
+# is twice the true one raise lvdt_accel_disagree and no other flag
+$SL --db "$DB" record --quiet --channels map.ini --hpga 0.5 --k 1/4 \
+    --driver "sim:motion=$MOTF,mu_s=0.3,mu_d=0.21,noise=0.002,seed=4,adc_bits=16" || no "clean run"
+check '[ -z "$(flags)" ]'
+sox "$(q "SELECT file_path FROM run WHERE run_id = $(last)")" lv.wav
+sed '/^\[channel lvdt\]/,$ s/^scale = 0.001$/scale = 0.002/' map.ini >lv2.ini
+check '[ "$(grep -c "^scale = 0.002$" lv2.ini)" = 1 ]'
+$SL --db "$DB" record --quiet --channels lv2.ini --driver replay:lv.wav --hpga 0.5 --k 1/4 ||
+    no "replay through a wrong LVDT scale"
+check '[ "$(flags)" = lvdt_accel_disagree ]'
+$SL --db "$DB" record --quiet --channels map.ini --driver replay:lv.wav --hpga 0.5 --k 1/4 ||
+    no "replay through the right map"
+check '[ -z "$(flags)" ]'
 
 # --- a low-pass never changes the sliding side (issue 13, item 3): on
 # noise-free sim runs (the fixture, and Kobe when ../shared is there) at

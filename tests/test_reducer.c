@@ -59,7 +59,10 @@ static void reduction(void)
      * rounding apart (the offsets taken off are exact here) */
     double a299 = 0.4 * SL_G * sin(2 * SL_PI * 0.5 * (2.99 - 1.0));
     CHECK_REL(r.acc_at_peak_ms2, mu * (SL_G + k * a299), 1e-12);
-    CHECK(r.flags[0] == 0);
+    /* this slide does not hold together: at a constant speed, yet with the
+     * block decelerating at mu (g + k a); the LVDT against the accelerometers
+     * says so, and nothing else is flagged */
+    CHECK(!strcmp(r.flags, "lvdt_accel_disagree"));
     /* permanent markers against the residual D, relative to the larger of
      * the two: 10.5 % over is 9.5 % of the marker, inside 10 %; 12 % over is
      * 10.7 %, outside; 9 % under is 9 % of the residual, inside; 11 % outside.

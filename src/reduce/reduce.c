@@ -167,7 +167,7 @@ struct chan_track {
 /* the last few samples, for the velocity's neighbours and the look back
  * from the peak */
 struct ring_slot {
-    double v, ab, tv;
+    double v, ab, tv, ar; /* ar: the block's acceleration relative to the table */
 };
 
 struct sl_reducer {
@@ -193,6 +193,9 @@ struct sl_reducer {
     double th_peak, tv_peak, ab_peak, x_peak;
     double shh, shv; /* sums of th^2 and th tv: k by least squares */
     size_t nhv;
+    /* each slide's travel, by the LVDT and by the relative acceleration
+     * integrated twice from rest (exact between stops: no drift builds up) */
+    double slide_x0, slide_v, slide_x, path_lvdt, path_acc;
     size_t th_at, tv_at, x_at;
     double acc_at_peak;
     double x1, x2; /* x[i - 1], x[i - 2] */
@@ -360,12 +363,30 @@ static int track(struct sl_reducer *r, const double *th, const double *tv, const
         s->v = 0.0; /* v[0], and v[n - 1] at the end, are 0 */
         s->ab = ab ? ab[f] : 0.0;
         s->tv = tv ? tv[f] : 0.0;
+        s->ar = ab && th ? ab[f] - th[f] : 0.0;
         if (i >= 2) {
             double vm = (x[f] - r->x2) * half_rate; /* v[i - 1] */
             struct ring_slot *m = &r->ring[(i - 1) & M];
             m->v = vm;
             if (fabs(vm) > vthr)
                 r->nslide++;
+            if (ab && th && i >= 3) { /* the step from i - 2 to i - 1 */
+                const struct ring_slot *q = &r->ring[(i - 2) & M];
+                int now = fabs(vm) > vthr, before = fabs(q->v) > vthr;
+                if (now && !before) {
+                    r->slide_x0 = r->x2;
+                    r->slide_v = r->slide_x = 0.0;
+                }
+                if (now || before) {
+                    double v1 = r->slide_v + 0.5 * (q->ar + m->ar) * r->dt;
+                    r->slide_x += 0.5 * (r->slide_v + v1) * r->dt;
+                    r->slide_v = v1;
+                }
+                if (before && !now) {
+                    r->path_lvdt += fabs(r->x1 - r->slide_x0);
+                    r->path_acc += fabs(r->slide_x);
+                }
+            }
             if (i >= 4 && ab) { /* mu_d at i - 2, between v[i - 3] and v[i - 1] */
                 const struct ring_slot *c = &r->ring[(i - 2) & M], *p = &r->ring[(i - 3) & M];
                 if (fabs(c->v) > vthr && p->v * c->v > 0 && vm * c->v > 0 && fabs(p->v) > vthr &&
@@ -578,6 +599,10 @@ int sl_reducer_feed_raw(struct sl_reducer *r, const struct sl_si_conv *conv, con
 /* a spike is this many times the channel's pre-event jitter at least, and a
  * peak below this many times its pre-event noise peak is noise */
 #define SPIKE_NOISE 10.0
+/* the LVDT and the double integral of (block - table) agree on the slides'
+ * travel within 25 %, once they travel 0.1 in */
+#define LVDT_ACCEL_TOLERANCE 0.25
+#define LVDT_ACCEL_MIN_M 0.00254
 #define PEAK_OVER_NOISE 3.0
 
 /* A peak at the converter's end is no measurement: the numbers that depend
@@ -754,6 +779,10 @@ int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
     } else if (r->nslide > 0) { /* it slid, too briefly to tell mu_d */
         flag(res, "mu_d_unidentified", NULL);
     }
+    /* the LVDT against the accelerometers: each slide's travel both ways */
+    if (ab && th && r->path_lvdt > LVDT_ACCEL_MIN_M &&
+        fabs(r->path_acc / r->path_lvdt - 1.0) > LVDT_ACCEL_TOLERANCE)
+        flag(res, "lvdt_accel_disagree", NULL);
     /* permanent markers against the LVDT's residual */
     if (isfinite(t->marker_left_m) || isfinite(t->marker_right_m)) {
         double ml = t->marker_left_m, mr = t->marker_right_m;

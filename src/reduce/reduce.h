@@ -29,7 +29,10 @@
  *    nonfinite:CH, lvdt_stroke, noisy_pre:CH, hpga_off_target, k_off_target,
  *    hpga_implausible (above SL_HPGA_PLAUSIBLE_G),
  *    markers_disagree, no_table_h, no_table_v, no_lvdt, no_block_h,
- *    below_noise:CH, mu_d_unidentified (it slid, too briefly). A spike is a
+ *    below_noise:CH, mu_d_unidentified (it slid, too briefly),
+ *    lvdt_accel_disagree (each slide's travel by the LVDT and by the double
+ *    integral of block - table acceleration from rest, exact between stops,
+ *    differ by more than 25 % once they travel 0.1 in). A spike is a
  *    jump over spike_fraction of the range and 10 times the pre-event
  *    jitter. A block that did not slide (slide_time 0) is an observation,
  *    not a flag: no flat:lvdt, no mu_d. */

@@ -58,6 +58,9 @@ const char *sl_flag_meaning(const char *flag, char *buf, size_t len)
         {"no_table_v", "there is no table_v channel: no VPGA and no k"},
         {"no_lvdt", "there is no LVDT channel: no sliding, and the run does not count"},
         {"no_block_h", "there is no block_h channel: no acceleration at the peak and no mu_d"},
+        {"lvdt_accel_disagree", "the LVDT's travel and the double integral of the block's "
+                                "acceleration relative to the table's differ by more than 25 %% "
+                                "over the slides: is a scale in the channel map wrong?"},
         {"mu_d_unidentified", "the block did not slide long enough to identify mu_d"},
     };
     const char *colon = strchr(flag, ':');
