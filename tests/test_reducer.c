@@ -276,10 +276,20 @@ static void mu_d_counts(void)
         if (end == 211) {
             CHECK(r.mu_d_samples == 10 && !flagged(&r, "mu_d_unidentified"));
             CHECK_REL(r.mu_d, 0.25, 1e-14);
-        } else {
-            CHECK(r.mu_d_samples == 0 && flagged(&r, "mu_d_unidentified") && isnan(r.mu_d));
+        } else { /* too short a slide for mu_d: an observation, no flag */
+            CHECK(r.mu_d_samples == 0 && !flagged(&r, "mu_d_unidentified") && isnan(r.mu_d));
         }
     }
+    /* an LVDT that jitters from 2 s on, a step of 2 cm up and down every two
+     * samples: it "slides" for seconds, never one way for three samples, so
+     * mu_d cannot be told from it, and that is a problem, flagged */
+    for (int i = 0; i < N; i++) {
+        lv[i] = i < 200 ? 0.0 : ((i / 2) % 2 ? 0.02 : 0.0);
+        bh[i] = i < 100 ? 0.0 : 0.25 * SL_G;
+    }
+    CHECK(sl_reduce(&in, &o, &r, &e) == 0);
+    CHECK(r.slide_time_s > 2.0 && r.mu_d_samples == 0 && isnan(r.mu_d));
+    CHECK(flagged(&r, "mu_d_unidentified"));
 }
 
 /* The spike limit, just below it (0.99) and just above it (1.01), at

@@ -599,6 +599,8 @@ int sl_reducer_feed_raw(struct sl_reducer *r, const struct sl_si_conv *conv, con
 /* a spike is this many times the channel's pre-event jitter at least, and a
  * peak below this many times its pre-event noise peak is noise */
 #define SPIKE_NOISE 10.0
+/* mu_d is the median of this many sliding samples at least */
+#define MU_D_MIN_SAMPLES 10
 /* the LVDT and the double integral of (block - table) agree on the slides'
  * travel within 25 %, once they travel 0.1 in */
 #define LVDT_ACCEL_TOLERANCE 0.25
@@ -770,13 +772,16 @@ int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
      * the peak is the floor's peak, HPGA, as the model's (solver.h) */
     if (r->nslide == 0 && th)
         res->acc_at_peak_ms2 = res->hpga_ms2;
-    if (r->nmu >= 10) {
+    if (r->nmu >= MU_D_MIN_SAMPLES) {
         res->mu_d = median(r->mu, r->nmu);
         for (size_t i = 0; i < r->nmu; i++)
             r->mu[i] = fabs(r->mu[i] - res->mu_d);
         res->mu_d_scatter = 1.4826 * median(r->mu, r->nmu);
         res->mu_d_samples = r->nmu;
-    } else if (r->nslide > 0) { /* it slid, too briefly to tell mu_d */
+    } else if (r->nslide >= 2 * MU_D_MIN_SAMPLES) {
+        /* it slid long enough, yet the block's accelerometer gave no
+         * steady reading: a problem. A slide too short for mu_d (the
+         * demo's at 0.3 g) is an observation: mu_d is left empty */
         flag(res, "mu_d_unidentified", NULL);
     }
     /* the LVDT against the accelerometers: each slide's travel both ways */
