@@ -170,6 +170,21 @@ assert r[\"beta_lo\"] <= r[\"beta\"] <= r[\"beta_hi\"], r
 assert r[\"theta_lo_g\"] < r[\"theta_hi_g\"], r
 "'
 
+# --- Newmark's one-way rigid block against USGS SLAMMER's own published
+# result (its unit test: Cape Mendocino PET-000, ky 0.1 g, 35.40371 cm),
+# by pySLAMMER's acceptance rule: within 2 % or 1 cm. SLAMMER integrates
+# with the record-step trapezoid, this solver exactly: they differ by 1.2 %
+PET=${SHAKELAB_SHARED:-/nonexistent}/records/Cape_Mendocino_1992__PET-000.txt
+if [ -r "$PET" ]; then
+    cm=$($SL slide "$PET" --dt 0.02 --one-way --ky 0.1 --csv | tail -1 | awk -F, '{ print $1 * 2.54 }')
+    echo "test_lab: SLAMMER PET-000 ky 0.1 g: $cm cm (SLAMMER 35.40371 cm)"
+    check 'awk -v c="$cm" "BEGIN { d = c - 35.40371; d = d < 0 ? -d : d; exit !(d <= 1 || d <= 0.02 * 35.40371) }"'
+else
+    echo "test_lab: no ../shared records, SLAMMER's PET-000 case skipped"
+fi
+expect 2 "--ky is the yield acceleration of --one-way" $SL slide hs.txt --dt 0.001 --ky 0.1
+expect 2 "--ky sets mu_s and mu_d" $SL slide hs.txt --dt 0.001 --one-way --ky 0.1 --mu-d 0.2
+
 # --- shakelab spectrum (issue 13, item 9): closed forms through the CLI. A
 # step of 0.3 g from rest: PSA = 0.6 g undamped, 0.3 (1 + exp(-pi 0.05 /
 # sqrt(1 - 0.05^2))) = 0.5562 g at 5 %, at every period, to 0.1 %; psv and

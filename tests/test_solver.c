@@ -479,6 +479,35 @@ static void breakaway_exact(void)
     }
 }
 
+/* Newmark's one-way block (SLAMMER's rigid analysis): a square wave, +A
+ * for t0 then -A for t0. The block slides while the floor exceeds f = ky g,
+ * then decelerates at A + f under the -A half, and stops: one way it goes
+ * (A - f) t0^2 / 2 (1 + (A - f) / (A + f)) and no further; both ways it then
+ * slides back under the -A half. The inverse (the record turned over) is
+ * the mirror image at k = 0. */
+static void one_way_square(double A, double t0, double ky)
+{
+    double t[] = {0, 0, t0, t0, 2 * t0, 2 * t0, 10 * t0};
+    double a[] = {0, A, A, -A, -A, 0, 0};
+    double f = ky * SL_G;
+    struct sl_slide_params p = par(ky, ky, 0.0), q = p;
+    p.one_way = 1;
+    struct sl_slide_result r, r2;
+    struct sl_err e;
+    CHECK(sl_slide_pl(t, a, 7, &p, &r, NULL, &e) == 0);
+    double want = (A - f) * t0 * t0 / 2.0 * (1.0 + (A - f) / (A + f));
+    CHECK_REL(r.peak_disp_m, want, 1e-12);
+    CHECK_REL(r.residual_disp_m, -want, 1e-12);
+    CHECK(sl_slide_pl(t, a, 7, &q, &r2, NULL, &e) == 0);
+    CHECK(fabs(r2.residual_disp_m) < 0.99 * want); /* both ways it comes back some */
+    for (int i = 0; i < 7; i++)
+        a[i] = -a[i];
+    CHECK(sl_slide_pl(t, a, 7, &p, &r2, NULL, &e) == 0);
+    /* turned over, the -A half drives it: the same travel a t0 later, the
+     * other way, and the +A half stops it */
+    CHECK_REL(r2.peak_disp_m, (A - f) * t0 * t0 / 2.0 * (1.0 + (A - f) / f), 1e-12);
+}
+
 static void bad_input(void)
 {
     double a[] = {0, 1, 0};
@@ -549,6 +578,8 @@ int main(void)
     acc_at_peak_stop(0.35 * SL_G, 0.5, 0.25, 0.5);
     abs_acc_history();
     breakaway_exact();
+    one_way_square(0.5 * SL_G, 0.3, 0.2);
+    one_way_square(0.8 * SL_G, 0.2, 0.1);
     bad_input();
     motion_type();
     return check_done("test_solver");

@@ -12,7 +12,7 @@
 static const char help[] =
     "usage: shakelab slide FILE --mu-d M [--mu-s M] [--k K] [--hpga G] [--dt S]\n"
     "                      [--unit g|m/s2] [--b-over-h X] [--history CSV] [--high-g]\n"
-    "                      [--csv]\n"
+    "                      [--one-way --ky G [--inverse]] [--csv]\n"
     "\n"
     "Solves eq. 2.14 exactly for the record in FILE (PEER AT2, one value per line\n"
     "with --dt, or time,acceleration columns). Without --hpga the record is used\n"
@@ -22,6 +22,10 @@ static const char help[] =
     "rel_disp_in,rel_vel_in_s for every sample. A peak above 2.5 g (an HPGA, or\n"
     "the record's own) needs --high-g: was the record in m/s2 (--unit m/s2)?\n"
     "\n"
+    "--one-way: Newmark's rigid block (USGS SLAMMER's rigid analysis): it yields\n"
+    "at --ky G and slides one way only, so peak_disp_in is the one-way\n"
+    "displacement; --inverse turns the record over.\n"
+    "\n"
     "Prints peak_disp_in,acc_at_peak_g,residual_disp_in,slide_time_s.\n";
 
 int cmd_slide(const struct cli *c, int argc, char **argv)
@@ -29,7 +33,8 @@ int cmd_slide(const struct cli *c, int argc, char **argv)
     (void)c;
     double mu_d = NAN, mu_s = NAN, k = 0.0, hpga = NAN, dt = NAN, boh = INFINITY;
     const char *unit = NULL, *history = NULL;
-    int csv = 0, high_g = 0;
+    int csv = 0, high_g = 0, one_way = 0, inverse = 0;
+    double ky = NAN;
     const struct cli_opt opts[] = {
         CLI_OPT_IN("mu-d", CLI_DOUBLE, &mu_d, &cli_mu_d),
         CLI_OPT_IN("mu-s", CLI_DOUBLE, &mu_s, &cli_mu_s),
@@ -41,6 +46,9 @@ int cmd_slide(const struct cli *c, int argc, char **argv)
         CLI_OPT("history", CLI_STRING, &history),
         CLI_OPT("csv", CLI_FLAG, &csv),
         CLI_OPT("high-g", CLI_FLAG, &high_g),
+        CLI_OPT("one-way", CLI_FLAG, &one_way),
+        CLI_OPT_IN("ky", CLI_DOUBLE, &ky, &cli_mu_d),
+        CLI_OPT("inverse", CLI_FLAG, &inverse),
         {0},
     };
     int next, rc = cli_parse("slide", help, opts, argc, argv, 1, &next);
@@ -48,6 +56,15 @@ int cmd_slide(const struct cli *c, int argc, char **argv)
         return rc;
     if (next != argc - 1)
         return cli_usage("slide", "give exactly one record FILE");
+    if (!isnan(ky) && !one_way)
+        return cli_usage("slide", "--ky is the yield acceleration of --one-way");
+    if (one_way && isnan(ky) && isnan(mu_d))
+        return cli_usage("slide", "--one-way needs --ky G (or --mu-d)");
+    if (one_way && !isnan(ky)) {
+        if (!isnan(mu_d) || !isnan(mu_s))
+            return cli_usage("slide", "--ky sets mu_s and mu_d: give one or the other");
+        mu_d = mu_s = ky;
+    }
     if (isnan(mu_d))
         return cli_usage("slide", "--mu-d is required");
     if (isnan(mu_s))
@@ -56,13 +73,15 @@ int cmd_slide(const struct cli *c, int argc, char **argv)
         return cli_usage("slide", "--dt must be > 0 (got %g)", dt);
     if ((rc = cli_target_plausible("slide", "--hpga", hpga, high_g)) != CLI_OK)
         return rc;
-    struct sl_lab_slide s = {.record = argv[next],
-                             .dt_s = dt,
-                             .unit = unit,
-                             .hpga_g = hpga,
-                             .p = {.mu_s = mu_s, .mu_d = mu_d, .k = k, .g = SL_G},
-                             .b_over_h = boh,
-                             .history_csv = history};
+    struct sl_lab_slide s = {
+        .record = argv[next],
+        .dt_s = dt,
+        .unit = unit,
+        .hpga_g = hpga,
+        .p = {.mu_s = mu_s, .mu_d = mu_d, .k = k, .g = SL_G, .one_way = one_way},
+        .inverse = inverse,
+        .b_over_h = boh,
+        .history_csv = history};
     struct sl_err e;
     if (sl_slide_params_check(&s.p, &e) < 0)
         return cli_usage("slide", "%s", e.msg);

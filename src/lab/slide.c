@@ -44,6 +44,8 @@ int sl_lab_slide(const struct sl_lab_slide *s, struct sl_lab_slid *out, struct s
         return sl_err_set(err, "%s: the record is all zero, it cannot be scaled", s->record);
     }
     double scale = isnan(s->hpga_g) ? 1.0 : sl_scale_to(peak, s->hpga_g * SL_G);
+    if (s->inverse)
+        scale = -scale;
     out->n = r.n;
     out->dt_s = r.dt_s;
     out->peak_g = scale * peak / SL_G;

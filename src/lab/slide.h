@@ -18,6 +18,7 @@ struct sl_lab_slide {
     struct sl_slide_params p;
     double b_over_h;         /* INFINITY: no rocking check */
     const char *history_csv; /* NULL: none */
+    int inverse;             /* the record turned over (SLAMMER's inverse) */
 };
 
 struct sl_lab_slid {

@@ -27,7 +27,8 @@ static void coef_init(struct coef *c, const struct sl_slide_params *p)
     c->k = p->k;
     c->g = p->g;
     c->a_pos = (p->mu_s * p->k < 1.0) ? p->mu_s * p->g / (1.0 - p->mu_s * p->k) : INFINITY;
-    c->a_neg = (p->mu_s * p->k > -1.0) ? -p->mu_s * p->g / (1.0 + p->mu_s * p->k) : -INFINITY;
+    c->a_neg = (p->mu_s * p->k > -1.0 && !p->one_way) ? -p->mu_s * p->g / (1.0 + p->mu_s * p->k)
+                                                      : -INFINITY;
     for (int sg = -1; sg <= 1; sg++) {
         c->p[sg + 1] = 1.0 + sg * p->mu_d * p->k;
         c->f[sg + 1] = sg * p->mu_d * p->g;

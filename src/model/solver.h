@@ -23,6 +23,9 @@ struct sl_slide_params {
     double k;    /* vertical = k * horizontal, |k| <= SL_K_MAX: negative is the
                     vertical in opposite phase; g + k a must stay > 0 */
     double g;    /* gravity, m/s² (SL_G) */
+    int one_way; /* Newmark's rigid block on a slope: it breaks away only when
+                    a > mu_s (g + k a) and slides that way only (mu_s = mu_d
+                    = ky, the yield acceleration in g); else both ways */
 };
 
 struct sl_slide_result {
