@@ -185,6 +185,12 @@ fi
 expect 2 "--ky is the yield acceleration of --one-way" $SL slide hs.txt --dt 0.001 --ky 0.1
 expect 2 "--ky sets mu_s and mu_d" $SL slide hs.txt --dt 0.001 --one-way --ky 0.1 --mu-d 0.2
 
+# a sloped floor: the half-sine pushes the block up the slope, where it
+# yields at (mu_s cos A + sin A) g, its acceleration at the peak as it stops;
+# past the friction angle the block would slide at rest, refused
+check '[ "$($SL slide hs.txt --dt 0.001 --mu-d 0.3 --slope-deg 10 --csv | tail -1 | cut -d, -f2)" = "$(awk "BEGIN { printf \"%.6f\", 0.3 * cos(10 * atan2(0, -1) / 180) + sin(10 * atan2(0, -1) / 180) }")" ]'
+expect 2 "steeper than the friction angle" $SL slide hs.txt --dt 0.001 --mu-d 0.3 --slope-deg 20
+
 # --- shakelab spectrum (issue 13, item 9): closed forms through the CLI. A
 # step of 0.3 g from rest: PSA = 0.6 g undamped, 0.3 (1 + exp(-pi 0.05 /
 # sqrt(1 - 0.05^2))) = 0.5562 g at 5 %, at every period, to 0.1 %; psv and

@@ -508,6 +508,45 @@ static void one_way_square(double A, double t0, double ky)
     CHECK_REL(r2.peak_disp_m, (A - f) * t0 * t0 / 2.0 * (1.0 + (A - f) / f), 1e-12);
 }
 
+/* A floor sloped at alpha (x downslope): a rectangular pulse that pushes
+ * the block down the slope yields at f_d = (mu cos - sin) g, one that
+ * pushes it up at f_u = (mu cos + sin) g, and each gives Newmark's
+ * (A - f) t0^2 / 2 (1 + (A - f) / f); the fast path and the history path
+ * agree on a rough record to 1e-12; a slope past the friction angle, and
+ * 90 degrees, are refused. */
+static void slope(double A, double t0, double mu, double deg)
+{
+    double al = deg * SL_PI / 180.0, t[] = {0, 0, t0, t0, 10 * t0 + 5};
+    struct sl_slide_params p = par(mu, mu, 0.0);
+    p.slope_rad = al;
+    struct sl_slide_result r;
+    struct sl_err e;
+    for (int dir = -1; dir <= 1; dir += 2) { /* -1: the floor pulses up, the block goes down */
+        double a[] = {0, dir * A, dir * A, 0, 0};
+        double f = (mu * cos(al) + dir * sin(al)) * SL_G;
+        CHECK(sl_slide_pl(t, a, 5, &p, &r, NULL, &e) == 0);
+        double want = (A - f) * t0 * t0 / 2.0 * (1.0 + (A - f) / f);
+        CHECK_REL(r.peak_disp_m, want, 1e-9);
+        CHECK_REL(r.residual_disp_m, -dir * want, 1e-9);
+        CHECK_REL(r.acc_at_peak_ms2, f, 1e-12); /* stopping, on the sliding side */
+    }
+    enum { N = 1501 };
+    static double a[N], x[N], v[N], ab[N];
+    rough_record(a, N, 0.01, 0.6 * SL_G, 5u);
+    struct sl_record_stats st;
+    CHECK(sl_record_check(a, N, 0.01, &st, &e) == 0);
+    struct sl_slide_result fast, hist;
+    struct sl_slide_history h = {.x_m = x, .v_ms = v, .abs_acc_ms2 = ab};
+    sl_slide_fast(a, N, 0.01, 1.0, &st, &p, &fast);
+    CHECK(sl_slide(a, N, 0.01, 1.0, &p, &hist, &h, &e) == 0);
+    CHECK(fast.peak_disp_m > 0.01);
+    same_result(&fast, &hist, 1e-12);
+    p.slope_rad = atan(mu) + 1e-6;
+    CHECK(sl_slide(a, N, 0.01, 1.0, &p, &hist, NULL, &e) < 0 && strstr(e.msg, "friction angle"));
+    p.slope_rad = 0.5 * SL_PI;
+    CHECK(sl_slide(a, N, 0.01, 1.0, &p, &hist, NULL, &e) < 0 && strstr(e.msg, "[0, 90)"));
+}
+
 static void bad_input(void)
 {
     double a[] = {0, 1, 0};
@@ -578,6 +617,8 @@ int main(void)
     acc_at_peak_stop(0.35 * SL_G, 0.5, 0.25, 0.5);
     abs_acc_history();
     breakaway_exact();
+    slope(0.5 * SL_G, 0.3, 0.3, 5.0);
+    slope(0.8 * SL_G, 0.2, 0.45, 12.0);
     one_way_square(0.5 * SL_G, 0.3, 0.2);
     one_way_square(0.8 * SL_G, 0.2, 0.1);
     bad_input();

@@ -12,7 +12,7 @@
 static const char help[] =
     "usage: shakelab slide FILE --mu-d M [--mu-s M] [--k K] [--hpga G] [--dt S]\n"
     "                      [--unit g|m/s2] [--b-over-h X] [--history CSV] [--high-g]\n"
-    "                      [--one-way --ky G [--inverse]] [--csv]\n"
+    "                      [--one-way --ky G [--inverse]] [--slope-deg A] [--csv]\n"
     "\n"
     "Solves eq. 2.14 exactly for the record in FILE (PEER AT2, one value per line\n"
     "with --dt, or time,acceleration columns). Without --hpga the record is used\n"
@@ -24,7 +24,10 @@ static const char help[] =
     "\n"
     "--one-way: Newmark's rigid block (USGS SLAMMER's rigid analysis): it yields\n"
     "at --ky G and slides one way only, so peak_disp_in is the one-way\n"
-    "displacement; --inverse turns the record over.\n"
+    "displacement; --inverse turns the record over. --slope-deg A: a floor\n"
+    "sloped at A degrees along the motion (the block yields at (mu_s cos A -\n"
+    "sin A) g down the slope, (mu_s cos A + sin A) g up it; the normal force\n"
+    "g cos A + k a).\n"
     "\n"
     "Prints peak_disp_in,acc_at_peak_g,residual_disp_in,slide_time_s.\n";
 
@@ -34,7 +37,7 @@ int cmd_slide(const struct cli *c, int argc, char **argv)
     double mu_d = NAN, mu_s = NAN, k = 0.0, hpga = NAN, dt = NAN, boh = INFINITY;
     const char *unit = NULL, *history = NULL;
     int csv = 0, high_g = 0, one_way = 0, inverse = 0;
-    double ky = NAN;
+    double ky = NAN, slope_deg = 0.0;
     const struct cli_opt opts[] = {
         CLI_OPT_IN("mu-d", CLI_DOUBLE, &mu_d, &cli_mu_d),
         CLI_OPT_IN("mu-s", CLI_DOUBLE, &mu_s, &cli_mu_s),
@@ -49,6 +52,7 @@ int cmd_slide(const struct cli *c, int argc, char **argv)
         CLI_OPT("one-way", CLI_FLAG, &one_way),
         CLI_OPT_IN("ky", CLI_DOUBLE, &ky, &cli_mu_d),
         CLI_OPT("inverse", CLI_FLAG, &inverse),
+        CLI_OPT("slope-deg", CLI_DOUBLE, &slope_deg),
         {0},
     };
     int next, rc = cli_parse("slide", help, opts, argc, argv, 1, &next);
@@ -73,15 +77,19 @@ int cmd_slide(const struct cli *c, int argc, char **argv)
         return cli_usage("slide", "--dt must be > 0 (got %g)", dt);
     if ((rc = cli_target_plausible("slide", "--hpga", hpga, high_g)) != CLI_OK)
         return rc;
-    struct sl_lab_slide s = {
-        .record = argv[next],
-        .dt_s = dt,
-        .unit = unit,
-        .hpga_g = hpga,
-        .p = {.mu_s = mu_s, .mu_d = mu_d, .k = k, .g = SL_G, .one_way = one_way},
-        .inverse = inverse,
-        .b_over_h = boh,
-        .history_csv = history};
+    struct sl_lab_slide s = {.record = argv[next],
+                             .dt_s = dt,
+                             .unit = unit,
+                             .hpga_g = hpga,
+                             .p = {.mu_s = mu_s,
+                                   .mu_d = mu_d,
+                                   .k = k,
+                                   .g = SL_G,
+                                   .one_way = one_way,
+                                   .slope_rad = slope_deg * SL_PI / 180.0},
+                             .inverse = inverse,
+                             .b_over_h = boh,
+                             .history_csv = history};
     struct sl_err e;
     if (sl_slide_params_check(&s.p, &e) < 0)
         return cli_usage("slide", "%s", e.msg);

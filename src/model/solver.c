@@ -4,12 +4,14 @@
 #include <math.h>
 
 #include "err.h"
+#include "units.h"
 
 /* Breakaway happens where |a| = mu_s (g + k a): on the positive side at
  * a_pos = mu_s g / (1 - mu_s k) (never, if mu_s k >= 1), on the negative side
  * at a_neg = -mu_s g / (1 + mu_s k). */
 struct coef {
     double mu_d, k, g;
+    double gc, gs; /* g cos(slope), g sin(slope) */
     double a_pos, a_neg;
     double p[3], f[3]; /* by sgn + 1: 1 + sgn mu_d k and sgn mu_d g (eq. 2.14) */
 };
@@ -26,12 +28,19 @@ static void coef_init(struct coef *c, const struct sl_slide_params *p)
     c->mu_d = p->mu_d;
     c->k = p->k;
     c->g = p->g;
-    c->a_pos = (p->mu_s * p->k < 1.0) ? p->mu_s * p->g / (1.0 - p->mu_s * p->k) : INFINITY;
-    c->a_neg = (p->mu_s * p->k > -1.0 && !p->one_way) ? -p->mu_s * p->g / (1.0 + p->mu_s * p->k)
-                                                      : -INFINITY;
-    for (int sg = -1; sg <= 1; sg++) {
+    /* level: gc = g, gs = 0 exactly */
+    c->gc = p->slope_rad == 0.0 ? p->g : p->g * cos(p->slope_rad);
+    c->gs = p->slope_rad == 0.0 ? 0.0 : p->g * sin(p->slope_rad);
+    /* stuck while |gs - a| <= mu_s (gc + k a): up the slope beyond a_pos,
+     * down it beyond a_neg */
+    c->a_pos =
+        (p->mu_s * p->k < 1.0) ? (p->mu_s * c->gc + c->gs) / (1.0 - p->mu_s * p->k) : INFINITY;
+    c->a_neg = (p->mu_s * p->k > -1.0 && !p->one_way)
+                   ? -(p->mu_s * c->gc - c->gs) / (1.0 + p->mu_s * p->k)
+                   : -INFINITY;
+    for (int sg = -1; sg <= 1; sg++) { /* x'' = -p a - f while sliding sg */
         c->p[sg + 1] = 1.0 + sg * p->mu_d * p->k;
-        c->f[sg + 1] = sg * p->mu_d * p->g;
+        c->f[sg + 1] = sg * p->mu_d * c->gc - c->gs;
     }
 }
 
@@ -45,6 +54,14 @@ int sl_slide_params_check(const struct sl_slide_params *p, struct sl_err *err)
         return sl_err_set(err, "k must be in [-%g, %g] (got %g)", SL_K_MAX, SL_K_MAX, p->k);
     if (!(p->g > 0.0) || !isfinite(p->g))
         return sl_err_set(err, "g must be > 0 (got %g)", p->g);
+    if (!(p->slope_rad >= 0.0 && p->slope_rad < 0.5 * SL_PI))
+        return sl_err_set(err, "the slope must be in [0, 90) degrees (got %g)",
+                          p->slope_rad * 180.0 / SL_PI);
+    if (p->slope_rad > 0.0 && !(p->mu_s * cos(p->slope_rad) > sin(p->slope_rad)))
+        return sl_err_set(err,
+                          "a slope of %g degrees is steeper than the friction angle atan(mu_s) = "
+                          "%g degrees: the block slides at rest",
+                          p->slope_rad * 180.0 / SL_PI, atan(p->mu_s) * 180.0 / SL_PI);
     return 0;
 }
 
@@ -80,7 +97,7 @@ static inline void note_peak(struct state *s, const struct coef *c, double a_now
     double ax = fabs(s->x);
     if (ax > s->peak) {
         s->peak = ax;
-        s->acc_at_peak = c->mu_d * (c->g + c->k * a_now);
+        s->acc_at_peak = fabs(c->gs - s->sgn * c->mu_d * (c->gc + c->k * a_now));
     }
 }
 
@@ -117,8 +134,8 @@ static void step(struct state *s, const struct coef *c, double a0, double a1, do
         double sg = s->sgn;
         double L = h - tau;
         double p = 1.0 + sg * c->mu_d * c->k;
-        double c0 = -p * at - sg * c->mu_d * c->g; /* x'' at tau (eq. 2.14) */
-        double c1 = -p * (da / h);                 /* its slope */
+        double c0 = -p * at - c->f[s->sgn + 1]; /* x'' at tau (eq. 2.14) */
+        double c1 = -p * (da / h);              /* its slope */
         double u0 = sg * s->v, b = sg * c0, q = 0.5 * sg * c1;
         if (s->fresh) {
             u0 = 0.0;
@@ -162,7 +179,7 @@ static void record_history(struct sl_slide_history *hist, size_t i, const struct
     if (hist->v_ms)
         hist->v_ms[i] = s->v;
     if (hist->abs_acc_ms2)
-        hist->abs_acc_ms2[i] = s->sgn ? -s->sgn * c->mu_d * (c->g + c->k * a) : a;
+        hist->abs_acc_ms2[i] = s->sgn ? c->gs - s->sgn * c->mu_d * (c->gc + c->k * a) : a;
 }
 
 static void finish(struct state *s, const struct coef *c, double a_end, double peak_a, double min_a,
@@ -171,7 +188,8 @@ static void finish(struct state *s, const struct coef *c, double a_end, double p
     double ax = fabs(s->x);
     if (ax > s->peak) {
         s->peak = ax;
-        s->acc_at_peak = c->mu_d * (c->g + c->k * a_end);
+        s->acc_at_peak = s->sgn ? fabs(c->gs - s->sgn * c->mu_d * (c->gc + c->k * a_end))
+                                : c->mu_d * (c->gc + c->k * a_end);
     }
     r->peak_disp_m = s->peak;
     r->acc_at_peak_ms2 = s->slide_time > 0.0 ? s->acc_at_peak : peak_a;
@@ -290,7 +308,7 @@ void sl_slide_fast(const double *acc, size_t n, double dt, double scale,
          * the frame where the motion is positive: u = sg v, xi = sg x,
          * u' = b + (rate) tau with b = -P a0 - mu_d g and P = sg (1 + sg mu_d k)
          * times the scale, applied to raw samples. */
-        double sg = s.sgn, P = sg * c.p[s.sgn + 1] * scale, mug = c.mu_d * c.g;
+        double sg = s.sgn, P = sg * c.p[s.sgn + 1] * scale, mug = sg * c.f[s.sgn + 1];
         double u = sg * s.v, xi = sg * s.x, r0 = acc[i - 1];
         size_t first = i;
         for (; i < n; i++) {
@@ -346,7 +364,7 @@ int sl_slide(const double *acc, size_t n, double dt, double scale, const struct 
         return -1;
     if (!isfinite(scale) || !isfinite(scale * st.peak_abs))
         return sl_err_set(err, "scale must be finite");
-    if (sl_normal_check(acc, n, dt, scale, p->k, p->g, err) < 0)
+    if (sl_normal_check(acc, n, dt, scale, p->k, p->g * cos(p->slope_rad), err) < 0)
         return -1;
     if (!hist) {
         sl_slide_fast(acc, n, dt, scale, &st, p, r);

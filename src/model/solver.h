@@ -18,14 +18,18 @@
 struct sl_err;
 
 struct sl_slide_params {
-    double mu_s; /* static friction, >= mu_d */
-    double mu_d; /* dynamic friction, >= 0 */
-    double k;    /* vertical = k * horizontal, |k| <= SL_K_MAX: negative is the
-                    vertical in opposite phase; g + k a must stay > 0 */
-    double g;    /* gravity, m/s² (SL_G) */
-    int one_way; /* Newmark's rigid block on a slope: it breaks away only when
-                    a > mu_s (g + k a) and slides that way only (mu_s = mu_d
-                    = ky, the yield acceleration in g); else both ways */
+    double mu_s;      /* static friction, >= mu_d */
+    double mu_d;      /* dynamic friction, >= 0 */
+    double k;         /* vertical = k * horizontal, |k| <= SL_K_MAX: negative is the
+                         vertical in opposite phase; g + k a must stay > 0 */
+    double g;         /* gravity, m/s² (SL_G) */
+    double slope_rad; /* the floor's slope along the motion, [0, pi/2): x is
+                         downslope, the block yields at (mu_s cos - sin) g
+                         down and (mu_s cos + sin) g up, the normal force is
+                         g cos + k a; 0: level */
+    int one_way;      /* Newmark's rigid block on a slope: it breaks away only when
+                         a > mu_s (g + k a) and slides that way only (mu_s = mu_d
+                         = ky, the yield acceleration in g); else both ways */
 };
 
 struct sl_slide_result {
