@@ -75,6 +75,10 @@ ALTER TABLE reduction ADD COLUMN noise_peak_block_h REAL;
 ALTER TABLE reduction ADD COLUMN noise_peak_lvdt REAL;
 ALTER TABLE reduction ADD COLUMN k_peaks REAL;
 
+-- a campaign on a sloped floor (slide --slope-deg's model): its slope
+ALTER TABLE campaign ADD COLUMN slope_deg REAL NOT NULL DEFAULT 0
+    CHECK (slope_deg >= 0 AND slope_deg < 90);
+
 -- every change to a run: what, old -> new (as text), when and why. Not a
 -- foreign key: the history of a deleted run stays.
 CREATE TABLE run_edit (

@@ -190,6 +190,15 @@ expect 2 "--ky sets mu_s and mu_d" $SL slide hs.txt --dt 0.001 --one-way --ky 0.
 # past the friction angle the block would slide at rest, refused
 check '[ "$($SL slide hs.txt --dt 0.001 --mu-d 0.3 --slope-deg 10 --csv | tail -1 | cut -d, -f2)" = "$(awk "BEGIN { printf \"%.6f\", 0.3 * cos(10 * atan2(0, -1) / 180) + sin(10 * atan2(0, -1) / 180) }")" ]'
 expect 2 "steeper than the friction angle" $SL slide hs.txt --dt 0.001 --mu-d 0.3 --slope-deg 20
+# predict on the slope: the campaign keeps it, and its one motion's peak is
+# slide's on the same record
+SD=$T/slope.db
+$SL --db "$SD" motion import --name one --dt 0.001 hs.txt >/dev/null || no "import hs"
+$SL --db "$SD" predict --motions one --mu-d 0.3 --hpga 0.5 --k 0 --slope-deg 10 --csv >sl.csv ||
+    no "predict --slope-deg"
+check '[ "$(sqlite3 "$SD" "SELECT slope_deg FROM campaign")" = 10.0 ]'
+check '[ "$(sed -n 2p sl.csv | cut -d, -f5)" = "$($SL slide hs.txt --dt 0.001 --mu-d 0.3 --hpga 0.5 --slope-deg 10 --csv | tail -1 | cut -d, -f1)" ]'
+expect 2 "steeper than the friction angle" $SL --db "$SD" predict --motions one --mu-d 0.3 --slope-deg 20
 
 # --- shakelab spectrum (issue 13, item 9): closed forms through the CLI. A
 # step of 0.3 g from rest: PSA = 0.6 g undamped, 0.3 (1 + exp(-pi 0.05 /

@@ -9,6 +9,7 @@
 #include "model/campaign.h"
 #include "model/err.h"
 #include "model/paper.h"
+#include "model/units.h"
 #include "lab/campaign.h"
 #include "report/tables.h"
 #include "store/campaigns.h"
@@ -18,7 +19,8 @@ static const char help[] =
     "usage: shakelab predict --motions SET --mu-d M[,M...]|friction [--surface S]\n"
     "                        [--mu-s M] [--hpga 0.3:1.0:0.1] [--k 0,1/4,1/3,1/2]\n"
     "                        [--thresholds 0.1,0.2,0.5,0.75,1,2,2.5,3]\n"
-    "                        [--campaign NAME] [--threads N] [--high-g] [--csv]\n"
+    "                        [--campaign NAME] [--threads N] [--high-g]\n"
+    "                        [--slope-deg A] [--csv]\n"
     "\n"
     "Solves every motion of SET at every HPGA (g; each motion scaled so its peak\n"
     "is HPGA), every k (vertical = k x horizontal) and every mu_d, stores every\n"
@@ -29,7 +31,9 @@ static const char help[] =
     "campaigns show C' prints a stored campaign again. mu_s defaults to mu_d.\n"
     "--mu-d friction: mu_d from the surface's friction tests (shakelab friction\n"
     "summary; the surface as there), stored with the campaign. An HPGA above\n"
-    "2.5 g needs --high-g. --csv: hpga_g,k,mu_d,n_motions,mean_peak_disp_in,\n"
+    "2.5 g needs --high-g. --slope-deg A: the floor sloped along the motion, as\n"
+    "slide --slope-deg (stored with the campaign).\n"
+    "--csv: hpga_g,k,mu_d,n_motions,mean_peak_disp_in,\n"
     "mean_acc_at_peak_g,threshold_in,p_exceed.\n";
 
 /* --mu-d: a list, or "friction" */
@@ -92,6 +96,7 @@ int cmd_predict(const struct cli *c, int argc, char **argv)
     const char *set = NULL, *name = NULL, *surface = NULL;
     long threads = cli_threads_default();
     int csv = 0, high_g = 0;
+    double slope_deg = 0.0;
     const struct cli_opt opts[] = {
         CLI_OPT("motions", CLI_STRING, &set),
         CLI_OPT_CALL("mu-d", &mu, mu_d_of),
@@ -102,6 +107,7 @@ int cmd_predict(const struct cli *c, int argc, char **argv)
         CLI_OPT("campaign", CLI_STRING, &name),
         CLI_OPT("name", CLI_STRING, &name), /* --campaign's old name */
         CLI_OPT("high-g", CLI_FLAG, &high_g),
+        CLI_OPT("slope-deg", CLI_DOUBLE, &slope_deg),
         CLI_OPT_INT("threads", &threads, 1, 64),
         CLI_OPT("csv", CLI_FLAG, &csv),
         CLI_OPT("surface", CLI_STRING, &surface),
@@ -144,7 +150,14 @@ int cmd_predict(const struct cli *c, int argc, char **argv)
         rc = cli_fail("predict", &e);
         goto out;
     }
-    struct sl_grid g = {hpga.v, hpga.n, k.v, k.n, mu.list.v, mu.list.n, mu_s};
+    struct sl_grid g = {.hpga_g = hpga.v,
+                        .nh = hpga.n,
+                        .k = k.v,
+                        .nk = k.n,
+                        .mu_d = mu.list.v,
+                        .nmu = mu.list.n,
+                        .mu_s = mu_s,
+                        .slope_rad = slope_deg * SL_PI / 180.0};
     if ((rc = check(&g)) != CLI_GO_ON)
         goto out;
     for (size_t i = 0; i < hpga.n; i++)

@@ -32,7 +32,16 @@ int sl_grid_check(const struct sl_grid *g, struct sl_err *err)
     for (size_t i = 0; i < g->nk; i++)
         if (!(fabs(g->k[i]) <= SL_K_MAX))
             return sl_err_set(err, "k must be in [-%g, %g] (got %g)", SL_K_MAX, SL_K_MAX, g->k[i]);
+    if (!(g->slope_rad >= 0.0 && g->slope_rad < 0.5 * SL_PI))
+        return sl_err_set(err, "the slope must be in [0, 90) degrees (got %g)",
+                          g->slope_rad * 180.0 / SL_PI);
     for (size_t i = 0; i < g->nmu; i++) {
+        double mu_s = g->mu_s > 0.0 ? g->mu_s : g->mu_d[i];
+        if (g->slope_rad > 0.0 && !(mu_s * cos(g->slope_rad) > sin(g->slope_rad)))
+            return sl_err_set(err,
+                              "a slope of %g degrees is steeper than the friction angle of mu_s "
+                              "%g: the block slides at rest",
+                              g->slope_rad * 180.0 / SL_PI, mu_s);
         if (!(g->mu_d[i] >= 0.0 && g->mu_d[i] <= SL_MU_MAX))
             return sl_err_set(err, "mu_d must be in [0, %g] (got %g)", SL_MU_MAX, g->mu_d[i]);
         if (g->mu_s > 0.0 && !(g->mu_s >= g->mu_d[i] && g->mu_s <= SL_MU_MAX))
@@ -85,6 +94,7 @@ static void solve_stripe(struct sl_campaign_solve *c, size_t stripe, size_t im)
             .mu_d = g->mu_d[iu],
             .k = g->k[ik],
             .g = SL_G,
+            .slope_rad = g->slope_rad,
         };
         struct sl_slide_result r;
         sl_slide_fast(m->acc, m->n, m->dt_s, scale, &c->stats[im], &p, &r); /* grid checked */
@@ -167,7 +177,8 @@ struct sl_campaign_solve *sl_campaign_solve_start(const struct sl_motion_ref *m,
         for (size_t ih = 0; ih < g->nh; ih++)
             for (size_t ik = 0; ik < g->nk; ik++) {
                 double sc = sl_scale_to(c->stats[im].peak_abs, g->hpga_g[ih] * SL_G);
-                if (sl_normal_check(m[im].acc, m[im].n, m[im].dt_s, sc, g->k[ik], SL_G, &why) < 0) {
+                if (sl_normal_check(m[im].acc, m[im].n, m[im].dt_s, sc, g->k[ik],
+                                    SL_G * cos(g->slope_rad), &why) < 0) {
                     sl_err_set(err, "motion %zu at HPGA %g g: %s", im, g->hpga_g[ih], why.msg);
                     solve_free(c);
                     return NULL;

@@ -108,9 +108,9 @@ static int campaign_row(struct sl_store *st, const struct sl_campaign_meta *meta
     if (sl_db_prepare(st,
                       "INSERT INTO campaign (name, set_id, seed, mu_s, mu_d_source, "
                       "friction_surface_id, friction_estimate, hpga_grid_g, k_grid, mu_d_grid, "
-                      "software_version, status) VALUES (coalesce(?, 'campaign-' || (SELECT "
-                      "coalesce(max(campaign_id), 0) + 1 FROM campaign)), ?, ?, ?, ?, ?, ?, ?, ?, "
-                      "?, ?, 'writing')",
+                      "software_version, status, slope_deg) VALUES (coalesce(?, 'campaign-' || "
+                      "(SELECT coalesce(max(campaign_id), 0) + 1 FROM campaign)), ?, ?, ?, ?, ?, "
+                      "?, ?, ?, ?, ?, 'writing', ?)",
                       &s, err) < 0)
         goto out;
     sl_db_bind_opt_text(s, 1, meta->name);
@@ -127,6 +127,7 @@ static int campaign_row(struct sl_store *st, const struct sl_campaign_meta *meta
     sqlite3_bind_text(s, 9, kj, -1, SQLITE_STATIC);
     sqlite3_bind_text(s, 10, mj, -1, SQLITE_STATIC);
     sqlite3_bind_text(s, 11, meta->version, -1, SQLITE_STATIC);
+    sqlite3_bind_double(s, 12, g->slope_rad * 180.0 / SL_PI);
     int r = sqlite3_step(s);
     if (r == SQLITE_CONSTRAINT && sqlite3_extended_errcode(st->db) == SQLITE_CONSTRAINT_UNIQUE)
         sl_err_set(err, "%s: a campaign named '%s' %s", st->path, meta->name ? meta->name : "?",
