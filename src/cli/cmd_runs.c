@@ -446,9 +446,12 @@ static void list_csv(const struct sl_run_row *rows, size_t n)
         printf(",%s,%s,", red[7], red[8]);
         if (!isnan(r->slide_time_s))
             printf("%d", r->slide_time_s > 0);
-        const double nz[6] = {r->noise_rms[0] / SL_G,        r->noise_rms[1] / SL_G,
-                              r->noise_rms[2] / SL_G,        r->noise_rms[3] / SL_M_PER_IN,
-                              r->k_peaks, r->mu_d / r->mu_d_friction};
+        const double nz[6] = {r->noise_rms[0] / SL_G,
+                              r->noise_rms[1] / SL_G,
+                              r->noise_rms[2] / SL_G,
+                              r->noise_rms[3] / SL_M_PER_IN,
+                              r->k_peaks,
+                              r->mu_d / r->mu_d_friction};
         for (int j = 0; j < 6; j++) {
             char b[32];
             opt_num(b, sizeof b, nz[j], "%.6g");

@@ -40,14 +40,14 @@ int sl_lab_runs_refresh(struct sl_store *st, struct sl_err *err)
 
 /* each run's surface's mu_d from its friction tests (the report's scale),
  * where it has tests: what mu_d identified is compared with */
-static int friction_mu_d(struct sl_store *st, struct sl_run_row *rows, size_t n,
-                         struct sl_err *err)
+static int friction_mu_d(struct sl_store *st, struct sl_run_row *rows, size_t n, struct sl_err *err)
 {
     for (size_t i = 0; i < n; i++) {
         if (!*rows[i].surface || !isnan(rows[i].mu_d_friction))
             continue;
         struct sl_surface_friction f;
-        int found = sl_store_surface_friction(st, rows[i].surface, SL_PAPER_MU_D_OVER_MU_S, &f, err);
+        int found =
+            sl_store_surface_friction(st, rows[i].surface, SL_PAPER_MU_D_OVER_MU_S, &f, err);
         if (found < 0)
             return -1;
         double mu = found ? f.est.mu_d : NAN;

@@ -26,7 +26,7 @@ struct sl_grid {
     size_t nk;
     const double *mu_d;
     size_t nmu;
-    double mu_s; /* static friction for every mu_d; <= 0: mu_s = mu_d */
+    double mu_s;      /* static friction for every mu_d; <= 0: mu_s = mu_d */
     double slope_rad; /* the floor's slope (solver.h); 0: level */
 };
 

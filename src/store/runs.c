@@ -406,21 +406,20 @@ static int rows_of(struct sl_store *st, int64_t only, struct sl_run_row **rows, 
     *rows = NULL;
     *n = 0;
     sqlite3_stmt *s;
-    if (sl_db_prepare(
-            st,
-            "SELECT r.run_id, r.label, r.record_name, r.target_hpga_g, r.target_k, "
-            "r.rep, r.status, coalesce(r.frames, 0), r.file_path, d.hpga_ms2, "
-            "d.vpga_ms2, d.k, d.peak_disp_m, d.acc_at_peak_ms2, d.residual_disp_m, "
-            "d.mu_d_identified, d.flags, c.surface, r.excluded_why, r.message, "
-            "r.started_at, r.sha256, r.driver_uri, d.processing, d.reduced_at, "
-            "r.rate_hz, d.mu_d_scatter, d.hpga_deviation, d.k_deviation, "
-            "d.peak_disp_time_s, d.slide_time_s, r.marker_left_m, r.marker_right_m, "
-            "coalesce(c.hard_reason, ''), coalesce(c.flag_reason, ''), r.channel_map, "
+    if (sl_db_prepare(st,
+                      "SELECT r.run_id, r.label, r.record_name, r.target_hpga_g, r.target_k, "
+                      "r.rep, r.status, coalesce(r.frames, 0), r.file_path, d.hpga_ms2, "
+                      "d.vpga_ms2, d.k, d.peak_disp_m, d.acc_at_peak_ms2, d.residual_disp_m, "
+                      "d.mu_d_identified, d.flags, c.surface, r.excluded_why, r.message, "
+                      "r.started_at, r.sha256, r.driver_uri, d.processing, d.reduced_at, "
+                      "r.rate_hz, d.mu_d_scatter, d.hpga_deviation, d.k_deviation, "
+                      "d.peak_disp_time_s, d.slide_time_s, r.marker_left_m, r.marker_right_m, "
+                      "coalesce(c.hard_reason, ''), coalesce(c.flag_reason, ''), r.channel_map, "
                       "d.noise_rms_table_h, d.noise_rms_table_v, d.noise_rms_block_h, "
                       "d.noise_rms_lvdt, d.k_peaks FROM run r "
-            "LEFT JOIN reduction d USING (run_id) JOIN run_count c USING (run_id) "
-            "WHERE ?1 = 0 OR r.run_id = ?1 ORDER BY r.run_id",
-            &s, err) < 0)
+                      "LEFT JOIN reduction d USING (run_id) JOIN run_count c USING (run_id) "
+                      "WHERE ?1 = 0 OR r.run_id = ?1 ORDER BY r.run_id",
+                      &s, err) < 0)
         return -1;
     sqlite3_bind_int64(s, 1, only);
     size_t cap = 0;
