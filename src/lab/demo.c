@@ -94,8 +94,12 @@ static int campaign(struct sl_store *st, const struct sl_lab_demo *d, const char
 {
     struct sl_lab_predict req = {
         .set_name = set,
-        .grid = {sl_paper_hpga_g, sl_paper_nhpga, sl_paper_k, sl_paper_nk, sl_paper_mu_d,
-                 sl_paper_nmu_d, 0.0},
+        .grid = {.hpga_g = sl_paper_hpga_g,
+                 .nh = sl_paper_nhpga,
+                 .k = sl_paper_k,
+                 .nk = sl_paper_nk,
+                 .mu_d = sl_paper_mu_d,
+                 .nmu = sl_paper_nmu_d},
         .thresholds_in = sl_paper_thresholds_in,
         .nthr = sl_paper_nthresholds,
         .threads = d->threads,
