@@ -174,7 +174,7 @@ static int report(struct sl_store *st, const struct record_args *a,
                          res->acq_err.msg, res->path);
     /* the file as the user named its folder */
     const char *base = strrchr(res->path, '/');
-    int short_ = res->acq.stopped && res->acq.frames < res->acq.planned;
+    int short_ = res->stopped_short;
     if (!a->quiet) {
         printf("run %lld %s: %llu frames (%.2f s at %g samples/s)", (long long)res->run_id,
                short_ ? "stopped" : "complete", (unsigned long long)res->acq.frames,

@@ -142,7 +142,8 @@ static void log_end(struct sl_store *st, const struct sl_reduce_opts *ro, struct
         res->sha256[0] = 0;
     /* a signal before the planned end (--duration, or the source's end)
      * stops the run short: it is kept, and counts nowhere */
-    int short_ = res->acq.stopped && res->acq.frames < res->acq.planned;
+    res->stopped_short = res->acq.stopped && res->acq.frames < res->acq.planned;
+    int short_ = res->stopped_short;
     char why[128];
     snprintf(why, sizeof why, "stopped by a signal after %llu of %llu frames",
              (unsigned long long)res->acq.frames, (unsigned long long)res->acq.planned);

@@ -50,8 +50,9 @@ struct sl_lab_recorded {
     char sha256[65];
     int logged; /* the run's end is in the store, else log_err says why */
     struct sl_err log_err;
-    int reducible; /* it has enough frames to be reduced (3) */
-    int reduced;   /* its reduction is stored, else reduce_err says why */
+    int stopped_short; /* a signal ended it before its planned end: 'stopped' */
+    int reducible;     /* it has enough frames to be reduced (3) */
+    int reduced;       /* its reduction is stored, else reduce_err says why */
     struct sl_err reduce_err;
 };
 

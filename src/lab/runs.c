@@ -43,26 +43,23 @@ int sl_lab_runs_refresh(struct sl_store *st, struct sl_err *err)
 static int friction_mu_d(struct sl_store *st, struct sl_run_row *rows, size_t n, struct sl_err *err)
 {
     for (size_t i = 0; i < n; i++) {
-        if (!*rows[i].surface || !isnan(rows[i].mu_d_friction))
+        size_t j = 0; /* an earlier run of the same surface has it already */
+        while (j < i && strcmp(rows[j].surface, rows[i].surface))
+            j++;
+        if (j < i) {
+            rows[i].mu_d_friction = rows[j].mu_d_friction;
+            continue;
+        }
+        if (!*rows[i].surface)
             continue;
         struct sl_surface_friction f;
         int found =
             sl_store_surface_friction(st, rows[i].surface, SL_PAPER_MU_D_OVER_MU_S, &f, err);
         if (found < 0)
             return -1;
-        double mu = found ? f.est.mu_d : NAN;
+        rows[i].mu_d_friction = found ? f.est.mu_d : NAN;
         sl_surface_friction_free(&f);
-        for (size_t j = i; j < n; j++) /* the same surface, once */
-            if (!strcmp(rows[j].surface, rows[i].surface))
-                rows[j].mu_d_friction = mu;
-        if (isnan(mu))
-            for (size_t j = i; j < n; j++)
-                if (!strcmp(rows[j].surface, rows[i].surface))
-                    rows[j].mu_d_friction = -1.0; /* looked: none */
     }
-    for (size_t i = 0; i < n; i++)
-        if (rows[i].mu_d_friction < 0)
-            rows[i].mu_d_friction = NAN;
     return 0;
 }
 
