@@ -177,16 +177,24 @@ check '$SL --db "$DB" runs --csv | grep -q "^$gone,.*,interrupted,"'
 check '[ "$(q "SELECT status FROM run WHERE run_id = $gone")" = interrupted ]'
 
 # --- SIGINT ends a run cleanly
+# (the signal 1.2 s after the run is seen: its row is committed just before
+# its first frame, so the recorder's start-up, slow under a sanitizer, is
+# not counted)
+before=$(q "SELECT max(run_id) FROM run")
 $SL --db "$DB" record --driver "sim:motion=$MOT,hpga=0.5,mu_d=0.2,post=30" --channels map.ini \
     --speed realtime --quiet & pid=$!
+for _ in $(seq 200); do
+    [ "$(q "SELECT count(*) FROM run WHERE run_id > $before AND status = 'recording'")" = 1 ] && break
+    sleep 0.05
+done
 sleep 1.2; kill -INT $pid; wait $pid; rc=$?
 check '[ $rc = 0 ]'
 id=$(q "SELECT max(run_id) FROM run")
 # (the source had 3300 frames more: stopped short, the run is kept and counts nowhere)
 check 'q "SELECT status, message FROM run WHERE run_id = $id" | grep -Eqx "stopped\|stopped by a signal after [0-9]+ of 3301 frames"'
 nf=$(frames $(q "SELECT file_path FROM run WHERE run_id = $id"))
-# (1.2 s after the start at 100 S/s is 120 frames: less the recorder's start-up
-# before its first frame, up to 0.4 s, more the signal's delivery and the block
+# (1.2 s after the run is seen at 100 S/s is 120 frames: less the poll's
+# 0.05 s and a block of 10 frames, more the signal's delivery and the block
 # under way, up to 0.8 s on a loaded machine)
 check '[ "$nf" -gt 80 ] && [ "$nf" -lt 200 ] && [ "$(q "SELECT frames FROM run WHERE run_id = $id")" = "$nf" ]'
 
