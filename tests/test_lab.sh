@@ -182,6 +182,39 @@ if [ -r "$PET" ]; then
 else
     echo "test_lab: no ../shared records, SLAMMER's PET-000 case skipped"
 fi
+# ... and the 90 rigid-block cases of SLAMMER 1.1 that pySLAMMER's
+# verification data collects (fixtures/slammer, with their source): each
+# record scaled to its PGA, downslope (normal) and upslope (inverse), by
+# pySLAMMER's rule: within 2 % or 1 cm, or 0.05 cm below 0.5 cm. Its rule
+# asks 95 % of the cases; this exact solver passes every one
+mkdir slammer && tar -xJf "$SHAKELAB_SOURCE/fixtures/slammer/motions.tar.xz" -C slammer ||
+    no "unpack the SLAMMER motions"
+check 'SL="$SL" python3 - "$SHAKELAB_SOURCE/fixtures/slammer/rigid.csv" <<"PY"
+import csv, os, subprocess, sys
+cases = list(csv.DictReader(open(sys.argv[1])))
+assert len(cases) == 90, len(cases)
+n = good = 0
+worst = 0.0
+for c in cases:
+    for inverse, key in ((False, "normal_displacement_cm"), (True, "inverse_displacement_cm")):
+        cmd = [os.environ["SL"], "slide", "slammer/" + c["ground_motion_file"], "--one-way",
+               "--ky", c["ky_g"], "--hpga", c["target_pga_g"], "--csv"] + (["--inverse"] if inverse else [])
+        out = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
+        row = next(csv.DictReader(out.splitlines()))
+        cm, ref = float(row["peak_disp_in"]) * 2.54, float(c[key])
+        d = abs(cm - ref)
+        ok = d <= 0.05 if ref < 0.5 else (d <= 1.0 or d <= 0.02 * ref)
+        if ref >= 0.5:
+            worst = max(worst, d / ref)
+        if not ok:
+            print("SLAMMER case off:", c["ground_motion_file"], c["target_pga_g"], c["ky_g"],
+                  "inverse" if inverse else "normal", cm, "cm, SLAMMER", ref, file=sys.stderr)
+        n += 1
+        good += ok
+print("test_lab: SLAMMER rigid cases: %d/%d by pySLAMMER rule; above 0.5 cm the largest"
+      " difference is %.2f %%" % (good, n, 100 * worst))
+sys.exit(good != n)
+PY'
 expect 2 "--ky is the yield acceleration of --one-way" $SL slide hs.txt --dt 0.001 --ky 0.1
 expect 2 "--ky sets mu_s and mu_d" $SL slide hs.txt --dt 0.001 --one-way --ky 0.1 --mu-d 0.2
 
