@@ -26,6 +26,15 @@ enum sl_raw_kind {
     SL_RAW_DOUBLE = 2 /* frames are double */
 };
 
+/* The drive a source plays: a record file as formats/record.h reads it
+ * (dt_s <= 0: the file's own; unit "" : g), scaled so its peak is hpga_g. */
+struct sl_drive_input {
+    char path[4096];
+    double dt_s;
+    char unit[16];
+    double hpga_g;
+};
+
 /* What the driver delivers, filled in by open. */
 struct sl_stream_info {
     double rate_hz;        /* frames per second */
@@ -78,10 +87,17 @@ struct sl_driver {
     long (*read)(void *ctx, void *buf, size_t max_frames, struct sl_err *err);
     int (*stop)(void *ctx, struct sl_err *err);
     void (*close)(void *ctx);
+    /* The motion the source plays on the table, when it plays one (sim: its
+     * motion= record): 1 with it in *in, 0 when the source plays none (a
+     * NULL input: none), -1 when the options do not parse. */
+    int (*input)(const char *options, struct sl_drive_input *in, struct sl_err *err);
 };
 
 /* The drivers this build has, NULL-terminated; comedi only when built. */
 const struct sl_driver *const *sl_drivers(void);
 /* The driver for a URI "prefix:options" (options set past the colon), or NULL. */
 const struct sl_driver *sl_driver_find(const char *uri, const char **options);
+/* The motion a run's driver URI plays (sl_driver.input): 1, 0 when it plays
+ * none or the driver is not in this build, -1 when its options do not parse. */
+int sl_driver_input(const char *uri, struct sl_drive_input *in, struct sl_err *err);
 #endif

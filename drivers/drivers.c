@@ -35,3 +35,10 @@ const struct sl_driver *sl_driver_find(const char *uri, const char **options)
         }
     return NULL;
 }
+
+int sl_driver_input(const char *uri, struct sl_drive_input *in, struct sl_err *err)
+{
+    const char *options;
+    const struct sl_driver *d = sl_driver_find(uri, &options);
+    return d && d->input ? d->input(options, in, err) : 0;
+}

@@ -305,6 +305,23 @@ static void sim_close(void *ctx)
     free(s);
 }
 
+static int sim_input(const char *options, struct sl_drive_input *in, struct sl_err *err)
+{
+    struct sim_opts o;
+    int rc = parse_opts(options, &o, err);
+    if (rc == 0) {
+        int np = snprintf(in->path, sizeof in->path, "%s", o.motion);
+        int nu = snprintf(in->unit, sizeof in->unit, "%s", o.unit ? o.unit : "");
+        in->dt_s = o.dt;
+        in->hpga_g = o.hpga;
+        rc = np < (int)sizeof in->path && nu < (int)sizeof in->unit
+                 ? 1
+                 : sl_err_set(err, "sim: the motion's path or unit is too long");
+    }
+    free(o.copy);
+    return rc;
+}
+
 const struct sl_driver sl_driver_sim = {
     .version = SL_DRIVER_VERSION,
     .prefix = "sim",
@@ -312,4 +329,5 @@ const struct sl_driver sl_driver_sim = {
     .open = sim_open,
     .read = sim_read,
     .close = sim_close,
+    .input = sim_input,
 };

@@ -169,7 +169,7 @@ check '[ "$(red "peak_disp_m IS NULL")" = 1 ]'
 # sqlite3 shell never beside shakelab, busy timeout or not)
 $SL --db "$DB" runs --csv >runs.csv || no "runs --csv"
 id=$(last)
-check 'grep "^$id," runs.csv | grep -q ",0.400[0-9]*,,,,,,,\"no_table_v,no_block_h,no_lvdt\",default,0,no target,,,,,[0-9.e-]*,,,,,$"'
+check 'grep "^$id," runs.csv | grep -q ",0.400[0-9]*,,,,,,,\"no_table_v,no_block_h,no_lvdt\",default,0,no target,,,,,[0-9.e-]*,,,,,,,,$"'
 
 # the reduction made while each run streamed in is, to the bit, that of its
 # file read back (reduce again); every column at 17 digits
@@ -357,5 +357,96 @@ for x, y in zip(a, b):
 PY'
 done
 check '[ "$(sqlite3 "$LP" "SELECT DISTINCT json_extract(processing, '"'"'$.lowpass.cutoff_hz'"'"') FROM reduction")" = 10 ]'
+
+# --- the achieved table motion against its input (issue 13, item 8): the
+# 5 %-damped spectrum of table_h over the input's scaled to the target, at
+# 14 periods over 0.1-2 s, against python's own SDOF (Newmark's average
+# acceleration, 20 sub-steps a sample) on the file's counts as sox reads
+# them and on the input written again from its formula. They agree to 4e-4
+# (shakelab samples the peak at h/T <= 0.1 on both sides, python finer)
+SP=$T/sp.db
+python3 - <<"PY"
+import math
+for name, t0, n in (("hs.txt", 0.5, 201), ("long.txt", 1.0, 301)):
+    with open(name, "w") as f:
+        for i in range(n):
+            t = i * 0.01
+            f.write("%.17g\n" % (0.5 * math.sin(math.pi * t / t0) if t <= t0 else 0.0))
+PY
+cat >sdof.py <<"PY"
+import math, subprocess, sys
+# 5 %-damped SDOF by Newmark's average acceleration, 20 sub-steps a sample
+# (excitation linear between samples), from rest, 2 periods of rest after
+def psa(acc, dt, T, zeta=0.05, sub=20):
+    w = 2 * math.pi / T
+    a = list(acc) + [0.0] * int(math.ceil(2 * T / dt))
+    h = dt / sub
+    k = w * w + 2 * zeta * w * 2 / h + 4 / (h * h)
+    u = v = 0.0
+    acc0 = -a[0] - 2 * zeta * w * v - w * w * u
+    top = 0.0
+    for i in range(1, len(a)):
+        for j in range(1, sub + 1):
+            p = -(a[i - 1] + (a[i] - a[i - 1]) * j / sub)
+            rhs = p + (4 / (h * h) * u + 4 / h * v + acc0) + 2 * zeta * w * (2 / h * u + v)
+            un = rhs / k
+            vn = 2 / h * (un - u) - v
+            acc0 = 4 / (h * h) * (un - u) - 4 / h * v - acc0
+            u, v = un, vn
+            top = max(top, abs(u))
+    return w * w * top
+wav, pre_s, inp = sys.argv[1], float(sys.argv[2]), sys.argv[3]
+out = subprocess.run(['sox', wav, '-t', 'dat', '-'], capture_output=True, text=True, check=True).stdout
+th = [float(l.split()[1]) * 32768 * 1e-4 for l in out.splitlines() if not l.startswith(';')]
+npre = int(round(pre_s * 100))
+mu = sum(th[:npre]) / npre
+th = [x - mu for x in th]
+x = [float(l) for l in open(inp)]
+s = 0.5 / max(abs(v) for v in x)
+r = []
+for i in range(14):
+    T = 0.1 * 20 ** (i / 13)
+    r.append(psa(th, 0.01, T) / (s * psa(x, 0.01, T)))
+print('%.6f,%.6f,%.6f' % (sum(r) / 14, min(r), max(r)))
+PY
+$SL --db "$SP" motion import --name halfsine "$MOTF" >/dev/null || no "import the half-sine"
+$SL --db "$SP" motion import --name longer --dt 0.01 long.txt >/dev/null || no "import a longer pulse"
+spr() { sqlite3 -csv "$SP" "SELECT spectrum_ratio_mean, spectrum_ratio_min, spectrum_ratio_max FROM reduction WHERE run_id = (SELECT max(run_id) FROM run)"; }
+spf() { sqlite3 "$SP" "SELECT flags || '|' || coalesce(spectrum_input, '') FROM reduction WHERE run_id = (SELECT max(run_id) FROM run)"; }
+sprec() { $SL --db "$SP" record --quiet --channels map.ini --hpga 0.5 --k 1/4 "$@"; }
+agree() { # stored ratios against python's, on run file $1 and input $2
+    python3 - "$(spr)" "$(python3 sdof.py "$1" 1.0 "$2")" <<"PY"
+import sys
+a, b = ([float(x) for x in s.split(",")] for s in sys.argv[1:3])
+assert all(abs(x - y) <= 2e-3 * y for x, y in zip(a, b)), (a, b)
+PY
+}
+# the fixture's run, named by the stored half-sine: the input it was made of
+sprec --driver "replay:$FR" --record-name halfsine || no "replay as halfsine"
+check '[ "$(spf)" = "|the stored motion '"'halfsine'"'" ]'
+check 'agree "$FR" hs.txt'
+# the same run named by a pulse twice as long: off target, that flag alone
+sprec --driver "replay:$FR" --record-name longer || no "replay as longer"
+check '[ "$(spf)" = "spectrum_off_target|the stored motion '"'longer'"'" ]'
+check 'agree "$FR" long.txt'
+# the right input at a target the table missed, low and high: every ratio
+# is achieved / target HPGA, beyond 20 % on one side, flagged with the HPGA
+sprec --driver "replay:$FR" --record-name halfsine --hpga 0.7 || no "replay at 0.7 g"
+check '[ "$(spf)" = "hpga_off_target,spectrum_off_target|the stored motion '"'halfsine'"'" ]'
+check 'python3 -c "import sys; m, lo, hi = map(float, sys.argv[1].split(\",\")); assert abs(hi - 0.5 / 0.7) < 1e-3 and hi - lo < 2e-4" "$(spr)"'
+sprec --driver "replay:$FR" --record-name halfsine --hpga 0.4 || no "replay at 0.4 g"
+check '[ "$(spf)" = "hpga_off_target,spectrum_off_target|the stored motion '"'halfsine'"'" ]'
+check 'python3 -c "import sys; m, lo, hi = map(float, sys.argv[1].split(\",\")); assert abs(lo - 0.5 / 0.4) < 1e-3 and hi - lo < 2e-4" "$(spr)"'
+# a record no store holds: not compared, and said so
+sprec --driver "replay:$FR" --record-name elsewhere || no "replay as elsewhere"
+check '[ "$(spf)" = "|not compared: no stored motion '"'elsewhere'"', and the driver plays none" ] && [ "$(spr)" = ",," ]'
+# the sim driver's own motion, with 0.002 g of noise on the table
+sprec --driver "sim:motion=$MOTF,mu_d=0.2,noise=0.002,adc_bits=16" || no "sim run"
+check '[ "$(spf)" = "|the driver'"'"'s motion $MOTF" ]'
+check 'agree "$(sqlite3 "$SP" "SELECT file_path FROM run WHERE run_id = (SELECT max(run_id) FROM run)")" hs.txt'
+# reduce --all gives the same as the run's own reduction as it streamed by
+spr >sp1.csv
+$SL --db "$SP" reduce --all >/dev/null || no "reduce --all with spectra"
+check '[ "$(spr)" = "$(cat sp1.csv)" ]'
 
 finish test_reduce

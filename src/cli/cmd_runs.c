@@ -34,10 +34,13 @@ static const char runs_help[] =
     "residual_disp_in,mu_d_identified,flags,surface,counts,not_counted_why,\n"
     "excluded_why,marker_left_in,marker_right_in,slid,noise_rms_g:table_h,\n"
     "noise_rms_g:table_v,noise_rms_g:block_h,noise_rms_in:lvdt,k_peaks,\n"
-    "mu_d_vs_friction (target_*: as given; the others achieved, from the\n"
-    "reduction; empty until a run is reduced; k by least squares of table_v on\n"
-    "table_h, k_peaks VPGA / HPGA; mu_d_vs_friction mu_d identified over the\n"
-    "run's surface's mu_d from its friction tests).\n"
+    "mu_d_vs_friction,spectrum_ratio_mean,spectrum_ratio_min,spectrum_ratio_max\n"
+    "(target_*: as given; the others achieved, from the reduction; empty until a\n"
+    "run is reduced; k by least squares of table_v on table_h, k_peaks VPGA /\n"
+    "HPGA; mu_d_vs_friction mu_d identified over the run's surface's mu_d from\n"
+    "its friction tests; spectrum_ratio_* the 5 %-damped spectrum of table_h over\n"
+    "its input's scaled to the target, 0.1-2 s, where the input is known: the sim\n"
+    "driver's motion, or the stored motion named as the record).\n"
     "'runs show' gives a run's metadata, channel map, reduction and processing,\n"
     "flags, markers and edits; with --csv its time series (time_s, then each\n"
     "channel: accelerometers in g, the LVDT in in, others in their SI unit).\n"
@@ -298,12 +301,21 @@ static void show_text(const struct sl_run_row *r, const struct sl_run_edit *ed, 
         if (!isnan(r->mu_d))
             printf("  mu_d_identified  %.4f (scatter %.4f, 1.4826 MAD)\n", r->mu_d,
                    r->mu_d_scatter);
+        if (!isnan(r->mu_d) && !isnan(r->mu_d_friction))
+            printf("  mu_d_vs_friction %.4f (the surface's friction tests give mu_d %.4f)\n",
+                   r->mu_d / r->mu_d_friction, r->mu_d_friction);
+        if (!isnan(r->spectrum_ratio[0]))
+            printf("  spectrum_ratio   %.4f mean, %.4f to %.4f over 0.1-2 s, against %s\n",
+                   r->spectrum_ratio[0], r->spectrum_ratio[1], r->spectrum_ratio[2],
+                   sl_text_shown(r->spectrum_input, buf, sizeof buf));
+        else if (*r->spectrum_input)
+            printf("  spectrum         %s\n", sl_text_shown(r->spectrum_input, buf, sizeof buf));
     }
     if (*r->flags) {
         printf("\nflags\n");
         char *copy = strdup(r->flags), *save = NULL;
         for (char *f = copy ? strtok_r(copy, ",", &save) : NULL; f; f = strtok_r(NULL, ",", &save))
-            printf("  %-18s %s\n", sl_text_shown(f, kb, sizeof kb),
+            printf("  %-20s %s\n", sl_text_shown(f, kb, sizeof kb),
                    sl_flag_meaning(f, buf, sizeof buf));
         free(copy);
     }
@@ -386,7 +398,7 @@ static int show(const struct cli *c, int argc, char **argv)
     struct sl_run_row r;
     struct sl_run_edit *ed = NULL;
     size_t ned = 0;
-    int found = sl_lab_runs_refresh(st, &e) < 0 ? -1 : sl_store_run_row(st, id, &r, &e);
+    int found = sl_lab_run_row(st, id, &r, &e);
     if (found < 0)
         rc = cli_fail("runs show", &e);
     else if (found == 0)
@@ -412,7 +424,8 @@ static void list_csv(const struct sl_run_row *rows, size_t n)
            "vpga_g,k,peak_disp_in,acc_at_peak_g,residual_disp_in,mu_d_identified,flags,surface,"
            "counts,not_counted_why,excluded_why,marker_left_in,marker_right_in,slid,"
            "noise_rms_g:table_h,noise_rms_g:table_v,noise_rms_g:block_h,noise_rms_in:lvdt,"
-           "k_peaks,mu_d_vs_friction\n");
+           "k_peaks,mu_d_vs_friction,spectrum_ratio_mean,spectrum_ratio_min,"
+           "spectrum_ratio_max\n");
     for (size_t i = 0; i < n; i++) {
         const struct sl_run_row *r = &rows[i];
         char h[32], k[32], rep[32] = "", red[9][32];
@@ -446,13 +459,16 @@ static void list_csv(const struct sl_run_row *rows, size_t n)
         printf(",%s,%s,", red[7], red[8]);
         if (!isnan(r->slide_time_s))
             printf("%d", r->slide_time_s > 0);
-        const double nz[6] = {r->noise_rms[0] / SL_G,
+        const double nz[9] = {r->noise_rms[0] / SL_G,
                               r->noise_rms[1] / SL_G,
                               r->noise_rms[2] / SL_G,
                               r->noise_rms[3] / SL_M_PER_IN,
                               r->k_peaks,
-                              r->mu_d / r->mu_d_friction};
-        for (int j = 0; j < 6; j++) {
+                              r->mu_d / r->mu_d_friction,
+                              r->spectrum_ratio[0],
+                              r->spectrum_ratio[1],
+                              r->spectrum_ratio[2]};
+        for (int j = 0; j < 9; j++) {
             char b[32];
             opt_num(b, sizeof b, nz[j], "%.6g");
             printf(",%s", b);

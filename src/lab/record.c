@@ -13,6 +13,7 @@
 #include "formats/chanmap.h"
 #include "formats/hash.h"
 #include "formats/runmeta.h"
+#include "lab/drive.h"
 #include "lab/runs.h"
 #include "model/campaign.h"
 #include "model/paper.h"
@@ -88,6 +89,8 @@ struct stream_reduce {
     size_t col[SL_MAX_CHANNELS];
     int failed;
     struct sl_err *err;
+    const struct sl_lab_drive *drive; /* the run's input, to check its table against */
+    double rate_hz;
 };
 
 static void stream_reduce_block(void *user, const struct sl_stream_info *si, const void *frames,
@@ -108,6 +111,9 @@ static void stream_reduce_block(void *user, const struct sl_stream_info *si, con
             s->failed = 1;
             return;
         }
+        if (s->drive->known)
+            sl_reducer_keep_table_h(s->r);
+        s->rate_hz = si->rate_hz;
     }
     if (sl_reducer_feed_raw(s->r, s->conv, s->col, frames, si->kind == SL_RAW_INT32, si->nchan, n,
                             s->err) < 0)
@@ -157,8 +163,12 @@ static void log_end(struct sl_store *st, const struct sl_reduce_opts *ro, struct
     res->reducible = res->acq.frames >= 3;
     struct sl_reduction red;
     if (res->reducible && sr->r && !sr->failed &&
-        sl_reducer_finish(sr->r, t, &red, &res->reduce_err) == 0)
+        sl_reducer_finish(sr->r, t, &red, &res->reduce_err) == 0) {
+        size_t nh;
+        const double *h = sl_reducer_table_h(sr->r, &nh);
+        sl_lab_drive_judge(sr->drive, h, nh, sr->rate_hz, &red);
         res->reduced = sl_lab_reduction_save(st, res->run_id, ro, &red, &res->reduce_err) == 0;
+    }
 }
 
 int sl_lab_record(struct sl_store *st, const struct sl_lab_record *r, struct sl_lab_recorded *res,
@@ -171,7 +181,15 @@ int sl_lab_record(struct sl_store *st, const struct sl_lab_record *r, struct sl_
     else
         sl_reduce_defaults(&ro);
     /* the source first: a driver that cannot be opened leaves nothing */
-    struct stream_reduce sr = {.map = r->map, .o = &ro, .err = &res->reduce_err};
+    /* the run's input, read before the source starts */
+    struct sl_lab_drive *drive = malloc(sizeof *drive);
+    if (!drive)
+        return sl_err_set(err, "out of memory");
+    if (sl_lab_drive_resolve(st, r->uri, r->record_name, r->target_hpga_g, drive, err) < 0) {
+        free(drive);
+        return -1;
+    }
+    struct stream_reduce sr = {.map = r->map, .o = &ro, .err = &res->reduce_err, .drive = drive};
     sl_err_set(&res->reduce_err, "nothing was recorded");
     struct sl_acq_opts ao = {.uri = r->uri,
                              .map = r->map,
@@ -183,8 +201,10 @@ int sl_lab_record(struct sl_store *st, const struct sl_lab_record *r, struct sl_
                              .sink = stream_reduce_block,
                              .sink_user = &sr};
     struct make_file mf = {.acq = sl_acq_open(&ao, err)};
-    if (!mf.acq)
+    if (!mf.acq) {
+        free(drive);
         return -1;
+    }
     char ident[33];
     char *map_text = sl_chanmap_format_alloc(r->map);
     if (!map_text || sl_store_identity(st, ident, err) < 0) {
@@ -192,6 +212,7 @@ int sl_lab_record(struct sl_store *st, const struct sl_lab_record *r, struct sl_
             sl_err_set(err, "out of memory");
         free(map_text);
         sl_acq_close(mf.acq);
+        free(drive);
         return -1;
     }
     mf.meta = (struct sl_run_meta){.store = ident,
@@ -224,6 +245,7 @@ int sl_lab_record(struct sl_store *st, const struct sl_lab_record *r, struct sl_
     free(map_text);
     if (rc < 0) {
         sl_acq_close(mf.acq);
+        free(drive);
         return -1;
     }
     sl_acq_record(mf.acq, &res->acq, &res->acq_err);
@@ -231,6 +253,7 @@ int sl_lab_record(struct sl_store *st, const struct sl_lab_record *r, struct sl_
     struct sl_reduce_targets t = {r->target_hpga_g, r->target_k, NAN, NAN};
     log_end(st, &ro, &sr, &t, res);
     sl_reducer_free(sr.r);
+    free(drive);
     return 0;
 }
 

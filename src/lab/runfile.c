@@ -7,6 +7,7 @@
 
 #include "formats/hash.h"
 #include "formats/runmeta.h"
+#include "lab/drive.h"
 #include "model/err.h"
 #include "store/runs.h"
 #include "store/store.h"
@@ -138,13 +139,16 @@ int sl_lab_runfile_at(const char *path, struct sl_lab_runfile *rf, struct sl_err
 }
 
 int sl_lab_runfile_reduce(struct sl_lab_runfile *rf, const struct sl_reduce_opts *o,
-                          struct sl_reduction *out, struct sl_err *err)
+                          const struct sl_lab_drive *drive, struct sl_reduction *out,
+                          struct sl_err *err)
 {
     size_t chunk = 4096;
     struct sl_reduce_channel ch[SL_MAX_CHANNELS];
     sl_reduce_channels(rf->map, ch);
     void *raw = sl_lab_runfile_buffer(rf, chunk);
     struct sl_reducer *r = raw ? sl_reducer_new(rf->info.rate_hz, ch, rf->map->n, o, err) : NULL;
+    if (r && drive && drive->known)
+        sl_reducer_keep_table_h(r);
     int rc = -1;
     if (!raw)
         sl_err_set(err, "out of memory");
@@ -153,8 +157,11 @@ int sl_lab_runfile_reduce(struct sl_lab_runfile *rf, const struct sl_reduce_opts
         if (sl_reducer_feed_raw(r, rf->conv, rf->col, raw, rf->info.is_int,
                                 (size_t)rf->info.channels, (size_t)got, err) < 0)
             break;
-    if (r && got == 0)
-        rc = sl_reducer_finish(r, &rf->targets, out, err);
+    if (r && got == 0 && (rc = sl_reducer_finish(r, &rf->targets, out, err)) == 0 && drive) {
+        size_t nh;
+        const double *h = sl_reducer_table_h(r, &nh);
+        sl_lab_drive_judge(drive, h, nh, rf->info.rate_hz, out);
+    }
     sl_reducer_free(r);
     free(raw);
     return rc;

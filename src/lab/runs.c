@@ -10,6 +10,7 @@
 #include "acq/acq.h"
 #include "formats/chanfile.h"
 #include "formats/hash.h"
+#include "lab/drive.h"
 #include "lab/runfile.h"
 #include "model/paper.h"
 #include "store/friction.h"
@@ -63,6 +64,16 @@ static int friction_mu_d(struct sl_store *st, struct sl_run_row *rows, size_t n,
     return 0;
 }
 
+int sl_lab_run_row(struct sl_store *st, int64_t run_id, struct sl_run_row *row, struct sl_err *err)
+{
+    int found = sl_lab_runs_refresh(st, err) < 0 ? -1 : sl_store_run_row(st, run_id, row, err);
+    if (found == 1 && friction_mu_d(st, row, 1, err) < 0) {
+        sl_run_row_free(row);
+        return -1;
+    }
+    return found;
+}
+
 int sl_lab_runs_list(struct sl_store *st, struct sl_run_row **rows, size_t *n, struct sl_err *err)
 {
     if (sl_lab_runs_refresh(st, err) < 0 || sl_store_runs_list(st, rows, n, err) < 0)
@@ -99,11 +110,25 @@ int sl_lab_reduce(struct sl_store *st, int64_t run_id, const struct sl_reduce_op
     struct sl_lab_runfile rf;
     if (sl_lab_runfile_open(st, run_id, &rf, err) < 0)
         return -1;
+    struct sl_run_row row;
+    struct sl_lab_drive *drive = malloc(sizeof *drive);
     struct sl_reduction red;
-    int rc = sl_lab_runfile_reduce(&rf, o, &red, err) == 0 &&
+    int got = drive ? sl_store_run_row(st, run_id, &row, err) : sl_err_set(err, "out of memory");
+    if (got <= 0) {
+        if (got == 0)
+            sl_err_set(err, "no run %lld", (long long)run_id);
+        free(drive);
+        sl_lab_runfile_close(&rf);
+        return -1;
+    }
+    int rc = sl_lab_drive_resolve(st, row.driver_uri, row.record_name, row.target_hpga_g, drive,
+                                  err) == 0 &&
+                     sl_lab_runfile_reduce(&rf, o, drive, &red, err) == 0 &&
                      sl_lab_reduction_save(st, run_id, o, &red, err) == 0
                  ? 0
                  : -1;
+    sl_run_row_free(&row);
+    free(drive);
     sl_lab_runfile_close(&rf);
     return rc;
 }

@@ -20,6 +20,8 @@ int sl_lab_runs_refresh(struct sl_store *st, struct sl_err *err);
  * runs whose recorder is gone are shown interrupted without storing it. */
 struct sl_run_row;
 int sl_lab_runs_list(struct sl_store *st, struct sl_run_row **rows, size_t *n, struct sl_err *err);
+/* one run's row as the list gives it: 1, 0 when there is no such run */
+int sl_lab_run_row(struct sl_store *st, int64_t run_id, struct sl_run_row *row, struct sl_err *err);
 
 /* A reduction into the store, with the processing that made it. */
 int sl_lab_reduction_save(struct sl_store *st, int64_t run_id, const struct sl_reduce_opts *o,

@@ -66,13 +66,15 @@ int sl_sdof_response(const double *acc, size_t n, double dt, double period_s, do
     return 0;
 }
 
-#define LANES 4
+#define LANES 16
 
 /* max |u| for up to LANES oscillators driven by the same record, each with
  * nsub sub-steps per sample, then tail_steps samples of free vibration. The
- * lanes share the input, so the inner loop runs across them. A lane whose own
- * tail is shorter runs on harmlessly: damped free-vibration peaks only
- * decrease. */
+ * lanes share the input, so the inner loop runs across them, in fours the
+ * compiler turns into vector operations (16 lanes: a spectrum's periods of
+ * equal sub-steps at once; the unused lanes of a four copy lane 0). A lane
+ * whose own tail is shorter runs on harmlessly: damped free-vibration peaks
+ * only decrease. */
 static void peak_response(const double *acc, size_t n, const struct sl_nj *m, int lanes, int nsub,
                           size_t tail_steps, double *peak)
 {
@@ -85,13 +87,14 @@ static void peak_response(const double *acc, size_t n, const struct sl_nj *m, in
         b11[l] = q->b11, b12[l] = q->b12, b21[l] = q->b21, b22[l] = q->b22;
     }
     double inv = 1.0 / nsub;
+    int nl = (lanes + 3) / 4 * 4; /* the lanes run, in fours */
     for (size_t i = 1; i < n + tail_steps; i++) {
         double ga = i - 1 < n ? acc[i - 1] : 0.0;
         double gb = i < n ? acc[i] : 0.0;
         double slope = (gb - ga) * inv;
         for (int j = 0; j < nsub; j++) {
             double g0 = ga + slope * j, g1 = ga + slope * (j + 1);
-            for (int l = 0; l < LANES; l++) {
+            for (int l = 0; l < nl; l++) {
                 double xn = a11[l] * x[l] + a12[l] * v[l] - b11[l] * g0 - b12[l] * g1;
                 v[l] = a21[l] * x[l] + a22[l] * v[l] - b21[l] * g0 - b22[l] * g1;
                 x[l] = xn;

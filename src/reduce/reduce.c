@@ -63,7 +63,7 @@ void sl_reduce_channels(const struct sl_chanmap *map, struct sl_reduce_channel *
 }
 
 /* a flag, once: "what" or "what:CHANNEL" */
-static void flag(struct sl_reduction *r, const char *what, const char *chan)
+void sl_reduction_flag(struct sl_reduction *r, const char *what, const char *chan)
 {
     char tok[128];
     snprintf(tok, sizeof tok, "%s%s%s", what, chan ? ":" : "", chan ? chan : "");
@@ -188,6 +188,10 @@ struct sl_reducer {
     /* with a low-pass, the role channels kept whole */
     double *keep[SL_ROLE_COUNT];
     size_t nkeep, keep_cap;
+    /* table_h kept whole on request (sl_reducer_keep_table_h) */
+    int keep_series;
+    double *series;
+    size_t nseries, series_cap;
     /* the tracked quantities, over the offset (and filtered) role channels */
     size_t i; /* frames tracked */
     double th_peak, tv_peak, ab_peak, x_peak;
@@ -281,11 +285,23 @@ struct sl_reducer *sl_reducer_new(double rate_hz, const struct sl_reduce_channel
     return r;
 }
 
+void sl_reducer_keep_table_h(struct sl_reducer *r)
+{
+    r->keep_series = 1;
+}
+
+const double *sl_reducer_table_h(const struct sl_reducer *r, size_t *n)
+{
+    *n = r->nseries;
+    return r->series;
+}
+
 void sl_reducer_free(struct sl_reducer *r)
 {
     if (!r)
         return;
     free(r->held);
+    free(r->series);
     for (int k = 0; k < SL_ROLE_COUNT; k++)
         free(r->keep[k]);
     free(r->ring);
@@ -440,6 +456,18 @@ static int track_raw(struct sl_reducer *r, const double *const *x, size_t n, str
             for (size_t i = 0; i < m; i++)
                 out[i] = isfinite(in[i]) ? in[i] - mu : 0.0;
             p[q] = out;
+        }
+        if (r->keep_series && p[0]) {
+            if (r->nseries + m > r->series_cap) {
+                size_t cap = r->series_cap ? 2 * r->series_cap : 65536;
+                double *k = realloc(r->series, cap * sizeof *k);
+                if (!k)
+                    return sl_err_set(err, "out of memory");
+                r->series = k;
+                r->series_cap = cap;
+            }
+            memcpy(r->series + r->nseries, p[0], m * sizeof(double));
+            r->nseries += m;
         }
         if (r->o.lowpass_hz > 0) { /* the filter needs them whole */
             if (r->nkeep + m > r->keep_cap) {
@@ -664,7 +692,8 @@ int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
             return -1;
     }
     res->pre_event_used_s = r->npre * r->dt;
-    res->k_peaks = NAN;
+    res->k_peaks = res->spectrum_ratio_mean = res->spectrum_ratio_min = NAN;
+    res->spectrum_ratio_max = NAN;
     for (int q = 0; q < 4; q++) {
         int c = r->idx[tracked[q]];
         res->noise_rms[q] = c >= 0 ? r->ch[c].pre_rms : NAN;
@@ -674,17 +703,17 @@ int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
     for (size_t c = 0; c < r->nchan; c++) {
         const struct chan_track *k = &r->ch[c];
         if (k->saturated)
-            flag(res, "saturated", k->name);
+            sl_reduction_flag(res, "saturated", k->name);
         if (k->clipped)
-            flag(res, k->role == SL_ROLE_LVDT ? "lvdt_stroke" : "clipped",
-                 k->role == SL_ROLE_LVDT ? NULL : k->name);
+            sl_reduction_flag(res, k->role == SL_ROLE_LVDT ? "lvdt_stroke" : "clipped",
+                              k->role == SL_ROLE_LVDT ? NULL : k->name);
         if (k->bad)
-            flag(res, "nonfinite", k->name);
+            sl_reduction_flag(res, "nonfinite", k->name);
         if (!(k->hi > k->lo)) {
             /* a still LVDT is a block that did not slide, a still vertical
              * at a target k of 0 the motion asked for: observations */
             if (k->role != SL_ROLE_LVDT && !(k->role == SL_ROLE_TABLE_V && t->target_k == 0))
-                flag(res, "flat", k->name);
+                sl_reduction_flag(res, "flat", k->name);
             continue;
         }
         /* a spike leaves its neighbours by a fraction of the range and by
@@ -692,10 +721,10 @@ int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
          * vertical at k = 0) has no spikes */
         double range = k->fs > 0 ? 2.0 * k->fs : k->hi - k->lo;
         if (k->spike > o->spike_fraction * range && k->spike > SPIKE_NOISE * k->pre_jitter)
-            flag(res, "spike", k->name);
+            sl_reduction_flag(res, "spike", k->name);
         double lim = k->role == SL_ROLE_LVDT ? o->pre_noise_lvdt_m : o->pre_noise_g * SL_G;
         if (k->role != SL_ROLE_OTHER && k->pre_rms > lim)
-            flag(res, "noisy_pre", k->name);
+            sl_reduction_flag(res, "noisy_pre", k->name);
     }
     int th = r->idx[SL_ROLE_TABLE_H] >= 0, tv = r->idx[SL_ROLE_TABLE_V] >= 0;
     int ab = r->idx[SL_ROLE_BLOCK_H] >= 0, x = r->idx[SL_ROLE_LVDT] >= 0;
@@ -706,14 +735,14 @@ int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
          * a saturated peak is judged no further (saturated:CH says it) */
         int sat = r->ch[r->idx[SL_ROLE_TABLE_H]].saturated > 0;
         if (!sat && res->hpga_ms2 > SL_HPGA_PLAUSIBLE_G * SL_G)
-            flag(res, "hpga_implausible", NULL);
+            sl_reduction_flag(res, "hpga_implausible", NULL);
         if (isfinite(t->target_hpga_g) && t->target_hpga_g > 0) {
             res->hpga_deviation = res->hpga_ms2 / (t->target_hpga_g * SL_G) - 1.0;
             if (!sat && fabs(res->hpga_deviation) > o->hpga_tolerance)
-                flag(res, "hpga_off_target", NULL);
+                sl_reduction_flag(res, "hpga_off_target", NULL);
         }
     } else {
-        flag(res, "no_table_h", NULL);
+        sl_reduction_flag(res, "no_table_h", NULL);
     }
     if (tv) {
         res->vpga_ms2 = r->tv_peak;
@@ -732,16 +761,16 @@ int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
                 if (fabs(res->k_deviation) > o->k_tolerance &&
                     !r->ch[r->idx[SL_ROLE_TABLE_H]].saturated &&
                     !r->ch[r->idx[SL_ROLE_TABLE_V]].saturated)
-                    flag(res, "k_off_target", NULL);
+                    sl_reduction_flag(res, "k_off_target", NULL);
             }
         }
     } else {
-        flag(res, "no_table_v", NULL);
+        sl_reduction_flag(res, "no_table_v", NULL);
     }
     if (ab)
         res->peak_block_acc_ms2 = r->ab_peak;
     else
-        flag(res, "no_block_h", NULL);
+        sl_reduction_flag(res, "no_block_h", NULL);
     /* a peak within a few times its channel's pre-event noise is noise; the
      * vertical at a target k of 0 is meant to be */
     const double peaks[3] = {r->th_peak, r->tv_peak, r->ab_peak};
@@ -750,10 +779,10 @@ int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
         if (c < 0 || !(r->ch[c].hi > r->ch[c].lo) || (q == 1 && t->target_k == 0))
             continue;
         if (peaks[q] < PEAK_OVER_NOISE * r->ch[c].pre_peak)
-            flag(res, "below_noise", r->ch[c].name);
+            sl_reduction_flag(res, "below_noise", r->ch[c].name);
     }
     if (!x) {
-        flag(res, "no_lvdt", NULL);
+        sl_reduction_flag(res, "no_lvdt", NULL);
         refuse_saturated(r, res);
         return 0;
     }
@@ -782,12 +811,12 @@ int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
         /* it slid long enough, yet the block's accelerometer gave no
          * steady reading: a problem. A slide too short for mu_d (the
          * demo's at 0.3 g) is an observation: mu_d is left empty */
-        flag(res, "mu_d_unidentified", NULL);
+        sl_reduction_flag(res, "mu_d_unidentified", NULL);
     }
     /* the LVDT against the accelerometers: each slide's travel both ways */
     if (ab && th && r->path_lvdt > LVDT_ACCEL_MIN_M &&
         fabs(r->path_acc / r->path_lvdt - 1.0) > LVDT_ACCEL_TOLERANCE)
-        flag(res, "lvdt_accel_disagree", NULL);
+        sl_reduction_flag(res, "lvdt_accel_disagree", NULL);
     /* permanent markers against the LVDT's residual */
     if (isfinite(t->marker_left_m) || isfinite(t->marker_right_m)) {
         double ml = t->marker_left_m, mr = t->marker_right_m;
@@ -795,7 +824,7 @@ int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
                                                 : fabs(isfinite(ml) ? ml : mr);
         double rd = fabs(res->residual_disp_m);
         if (fabs(rd - m) > o->marker_tolerance * fmax(m, rd))
-            flag(res, "markers_disagree", NULL);
+            sl_reduction_flag(res, "markers_disagree", NULL);
     }
     refuse_saturated(r, res);
     return 0;

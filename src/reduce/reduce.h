@@ -110,6 +110,15 @@ int sl_reducer_feed_raw(struct sl_reducer *r, const struct sl_si_conv *conv, con
                         const void *raw, int is_int, size_t stride, size_t n, struct sl_err *err);
 int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
                       struct sl_reduction *out, struct sl_err *err);
+/* Keep the table_h channel whole, its pre-event offset taken off and before
+ * any filter (call before the first block): sl_reducer_table_h gives it,
+ * the frames fed so far, for checks outside the reducer (the achieved
+ * spectrum, lab/spectrum.h). NULL and 0 when not kept or no table_h. */
+void sl_reducer_keep_table_h(struct sl_reducer *r);
+const double *sl_reducer_table_h(const struct sl_reducer *r, size_t *n);
 void sl_reducer_free(struct sl_reducer *r);
+
+/* Add a flag (what, or what:chan) to a reduction's flags, once. */
+void sl_reduction_flag(struct sl_reduction *r, const char *what, const char *chan);
 
 #endif

@@ -30,6 +30,12 @@ struct sl_reduction {
      * and the largest excursion from it, SI; NAN without the channel */
     double noise_rms[4], noise_peak[4];
     double k_peaks; /* VPGA / HPGA, beside k (the least-squares ratio) */
+    /* the achieved table_h spectrum against the run's input scaled to the
+     * target (lab/spectrum.h: sl_lab_spectrum_check): the mean, smallest
+     * and largest ratio over 0.1-2 s, and the input compared ("" and NAN
+     * where the run's input is not known; the reducer leaves them so) */
+    double spectrum_ratio_mean, spectrum_ratio_min, spectrum_ratio_max;
+    char spectrum_input[4200];
     char flags[SL_REDUCE_FLAGS_LEN];
 };
 

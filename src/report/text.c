@@ -62,6 +62,11 @@ const char *sl_flag_meaning(const char *flag, char *buf, size_t len)
                                 "acceleration relative to the table's differ by more than 25 %% "
                                 "over the slides: is a scale in the channel map wrong?"},
         {"mu_d_unidentified", "the block did not slide long enough to identify mu_d"},
+        {"spectrum_off_target", "the achieved table motion's 5 %%-damped spectrum differs from "
+                                "its input's, scaled to the target HPGA, by more than 20 %% "
+                                "somewhere over 0.1-2 s: the table did not play its drive"},
+        {"below_noise", "%s's peak is less than three times its pre-event noise peak: it "
+                        "measured noise"},
     };
     const char *colon = strchr(flag, ':');
     size_t n = colon ? (size_t)(colon - flag) : strlen(flag);

@@ -331,3 +331,45 @@ void sl_motion_list_free(struct sl_motion_list *l)
     l->m = NULL;
     l->count = 0;
 }
+
+int sl_store_motion_named(struct sl_store *st, const char *name, struct sl_motion_list *out,
+                          struct sl_err *err)
+{
+    memset(out, 0, sizeof *out);
+    sqlite3_stmt *s;
+    if (sl_db_prepare(st,
+                      "SELECT m.motion_id, m.idx, m.name, m.source, m.dt_s, m.n_samples, "
+                      "m.acc_ms2, m.set_id, t.name FROM motion m JOIN motion_set t USING (set_id) "
+                      "WHERE m.name = ?1 OR (t.name = ?1 AND (SELECT count(*) FROM motion o "
+                      "WHERE o.set_id = m.set_id) = 1) ORDER BY m.set_id LIMIT 2",
+                      &s, err) < 0)
+        return -1;
+    sqlite3_bind_text(s, 1, name, -1, SQLITE_STATIC);
+    int rc = sqlite3_step(s);
+    if (rc == SQLITE_DONE) {
+        sqlite3_finalize(s);
+        return 0;
+    }
+    if (rc != SQLITE_ROW) {
+        sqlite3_finalize(s);
+        return sl_db_err(st, err, "cannot read motions");
+    }
+    char first[256];
+    snprintf(first, sizeof first, "%s", (const char *)sqlite3_column_text(s, 8));
+    if (!(out->m = calloc(1, sizeof *out->m))) {
+        sqlite3_finalize(s);
+        return sl_err_set(err, "out of memory");
+    }
+    out->count = 1;
+    int got = motion_row(st, s, sqlite3_column_int64(s, 7), out->m, err);
+    if (got == 0 && (rc = sqlite3_step(s)) != SQLITE_DONE)
+        got = rc == SQLITE_ROW ? sl_err_set(err, "motion '%s' is in more than one set (%s, %s)",
+                                            name, first, (const char *)sqlite3_column_text(s, 8))
+                               : sl_db_err(st, err, "cannot read motions");
+    sqlite3_finalize(s);
+    if (got < 0) {
+        sl_motion_list_free(out);
+        return -1;
+    }
+    return 1;
+}

@@ -72,5 +72,11 @@ struct sl_motion_list {
 int sl_store_motions_load(struct sl_store *st, int64_t set_id, struct sl_motion_list *out,
                           struct sl_err *err);
 void sl_motion_list_free(struct sl_motion_list *l);
+/* The stored motion of that name, in whichever set holds it, or the one
+ * motion of a set of that name (a record imported alone): 1 with it in
+ * *out (its list of one), 0 when no set holds one, -1 when more than one
+ * does (the error names them) or on error. */
+int sl_store_motion_named(struct sl_store *st, const char *name, struct sl_motion_list *out,
+                          struct sl_err *err);
 
 #endif

@@ -416,7 +416,8 @@ static int rows_of(struct sl_store *st, int64_t only, struct sl_run_row **rows, 
                       "d.peak_disp_time_s, d.slide_time_s, r.marker_left_m, r.marker_right_m, "
                       "coalesce(c.hard_reason, ''), coalesce(c.flag_reason, ''), r.channel_map, "
                       "d.noise_rms_table_h, d.noise_rms_table_v, d.noise_rms_block_h, "
-                      "d.noise_rms_lvdt, d.k_peaks FROM run r "
+                      "d.noise_rms_lvdt, d.k_peaks, d.spectrum_ratio_mean, d.spectrum_ratio_min, "
+                      "d.spectrum_ratio_max, d.spectrum_input FROM run r "
                       "LEFT JOIN reduction d USING (run_id) JOIN run_count c USING (run_id) "
                       "WHERE ?1 = 0 OR r.run_id = ?1 ORDER BY r.run_id",
                       &s, err) < 0)
@@ -473,6 +474,9 @@ static int rows_of(struct sl_store *st, int64_t only, struct sl_run_row **rows, 
             .noise_rms = {sl_db_col_opt_double(s, 36), sl_db_col_opt_double(s, 37),
                           sl_db_col_opt_double(s, 38), sl_db_col_opt_double(s, 39)},
             .k_peaks = sl_db_col_opt_double(s, 40),
+            .spectrum_ratio = {sl_db_col_opt_double(s, 41), sl_db_col_opt_double(s, 42),
+                               sl_db_col_opt_double(s, 43)},
+            .spectrum_input = sl_db_col_strdup(s, 44, &oom),
             .mu_d_friction = NAN,
         };
         snprintf(r->hard_reason, sizeof r->hard_reason, "%s", sqlite3_column_text(s, 33));
@@ -517,9 +521,10 @@ void sl_run_rows_free(struct sl_run_row *rows, size_t n)
 
 void sl_run_row_free(struct sl_run_row *r)
 {
-    char *const f[] = {r->label,      r->record_name, r->status,       r->file_path,  r->flags,
-                       r->surface,    r->message,     r->excluded_why, r->started_at, r->sha256,
-                       r->driver_uri, r->processing,  r->reduced_at,   r->channel_map};
+    char *const f[] = {r->label,      r->record_name, r->status,        r->file_path,
+                       r->flags,      r->surface,     r->message,       r->excluded_why,
+                       r->started_at, r->sha256,      r->driver_uri,    r->processing,
+                       r->reduced_at, r->channel_map, r->spectrum_input};
     for (size_t i = 0; i < sizeof f / sizeof f[0]; i++)
         free(f[i]);
     memset(r, 0, sizeof *r);
@@ -536,9 +541,11 @@ int sl_store_reduction_save(struct sl_store *st, int64_t run_id, const struct sl
                       "slide_time_s, mu_d_identified, mu_d_scatter, flags, hpga_deviation, "
                       "k_deviation, mu_d_samples, pre_event_s, noise_rms_table_h, "
                       "noise_rms_table_v, noise_rms_block_h, noise_rms_lvdt, noise_peak_table_h, "
-                      "noise_peak_table_v, noise_peak_block_h, noise_peak_lvdt, k_peaks) VALUES "
+                      "noise_peak_table_v, noise_peak_block_h, noise_peak_lvdt, k_peaks, "
+                      "spectrum_input, spectrum_ratio_mean, spectrum_ratio_min, "
+                      "spectrum_ratio_max) VALUES "
                       "(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
-                      "?, ?, ?, ?, ?)",
+                      "?, ?, ?, ?, ?, ?, ?, ?, ?)",
                       &s, err) < 0)
         return -1;
     sqlite3_bind_int64(s, 1, run_id);
@@ -569,6 +576,10 @@ int sl_store_reduction_save(struct sl_store *st, int64_t run_id, const struct sl
         sl_db_bind_opt_double(s, 26 + q, r->noise_peak[q]);
     }
     sl_db_bind_opt_double(s, 30, r->k_peaks);
+    sl_db_bind_opt_text(s, 31, *r->spectrum_input ? r->spectrum_input : NULL);
+    sl_db_bind_opt_double(s, 32, r->spectrum_ratio_mean);
+    sl_db_bind_opt_double(s, 33, r->spectrum_ratio_min);
+    sl_db_bind_opt_double(s, 34, r->spectrum_ratio_max);
     int rc = sl_db_step_done(st, s, err, "cannot store the reduction");
     sqlite3_finalize(s);
     return rc;

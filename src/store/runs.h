@@ -129,6 +129,8 @@ struct sl_run_row {
     double mu_d_scatter, hpga_deviation, k_deviation, peak_disp_time_s, slide_time_s;
     double marker_left_m, marker_right_m; /* NAN: none */
     double noise_rms[4], k_peaks;         /* reduction.h's SL_NOISE_*, SI */
+    double spectrum_ratio[3];             /* mean, min, max; NAN: input not known */
+    char *spectrum_input;                 /* what the table was compared with; "" when nothing */
     double mu_d_friction; /* the surface's friction-test mu_d (lab/runs.h fills it), NAN */
     char hard_reason[24], flag_reason[24];
 };
