@@ -73,33 +73,57 @@ else
 fi
 
 # --- 2. files made with sox: known peaks, and each flag from a file made to raise it
-# four channels at 100 S/s, 16-bit: counts = 32768 x sox amplitude; the map's
-# 1e-4 g/count makes full scale 3.2767 g > 2 g full_scale, so clipping is
-# what reaches 2 g
-mk() { sox -n -r 100 -b 16 -D "$@"; }   # -D: no dither, so silence is silent
-# table_h: 1 s rest, then a 1 Hz sine of 0.4 g (0.4 / 3.2768 = 0.12207 of full scale)
-mk th.wav synth 1 sine 0 synth 0 sine 0 : synth 4 sine 1 vol 0.1220703125
-mk tv.wav synth 1 sine 0 : synth 4 sine 1 vol 0.03662109375      # 0.12 g: k = 0.3
-mk bh.wav synth 1 sine 0 : synth 4 square 1 vol 0.06408691406    # +-0.21 g
-mk lv.wav synth 1 sine 0 : synth 4 sine 0.25 vol 0.0762939453    # 2.5 in at 0.001 in/count
-# the clean run holds together: the LVDT goes out and back from rest, x =
-# 2.5 in (1 - cos(pi t / 2)) / 2 over the 4 s, and the block's acceleration
-# is the table's plus x'' (python writes the counts, sox the file)
-python3 - <<'P'
-import math, struct
-s = []
-for i in range(500):
-    t = i / 100
-    u = max(0.0, t - 1)
-    th = 0.4 * math.sin(2 * math.pi * u) if t >= 1 else 0.0
-    tv = 0.12 * math.sin(2 * math.pi * u) if t >= 1 else 0.0
-    x = 2.5 * (1 - math.cos(math.pi * u / 2)) / 2 if t >= 1 else 0.0
-    xdd = 2.5 * 0.0254 * (math.pi / 2) ** 2 / 2 * math.cos(math.pi * u / 2) if t >= 1 else 0.0
-    bh = th + xdd / 9.80665
-    s += [round(th / 1e-4), round(tv / 1e-4), round(bh / 1e-4), round(x / 0.001)]
-open("clean.raw", "wb").write(struct.pack("<%dh" % len(s), *s))
+# four channels at 100 S/s, 16-bit counts; the map's 1e-4 g/count makes full
+# scale 3.2767 g > 2 g full_scale, so clipping is what reaches 2 g. The clean
+# run holds together: table_h 1 s at rest, then a 1 Hz sine of 0.4 g, table_v
+# 0.3 of it (k = 0.3), the LVDT out and back from rest, x = 2.5 in (1 - cos(pi
+# t / 2)) / 2 over the 4 s, and the block's acceleration the table's plus x''.
+# Each file made to fail is the clean run with one fault, and raises that
+# fault's flag and no other (python writes the counts, sox the files)
+cat >gen.py <<"P"
+import math, random, struct
+def clean():
+    rows = []
+    for i in range(500):
+        t = i / 100
+        u = max(0.0, t - 1)
+        th = 0.4 * math.sin(2 * math.pi * u) if t >= 1 else 0.0
+        tv = 0.12 * math.sin(2 * math.pi * u) if t >= 1 else 0.0
+        x = 2.5 * (1 - math.cos(math.pi * u / 2)) / 2 if t >= 1 else 0.0
+        xdd = 2.5 * 0.0254 * (math.pi / 2) ** 2 / 2 * math.cos(math.pi * u / 2) if t >= 1 else 0.0
+        rows.append([th / 1e-4, tv / 1e-4, (th + xdd / 9.80665) / 1e-4, x / 0.001])
+    return rows
+def pcm(name, rows):
+    s = [round(v) for r in rows for v in r]
+    open(name, "wb").write(struct.pack("<%dh" % len(s), *s))
+pcm("clean.raw", clean())
+r = clean()
+for i in range(300, 320): r[i][0] = 20000          # table_h held at its 2 g full scale
+pcm("clip.raw", r)
+r = clean()
+for row in r: row[1] = 0                           # table_v silent
+pcm("flat.raw", r)
+r = clean(); r[300][0] = 1.9 / 1e-4                # one sample of 1.9 g in table_h
+pcm("spike.raw", r)
+r = clean()
+for row in r: row[3] = min(row[3] * 10, 20000)     # the LVDT past its 20 in stroke
+pcm("stroke.raw", r)
+r = clean(); g = random.Random(7)
+for i in range(100): r[i][0] += g.gauss(0, 0.03 / 1e-4)   # table_h shaking before the motion
+pcm("noisy.raw", r)
+# a NaN in table_h, in a float WAV of counts (sox clips NaN to -1, so this
+# one is written directly: a 44-byte IEEE-float header and the samples)
+r = clean(); r[250][0] = float("nan")
+s = [float(v) for row in r for v in row]
+data = struct.pack("<%df" % len(s), *s)
+hdr = b"RIFF" + struct.pack("<I", 36 + len(data)) + b"WAVEfmt " + struct.pack("<IHHIIHH", 16, 3, 4, 100, 1600, 16, 32) + b"data" + struct.pack("<I", len(data))
+open("nan.wav", "wb").write(hdr + data)
 P
-sox -t raw -r 100 -e signed -b 16 -c 4 clean.raw clean.wav
+python3 gen.py || no "write the counts"
+for f in clean clip flat spike stroke noisy; do
+    sox -t raw -r 100 -e signed -b 16 -c 4 $f.raw $f.wav || no "sox $f"
+done
+check '[ "$(sox --i -s nan.wav)" = 500 ] && [ "$(sox --i -s clean.wav)" = 500 ]'
 rec() { $SL --db "$DB" record --quiet --channels map.ini --driver "replay:$1" "${@:2}"; }
 rec clean.wav --hpga 0.4 --k 0.3 || no "record clean"
 check 'within "$(red "hpga_ms2 / 9.80665")" 0.4 0.001'
@@ -108,51 +132,15 @@ check 'awk -v d="$(red hpga_deviation)" -v k="$(red k_deviation)" "BEGIN { exit 
 check '[ "$(red "round(pre_event_s, 2)")" = 1.0 ]'
 check 'within "$(red "peak_disp_m / 0.0254")" 2.5 0.002'
 check '[ -z "$(flags)" ]'
-# clipping: table_h driven past its 2 g full scale, held there
-mk thc.wav synth 1 sine 0 : synth 4 square 1 vol 0.7
-sox -M thc.wav tv.wav bh.wav lv.wav clip.wav; rec clip.wav
-check 'flags | grep -q "clipped:table_h"'
-# a flat channel: table_v silent
-mk z.wav synth 5 sine 0 vol 0
-sox -M th.wav z.wav bh.wav lv.wav flat.wav; rec flat.wav
-check 'flags | grep -q "flat:table_v"'
-# a spike: one sample of 1.5 g in table_h (made with python, written by sox)
-python3 - <<'P'
-import struct, math
-s = []
-for i in range(500):
-    t = i / 100
-    th = 0 if t < 1 else 0.4 * math.sin(2 * math.pi * (t - 1))
-    if i == 300: th = 1.9
-    s += [round(th / 1e-4), 0, 0, round(2.5 * math.sin(2 * math.pi * 0.25 * max(0, t - 1)) / 0.001)]
-open('spike.raw', 'wb').write(struct.pack('<%dh' % len(s), *s))
-P
-sox -t raw -r 100 -e signed -b 16 -c 4 spike.raw spike.wav; rec spike.wav
-check 'flags | grep -q "spike:table_h"'
-# non-finite samples: a NaN in a float WAV (sox clips NaN to -1, so this one is
-# written directly: a 44-byte IEEE-float header and the samples)
-python3 - <<'P'
-import struct, math
-s = []
-for i in range(500):
-    t = i / 100
-    s += [0.04 * math.sin(2 * math.pi * t) if i != 250 else float('nan'), 0.0, 0.0, 0.0]
-data = struct.pack('<%df' % len(s), *s)
-hdr = b'RIFF' + struct.pack('<I', 36 + len(data)) + b'WAVEfmt ' + struct.pack('<IHHIIHH', 16, 3, 4, 100, 1600, 16, 32) + b'data' + struct.pack('<I', len(data))
-open('nan.wav', 'wb').write(hdr + data)
-P
-check '[ "$(sox --i -s nan.wav)" = 500 ]'
-rec nan.wav
-check 'flags | grep -q "nonfinite:table_h"'
-# the LVDT at its stroke: 20 in full scale reached and held
-mk lvs.wav synth 1 sine 0 : synth 4 square 0.25 vol 0.62
-sox -M th.wav tv.wav bh.wav lvs.wav stroke.wav; rec stroke.wav
-check 'flags | grep -q "lvdt_stroke"'
-# pre-event noise: the table shakes before the motion (white noise, 0.09 g rms
-# after the mix halves it; -R: the same noise every run)
-sox -R -n -r 100 -b 16 -D thn.wav synth 5 whitenoise vol 3
-sox -m thn.wav th.wav thn2.wav; sox -M thn2.wav tv.wav bh.wav lv.wav noisy.wav; rec noisy.wav
-check 'flags | grep -q "noisy_pre:table_h"'
+# the faults, each alone: table_h held at its 2 g full scale for 0.2 s; table_v
+# silent; one sample of 1.9 g in table_h; the LVDT driven past its 20 in
+# stroke; table_h shaking (0.03 g rms) before the motion; a NaN in table_h
+# (a float WAV, as sox would clip a NaN)
+for f in clip:clipped:table_h flat:flat:table_v spike:spike:table_h stroke:lvdt_stroke \
+    noisy:noisy_pre:table_h nan:nonfinite:table_h; do
+    rec "${f%%:*}.wav" || no "record ${f%%:*}"
+    check '[ "$(flags)" = "${f#*:}" ]'
+done
 # achieved HPGA more than 10 % off the target
 rec clean.wav --hpga 0.5
 check 'flags | grep -q "hpga_off_target"'

@@ -700,8 +700,13 @@ int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
         res->noise_peak[q] = c >= 0 ? r->ch[c].pre_peak : NAN;
     }
     const struct sl_reduce_opts *o = &r->o;
+    /* a channel with a fault of its own (saturated, clipped, not finite,
+     * flat, a spike, a noisy pre-event window), which the checks between sensors
+     * leave alone: its own flag says it */
+    int faulty[SL_MAX_CHANNELS] = {0};
     for (size_t c = 0; c < r->nchan; c++) {
         const struct chan_track *k = &r->ch[c];
+        faulty[c] = k->saturated || k->clipped || k->bad;
         if (k->saturated)
             sl_reduction_flag(res, "saturated", k->name);
         if (k->clipped)
@@ -712,19 +717,25 @@ int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
         if (!(k->hi > k->lo)) {
             /* a still LVDT is a block that did not slide, a still vertical
              * at a target k of 0 the motion asked for: observations */
-            if (k->role != SL_ROLE_LVDT && !(k->role == SL_ROLE_TABLE_V && t->target_k == 0))
+            if (k->role != SL_ROLE_LVDT && !(k->role == SL_ROLE_TABLE_V && t->target_k == 0)) {
                 sl_reduction_flag(res, "flat", k->name);
+                faulty[c] = 1;
+            }
             continue;
         }
         /* a spike leaves its neighbours by a fraction of the range and by
          * far more than the noise: a channel that carries only noise (the
          * vertical at k = 0) has no spikes */
         double range = k->fs > 0 ? 2.0 * k->fs : k->hi - k->lo;
-        if (k->spike > o->spike_fraction * range && k->spike > SPIKE_NOISE * k->pre_jitter)
+        if (k->spike > o->spike_fraction * range && k->spike > SPIKE_NOISE * k->pre_jitter) {
             sl_reduction_flag(res, "spike", k->name);
+            faulty[c] = 1;
+        }
         double lim = k->role == SL_ROLE_LVDT ? o->pre_noise_lvdt_m : o->pre_noise_g * SL_G;
-        if (k->role != SL_ROLE_OTHER && k->pre_rms > lim)
+        if (k->role != SL_ROLE_OTHER && k->pre_rms > lim) {
             sl_reduction_flag(res, "noisy_pre", k->name);
+            faulty[c] = 1;
+        }
     }
     int th = r->idx[SL_ROLE_TABLE_H] >= 0, tv = r->idx[SL_ROLE_TABLE_V] >= 0;
     int ab = r->idx[SL_ROLE_BLOCK_H] >= 0, x = r->idx[SL_ROLE_LVDT] >= 0;
@@ -813,8 +824,10 @@ int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
          * demo's at 0.3 g) is an observation: mu_d is left empty */
         sl_reduction_flag(res, "mu_d_unidentified", NULL);
     }
-    /* the LVDT against the accelerometers: each slide's travel both ways */
-    if (ab && th && r->path_lvdt > LVDT_ACCEL_MIN_M &&
+    /* the LVDT against the accelerometers: each slide's travel both ways,
+     * where none of the three has a fault of its own */
+    if (ab && th && x && !faulty[r->idx[SL_ROLE_TABLE_H]] && !faulty[r->idx[SL_ROLE_BLOCK_H]] &&
+        !faulty[r->idx[SL_ROLE_LVDT]] && r->path_lvdt > LVDT_ACCEL_MIN_M &&
         fabs(r->path_acc / r->path_lvdt - 1.0) > LVDT_ACCEL_TOLERANCE)
         sl_reduction_flag(res, "lvdt_accel_disagree", NULL);
     /* permanent markers against the LVDT's residual */
