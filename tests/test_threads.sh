@@ -18,4 +18,21 @@ check '[ "$(sqlite3 t1.db "SELECT count(*), sum(peak_disp_m), group_concat(hex(p
 check 'cmp -s p1.csv p4.csv'
 check '[ "$(sqlite3 t4.db "SELECT count(*) FROM prediction")" = $((24 * 2 * 5 * 2)) ]'
 
+# reduce --all: the files read and reduced on 1 and on 4 threads give the
+# same reductions, to the bit, in the same order (the store is read and
+# written on one thread; the spectrum check runs in the workers)
+MAP=${SHAKELAB_SOURCE:?}/fixtures/rig.ini
+MOT=$SHAKELAB_SOURCE/fixtures/halfsine-0.5g-0.5s.at2
+for i in 1 2 3 4 5 6 7; do
+    check '$SL --db r.db record --quiet --out runs --channels "$MAP" --hpga 0.5 --k 1/4 \
+        --driver "sim:motion=$MOT,mu_d=0.2,noise=0.002,seed=$i,adc_bits=16" >/dev/null'
+done
+red() { sqlite3 r.db "SELECT run_id, flags, spectrum_input, hex(hpga_ms2), hex(k), hex(peak_disp_m),
+    hex(mu_d_identified), hex(spectrum_ratio_mean), hex(spectrum_ratio_max) FROM reduction ORDER BY run_id"; }
+for t in 1 4; do
+    check '$SL --db r.db reduce --all --threads $t >/dev/null'
+    red >red$t.txt
+done
+check '[ "$(wc -l <red1.txt)" = 7 ] && cmp -s red1.txt red4.txt && grep -q "the driver" red4.txt'
+
 finish test_threads

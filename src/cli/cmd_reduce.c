@@ -13,7 +13,7 @@
 
 static const char help[] =
     "usage: shakelab reduce RUN... | --all [--lowpass HZ] [--lowpass-order N]\n"
-    "                       [--pre-event S] [--spike-fraction F]\n"
+    "                       [--pre-event S] [--spike-fraction F] [--threads N]\n"
     "\n"
     "Reduces runs again from their files (record reduces each run as it streams\n"
     "in, to the same numbers): HPGA, VPGA and k from the table accelerometers,\n"
@@ -22,7 +22,9 @@ static const char help[] =
     "identified from the block accelerometer while sliding, and quality flags.\n"
     "Accelerometer offsets come from the pre-event window; --lowpass adds a\n"
     "zero-phase Butterworth (off by default).\n"
-    "The processing is stored with each result.\n";
+    "The processing is stored with each result. The files are read and reduced\n"
+    "on --threads threads (default: one per processor); the results are the same\n"
+    "on any number.\n";
 
 /* a run that could not be reduced: said, and the others go on */
 static void failed(void *user, int64_t run_id, const char *msg)
@@ -36,13 +38,14 @@ int cmd_reduce(const struct cli *c, int argc, char **argv)
     struct sl_reduce_opts ro;
     sl_reduce_defaults(&ro);
     int all = 0;
-    long order = ro.lowpass_order;
+    long order = ro.lowpass_order, threads = cli_threads_default();
     const struct cli_opt opts[] = {
         CLI_OPT("all", CLI_FLAG, &all),
         CLI_OPT("lowpass", CLI_DOUBLE, &ro.lowpass_hz),
         CLI_OPT_INT("lowpass-order", &order, 2, 8),
         CLI_OPT("pre-event", CLI_DOUBLE, &ro.pre_event_s),
         CLI_OPT("spike-fraction", CLI_DOUBLE, &ro.spike_fraction),
+        CLI_OPT_INT("threads", &threads, 1, 64),
         {0},
     };
     int optind, rc = cli_parse("reduce", help, opts, argc, argv, 1, &optind);
@@ -77,7 +80,7 @@ int cmd_reduce(const struct cli *c, int argc, char **argv)
         }
     }
     rc = CLI_OK;
-    if (sl_lab_reduce_runs(st, ids, nids, &ro, failed, NULL, &done, &e) < 0)
+    if (sl_lab_reduce_runs(st, ids, nids, &ro, (int)threads, failed, NULL, &done, &e) < 0)
         rc = cli_fail("reduce", &e);
     else
         printf("%zu run%s reduced\n", done, done == 1 ? "" : "s");

@@ -59,9 +59,16 @@ static int map_inside(struct sl_lab_runfile *rf, struct sl_err *err)
 int sl_lab_runfile_own(struct sl_store *st, int64_t run_id, const char *path, const char *run_ini,
                        const char *sha256, struct sl_err *err)
 {
-    char v[64], ident[33];
+    char ident[33];
     if (sl_store_identity(st, ident, err) < 0)
         return -1;
+    return sl_lab_runfile_is(run_id, ident, path, run_ini, sha256, err);
+}
+
+int sl_lab_runfile_is(int64_t run_id, const char *ident, const char *path, const char *run_ini,
+                      const char *sha256, struct sl_err *err)
+{
+    char v[64];
     long long id = sl_runmeta_get(run_ini, "run_id", v, sizeof v) == 0 ? atoll(v) : -1;
     if (id != run_id)
         return sl_err_set(err,
@@ -88,41 +95,48 @@ int sl_lab_runfile_own(struct sl_store *st, int64_t run_id, const char *path, co
     return 0;
 }
 
+int sl_lab_runfile_open_ref(const struct sl_lab_runfile_ref *ref, struct sl_lab_runfile *rf,
+                            struct sl_err *err)
+{
+    memset(rf, 0, sizeof *rf);
+    rf->targets = ref->targets;
+    if (!*ref->path)
+        return sl_err_set(err, "run %lld has no file", (long long)ref->run_id);
+    if (!(rf->path = strdup(ref->path)))
+        return sl_err_set(err, "out of memory");
+    if (!(rf->f = sl_chanfile_open(rf->path, &rf->info, err)) ||
+        sl_lab_runfile_is(ref->run_id, ref->ident, rf->path, rf->info.run_ini, ref->sha256, err) <
+            0 ||
+        map_inside(rf, err) < 0) {
+        sl_lab_runfile_close(rf);
+        return -1;
+    }
+    return 0;
+}
+
 int sl_lab_runfile_open(struct sl_store *st, int64_t run_id, struct sl_lab_runfile *rf,
                         struct sl_err *err)
 {
     memset(rf, 0, sizeof *rf);
     struct sl_run_info ri;
+    char ident[33];
     int found = sl_store_run_get(st, run_id, &ri, err);
     if (found < 0)
         return -1;
     if (found == 0)
         return sl_err_set(err, "%s: no run %lld", sl_store_path(st), (long long)run_id);
-    rf->path = ri.file_path;
-    ri.file_path = NULL;
-    rf->targets = (struct sl_reduce_targets){ri.target_hpga_g, ri.target_k, ri.marker_left_m,
-                                             ri.marker_right_m};
-    char *sha = ri.sha256;
-    ri.sha256 = NULL;
-    sl_run_info_free(&ri);
-    if (!*rf->path) {
-        free(sha);
-        sl_lab_runfile_close(rf);
-        return sl_err_set(err, "run %lld has no file", (long long)run_id);
+    int rc = sl_store_identity(st, ident, err);
+    if (rc == 0) {
+        struct sl_lab_runfile_ref ref = {
+            .run_id = run_id,
+            .path = ri.file_path,
+            .ident = ident,
+            .sha256 = ri.sha256,
+            .targets = {ri.target_hpga_g, ri.target_k, ri.marker_left_m, ri.marker_right_m}};
+        rc = sl_lab_runfile_open_ref(&ref, rf, err);
     }
-    if (!(rf->f = sl_chanfile_open(rf->path, &rf->info, err)))
-        goto fail;
-    if (sl_lab_runfile_own(st, run_id, rf->path, rf->info.run_ini, sha, err) < 0)
-        goto fail;
-    free(sha);
-    sha = NULL;
-    if (map_inside(rf, err) < 0)
-        goto fail;
-    return 0;
-fail:
-    free(sha);
-    sl_lab_runfile_close(rf);
-    return -1;
+    sl_run_info_free(&ri);
+    return rc;
 }
 
 int sl_lab_runfile_at(const char *path, struct sl_lab_runfile *rf, struct sl_err *err)

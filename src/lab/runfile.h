@@ -31,6 +31,19 @@ struct sl_lab_runfile {
  * saying whose it is. */
 int sl_lab_runfile_own(struct sl_store *st, int64_t run_id, const char *path, const char *run_ini,
                        const char *sha256, struct sl_err *err);
+/* The same check without a store: the identity of the store (ident) given. */
+int sl_lab_runfile_is(int64_t run_id, const char *ident, const char *path, const char *run_ini,
+                      const char *sha256, struct sl_err *err);
+/* What the store says of a run's file, to open it where the store is not
+ * at hand (a worker thread): its path, the store's identity, the SHA-256
+ * (NULL or "": not checked) and the run's targets. */
+struct sl_lab_runfile_ref {
+    int64_t run_id;
+    const char *path, *ident, *sha256;
+    struct sl_reduce_targets targets;
+};
+int sl_lab_runfile_open_ref(const struct sl_lab_runfile_ref *ref, struct sl_lab_runfile *rf,
+                            struct sl_err *err);
 /* The run's file, positioned at its first frame; -1 with the reason when the
  * run is not in the store, has no file, the file is not one of shakelab's
  * or not the run's own (sl_lab_runfile_own). */

@@ -3,6 +3,7 @@
 
 #include <errno.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -104,37 +105,151 @@ int sl_lab_reduction_save(struct sl_store *st, int64_t run_id, const struct sl_r
     return sl_store_reduction_save(st, run_id, red, proc, err);
 }
 
+/* one run to reduce: what the store says of it, read first; the work on
+ * its file, which needs no store (a worker thread's); the result, stored
+ * after, in the order the runs were given */
+struct reduce_job {
+    int64_t run_id;
+    struct sl_run_info ri;
+    struct sl_lab_drive drive;
+    struct sl_reduction red;
+    struct sl_err err;
+    int rc; /* 0: to do, then done; -1: failed, err says why */
+};
+
+static void job_prepare(struct sl_store *st, int64_t run_id, struct reduce_job *j)
+{
+    memset(&j->ri, 0, sizeof j->ri);
+    j->run_id = run_id;
+    int found = sl_store_run_get(st, run_id, &j->ri, &j->err);
+    if (found == 0)
+        sl_err_set(&j->err, "%s: no run %lld", sl_store_path(st), (long long)run_id);
+    j->rc = found == 1 && sl_lab_drive_resolve(st, j->ri.driver_uri, j->ri.record_name,
+                                               j->ri.target_hpga_g, &j->drive, &j->err) == 0
+                ? 0
+                : -1;
+}
+
+static void job_work(struct reduce_job *j, const char *ident, const struct sl_reduce_opts *o)
+{
+    if (j->rc < 0)
+        return;
+    struct sl_lab_runfile_ref ref = {.run_id = j->run_id,
+                                     .path = j->ri.file_path,
+                                     .ident = ident,
+                                     .sha256 = j->ri.sha256,
+                                     .targets = {j->ri.target_hpga_g, j->ri.target_k,
+                                                 j->ri.marker_left_m, j->ri.marker_right_m}};
+    struct sl_lab_runfile rf;
+    if (sl_lab_runfile_open_ref(&ref, &rf, &j->err) < 0) {
+        j->rc = -1;
+        return;
+    }
+    j->rc = sl_lab_runfile_reduce(&rf, o, &j->drive, &j->red, &j->err);
+    sl_lab_runfile_close(&rf);
+}
+
+/* the jobs of a batch shared among threads, each taking the next */
+struct job_pool {
+    struct reduce_job *jobs;
+    size_t n, next;
+    pthread_mutex_t lock;
+    const char *ident;
+    const struct sl_reduce_opts *o;
+};
+
+static void *job_worker(void *arg)
+{
+    struct job_pool *p = arg;
+    for (;;) {
+        pthread_mutex_lock(&p->lock);
+        size_t i = p->next++;
+        pthread_mutex_unlock(&p->lock);
+        if (i >= p->n)
+            return NULL;
+        job_work(&p->jobs[i], p->ident, p->o);
+    }
+}
+
+static void jobs_work(struct reduce_job *jobs, size_t n, const char *ident,
+                      const struct sl_reduce_opts *o, int threads)
+{
+    struct job_pool p = {.jobs = jobs, .n = n, .ident = ident, .o = o};
+    pthread_t tid[64];
+    int started = 0;
+    if (threads > 1 && n > 1 && pthread_mutex_init(&p.lock, NULL) == 0) {
+        /* a thread that cannot start leaves its share to the others */
+        while (started < threads - 1 && started < 64 && (size_t)started + 1 < n &&
+               pthread_create(&tid[started], NULL, job_worker, &p) == 0)
+            started++;
+        job_worker(&p);
+        for (int t = 0; t < started; t++)
+            pthread_join(tid[t], NULL);
+        pthread_mutex_destroy(&p.lock);
+        return;
+    }
+    for (size_t i = 0; i < n; i++)
+        job_work(&jobs[i], ident, o);
+}
+
+/* runs reduced a batch at a time: BATCH jobs hold their reductions */
+enum { BATCH = 64 };
+
+static int reduce_ids(struct sl_store *st, const int64_t *ids, size_t n,
+                      const struct sl_reduce_opts *o, int threads,
+                      void (*failed)(void *user, int64_t run_id, const char *msg), void *user,
+                      size_t *done, size_t *bad, struct sl_err *err)
+{
+    char ident[33];
+    if (sl_store_identity(st, ident, err) < 0)
+        return -1;
+    struct reduce_job *jobs = malloc((n < BATCH ? (n ? n : 1) : BATCH) * sizeof *jobs);
+    if (!jobs)
+        return sl_err_set(err, "out of memory");
+    for (size_t at = 0; at < n; at += BATCH) {
+        size_t m = n - at < BATCH ? n - at : BATCH;
+        for (size_t i = 0; i < m; i++)
+            job_prepare(st, ids[at + i], &jobs[i]);
+        jobs_work(jobs, m, ident, o, threads);
+        for (size_t i = 0; i < m; i++) {
+            struct reduce_job *j = &jobs[i];
+            if (j->rc == 0 && sl_lab_reduction_save(st, j->run_id, o, &j->red, &j->err) < 0)
+                j->rc = -1;
+            if (j->rc < 0) {
+                if (failed)
+                    failed(user, j->run_id, j->err.msg);
+                (*bad)++;
+            } else {
+                (*done)++;
+            }
+            sl_run_info_free(&j->ri);
+        }
+    }
+    free(jobs);
+    return 0;
+}
+
 int sl_lab_reduce(struct sl_store *st, int64_t run_id, const struct sl_reduce_opts *o,
                   struct sl_err *err)
 {
-    struct sl_lab_runfile rf;
-    if (sl_lab_runfile_open(st, run_id, &rf, err) < 0)
+    char ident[33];
+    if (sl_store_identity(st, ident, err) < 0)
         return -1;
-    struct sl_run_row row;
-    struct sl_lab_drive *drive = malloc(sizeof *drive);
-    struct sl_reduction red;
-    int got = drive ? sl_store_run_row(st, run_id, &row, err) : sl_err_set(err, "out of memory");
-    if (got <= 0) {
-        if (got == 0)
-            sl_err_set(err, "no run %lld", (long long)run_id);
-        free(drive);
-        sl_lab_runfile_close(&rf);
-        return -1;
-    }
-    int rc = sl_lab_drive_resolve(st, row.driver_uri, row.record_name, row.target_hpga_g, drive,
-                                  err) == 0 &&
-                     sl_lab_runfile_reduce(&rf, o, drive, &red, err) == 0 &&
-                     sl_lab_reduction_save(st, run_id, o, &red, err) == 0
-                 ? 0
-                 : -1;
-    sl_run_row_free(&row);
-    free(drive);
-    sl_lab_runfile_close(&rf);
+    struct reduce_job *j = malloc(sizeof *j);
+    if (!j)
+        return sl_err_set(err, "out of memory");
+    job_prepare(st, run_id, j);
+    job_work(j, ident, o);
+    int rc = j->rc == 0 ? sl_lab_reduction_save(st, run_id, o, &j->red, err) : -1;
+    if (j->rc < 0)
+        sl_err_set(err, "%s", j->err.msg);
+    sl_run_info_free(&j->ri);
+    free(j);
     return rc;
 }
 
 int sl_lab_reduce_runs(struct sl_store *st, const int64_t *ids, size_t n,
-                       const struct sl_reduce_opts *o,
+                       const struct sl_reduce_opts *o, int threads,
                        void (*failed)(void *user, int64_t run_id, const char *msg), void *user,
                        size_t *done, struct sl_err *err)
 {
@@ -147,17 +262,11 @@ int sl_lab_reduce_runs(struct sl_store *st, const int64_t *ids, size_t n,
     }
     int rc = sl_store_begin(st, err);
     size_t bad = 0;
-    for (size_t i = 0; i < n && rc == 0; i++) {
-        struct sl_err why;
-        if (sl_lab_reduce(st, ids[i], o, &why) < 0) {
-            if (failed)
-                failed(user, ids[i], why.msg);
-            bad++;
-            continue;
-        }
-        (*done)++;
-    }
-    if (rc == 0 && bad) {
+    if (rc == 0 && reduce_ids(st, ids, n, o, threads, failed, user, done, &bad, err) < 0) {
+        sl_store_rollback(st);
+        rc = -1;
+        *done = 0;
+    } else if (rc == 0 && bad) {
         sl_store_rollback(st);
         rc = sl_err_set(err, "%zu of %zu runs could not be reduced: nothing was stored", bad, n);
         *done = 0;

@@ -31,11 +31,13 @@ int sl_lab_reduction_save(struct sl_store *st, int64_t run_id, const struct sl_r
 int sl_lab_reduce(struct sl_store *st, int64_t run_id, const struct sl_reduce_opts *o,
                   struct sl_err *err);
 /* Runs reduced again in one transaction: the n given, or (ids NULL) every
- * run that has a file and is not being recorded. Each run that cannot be
- * reduced is passed to failed(); then nothing is stored and -1 says how
- * many failed. *done counts the runs reduced. */
+ * run that has a file and is not being recorded, their files read and
+ * reduced on `threads` threads (the store read before and written after,
+ * on this one, in the runs' order: the same results on any number). Each
+ * run that cannot be reduced is passed to failed(); then nothing is stored
+ * and -1 says how many failed. *done counts the runs reduced. */
 int sl_lab_reduce_runs(struct sl_store *st, const int64_t *ids, size_t n,
-                       const struct sl_reduce_opts *o,
+                       const struct sl_reduce_opts *o, int threads,
                        void (*failed)(void *user, int64_t run_id, const char *msg), void *user,
                        size_t *done, struct sl_err *err);
 

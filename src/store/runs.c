@@ -213,7 +213,7 @@ int sl_store_run_get(struct sl_store *st, int64_t run_id, struct sl_run_info *ri
     sqlite3_stmt *s;
     if (sl_db_prepare(st,
                       "SELECT status, file_path, target_hpga_g, target_k, marker_left_m, "
-                      "marker_right_m, sha256 FROM run WHERE run_id = ?",
+                      "marker_right_m, sha256, driver_uri, record_name FROM run WHERE run_id = ?",
                       &s, err) < 0)
         return -1;
     sqlite3_bind_int64(s, 1, run_id);
@@ -229,6 +229,8 @@ int sl_store_run_get(struct sl_store *st, int64_t run_id, struct sl_run_info *ri
     oom |= !ri->file_path;
     free(kept);
     ri->sha256 = sl_db_col_strdup(s, 6, &oom);
+    ri->driver_uri = sl_db_col_strdup(s, 7, &oom);
+    ri->record_name = sl_db_col_strdup(s, 8, &oom);
     ri->target_hpga_g = sl_db_col_opt_double(s, 2);
     ri->target_k = sl_db_col_opt_double(s, 3);
     ri->marker_left_m = sl_db_col_opt_double(s, 4);
@@ -246,6 +248,8 @@ void sl_run_info_free(struct sl_run_info *ri)
     free(ri->status);
     free(ri->file_path);
     free(ri->sha256);
+    free(ri->driver_uri);
+    free(ri->record_name);
     memset(ri, 0, sizeof *ri);
 }
 

@@ -51,8 +51,9 @@ int sl_store_run_unstarted(struct sl_store *st, int64_t run_id, const char *mess
 struct sl_run_info {
     int64_t run_id;
     char *status;
-    char *file_path; /* to open (sl_store_resolve); "" when it has none */
-    char *sha256;    /* its file's, when it ended; "" otherwise */
+    char *file_path;                /* to open (sl_store_resolve); "" when it has none */
+    char *sha256;                   /* its file's, when it ended; "" otherwise */
+    char *driver_uri, *record_name; /* "" when not given */
     double target_hpga_g, target_k, marker_left_m, marker_right_m;
 };
 int sl_store_run_get(struct sl_store *st, int64_t run_id, struct sl_run_info *ri,
