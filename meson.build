@@ -74,7 +74,7 @@ drivers_dep = declare_dependency(link_with: drivers_lib, compile_args: driver_ar
   dependencies: [formats_dep, comedi_dep])
 
 # acq/ — the acquisition loop
-acq_lib = static_library('sl_acq', 'src/acq/acq.c', include_directories: inc,
+acq_lib = static_library('sl_acq', 'src/acq/acq.c', 'src/acq/trigger.c', include_directories: inc,
   dependencies: [drivers_dep])
 acq_dep = declare_dependency(link_with: acq_lib, dependencies: [drivers_dep])
 

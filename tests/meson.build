@@ -36,6 +36,10 @@ test('daq', find_program('test_daq.sh'), args: [shakelab], env: test_env, suite:
   timeout: 300)
 test('reduce', find_program('test_reduce.sh'), args: [shakelab], env: test_env, suite: 'daq',
   timeout: 300)
+# triggered recording: the same data, the trigger frame, the lengths, a stop
+# before the trigger
+test('trigger', find_program('test_trigger.sh'), args: [shakelab], env: test_env, suite: 'daq',
+  timeout: 300)
 # help, the man page and bash completion against what --help lists
 test('help', find_program('test_help.sh'),
   args: [shakelab, meson.project_source_root(), meson.project_build_root()], env: test_env,

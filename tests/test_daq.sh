@@ -69,7 +69,7 @@ check '[ "$roles" = "table_h:g,table_v:g,block_h:g,lvdt:in" ]'
 # that low) and +4 sigma (p ~ 3e-4 that one of ten passes it); seeded: 5007
 peak=$(sox $F1 -n remix 1 stat 2>&1 | awk '/Maximum amplitude/ { print $3 }')
 check 'awk -v p="$peak" "BEGIN { c = p * 32768; exit !(c > 4950 && c < 5080) }"'
-check '$SL --db "$DB" runs --csv | head -1 | grep -qx "run_id,label,record_name,target_hpga_g,target_k,rep,status,frames,file,hpga_g,vpga_g,k,peak_disp_in,acc_at_peak_g,residual_disp_in,mu_d_identified,flags,surface,counts,not_counted_why,excluded_why,marker_left_in,marker_right_in,slid,noise_rms_g:table_h,noise_rms_g:table_v,noise_rms_g:block_h,noise_rms_in:lvdt,k_peaks,mu_d_vs_friction,spectrum_ratio_mean,spectrum_ratio_min,spectrum_ratio_max"'
+check '$SL --db "$DB" runs --csv | head -1 | grep -qx "run_id,label,record_name,target_hpga_g,target_k,rep,status,frames,file,hpga_g,vpga_g,k,peak_disp_in,acc_at_peak_g,residual_disp_in,mu_d_identified,flags,surface,counts,not_counted_why,excluded_why,marker_left_in,marker_right_in,slid,noise_rms_g:table_h,noise_rms_g:table_v,noise_rms_g:block_h,noise_rms_in:lvdt,k_peaks,mu_d_vs_friction,spectrum_ratio_mean,spectrum_ratio_min,spectrum_ratio_max,first_frame_utc,trigger,trigger_frame,pre_trigger_s"'
 check '$SL --db "$DB" runs --csv | grep -q "^1,,hs,0.5,0.250000,1,complete,501,$F1,"'
 
 # --- round trip: replay the run and record it again
@@ -89,7 +89,7 @@ P
 }
 check '[ -n "$(chunk $F1 slmp)" ] && [ "$(chunk $F1 slmp)" = "$(chunk $F2 slmp)" ]'
 # (the sim driver's own provenance, like its URI, is the source's, not the run's)
-check '[ "$(chunk $F1 slrn | grep -vE "^(run_id|driver|sim_[a-z_]*) =")" = "$(chunk $F2 slrn | grep -vE "^(run_id|driver|source_[a-z0-9_]*) =")" ]'
+check '[ "$(chunk $F1 slrn | grep -vE "^(run_id|driver|first_frame_utc|sim_[a-z_]*) =")" = "$(chunk $F2 slrn | grep -vE "^(run_id|driver|first_frame_utc|source_[a-z0-9_]*) =")" ]'
 # and the replay says where it came from: the run, its store, its file's hash
 check '[ "$(chunk $F2 slrn | grep -E "^source_")" = "$(printf "source_run_id = 1\nsource_store = %s\nsource_sha256 = %s" "$(q "SELECT uuid FROM store_identity")" "$(sha256sum <$F1 | cut -d" " -f1)")" ]'
 check '[ "$(q "SELECT source_run_id, source_sha256 = (SELECT sha256 FROM run WHERE run_id = 1) FROM run WHERE run_id = 2")" = "1|1" ]'

@@ -74,7 +74,47 @@ struct sl_acq {
     size_t block;
     double peak[SL_MAX_CHANNELS];
     double t0, last_sync, last_live;
+    /* armed: the frames before the trigger in a ring, the trigger channel's
+     * values summed over it (its offset), and the trigger's block from the
+     * trigger on; after it, the stop on quiet */
+    int started, armed;
+    size_t fsize; /* bytes a frame */
+    unsigned char *ring, *pend;
+    size_t ring_cap, ring_n, ring_head, npend;
+    double off_sum, prev, trig_off;
+    uint64_t pre_frames, quiet_run, quiet_need;
+    /* the source's frames read, and CLOCK_REALTIME when the last arrived */
+    uint64_t src_frames;
+    double utc_end;
 };
+
+static double realtime(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_REALTIME, &t);
+    return t.tv_sec + t.tv_nsec * 1e-9;
+}
+
+/* channel c of a raw frame, in its map unit */
+static double frame_value(const struct sl_acq *a, const unsigned char *frame, size_t c)
+{
+    double raw = a->si.kind == SL_RAW_INT32 ? ((const int32_t *)(const void *)frame)[c]
+                                            : ((const double *)(const void *)frame)[c];
+    return sl_chan_value(&a->o->map->ch[c], sl_stream_phys(&a->si, c, raw));
+}
+
+/* a block arrived: its frames are dated back from now */
+static void stamp(struct sl_acq *a, long got)
+{
+    a->src_frames += (uint64_t)got;
+    a->utc_end = realtime();
+}
+
+/* the UTC of the source's frame i (one of those read so far) */
+static double utc_of(const struct sl_acq *a, uint64_t i)
+{
+    return a->utc_end - (double)(a->src_frames - 1 - i) / a->o->rate_hz;
+}
 
 static int open_driver(struct sl_acq *a, struct sl_err *err)
 {
@@ -138,6 +178,21 @@ static int create_file(struct sl_acq *a, const char *run_ini_in, struct sl_err *
     return 0;
 }
 
+/* the live status while armed: the trigger channel against its level */
+static void live_armed(struct sl_acq *a, const unsigned char *frame, double t)
+{
+    if (t - a->last_live < 0.25)
+        return;
+    const struct sl_trigger *tr = a->o->trigger;
+    const struct sl_channel *ch = &a->o->map->ch[tr->chan];
+    double off = a->ring_n ? a->off_sum / a->ring_n : 0.0;
+    char line[256];
+    snprintf(line, sizeof line, "\r%7.1f s armed | %s %.4g %s, trigger %s ", t - a->t0, ch->name,
+             frame_value(a, frame, tr->chan) - off, sl_unit_name(ch->unit), tr->text);
+    fputs(line, stderr);
+    a->last_live = t;
+}
+
 /* the live status: each channel's latest value and peak, at most 4 a second */
 static void live(struct sl_acq *a, long got, const struct sl_acq_result *res, double t)
 {
@@ -153,6 +208,34 @@ static void live(struct sl_acq *a, long got, const struct sl_acq_result *res, do
         live_status(a->o, si, a->buf, got, a->peak, res->frames, res->overruns, t - a->t0);
         a->last_live = t;
     }
+}
+
+/* how many of n frames from the trigger on to keep: all, or up to the one
+ * that makes the trigger channel quiet for long enough */
+static size_t quiet_cut(struct sl_acq *a, const unsigned char *frames, size_t n)
+{
+    const struct sl_trigger *t = a->o->trigger;
+    if (!a->quiet_need)
+        return n;
+    for (size_t i = 0; i < n; i++) {
+        double x = frame_value(a, frames + i * a->fsize, t->chan) - a->trig_off;
+        a->quiet_run = fabs(x) < t->quiet_level ? a->quiet_run + 1 : 0;
+        if (a->quiet_run >= a->quiet_need)
+            return i + 1;
+    }
+    return n;
+}
+
+/* frames held while armed into the file (and the sink), as a block would */
+static int emit(struct sl_acq *a, const unsigned char *frames, size_t n, struct sl_acq_result *res,
+                struct sl_err *err)
+{
+    size_t written = 0;
+    int rc = n ? sl_chanfile_write(a->f, frames, n, &written, err) : 0;
+    res->frames += rc < 0 ? written : n;
+    if (a->o->sink && (rc < 0 ? written : n))
+        a->o->sink(a->o->sink_user, &a->si, frames, rc < 0 ? written : n);
+    return rc;
 }
 
 /* One block from the driver into the file: 1 to go on, 0 at the end (the
@@ -179,6 +262,9 @@ static int block(struct sl_acq *a, uint64_t limit, struct sl_acq_result *res, st
     }
     if (got == 0)
         return a->si.realtime && !(o->stop && *o->stop) ? 1 : 0;
+    stamp(a, got);
+    long all = got;
+    got = (long)quiet_cut(a, a->buf, (size_t)got);
     size_t written = 0;
     if (sl_chanfile_write(a->f, a->buf, (size_t)got, &written, err) < 0) {
         res->frames += written; /* what did reach the file is kept and counted */
@@ -205,7 +291,7 @@ static int block(struct sl_acq *a, uint64_t limit, struct sl_acq_result *res, st
             nanosleep(&ts, NULL);
         }
     }
-    return 1;
+    return got < all ? 0 : 1; /* quiet long enough: the run ends here */
 }
 
 /* the driver stopped, the file closed and unlocked; a failure here fails
@@ -256,26 +342,165 @@ int sl_acq_create(struct sl_acq *a, const char *path, const char *run_ini, struc
     return create_file(a, run_ini ? run_ini : "", err);
 }
 
+/* the trigger's frame in a block of n, or n: each frame judged against the
+ * mean of the ring before it, then held in the ring */
+static size_t scan(struct sl_acq *a, const unsigned char *frames, size_t n)
+{
+    const struct sl_trigger *t = a->o->trigger;
+    if (!t || t->kind == SL_TRIGGER_MANUAL)
+        return 0;
+    for (size_t i = 0; i < n; i++) {
+        const unsigned char *f = frames + i * a->fsize;
+        double v = frame_value(a, f, t->chan);
+        if (a->ring_n) {
+            double off = a->off_sum / a->ring_n, x = v - off, p = a->prev - off;
+            int fire = t->edge == SL_EDGE_ABOVE    ? fabs(x) > t->level
+                       : t->edge == SL_EDGE_RISING ? p <= t->level && x > t->level
+                                                   : p >= t->level && x < t->level;
+            if (fire)
+                return i;
+        }
+        a->prev = v;
+        if (a->ring_n == a->ring_cap) { /* the oldest frame leaves */
+            unsigned char *old = a->ring + a->ring_head * a->fsize;
+            a->off_sum -= frame_value(a, old, t->chan);
+            memcpy(old, f, a->fsize);
+            a->ring_head = (a->ring_head + 1) % a->ring_cap;
+        } else {
+            memcpy(a->ring + ((a->ring_head + a->ring_n) % a->ring_cap) * a->fsize, f, a->fsize);
+            a->ring_n++;
+        }
+        a->off_sum += v;
+    }
+    return n;
+}
+
+int sl_acq_arm(struct sl_acq *a, struct sl_acq_armed *ar, struct sl_err *err)
+{
+    memset(ar, 0, sizeof *ar);
+    const struct sl_acq_opts *o = a->o;
+    const struct sl_trigger *t = o->trigger;
+    int level = t && t->kind == SL_TRIGGER_LEVEL;
+    if (t && t->kind == SL_TRIGGER_DIO)
+        return sl_err_set(err, "trigger %s: this driver (%s) has no digital lines", t->text,
+                          a->d->prefix);
+    if (SL_NEVER(a->started))
+        return sl_err_set(err, "the source is started already");
+    a->fsize = a->si.nchan * (a->si.kind == SL_RAW_INT32 ? sizeof(int32_t) : sizeof(double));
+    a->block = o->speed == 0 ? 4096 : (size_t)fmax(1.0, o->rate_hz / 10.0);
+    a->ring_cap = level ? (size_t)llround(t->pre_s * o->rate_hz) : 0;
+    if (level && a->ring_cap == 0)
+        return sl_err_set(err,
+                          "trigger %s: a level trigger keeps frames before it: give a "
+                          "pre-trigger length of at least one frame",
+                          t->text);
+    a->buf = malloc(a->block * a->fsize);
+    a->pend = malloc(a->block * a->fsize);
+    a->ring = malloc((a->ring_cap ? a->ring_cap : 1) * a->fsize);
+    if (!a->buf || !a->pend || !a->ring)
+        return sl_err_set(err, "out of memory");
+    ar->clock = a->si.realtime ? "CLOCK_REALTIME as each block arrived, each frame dated back "
+                                 "by its depth in the buffer"
+                               : "CLOCK_REALTIME as each block was read (not a real-time "
+                                 "source: its frames are not on this clock)";
+    a->t0 = a->last_live = now();
+    if (a->d->start && a->d->start(a->ctx, err) < 0)
+        return -1;
+    a->started = 1;
+    for (;;) {
+        if (o->stop && *o->stop)
+            return 0;
+        long got = a->d->read(a->ctx, a->buf, a->block, err);
+        if (got < 0)
+            return o->stop && *o->stop ? 0 : -1;
+        if (got == 0 && a->si.realtime)
+            continue;
+        if (got == 0) { /* the source ended: a manual run of no frames */
+            ar->fired = !level;
+            ar->first_utc = ar->trigger_utc = realtime();
+            a->armed = ar->fired;
+            return 0;
+        }
+        stamp(a, got);
+        size_t at = scan(a, a->buf, (size_t)got);
+        if (at < (size_t)got) {
+            ar->fired = 1;
+            ar->seen = a->src_frames;
+            ar->trigger_at = a->src_frames - (uint64_t)got + at;
+            ar->pre_frames = a->pre_frames = a->ring_n;
+            ar->first_utc = utc_of(a, ar->trigger_at - ar->pre_frames);
+            ar->trigger_utc = utc_of(a, ar->trigger_at);
+            a->npend = (size_t)got - at;
+            memcpy(a->pend, a->buf + at * a->fsize, a->npend * a->fsize);
+            a->trig_off = a->ring_n ? a->off_sum / a->ring_n : 0.0;
+            a->quiet_need =
+                level && t->quiet_s > 0 ? (uint64_t)llround(t->quiet_s * o->rate_hz) : 0;
+            a->armed = 1;
+            return 0;
+        }
+        double tn = now();
+        if (o->live && level)
+            live_armed(a, a->buf + ((size_t)got - 1) * a->fsize, tn);
+        if (o->speed > 0 && !a->si.realtime) {
+            double due = a->t0 + (double)a->src_frames / (o->rate_hz * o->speed),
+                   wait = due - now();
+            if (wait > 0) {
+                struct timespec ts = {(time_t)wait, (long)((wait - floor(wait)) * 1e9)};
+                nanosleep(&ts, NULL);
+            }
+        }
+    }
+}
+
 int sl_acq_record(struct sl_acq *a, struct sl_acq_result *res, struct sl_err *err)
 {
     memset(res, 0, sizeof *res);
     if (SL_NEVER(!a->f))
         return sl_err_set(err, "no file to record into");
     const struct sl_acq_opts *o = a->o;
+    const struct sl_trigger *t = o->trigger;
+    int level = t && t->kind != SL_TRIGGER_MANUAL;
     a->recorded = 1;
-    a->block = o->speed == 0 ? 4096 : (size_t)fmax(1.0, o->rate_hz / 10.0);
-    a->buf = malloc(a->block * a->si.nchan *
-                    (a->si.kind == SL_RAW_INT32 ? sizeof(int32_t) : sizeof(double)));
-    uint64_t limit = o->duration_s > 0 ? (uint64_t)llround(o->duration_s * o->rate_hz) : 0;
-    res->planned = limit ? limit : a->si.frames;
-    if (limit && a->si.frames && a->si.frames < limit)
-        res->planned = a->si.frames;
-    a->t0 = a->last_sync = now();
-    if (!a->buf)
-        res->failed = sl_err_set(err, "out of memory") < 0;
-    else if (a->d->start && a->d->start(a->ctx, err) < 0)
+    struct sl_acq_armed ar = {0};
+    if (!a->started && sl_acq_arm(a, &ar, err) < 0) {
         res->failed = 1;
-    int more = 1;
+        finish(a, res, err);
+        return 0;
+    }
+    /* the frames the file may hold: a triggered run's fixed length or its
+     * maximum; a manual run's --duration; and what is left in the source */
+    uint64_t max = (uint64_t)llround((o->duration_s > 0 ? o->duration_s
+                                      : level           ? SL_ACQ_TRIGGERED_MAX_S
+                                                        : 0.0) *
+                                     o->rate_hz);
+    uint64_t limit =
+        level && t->post_s > 0 ? a->pre_frames + (uint64_t)llround(t->post_s * o->rate_hz) : 0;
+    limit = limit && (!max || limit < max) ? limit : max;
+    uint64_t first = a->src_frames - a->npend - a->pre_frames; /* the file's first, in the source */
+    uint64_t left = a->si.frames > first ? a->si.frames - first : 0;
+    res->planned = limit ? limit : left;
+    if (limit && a->si.frames && left < limit)
+        res->planned = left;
+    a->t0 = a->last_sync = now();
+    if (!a->armed && !res->failed) /* the source ended, or a stop, before any frame */
+        res->stopped = o->stop && *o->stop;
+    /* the ring from its oldest frame, then the trigger's block */
+    size_t first_part =
+        a->ring_n < a->ring_cap - a->ring_head ? a->ring_n : a->ring_cap - a->ring_head;
+    if (a->armed && a->ring_n &&
+        (emit(a, a->ring + a->ring_head * a->fsize, first_part, res, err) < 0 ||
+         emit(a, a->ring, a->ring_n - first_part, res, err) < 0))
+        res->failed = 1;
+    int more = a->armed;
+    if (a->armed && !res->failed) {
+        size_t n = a->npend;
+        if (limit && res->frames + n > limit)
+            n = (size_t)(limit - res->frames);
+        size_t keep = quiet_cut(a, a->pend, n);
+        if (emit(a, a->pend, keep, res, err) < 0)
+            res->failed = 1;
+        more = keep == a->npend;
+    }
     while (!res->failed && more > 0)
         if ((more = block(a, limit, res, err)) < 0)
             res->failed = 1;
@@ -294,8 +519,14 @@ void sl_acq_close(struct sl_acq *a)
     }
     if (a->lockfd >= 0)
         close(a->lockfd);
+    if (a->started && !a->recorded && a->d->stop) { /* armed, never recorded */
+        struct sl_err ignored;
+        a->d->stop(a->ctx, &ignored);
+    }
     a->d->close(a->ctx);
     free(a->buf);
+    free(a->ring);
+    free(a->pend);
     free(a->path);
     free(a);
 }

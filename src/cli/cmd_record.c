@@ -9,11 +9,13 @@
 #include "cli.h"
 #include "targets.h"
 #include "drivers/driver.h"
+#include "acq/trigger.h"
 #include "formats/chanmap.h"
 #include "lab/record.h"
 #include "lab/replay.h"
 #include "model/err.h"
 #include "model/units.h"
+#include "reduce/reduce.h"
 #include "report/tables.h"
 #include "report/text.h"
 #include "store/runs.h"
@@ -24,6 +26,10 @@ static const char help[] =
     "                       [--speed max|realtime|FACTOR] [--record-name NAME]\n"
     "                       [--hpga G] [--k K] [--rep N] [--surface S]\n"
     "                       [--label TEXT] [--out-dir DIR] [--high-g] [--quiet]\n"
+    "                       [--trigger manual|CH>LEVEL|rising:CH>LEVEL|\n"
+    "                                  falling:CH<LEVEL]\n"
+    "                       [--pre-trigger S] [--post-trigger S]\n"
+    "                       [--stop-quiet S --quiet-level LEVEL]\n"
     "       shakelab record --driver list\n"
     "\n"
     "Streams a run from the driver into DIR/run-NNNNNN-ID.wav (default DIR: the\n"
@@ -44,12 +50,23 @@ static const char help[] =
     "--rate, else the map's [acquisition] rate, else 100. --speed defaults to max\n"
     "for replay and sim. SIGINT/SIGTERM end the run cleanly: before --duration (or\n"
     "the source's end) the run is kept as stopped and counts nowhere; after a\n"
-    "kill, 'shakelab recover RUN' finalises it.\n";
+    "kill, 'shakelab recover RUN' finalises it.\n"
+    "--trigger (default manual: at once) arms the recorder: nothing is written\n"
+    "and no run exists until the channel (a name or a role) passes LEVEL (in its\n"
+    "unit or another of its dimension: 0.02g), its pre-event mean taken off:\n"
+    "|x| > LEVEL, or a crossing. The run then begins --pre-trigger seconds\n"
+    "before (default 2, at least the reduction's 1 s pre-event window) and lasts\n"
+    "--post-trigger seconds from the trigger, or until the channel has stayed\n"
+    "within --quiet-level for --stop-quiet seconds, or --duration (default\n"
+    "600 s). A stop before the trigger leaves nothing. Each run stores the UTC of\n"
+    "its first frame, and a triggered one its trigger (runs show).\n";
 
 /* the options, as given */
 struct record_args {
     const char *uri, *mapfile, *name, *label, *out, *speed, *surface;
+    const char *trigger, *quiet_level;
     double rate_hz, duration_s, hpga_g, k;
+    double pre_s, post_s, quiet_s;
     long rep;
     int quiet, high_g;
 };
@@ -244,11 +261,48 @@ static int sim_targets(struct record_args *a, char **uri)
     return CLI_OK;
 }
 
+/* The start and end conditions: --trigger and the lengths that go with it,
+ * checked against the map; a usage error names the option. */
+static int trigger_of(struct record_args *a, const struct sl_chanmap *map, struct sl_trigger *t)
+{
+    struct sl_reduce_opts ro;
+    sl_reduce_defaults(&ro);
+    const char *spec = a->trigger ? a->trigger : "manual";
+    int manual = !strcmp(spec, "manual");
+    if (manual && (!isnan(a->pre_s) || a->post_s || a->quiet_s || a->quiet_level))
+        return cli_usage("record", "--pre-trigger, --post-trigger, --stop-quiet and "
+                                   "--quiet-level go with --trigger CH>LEVEL");
+    *t = (struct sl_trigger){
+        .pre_s = isnan(a->pre_s) ? 2.0 : a->pre_s, .post_s = a->post_s, .quiet_s = a->quiet_s};
+    struct sl_err e;
+    if (sl_trigger_parse(spec, map, t, &e) < 0)
+        return cli_usage("record", "--trigger: %s", e.msg);
+    if (manual)
+        return CLI_OK;
+    if (!(t->pre_s >= ro.pre_event_s) || !isfinite(t->pre_s))
+        return cli_usage("record",
+                         "--pre-trigger %g: the reduction takes its %g s pre-event window "
+                         "from the frames before the trigger: give at least %g s",
+                         t->pre_s, ro.pre_event_s, ro.pre_event_s);
+    if (!(t->post_s >= 0) || !(t->quiet_s >= 0))
+        return cli_usage("record", "--post-trigger and --stop-quiet must be >= 0");
+    if (!t->quiet_s != !a->quiet_level)
+        return cli_usage("record", "--stop-quiet S and --quiet-level LEVEL go together");
+    if (a->quiet_level && t->kind != SL_TRIGGER_LEVEL)
+        return cli_usage("record", "--stop-quiet needs a level trigger: its channel is judged");
+    if (a->quiet_level &&
+        (sl_trigger_level(a->quiet_level, &map->ch[t->chan], &t->quiet_level, &e) < 0 ||
+         !(t->quiet_level > 0)))
+        return cli_usage("record", "--quiet-level: %s",
+                         t->quiet_level > 0 ? e.msg : "a level above 0");
+    return CLI_OK;
+}
+
 int cmd_record(const struct cli *c, int argc, char **argv)
 {
     /* the run folder and the surface: as configured, else runs/ and 'default' */
     struct record_args a = {
-        .out = c->out_dir, .surface = c->surface, .hpga_g = NAN, .k = NAN, .rep = -1};
+        .out = c->out_dir, .surface = c->surface, .hpga_g = NAN, .k = NAN, .rep = -1, .pre_s = NAN};
     const struct cli_opt opts[] = {
         CLI_OPT("driver", CLI_STRING, &a.uri),
         CLI_OPT("channels", CLI_STRING, &a.mapfile),
@@ -265,6 +319,11 @@ int cmd_record(const struct cli *c, int argc, char **argv)
         CLI_OPT("surface", CLI_STRING, &a.surface),
         CLI_OPT("high-g", CLI_FLAG, &a.high_g),
         CLI_OPT("quiet", CLI_FLAG, &a.quiet),
+        CLI_OPT("trigger", CLI_STRING, &a.trigger),
+        CLI_OPT("pre-trigger", CLI_DOUBLE, &a.pre_s),
+        CLI_OPT("post-trigger", CLI_DOUBLE, &a.post_s),
+        CLI_OPT("stop-quiet", CLI_DOUBLE, &a.quiet_s),
+        CLI_OPT("quiet-level", CLI_STRING, &a.quiet_level),
         {0},
     };
     int next, rc = cli_parse("record", help, opts, argc, argv, 1, &next);
@@ -317,6 +376,10 @@ int cmd_record(const struct cli *c, int argc, char **argv)
         goto out;
     if (a.rate_hz == 0)
         a.rate_hz = map.rate_hz > 0 ? map.rate_hz : 100.0;
+    struct sl_trigger trig;
+    if ((rc = trigger_of(&a, &map, &trig)) != CLI_OK)
+        goto out;
+    rc = CLI_FAIL;
     if (sl_lab_out_dir(a.out, &e) < 0) {
         cli_fail("record", &e);
         goto out;
@@ -340,7 +403,8 @@ int cmd_record(const struct cli *c, int argc, char **argv)
                               .live = !a.quiet && cli_is_tty(stderr),
                               .source_run_id = src.run_id,
                               .source_store = src.store,
-                              .source_sha256 = src.shakelab ? src.sha256 : NULL};
+                              .source_sha256 = src.shakelab ? src.sha256 : NULL,
+                              .trigger = &trig};
     struct sl_lab_recorded res;
     if (sl_lab_record(st, &r, &res, &e) < 0) /* nothing was recorded, no file made */
         rc = cli_fail("record", &e);

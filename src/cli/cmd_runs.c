@@ -34,13 +34,17 @@ static const char runs_help[] =
     "residual_disp_in,mu_d_identified,flags,surface,counts,not_counted_why,\n"
     "excluded_why,marker_left_in,marker_right_in,slid,noise_rms_g:table_h,\n"
     "noise_rms_g:table_v,noise_rms_g:block_h,noise_rms_in:lvdt,k_peaks,\n"
-    "mu_d_vs_friction,spectrum_ratio_mean,spectrum_ratio_min,spectrum_ratio_max\n"
+    "mu_d_vs_friction,spectrum_ratio_mean,spectrum_ratio_min,spectrum_ratio_max,\n"
+    "first_frame_utc,trigger,trigger_frame,pre_trigger_s\n"
     "(target_*: as given; the others achieved, from the reduction; empty until a\n"
     "run is reduced; k by least squares of table_v on table_h, k_peaks VPGA /\n"
     "HPGA; mu_d_vs_friction mu_d identified over the run's surface's mu_d from\n"
     "its friction tests; spectrum_ratio_* the 5 %-damped spectrum of table_h over\n"
     "its input's scaled to the target, 0.1-2 s, where the input is known: the sim\n"
-    "driver's motion, or the stored motion named as the record).\n"
+    "driver's motion, or the stored motion named as the record; first_frame_utc\n"
+    "the UTC of the file's first frame, ISO 8601 to the ms; trigger the start\n"
+    "condition, trigger_frame the trigger's frame in the file, pre_trigger_s the\n"
+    "pre-trigger length asked for).\n"
     "'runs show' gives a run's metadata, channel map, reduction and processing,\n"
     "flags, markers and edits; with --csv its time series (time_s, then each\n"
     "channel: accelerometers in g, the LVDT in in, others in their SI unit).\n"
@@ -265,6 +269,13 @@ static void show_text(const struct sl_run_row *r, const struct sl_run_edit *ed, 
     printf("  recorded      %s from %s at %g samples/s: %lld frames (%.2f s)\n", r->started_at,
            sl_text_shown(r->driver_uri, buf, sizeof buf), r->rate_hz, (long long)r->frames,
            r->rate_hz > 0 ? (double)r->frames / r->rate_hz : 0.0);
+    if (*r->first_frame_utc)
+        printf("  first frame   %s (%s)\n", r->first_frame_utc, r->clock_source);
+    if (r->trigger_frame >= 0)
+        printf("  trigger       %s at %s: frame %lld of the file (%g s asked before it)\n",
+               r->trigger, r->trigger_utc, (long long)r->trigger_frame, r->pre_trigger_s);
+    else if (*r->trigger)
+        printf("  trigger       %s\n", r->trigger);
     if (*r->message)
         printf("  message       %s\n", sl_text_shown(r->message, buf, sizeof buf));
     if (*r->file_path)
@@ -425,7 +436,7 @@ static void list_csv(const struct sl_run_row *rows, size_t n)
            "counts,not_counted_why,excluded_why,marker_left_in,marker_right_in,slid,"
            "noise_rms_g:table_h,noise_rms_g:table_v,noise_rms_g:block_h,noise_rms_in:lvdt,"
            "k_peaks,mu_d_vs_friction,spectrum_ratio_mean,spectrum_ratio_min,"
-           "spectrum_ratio_max\n");
+           "spectrum_ratio_max,first_frame_utc,trigger,trigger_frame,pre_trigger_s\n");
     for (size_t i = 0; i < n; i++) {
         const struct sl_run_row *r = &rows[i];
         char h[32], k[32], rep[32] = "", red[9][32];
@@ -473,7 +484,14 @@ static void list_csv(const struct sl_run_row *rows, size_t n)
             opt_num(b, sizeof b, nz[j], "%.6g");
             printf(",%s", b);
         }
-        putchar('\n');
+        printf(",%s,", r->first_frame_utc);
+        sl_csv_text(stdout, r->trigger);
+        char pre[32] = "";
+        opt_num(pre, sizeof pre, r->pre_trigger_s, "%g");
+        if (r->trigger_frame >= 0)
+            printf(",%lld,%s\n", (long long)r->trigger_frame, pre);
+        else
+            printf(",,%s\n", pre);
     }
 }
 
@@ -483,8 +501,8 @@ static void list_text(const struct sl_run_row *rows, size_t n, int wide)
     printf("%-5s %-10s %13s %8s %3s %-11s %7s %6s %7s", "run", "record", "target_hpga_g",
            "target_k", "rep", "status", "hpga_g", "k", "peak_in");
     if (wide)
-        printf(" %7s %8s %8s %7s %-12s %-10s %s  %s", "vpga_g", "acc_pk_g", "resid_in", "mu_d_id",
-               "label", "surface", "file", "flags");
+        printf(" %7s %8s %8s %7s %-24s %-12s %-10s %s  %s", "vpga_g", "acc_pk_g", "resid_in",
+               "mu_d_id", "first_frame_utc", "label", "surface", "file", "flags");
     printf(" %s\n", "counts");
     for (size_t i = 0; i < n; i++) {
         const struct sl_run_row *r = &rows[i];
@@ -509,8 +527,8 @@ static void list_text(const struct sl_run_row *rows, size_t n, int wide)
         if (wide) {
             char mu[32], label[16], surf[16], file[4096];
             opt_num(mu, sizeof mu, r->mu_d, "%.4f");
-            printf(" %7.7s %8.8s %8.8s %7.7s %-12.12s %-10.10s %s  %s", red[3], red[4], red[5], mu,
-                   sl_text_shown(r->label, label, sizeof label),
+            printf(" %7.7s %8.8s %8.8s %7.7s %-24.24s %-12.12s %-10.10s %s  %s", red[3], red[4],
+                   red[5], mu, r->first_frame_utc, sl_text_shown(r->label, label, sizeof label),
                    sl_text_shown(r->surface, surf, sizeof surf),
                    sl_text_shown(r->file_path, file, sizeof file), r->flags);
         }

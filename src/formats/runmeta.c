@@ -1,10 +1,12 @@
 /* runmeta.c — the run's metadata in its file (see runmeta.h). */
 #include "runmeta.h"
 
+#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "formats/escape.h"
 #include "formats/ini.h"
@@ -92,6 +94,15 @@ char *sl_runmeta_format(const struct sl_run_meta *m)
         put(&t, "source_run_id = %lld\n", (long long)m->source_run_id);
         put_text(&t, "source_store", m->source_store);
         put_text(&t, "source_sha256", m->source_sha256);
+    }
+    const struct sl_run_timing *tm = m->timing;
+    if (tm) {
+        put(&t, "first_frame_utc = %s\n", tm->first_frame_utc);
+        put_text(&t, "clock", tm->clock);
+        put_text(&t, "trigger", tm->trigger);
+        if (tm->trigger_frame >= 0)
+            put(&t, "trigger_frame = %lld\npre_trigger_s = %.17g\ntrigger_utc = %s\n",
+                tm->trigger_frame, tm->pre_trigger_s, tm->trigger_utc);
     }
     return text_done(&t);
 }
@@ -200,4 +211,18 @@ int sl_runmeta_phys(const char *run_ini, int c, double p[4], double *origin, str
     memcpy(p, q, 4 * sizeof *p);
     *origin = q[4];
     return 0;
+}
+
+void sl_utc_iso(double t, char *buf, size_t len)
+{
+    double whole = floor(t);
+    long ms = lround((t - whole) * 1000.0);
+    time_t sec = (time_t)whole;
+    if (ms == 1000)
+        sec++, ms = 0;
+    struct tm tm;
+    gmtime_r(&sec, &tm);
+    char day[24];
+    strftime(day, sizeof day, "%Y-%m-%dT%H:%M:%S", &tm);
+    snprintf(buf, len, "%s.%03ldZ", day, ms);
 }

@@ -39,6 +39,18 @@
 struct sl_err;
 
 /* What the run is: the lines written before the acquisition starts. */
+/* When a run's frames were taken and what started it (store: 010). */
+struct sl_run_timing {
+    char first_frame_utc[32]; /* ISO 8601, to the millisecond */
+    const char *clock;        /* how it was read */
+    const char *trigger;      /* "manual", or the condition */
+    long long trigger_frame;  /* the trigger's frame in the file; < 0: manual */
+    double pre_trigger_s;     /* asked for; NAN: manual */
+    char trigger_utc[32];     /* "" manual */
+};
+/* t (s since the epoch, UTC) as 2026-12-16T12:00:00.123Z */
+void sl_utc_iso(double t, char *buf, size_t len);
+
 struct sl_run_meta {
     int64_t run_id;
     const char *store;  /* the store's identity (store.h) */
@@ -51,6 +63,7 @@ struct sl_run_meta {
      * SHA-256 of its file */
     int64_t source_run_id;
     const char *source_store, *source_sha256;
+    const struct sl_run_timing *timing; /* NULL: not known */
 };
 /* the [run] section's opening lines (malloc'd), NULL out of memory */
 char *sl_runmeta_format(const struct sl_run_meta *m);

@@ -199,12 +199,35 @@ int sl_lab_record(struct sl_store *st, const struct sl_lab_record *r, struct sl_
                              .stop = r->stop,
                              .live = r->live,
                              .sink = stream_reduce_block,
-                             .sink_user = &sr};
+                             .sink_user = &sr,
+                             .trigger = r->trigger};
     struct make_file mf = {.acq = sl_acq_open(&ao, err)};
     if (!mf.acq) {
         free(drive);
         return -1;
     }
+    /* armed: until the trigger fires nothing is written and no run exists */
+    int armed = sl_acq_arm(mf.acq, &res->armed, err);
+    if (armed < 0 || !res->armed.fired) {
+        const char *what = r->trigger ? r->trigger->text : "manual";
+        if (armed == 0 && r->stop && *r->stop)
+            sl_err_set(err, "stopped before the trigger (%s) fired: nothing was recorded", what);
+        else if (armed == 0)
+            sl_err_set(err, "the source ended before the trigger (%s) fired: nothing was recorded",
+                       what);
+        res->never_fired = armed == 0;
+        sl_acq_close(mf.acq);
+        free(drive);
+        return -1;
+    }
+    int level = r->trigger && r->trigger->kind != SL_TRIGGER_MANUAL;
+    struct sl_run_timing timing = {.clock = res->armed.clock,
+                                   .trigger = r->trigger ? r->trigger->text : "manual",
+                                   .trigger_frame = level ? (long long)res->armed.pre_frames : -1,
+                                   .pre_trigger_s = level ? r->trigger->pre_s : NAN};
+    sl_utc_iso(res->armed.first_utc, timing.first_frame_utc, sizeof timing.first_frame_utc);
+    if (level)
+        sl_utc_iso(res->armed.trigger_utc, timing.trigger_utc, sizeof timing.trigger_utc);
     char ident[33];
     char *map_text = sl_chanmap_format_alloc(r->map);
     if (!map_text || sl_store_identity(st, ident, err) < 0) {
@@ -225,7 +248,8 @@ int sl_lab_record(struct sl_store *st, const struct sl_lab_record *r, struct sl_
                                    .rep = r->rep,
                                    .source_run_id = r->source_run_id,
                                    .source_store = r->source_store,
-                                   .source_sha256 = r->source_sha256};
+                                   .source_sha256 = r->source_sha256,
+                                   .timing = &timing};
     struct sl_run_new rn = {.label = r->label,
                             .record_name = r->record_name,
                             .target_hpga_g = r->target_hpga_g,
@@ -238,7 +262,8 @@ int sl_lab_record(struct sl_store *st, const struct sl_lab_record *r, struct sl_
                             .out_dir = r->out_dir,
                             .source_run_id = r->source_run_id,
                             .source_store = r->source_store,
-                            .source_sha256 = r->source_sha256};
+                            .source_sha256 = r->source_sha256,
+                            .timing = &timing};
     /* the run is logged and its file made and locked in one transaction:
      * once the run is seen, its recorder holds its file */
     int rc = sl_store_run_begin(st, &rn, r->map, make_file, &mf, &res->run_id, &res->path, err);

@@ -37,8 +37,9 @@ struct sl_lab_record {
      * SHA-256 of its file (0: not a replay) */
     int64_t source_run_id;
     const char *source_store, *source_sha256;
-    volatile sig_atomic_t *stop; /* set by a signal handler */
-    int live;                    /* live status on stderr */
+    volatile sig_atomic_t *stop;      /* set by a signal handler */
+    int live;                         /* live status on stderr */
+    const struct sl_trigger *trigger; /* NULL: manual (acq/trigger.h) */
 };
 
 struct sl_lab_recorded {
@@ -54,10 +55,13 @@ struct sl_lab_recorded {
     int reducible;     /* it has enough frames to be reduced (3) */
     int reduced;       /* its reduction is stored, else reduce_err says why */
     struct sl_err reduce_err;
+    struct sl_acq_armed armed; /* where the run began in the source */
+    int never_fired;           /* -1 returned: a stop or the source's end came first */
 };
 
 /* 0 once the run's file exists (res says how the run went); -1 when nothing
- * was recorded, err saying why. Free res either way. */
+ * was recorded, err saying why (never_fired: the trigger never fired, and
+ * no run and no file exist). Free res either way. */
 int sl_lab_record(struct sl_store *st, const struct sl_lab_record *r, struct sl_lab_recorded *res,
                   struct sl_err *err);
 void sl_lab_recorded_free(struct sl_lab_recorded *res);

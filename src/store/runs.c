@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "formats/chanmap.h"
+#include "formats/runmeta.h"
 #include "model/err.h"
 #include "model/paper.h"
 #include "store/db.h"
@@ -23,8 +24,10 @@ static int run_row(struct sl_store *st, const struct sl_run_new *r, int64_t *id,
         sl_db_prepare(st,
                       "INSERT INTO run (label, record_name, target_hpga_g, target_k, rep, "
                       "driver_uri, rate_hz, channel_map, started_at, status, source_run_id, "
-                      "source_store, source_sha256, surface_id) VALUES (?, ?, ?, ?, ?, ?, ?, ?, "
-                      "strftime('%Y-%m-%dT%H:%M:%fZ', 'now'), 'recording', ?, ?, ?, ?)",
+                      "source_store, source_sha256, surface_id, first_frame_utc, clock_source, "
+                      "trigger, trigger_frame, pre_trigger_s, trigger_utc) VALUES (?, ?, ?, ?, "
+                      "?, ?, ?, ?, strftime('%Y-%m-%dT%H:%M:%fZ', 'now'), 'recording', ?, ?, ?, "
+                      "?, ?, ?, ?, ?, ?, ?)",
                       &s, err) < 0)
         return -1;
     sqlite3_bind_int64(s, 12, surface);
@@ -41,6 +44,17 @@ static int run_row(struct sl_store *st, const struct sl_run_new *r, int64_t *id,
         sqlite3_bind_int64(s, 9, r->source_run_id);
         sl_db_bind_opt_text(s, 10, r->source_store);
         sl_db_bind_opt_text(s, 11, r->source_sha256);
+    }
+    const struct sl_run_timing *t = r->timing;
+    if (t) {
+        sl_db_bind_opt_text(s, 13, *t->first_frame_utc ? t->first_frame_utc : NULL);
+        sl_db_bind_opt_text(s, 14, t->clock);
+        sl_db_bind_opt_text(s, 15, t->trigger);
+        if (t->trigger_frame >= 0) {
+            sqlite3_bind_int64(s, 16, t->trigger_frame);
+            sl_db_bind_opt_double(s, 17, t->pre_trigger_s);
+            sl_db_bind_opt_text(s, 18, t->trigger_utc);
+        }
     }
     int rc = sl_db_step_done(st, s, err, "cannot add the run");
     sqlite3_finalize(s);
@@ -421,7 +435,8 @@ static int rows_of(struct sl_store *st, int64_t only, struct sl_run_row **rows, 
                       "coalesce(c.hard_reason, ''), coalesce(c.flag_reason, ''), r.channel_map, "
                       "d.noise_rms_table_h, d.noise_rms_table_v, d.noise_rms_block_h, "
                       "d.noise_rms_lvdt, d.k_peaks, d.spectrum_ratio_mean, d.spectrum_ratio_min, "
-                      "d.spectrum_ratio_max, d.spectrum_input FROM run r "
+                      "d.spectrum_ratio_max, d.spectrum_input, r.first_frame_utc, r.clock_source, "
+                      "r.trigger, r.trigger_frame, r.pre_trigger_s, r.trigger_utc FROM run r "
                       "LEFT JOIN reduction d USING (run_id) JOIN run_count c USING (run_id) "
                       "WHERE ?1 = 0 OR r.run_id = ?1 ORDER BY r.run_id",
                       &s, err) < 0)
@@ -481,6 +496,13 @@ static int rows_of(struct sl_store *st, int64_t only, struct sl_run_row **rows, 
             .spectrum_ratio = {sl_db_col_opt_double(s, 41), sl_db_col_opt_double(s, 42),
                                sl_db_col_opt_double(s, 43)},
             .spectrum_input = sl_db_col_strdup(s, 44, &oom),
+            .first_frame_utc = sl_db_col_strdup(s, 45, &oom),
+            .clock_source = sl_db_col_strdup(s, 46, &oom),
+            .trigger = sl_db_col_strdup(s, 47, &oom),
+            .trigger_frame =
+                sqlite3_column_type(s, 48) == SQLITE_NULL ? -1 : sqlite3_column_int64(s, 48),
+            .pre_trigger_s = sl_db_col_opt_double(s, 49),
+            .trigger_utc = sl_db_col_strdup(s, 50, &oom),
             .mu_d_friction = NAN,
         };
         snprintf(r->hard_reason, sizeof r->hard_reason, "%s", sqlite3_column_text(s, 33));
@@ -525,10 +547,11 @@ void sl_run_rows_free(struct sl_run_row *rows, size_t n)
 
 void sl_run_row_free(struct sl_run_row *r)
 {
-    char *const f[] = {r->label,      r->record_name, r->status,        r->file_path,
-                       r->flags,      r->surface,     r->message,       r->excluded_why,
-                       r->started_at, r->sha256,      r->driver_uri,    r->processing,
-                       r->reduced_at, r->channel_map, r->spectrum_input};
+    char *const f[] = {r->label,        r->record_name, r->status,         r->file_path,
+                       r->flags,        r->surface,     r->message,        r->excluded_why,
+                       r->started_at,   r->sha256,      r->driver_uri,     r->processing,
+                       r->reduced_at,   r->channel_map, r->spectrum_input, r->first_frame_utc,
+                       r->clock_source, r->trigger,     r->trigger_utc};
     for (size_t i = 0; i < sizeof f / sizeof f[0]; i++)
         free(f[i]);
     memset(r, 0, sizeof *r);

@@ -13,6 +13,7 @@ struct sl_chanmap;
 struct sl_err;
 struct sl_store;
 
+struct sl_run_timing;
 struct sl_run_new {
     const char *label, *record_name; /* NULL: none */
     double target_hpga_g, target_k;  /* NAN: not given */
@@ -25,6 +26,7 @@ struct sl_run_new {
     /* a replay: the run it replays (0: none), its store, its file's SHA-256 */
     int64_t source_run_id;
     const char *source_store, *source_sha256;
+    const struct sl_run_timing *timing; /* NULL: not known */
 };
 
 /* The run (status "recording") and its channels in one transaction, inside
@@ -132,6 +134,11 @@ struct sl_run_row {
     double noise_rms[4], k_peaks;         /* reduction.h's SL_NOISE_*, SI */
     double spectrum_ratio[3];             /* mean, min, max; NAN: input not known */
     char *spectrum_input;                 /* what the table was compared with; "" when nothing */
+    /* when its first frame was taken and what started it; "", -1, NAN:
+     * not known (a run recorded before) or manual */
+    char *first_frame_utc, *clock_source, *trigger, *trigger_utc;
+    int64_t trigger_frame;
+    double pre_trigger_s;
     double mu_d_friction; /* the surface's friction-test mu_d (lab/runs.h fills it), NAN */
     char hard_reason[24], flag_reason[24];
 };
