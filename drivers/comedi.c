@@ -41,6 +41,7 @@ struct cdev {
     comedi_cmd cmd;
     unsigned chanlist[SL_MAX_CHANNELS];
     int running;
+    int dio_input; /* the trigger's DIO line is set to input */
     char path[256];
 };
 
@@ -299,6 +300,77 @@ static int cdev_start(void *ctx, struct sl_err *err)
     return 0;
 }
 
+static const char *subdevice_kind(int type)
+{
+    static const char *const names[] = {"unused",
+                                        "analog input",
+                                        "analog output",
+                                        "digital input",
+                                        "digital output",
+                                        "digital I/O",
+                                        "counter",
+                                        "timer",
+                                        "memory",
+                                        "calibration",
+                                        "processor",
+                                        "serial",
+                                        "PWM"};
+    return type >= 0 && type < 13 ? names[type] : "unknown";
+}
+
+/* a digital line of a DI or DIO subdevice (a DIO line set to input once) */
+static int cdev_dio_read(void *ctx, int subdev, int line, int *bit, struct sl_err *err)
+{
+    struct cdev *d = ctx;
+    int n = comedi_get_n_subdevices(d->dev);
+    if (subdev < 0 || subdev >= n)
+        return sl_err_set(err, "comedi: %s has no subdevice %d (it has %d: 0-%d)", d->path, subdev,
+                          n, n - 1);
+    int type = comedi_get_subdevice_type(d->dev, (unsigned)subdev);
+    if (type != COMEDI_SUBD_DI && type != COMEDI_SUBD_DIO)
+        return sl_err_set(err,
+                          "comedi: %s: subdevice %d is %s, not a digital input: it has no line "
+                          "to poll (comedi_board_info lists the subdevices)",
+                          d->path, subdev, subdevice_kind(type));
+    int lines = comedi_get_n_channels(d->dev, (unsigned)subdev);
+    if (line < 0 || line >= lines)
+        return sl_err_set(err, "comedi: %s: subdevice %d has %d lines (0-%d), not line %d", d->path,
+                          subdev, lines, lines - 1, line);
+    if (type == COMEDI_SUBD_DIO && !d->dio_input &&
+        comedi_dio_config(d->dev, (unsigned)subdev, (unsigned)line, COMEDI_INPUT) < 0)
+        return sl_err_set(err, "comedi: %s: line %d/%d cannot be made an input: %s", d->path,
+                          subdev, line, cerr());
+    d->dio_input = 1;
+    unsigned v;
+    if (comedi_dio_read(d->dev, (unsigned)subdev, (unsigned)line, &v) < 0)
+        return sl_err_set(err, "comedi: %s: cannot read line %d/%d: %s", d->path, subdev, line,
+                          cerr());
+    *bit = v != 0;
+    return 0;
+}
+
+/* the same command, started by the board's external trigger line */
+static int cdev_start_external(void *ctx, int line, struct sl_err *err)
+{
+    struct cdev *d = ctx;
+    comedi_cmd c = d->cmd;
+    c.start_src = TRIG_EXT;
+    c.start_arg = (unsigned)line;
+    int rc = comedi_command_test(d->dev, &c);
+    if (rc < 0)
+        return sl_err_set(err, "comedi: %s: the command is refused: %s", d->path, cerr());
+    if (rc != 0 || c.start_src != TRIG_EXT || c.start_arg != (unsigned)line)
+        return sl_err_set(err,
+                          "comedi: %s: the board cannot start on an external trigger (its "
+                          "command test %s); use --trigger dio:SUBDEVICE/LINE to poll a "
+                          "digital line",
+                          d->path,
+                          c.start_src != TRIG_EXT ? "grants no TRIG_EXT start"
+                                                  : "does not take that line as start_arg");
+    d->cmd = c;
+    return cdev_start(ctx, err);
+}
+
 static long cdev_read(void *ctx, void *out, size_t max, struct sl_err *err)
 {
     struct cdev *d = ctx;
@@ -366,4 +438,6 @@ const struct sl_driver sl_driver_comedi = {
     .read = cdev_read,
     .stop = cdev_stop,
     .close = cdev_close,
+    .dio_read = cdev_dio_read,
+    .start_external = cdev_start_external,
 };

@@ -91,6 +91,14 @@ struct sl_driver {
      * motion= record): 1 with it in *in, 0 when the source plays none (a
      * NULL input: none), -1 when the options do not parse. */
     int (*input)(const char *options, struct sl_drive_input *in, struct sl_err *err);
+    /* A digital line's state, for a trigger polled at the scan rate: 0 or 1
+     * in *bit; -1 naming the subdevice or line when the board has none
+     * (NULL: the source has no lines). */
+    int (*dio_read)(void *ctx, int subdev, int line, int *bit, struct sl_err *err);
+    /* start on the board's own external trigger line instead of at once
+     * (comedi: start_src TRIG_EXT, the line as start_arg): -1, and nothing
+     * started, when the board cannot (NULL: no external start) */
+    int (*start_external)(void *ctx, int line, struct sl_err *err);
 };
 
 /* The drivers this build has, NULL-terminated; comedi only when built. */

@@ -1,5 +1,6 @@
 /* sim.c — the simulated rig: `sim:motion=FILE,dt=S,hpga=G,k=K,mu_s=M,mu_d=M
- * [,noise=G][,seed=N][,adc_bits=16,adc_volts=10][,pre=1][,post=2][,unit=g]`.
+ * [,noise=G][,seed=N][,adc_bits=16,adc_volts=10][,pre=1][,post=2][,unit=g]
+ * [,line=S]`.
  *
  * The table follows the motion (resampled to the rate, linearly) scaled so
  * its peak is HPGA, the vertical k times the horizontal; the block follows
@@ -9,7 +10,8 @@
  * clipped at its full scale. Accelerometers get seeded Gaussian noise (noise
  * in g); with adc_bits the raw values are integer counts of that width, V
  * channels clipped at +-adc_volts. pre and post seconds of rest frame the
- * motion. */
+ * motion. With line=S the rig has a controller's digital line, 0/0, high
+ * from S seconds into the source on. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -25,13 +27,15 @@
 struct sim {
     size_t nchan, frames, pos;
     int is_int;
-    void *data; /* frames x nchan, int32_t or double */
+    void *data;    /* frames x nchan, int32_t or double */
+    double rate;   /* frames a second */
+    double line_s; /* digital line 0/0 high from this time on (NAN: no line) */
 };
 
 struct sim_opts {
     char *copy;                /* the options, cut into their values */
     const char *motion, *unit; /* point into copy */
-    double dt, hpga, k, mu_s, mu_d, noise, adc_volts, pre, post, seed, adc_bits;
+    double dt, hpga, k, mu_s, mu_d, noise, adc_volts, pre, post, seed, adc_bits, line;
 };
 
 static int parse_opts(const char *s, struct sim_opts *o, struct sl_err *err)
@@ -47,14 +51,15 @@ static int parse_opts(const char *s, struct sim_opts *o, struct sl_err *err)
                            .adc_volts = 10,
                            .pre = 1,
                            .post = 2,
-                           .seed = 1};
+                           .seed = 1,
+                           .line = NAN};
     const struct {
         const char *name;
         double *v;
     } numbers[] = {{"dt", &o->dt},     {"hpga", &o->hpga},         {"k", &o->k},
                    {"mu_s", &o->mu_s}, {"mu_d", &o->mu_d},         {"noise", &o->noise},
                    {"seed", &o->seed}, {"adc_bits", &o->adc_bits}, {"adc_volts", &o->adc_volts},
-                   {"pre", &o->pre},   {"post", &o->post}};
+                   {"pre", &o->pre},   {"post", &o->post},         {"line", &o->line}};
     if (!(o->copy = strdup(s)))
         return sl_err_set(err, "out of memory");
     char *save = NULL;
@@ -252,6 +257,8 @@ static void *rig(const struct sim_opts *op, const struct sl_channel *ch, size_t 
     free(xb);
     free(ab);
     sl_record_free(&rec);
+    s->rate = rate;
+    s->line_s = o.line;
     *info = (struct sl_stream_info){.rate_hz = rate,
                                     .nchan = nchan,
                                     .kind = s->is_int ? SL_RAW_INT32 : SL_RAW_DOUBLE,
@@ -297,6 +304,19 @@ static long sim_read(void *ctx, void *buf, size_t max, struct sl_err *err)
     return (long)n;
 }
 
+/* the simulated controller's "test running" line, 0/0: high from line=S
+ * seconds of the source, as of the last frame read */
+static int sim_dio_read(void *ctx, int subdev, int line, int *bit, struct sl_err *err)
+{
+    struct sim *s = ctx;
+    if (isnan(s->line_s))
+        return sl_err_set(err, "sim: no digital line (give line=S in the sim address)");
+    if (subdev != 0 || line != 0)
+        return sl_err_set(err, "sim: the one digital line is 0/0 (not %d/%d)", subdev, line);
+    *bit = s->pos > 0 && (double)(s->pos - 1) >= s->line_s * s->rate - 1e-9;
+    return 0;
+}
+
 static void sim_close(void *ctx)
 {
     struct sim *s = ctx;
@@ -330,4 +350,5 @@ const struct sl_driver sl_driver_sim = {
     .read = sim_read,
     .close = sim_close,
     .input = sim_input,
+    .dio_read = sim_dio_read,
 };

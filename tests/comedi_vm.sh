@@ -119,10 +119,27 @@ out "CAL3_RC \$?"
 shakelab --db vm.db record --driver comedi:/dev/comedi0,cal=/map2.ini --channels /map2.ini \
     --duration 1 --out calbad >calbad.out 2>calbad.err
 out "CALBAD_RC \$?"
+shakelab --db vm.db record --driver comedi:/dev/comedi0 --channels /map2.ini \
+    --trigger 'rising:saw>0.5V' --pre-trigger 1 --post-trigger 1 --out trig >trig.out 2>trig.err
+out "TRIG_RC \$?"
+for s in 0 1 9; do
+    shakelab --db vm.db record --driver comedi:/dev/comedi0 --channels /map2.ini \
+        --trigger dio:\$s/0 --out dio >dio\$s.out 2>dio\$s.err
+    out "DIO\${s}_RC \$?"
+done
+shakelab --db vm.db record --driver comedi:/dev/comedi0 --channels /map2.ini --trigger ext:0 \
+    --out ext >ext.out 2>ext.err
+out "EXT_RC \$?"
+shakelab --db vm.db record --driver comedi:/dev/comedi0 --channels /map2.ini --duration 0.5 \
+    --out after >after.out 2>after.err
+out "AFTER_RC \$?"
 shakelab --db vm.db runs --csv >runs.csv
 # the run files are named run-NNNNNN-IDENTITY.wav; a source refused leaves no run
 cp runs/run-000001-*.wav rec.wav; cp ovr/run-000002-*.wav ovr.wav; cp cal/run-000003-*.wav cal.wav
-for f in rec.err ovr.err bad.err cal.err cal3.err calbad.err runs.csv rec.wav ovr.wav cal.wav; do
+cp trig/run-000004-*.wav trig.wav
+ls dio ext >leftover.txt 2>&1
+for f in rec.err ovr.err bad.err cal.err cal3.err calbad.err runs.csv rec.wav ovr.wav cal.wav \
+    trig.err trig.wav dio0.err dio1.err dio9.err ext.err leftover.txt; do
     out "BEGIN \$f"; base64 \$f >/dev/ttyS1; out "END \$f"
 done
 out "DONE"
@@ -142,7 +159,8 @@ echo "comedi-vm: kernel $KVER booted and ran in $(( $(date +%s) - start )) s"
 tr -d '\r' <data.raw >data.txt   # the serial line ends in CRLF
 grep -q DONE data.txt || { echo "FAIL: the VM did not finish"; tail -30 console.txt; exit 1; }
 extract() { awk -v f="$1" '$0 == "BEGIN " f { on = 1; next } $0 == "END " f { on = 0 } on' data.txt | base64 -d; }
-for f in rec.err ovr.err bad.err cal.err cal3.err calbad.err runs.csv rec.wav ovr.wav cal.wav; do
+for f in rec.err ovr.err bad.err cal.err cal3.err calbad.err runs.csv rec.wav ovr.wav cal.wav \
+    trig.err trig.wav dio0.err dio1.err dio9.err ext.err leftover.txt; do
     extract $f >$f
 done
 
@@ -186,7 +204,7 @@ check '[ "${n:-0}" -gt 500 ] && grep -Eq "^2,.*,failed,$n,ovr/run-000002-[0-9a-f
 
 # 3. a rate the board cannot do: what it grants is said
 check 'grep -q "^BAD_RC 1$" data.txt && grep -q "cannot sample at 3 samples/s; it grants 3.0000" bad.err'
-check '[ "$(grep -c "^[0-9]" runs.csv)" = 3 ]'   # no source: no run, no file
+check '[ "$(grep -c "^[0-9]" runs.csv)" = 5 ]'   # no source: no run, no file (4, 5: below)
 
 # 4. the soft calibration: each channel's polynomial as the file has it, its
 # origin moved by the 32768 that makes counts signed; the recorded sawtooth
@@ -219,6 +237,40 @@ echo "comedi-vm: through the soft calibration the sawtooth's amplitude is $amp_c
 check 'awk -v a="$amp_c" "BEGIN { exit !(a > 0.99 * 2.02 && a < 1.01 * 2.02) }"'
 check 'grep -q "^CAL3_RC 1$" data.txt && grep -q "cal=/cal.txt has no calibration of subdevice 0 input 2 range 0" cal3.err'
 check 'grep -q "^CALBAD_RC 1$" data.txt && grep -q "cal=/map2.ini: not a comedi calibration file" calbad.err'
+
+# 5. a level trigger on the sawtooth: 1 s kept before the trigger, 1 s from
+# it; the trigger frame is the first whose value, less the mean of the 100
+# frames before it, rises through 0.5 V (python, on the file's own counts)
+check 'grep -q "^TRIG_RC 0$" data.txt'
+check 'python3 - runs.csv <<"PY"
+import csv, sys
+r = [x for x in csv.DictReader(open(sys.argv[1])) if x["run_id"] == "4"][0]
+assert r["status"] == "complete" and r["frames"] == "200", r
+assert r["trigger"] == "rising:saw>0.5V" and r["trigger_frame"] == "100" and r["pre_trigger_s"] == "1", r
+PY'
+sox trig.wav -t raw -e signed -b 16 trig.raw
+check 'python3 - trig.raw <<"PY"
+import struct, sys
+raw = open(sys.argv[1], "rb").read()
+x = struct.unpack("<%dh" % (len(raw) // 2), raw)[0::2]
+v = [-10 + 20 * (c + 32768) / 65535 for c in x]
+off = sum(v[:100]) / 100
+assert v[99] - off <= 0.5 < v[100] - off, (v[99] - off, v[100] - off)
+print("comedi-vm: the trigger frame 100 of the sawtooth: %.4f V then %.4f V over the pre-trigger mean (level 0.5 V)" % (v[99] - off, v[100] - off))
+PY'
+# 6. a digital line: comedi_test has none (no DI or DIO subdevice in this
+# kernel), so each subdevice asked for is refused, by name, before anything
+# starts; and TRIG_EXT, which its analog input's command test does not
+# grant, is refused the same way: no run, no file, and the board records
+# again at once
+check 'grep -q "^DIO0_RC 1$" data.txt && grep -q "subdevice 0 is analog input, not a digital input" dio0.err'
+check 'grep -q "^DIO1_RC 1$" data.txt && grep -q "subdevice 1 is analog output, not a digital input" dio1.err'
+check 'grep -q "^DIO9_RC 1$" data.txt && grep -q "has no subdevice 9 (it has 2: 0-1)" dio9.err'
+check 'grep -q "^EXT_RC 1$" data.txt && grep -q "the board cannot start on an external trigger (its command test grants no TRIG_EXT start); use --trigger dio:SUBDEVICE/LINE" ext.err'
+check 'grep -q "^AFTER_RC 0$" data.txt && grep -q "^5,.*,complete,50," runs.csv'
+check '! grep -q "wav" leftover.txt'   # dio/ and ext/ hold no file
+echo "comedi-vm: comedi_test's DIO line: $(head -1 dio0.err)"
+echo "comedi-vm: comedi_test's TRIG_EXT start: $(head -1 ext.err)"
 
 echo "comedi-vm: $checks checks, $fails failed"
 [ "$fails" -eq 0 ] && [ "$checks" -gt 0 ]

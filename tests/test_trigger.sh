@@ -32,14 +32,14 @@ check '[ "$tf" = 150 ]'
 check '[ "$(sox "$U" -t raw - | tail -c $((TN * 8)) | sha256sum | cut -d" " -f1)" = "$(rawsum "$TR")" ]'
 # python finds the trigger in the untriggered run's counts: the first frame
 # whose |x - mean of the 150 frames before it| exceeds 0.05 g (1e-4 g a
-# count), the mean over what precedes it while fewer are held
+# count), judged once 1 s (100 frames) is held
 check 'python3 - "$U" "$UN" "$TN" "$tf" <<"PY"
 import subprocess, sys
 path, un, tn, tf = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4])
 out = subprocess.run(["sox", path, "-t", "dat", "-"], capture_output=True, text=True, check=True).stdout
 x = [round(float(l.split()[1]) * 32768) * 1e-4 for l in out.splitlines() if not l.startswith(";")]
 assert len(x) == un
-at = next(i for i in range(1, un) if abs(x[i] - sum(x[max(0, i - 150):i]) / min(i, 150)) > 0.05)
+at = next(i for i in range(100, un) if abs(x[i] - sum(x[max(0, i - 150):i]) / min(i, 150)) > 0.05)
 assert at == un - tn + tf, (at, un, tn, tf)
 PY'
 # the file says so, and the store: the condition, the frame, the length
@@ -96,6 +96,18 @@ rec --driver "sim:motion=$MOT,mu_d=0.2,noise=0.002,seed=3,adc_bits=16,pre=1.2" \
     --trigger 'table_h>0.05g' --pre-trigger 3 || no "short ring"
 check '[ "$(q "SELECT trigger_frame, pre_trigger_s FROM run WHERE run_id = $(last)")" = "122|3.0" ]'
 
+# --- the controller's "test running" line, polled at every scan: the sim
+# rig's line 0/0 goes high 2.5 s into the source, so the trigger is source
+# frame 250 exactly, 150 frames into the file, and the data are the
+# untriggered run's
+rec --driver "$SIM,line=2.5" --trigger dio:0/0 --pre-trigger 1.5 || no "dio trigger"
+check '[ "$(q "SELECT trigger, trigger_frame FROM run WHERE run_id = $(last)")" = "dio:0/0|150" ]'
+check '[ "$(sox --i -s "$(file)")" = $((UN - 100)) ]'
+check '[ "$(sox "$U" -t raw - | tail -c $(((UN - 100) * 8)) | sha256sum | cut -d" " -f1)" = "$(rawsum "$(file)")" ]'
+expect 1 "sim: the one digital line is 0/0 (not 2/0)" rec --driver "$SIM,line=2.5" --trigger dio:2/0
+# the board's external start: the sim rig has none
+expect 1 "has no external start" rec --driver "$SIM" --trigger ext:0
+
 # --- a fixed length: --post-trigger 1.5 s from the trigger frame
 rec --driver "$SIM" --trigger 'table_h>0.05g' --pre-trigger 1.5 --post-trigger 1.5 || no "post"
 check '[ "$(sox --i -s "$(file)")" = 300 ]'
@@ -139,7 +151,9 @@ expect 2 "--stop-quiet S and --quiet-level LEVEL go together" \
 expect 2 "no channel or role 'table_x'" rec --driver "$SIM" --trigger 'table_x>0.05g'
 expect 2 "channel 'table_h' is in g, not in in" rec --driver "$SIM" --trigger 'table_h>0.05in'
 expect 2 "'<' goes with falling:CH<LEVEL" rec --driver "$SIM" --trigger 'table_h<0.05g'
-expect 1 "has no digital lines" rec --driver "$SIM" --trigger dio:2/0
+expect 1 "sim: no digital line (give line=S in the sim address)" rec --driver "$SIM" --trigger dio:0/0
+expect 1 "has no digital lines" $SL --db "$DB" record --quiet --out runs --channels "$MAP" \
+    --driver "replay:$TR" --trigger dio:0/0
 check '[ "$(last)" = "$n" ] && [ "$(ls runs | wc -l)" = "$nf" ]'
 
 finish test_trigger

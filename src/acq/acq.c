@@ -78,7 +78,8 @@ struct sl_acq {
      * values summed over it (its offset), and the trigger's block from the
      * trigger on; after it, the stop on quiet */
     int started, armed;
-    size_t fsize; /* bytes a frame */
+    size_t fsize;  /* bytes a frame */
+    size_t settle; /* frames held before a level is judged */
     unsigned char *ring, *pend;
     size_t ring_cap, ring_n, ring_head, npend;
     double off_sum, prev, trig_off;
@@ -344,15 +345,18 @@ int sl_acq_create(struct sl_acq *a, const char *path, const char *run_ini, struc
 
 /* the trigger's frame in a block of n, or n: each frame judged against the
  * mean of the ring before it, then held in the ring */
-static size_t scan(struct sl_acq *a, const unsigned char *frames, size_t n)
+static size_t scan(struct sl_acq *a, const unsigned char *frames, size_t n, int line_high)
 {
     const struct sl_trigger *t = a->o->trigger;
-    if (!t || t->kind == SL_TRIGGER_MANUAL)
+    if (!t || t->kind == SL_TRIGGER_MANUAL || t->kind == SL_TRIGGER_EXT)
         return 0;
+    int dio = t->kind == SL_TRIGGER_DIO;
     for (size_t i = 0; i < n; i++) {
         const unsigned char *f = frames + i * a->fsize;
-        double v = frame_value(a, f, t->chan);
-        if (a->ring_n) {
+        if (dio && line_high && i == n - 1) /* the scan the line was seen high with */
+            return i;
+        double v = dio ? 0.0 : frame_value(a, f, t->chan);
+        if (!dio && a->ring_n && a->ring_n >= a->settle) {
             double off = a->off_sum / a->ring_n, x = v - off, p = a->prev - off;
             int fire = t->edge == SL_EDGE_ABOVE    ? fabs(x) > t->level
                        : t->edge == SL_EDGE_RISING ? p <= t->level && x > t->level
@@ -380,16 +384,28 @@ int sl_acq_arm(struct sl_acq *a, struct sl_acq_armed *ar, struct sl_err *err)
     memset(ar, 0, sizeof *ar);
     const struct sl_acq_opts *o = a->o;
     const struct sl_trigger *t = o->trigger;
-    int level = t && t->kind == SL_TRIGGER_LEVEL;
-    if (t && t->kind == SL_TRIGGER_DIO)
+    int level = t && t->kind == SL_TRIGGER_LEVEL, dio = t && t->kind == SL_TRIGGER_DIO;
+    int ext = t && t->kind == SL_TRIGGER_EXT, bit = 0;
+    if (dio && !a->d->dio_read)
         return sl_err_set(err, "trigger %s: this driver (%s) has no digital lines", t->text,
                           a->d->prefix);
+    if (ext && !a->d->start_external)
+        return sl_err_set(err, "trigger %s: this driver (%s) has no external start", t->text,
+                          a->d->prefix);
+    /* the line read once before anything starts: a board without it is
+     * refused here, with nothing started */
+    if (dio && a->d->dio_read(a->ctx, t->subdev, t->line, &bit, err) < 0)
+        return -1;
     if (SL_NEVER(a->started))
         return sl_err_set(err, "the source is started already");
     a->fsize = a->si.nchan * (a->si.kind == SL_RAW_INT32 ? sizeof(int32_t) : sizeof(double));
     a->block = o->speed == 0 ? 4096 : (size_t)fmax(1.0, o->rate_hz / 10.0);
-    a->ring_cap = level ? (size_t)llround(t->pre_s * o->rate_hz) : 0;
-    if (level && a->ring_cap == 0)
+    size_t armed_block = dio ? 1 : a->block; /* a line is polled at every scan */
+    a->ring_cap = level || dio ? (size_t)llround(t->pre_s * o->rate_hz) : 0;
+    a->settle = level ? (size_t)llround(t->settle_s * o->rate_hz) : 0;
+    if (a->settle > a->ring_cap)
+        a->settle = a->ring_cap;
+    if ((level || dio) && a->ring_cap == 0)
         return sl_err_set(err,
                           "trigger %s: a level trigger keeps frames before it: give a "
                           "pre-trigger length of at least one frame",
@@ -404,13 +420,14 @@ int sl_acq_arm(struct sl_acq *a, struct sl_acq_armed *ar, struct sl_err *err)
                                : "CLOCK_REALTIME as each block was read (not a real-time "
                                  "source: its frames are not on this clock)";
     a->t0 = a->last_live = now();
-    if (a->d->start && a->d->start(a->ctx, err) < 0)
+    if (ext ? a->d->start_external(a->ctx, t->line, err) < 0
+            : a->d->start && a->d->start(a->ctx, err) < 0)
         return -1;
     a->started = 1;
     for (;;) {
         if (o->stop && *o->stop)
             return 0;
-        long got = a->d->read(a->ctx, a->buf, a->block, err);
+        long got = a->d->read(a->ctx, a->buf, armed_block, err);
         if (got < 0)
             return o->stop && *o->stop ? 0 : -1;
         if (got == 0 && a->si.realtime)
@@ -422,7 +439,9 @@ int sl_acq_arm(struct sl_acq *a, struct sl_acq_armed *ar, struct sl_err *err)
             return 0;
         }
         stamp(a, got);
-        size_t at = scan(a, a->buf, (size_t)got);
+        if (dio && a->d->dio_read(a->ctx, t->subdev, t->line, &bit, err) < 0)
+            return -1;
+        size_t at = scan(a, a->buf, (size_t)got, bit);
         if (at < (size_t)got) {
             ar->fired = 1;
             ar->seen = a->src_frames;

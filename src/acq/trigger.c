@@ -59,14 +59,27 @@ int sl_trigger_parse(const char *spec, const struct sl_chanmap *map, struct sl_t
                      struct sl_err *err)
 {
     double pre = t->pre_s, post = t->post_s, qs = t->quiet_s, ql = t->quiet_level;
+    double settle = t->settle_s;
     memset(t, 0, sizeof *t);
     t->pre_s = pre, t->post_s = post, t->quiet_s = qs, t->quiet_level = ql;
+    t->settle_s = settle;
     if (!strcmp(spec, "manual")) {
         snprintf(t->text, sizeof t->text, "manual");
         return 0;
     }
     if (!strncmp(spec, "dio:", 4))
         return parse_dio(spec + 4, t, err);
+    if (!strncmp(spec, "ext:", 4)) {
+        char *end;
+        long line = strtol(spec + 4, &end, 10);
+        if (end == spec + 4 || *end || line < 0 || line > 255)
+            return sl_err_set(err, "'%s': give the board's external trigger line as ext:LINE",
+                              spec);
+        t->kind = SL_TRIGGER_EXT;
+        t->line = (int)line;
+        snprintf(t->text, sizeof t->text, "ext:%ld", line);
+        return 0;
+    }
     const char *s = spec;
     t->edge = SL_EDGE_ABOVE;
     if (!strncmp(s, "rising:", 7))
@@ -77,8 +90,8 @@ int sl_trigger_parse(const char *spec, const struct sl_chanmap *map, struct sl_t
     char op = s[n];
     if (!op || n == 0 || n >= sizeof map->ch[0].name)
         return sl_err_set(err,
-                          "'%s' is not a trigger: give manual, dio:SUBDEVICE/LINE, CH>LEVEL, "
-                          "rising:CH>LEVEL or falling:CH<LEVEL",
+                          "'%s' is not a trigger: give manual, dio:SUBDEVICE/LINE, ext:LINE, "
+                          "CH>LEVEL, rising:CH>LEVEL or falling:CH<LEVEL",
                           spec);
     if ((op == '<') != (t->edge == SL_EDGE_FALLING))
         return sl_err_set(err, "'%s': %s", spec,

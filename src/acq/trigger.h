@@ -1,9 +1,13 @@
 /* trigger.h — when a run starts and ends.
  *
  * A run starts on the operator's word (manual, the default), on a level of
- * one of its channels, or on a digital line of the board (dio:SUBDEV/LINE).
+ * one of its channels, on a digital line of the board polled at each scan
+ * (dio:SUBDEV/LINE: the trigger is the first scan read with the line high),
+ * or on the board's own external start line (ext:LINE: the board begins
+ * its scans there, so no frame comes before it).
  * A level is judged on the channel's value in its map unit, after the mean
- * of the frames held before it (its pre-event offset) is taken off:
+ * of the frames held before it (its pre-event offset) is taken off, once
+ * settle_s seconds are held:
  *   CH>L           |x| > L
  *   rising:CH>L    x crosses L upward (the frame before <= L, this one > L)
  *   falling:CH<L   x crosses L downward
@@ -22,7 +26,7 @@
 
 struct sl_err;
 
-enum sl_trigger_kind { SL_TRIGGER_MANUAL, SL_TRIGGER_LEVEL, SL_TRIGGER_DIO };
+enum sl_trigger_kind { SL_TRIGGER_MANUAL, SL_TRIGGER_LEVEL, SL_TRIGGER_DIO, SL_TRIGGER_EXT };
 enum sl_trigger_edge { SL_EDGE_ABOVE, SL_EDGE_RISING, SL_EDGE_FALLING };
 
 struct sl_trigger {
@@ -30,8 +34,10 @@ struct sl_trigger {
     size_t chan; /* the map's channel (a level) */
     enum sl_trigger_edge edge;
     double level;         /* in the channel's unit */
-    int subdev, line;     /* a digital line */
+    int subdev, line;     /* a digital line; ext: line only */
     double pre_s, post_s; /* post_s 0: no fixed length */
+    double settle_s;      /* a level is judged once this much is held (0: from the
+                             second frame), so that its offset is a mean over it */
     double quiet_s;       /* 0: no stop on quiet */
     double quiet_level;   /* in the channel's unit */
     char text[160];       /* the condition, as stored with the run */

@@ -27,7 +27,7 @@ static const char help[] =
     "                       [--hpga G] [--k K] [--rep N] [--surface S]\n"
     "                       [--label TEXT] [--out-dir DIR] [--high-g] [--quiet]\n"
     "                       [--trigger manual|CH>LEVEL|rising:CH>LEVEL|\n"
-    "                                  falling:CH<LEVEL]\n"
+    "                                  falling:CH<LEVEL|dio:SUBDEV/LINE|ext:LINE]\n"
     "                       [--pre-trigger S] [--post-trigger S]\n"
     "                       [--stop-quiet S --quiet-level LEVEL]\n"
     "       shakelab record --driver list\n"
@@ -53,13 +53,17 @@ static const char help[] =
     "kill, 'shakelab recover RUN' finalises it.\n"
     "--trigger (default manual: at once) arms the recorder: nothing is written\n"
     "and no run exists until the channel (a name or a role) passes LEVEL (in its\n"
-    "unit or another of its dimension: 0.02g), its pre-event mean taken off:\n"
-    "|x| > LEVEL, or a crossing. The run then begins --pre-trigger seconds\n"
-    "before (default 2, at least the reduction's 1 s pre-event window) and lasts\n"
-    "--post-trigger seconds from the trigger, or until the channel has stayed\n"
-    "within --quiet-level for --stop-quiet seconds, or --duration (default\n"
-    "600 s). A stop before the trigger leaves nothing. Each run stores the UTC of\n"
-    "its first frame, and a triggered one its trigger (runs show).\n";
+    "unit or another of its dimension: 0.02g), the mean of the frames held\n"
+    "before it taken off (judged once 1 s is held): |x| > LEVEL, or a crossing.\n"
+    "The run then begins --pre-trigger seconds before (default 2, at least the\n"
+    "reduction's 1 s pre-event window) and lasts --post-trigger seconds from the\n"
+    "trigger, or until the channel has stayed within --quiet-level for\n"
+    "--stop-quiet seconds, or --duration (default 600 s). dio:SUBDEV/LINE polls\n"
+    "a digital line of a comedi board at every scan\n"
+    "(the trigger: the first scan read with it high); ext:LINE starts the board's\n"
+    "scans on its external trigger line (TRIG_EXT), where the board can. A stop\n"
+    "before the trigger leaves nothing. Each run stores the UTC of its first\n"
+    "frame, and a triggered one its trigger (runs show).\n";
 
 /* the options, as given */
 struct record_args {
@@ -272,14 +276,24 @@ static int trigger_of(struct record_args *a, const struct sl_chanmap *map, struc
     if (manual && (!isnan(a->pre_s) || a->post_s || a->quiet_s || a->quiet_level))
         return cli_usage("record", "--pre-trigger, --post-trigger, --stop-quiet and "
                                    "--quiet-level go with --trigger CH>LEVEL");
-    *t = (struct sl_trigger){
-        .pre_s = isnan(a->pre_s) ? 2.0 : a->pre_s, .post_s = a->post_s, .quiet_s = a->quiet_s};
+    /* a level is judged once the reduction's pre-event window is held */
+    *t = (struct sl_trigger){.pre_s = isnan(a->pre_s) ? 2.0 : a->pre_s,
+                             .post_s = a->post_s,
+                             .quiet_s = a->quiet_s,
+                             .settle_s = ro.pre_event_s};
     struct sl_err e;
     if (sl_trigger_parse(spec, map, t, &e) < 0)
         return cli_usage("record", "--trigger: %s", e.msg);
     if (manual)
         return CLI_OK;
-    if (!(t->pre_s >= ro.pre_event_s) || !isfinite(t->pre_s))
+    if (t->kind == SL_TRIGGER_EXT) { /* the board's scans begin on the line */
+        if (!isnan(a->pre_s) && a->pre_s != 0)
+            return cli_usage("record",
+                             "--trigger %s: the board begins its scans on the line, "
+                             "so no frame comes before it: no --pre-trigger",
+                             t->text);
+        t->pre_s = 0;
+    } else if (!(t->pre_s >= ro.pre_event_s) || !isfinite(t->pre_s))
         return cli_usage("record",
                          "--pre-trigger %g: the reduction takes its %g s pre-event window "
                          "from the frames before the trigger: give at least %g s",
