@@ -143,6 +143,34 @@ sleep 1; kill -INT $pid; wait $pid; rc=$?
 check '[ $rc = 1 ] && grep -q "stopped before the trigger (table_h>0.05g) fired: nothing was recorded" armed.err'
 check '[ "$(last)" = "$n" ] && [ "$(ls runs | wc -l)" = "$nf" ]'
 
+# --- live status while armed: on a terminal (script(1)), the trigger
+# channel's level against the trigger, then the run's own line
+script -qec "stty cols 200; $SL --db $DB record --driver '$SIM' --channels $MAP --hpga 0.5 --k 1/4 --speed 10 --out runs --trigger 'table_h>0.05g'" \
+    /dev/null >tty.txt 2>&1
+check 'grep -q "armed | table_h .* g, trigger table_h>0.05g" tty.txt && grep -q "frames | table_h" tty.txt'
+n=$(last)
+nf=$(ls runs | wc -l)
+
+# --- SIGKILL after the trigger: the file holds the frames kept before it and
+# every one written since, the untriggered run's frames from 1.5 s before
+# the trigger on; recover finalises it
+$SL --db "$DB" record --quiet --out runs --channels "$MAP" --hpga 0.5 --k 1/4 --driver "$SIM" \
+    --trigger 'table_h>0.05g' --pre-trigger 1.5 --speed realtime & pid=$!
+for _ in $(seq 300); do
+    [ "$(q "SELECT count(*) FROM run WHERE run_id > $n AND status = 'recording'")" = 1 ] && break
+    sleep 0.05
+done
+sleep 0.8; kill -KILL $pid; wait $pid 2>/dev/null
+id=$(last)
+check '[ "$id" = $((n + 1)) ]'
+$SL --db "$DB" recover "$id" >/dev/null || no "recover the killed triggered run"
+K=$(file "$id")
+KN=$(sox --i -s "$K")
+check '[ "$KN" -ge 150 ] && [ "$(q "SELECT status, frames FROM run WHERE run_id = $id")" = "aborted|$KN" ]'
+check '[ "$(sox "$U" -t raw - | tail -c $((TN * 8)) | head -c $((KN * 8)) | sha256sum | cut -d" " -f1)" = "$(rawsum "$K")" ]'
+n=$(last)
+nf=$(ls runs | wc -l)
+
 # --- refused, naming what is wrong
 expect 2 "at least 1 s" rec --driver "$SIM" --trigger 'table_h>0.05g' --pre-trigger 0.5
 expect 2 "go with --trigger" rec --driver "$SIM" --pre-trigger 2
