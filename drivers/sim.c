@@ -1,6 +1,6 @@
 /* sim.c — the simulated rig: `sim:motion=FILE,dt=S,hpga=G,k=K,mu_s=M,mu_d=M
  * [,noise=G][,seed=N][,adc_bits=16,adc_volts=10][,pre=1][,post=2][,unit=g]
- * [,line=S]`.
+ * [,line=S][,cmd_lag=S][,cmd_gain=G]`.
  *
  * The table follows the motion (resampled to the rate, linearly) scaled so
  * its peak is HPGA, the vertical k times the horizontal; the block follows
@@ -11,7 +11,10 @@
  * in g); with adc_bits the raw values are integer counts of that width, V
  * channels clipped at +-adc_volts. pre and post seconds of rest frame the
  * motion. With line=S the rig has a controller's digital line, 0/0, high
- * from S seconds into the source on. */
+ * from S seconds into the source on. Its controller's channels: command_*
+ * leads the table by cmd_lag s and is 1/cmd_gain of it, feedback_* is the
+ * table, each an acceleration or (in a length unit) the displacement from
+ * rest; the vertical ones k times the horizontal. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -36,6 +39,8 @@ struct sim_opts {
     char *copy;                /* the options, cut into their values */
     const char *motion, *unit; /* point into copy */
     double dt, hpga, k, mu_s, mu_d, noise, adc_volts, pre, post, seed, adc_bits, line;
+    double cmd_lag, cmd_gain; /* the controller: its command leads the table by
+                                 cmd_lag s, and the table is cmd_gain times it */
 };
 
 static int parse_opts(const char *s, struct sim_opts *o, struct sl_err *err)
@@ -52,14 +57,17 @@ static int parse_opts(const char *s, struct sim_opts *o, struct sl_err *err)
                            .pre = 1,
                            .post = 2,
                            .seed = 1,
-                           .line = NAN};
+                           .line = NAN,
+                           .cmd_gain = 1};
     const struct {
         const char *name;
         double *v;
-    } numbers[] = {{"dt", &o->dt},     {"hpga", &o->hpga},         {"k", &o->k},
-                   {"mu_s", &o->mu_s}, {"mu_d", &o->mu_d},         {"noise", &o->noise},
-                   {"seed", &o->seed}, {"adc_bits", &o->adc_bits}, {"adc_volts", &o->adc_volts},
-                   {"pre", &o->pre},   {"post", &o->post},         {"line", &o->line}};
+    } numbers[] = {
+        {"dt", &o->dt},           {"hpga", &o->hpga},         {"k", &o->k},
+        {"mu_s", &o->mu_s},       {"mu_d", &o->mu_d},         {"noise", &o->noise},
+        {"seed", &o->seed},       {"adc_bits", &o->adc_bits}, {"adc_volts", &o->adc_volts},
+        {"pre", &o->pre},         {"post", &o->post},         {"line", &o->line},
+        {"cmd_lag", &o->cmd_lag}, {"cmd_gain", &o->cmd_gain}};
     if (!(o->copy = strdup(s)))
         return sl_err_set(err, "out of memory");
     char *save = NULL;
@@ -113,6 +121,8 @@ static int parse_opts(const char *s, struct sim_opts *o, struct sl_err *err)
         return sl_err_set(err, "sim: adc_bits must be 8-24 (got %g)", o->adc_bits);
     if (!(o->adc_volts > 0))
         return sl_err_set(err, "sim: adc_volts must be > 0");
+    if (!(o->cmd_gain > 0) || !(fabs(o->cmd_lag) <= 0.5))
+        return sl_err_set(err, "sim: cmd_gain must be > 0 and |cmd_lag| <= 0.5 s");
     return 0;
 }
 
@@ -172,7 +182,7 @@ static void *rig(const struct sim_opts *op, const struct sl_channel *ch, size_t 
     size_t npre = (size_t)llround(o.pre * rate), nmot = (size_t)floor(dur * rate + 1e-9) + 1;
     size_t n = npre + nmot + (size_t)llround(o.post * rate);
     double *ag = malloc(n * sizeof *ag), *xb = malloc(n * sizeof *xb);
-    double *ab = malloc(n * sizeof *ab);
+    double *ab = malloc(n * sizeof *ab), *dg = NULL, *cmd = NULL;
     if (!s || !ag || !xb || !ab || !(peak > 0)) {
         if (!(peak > 0))
             sl_err_set(err, "sim: %s is all zero", o.motion);
@@ -198,6 +208,31 @@ static void *rig(const struct sim_opts *op, const struct sl_channel *ch, size_t 
     struct sl_slide_result res;
     if (sl_slide(ag, n, h, 1.0, &sp, &res, &hist, err) < 0)
         goto fail;
+    /* the controller: the table's displacement from rest (exact for an
+     * acceleration linear between samples), and its command, cmd_lag s
+     * ahead and 1 / cmd_gain of it, in acceleration and displacement */
+    dg = malloc(n * sizeof *dg);
+    cmd = malloc(2 * n * sizeof *cmd);
+    if (!dg || !cmd) {
+        sl_err_set(err, "out of memory");
+        goto fail;
+    }
+    double vel = 0.0;
+    dg[0] = 0.0;
+    for (size_t i = 0; i + 1 < n; i++) {
+        dg[i + 1] = dg[i] + vel * h + (2.0 * ag[i] + ag[i + 1]) * h * h / 6.0;
+        vel += 0.5 * (ag[i] + ag[i + 1]) * h;
+    }
+    for (size_t i = 0; i < n; i++) {
+        double u = (double)i + o.cmd_lag * rate;
+        long j = (long)floor(u);
+        double f = u - (double)j;
+        for (int q = 0; q < 2; q++) {
+            const double *y = q ? dg : ag;
+            double a = j < 0 ? y[0] : (size_t)j + 1 < n ? y[j] + f * (y[j + 1] - y[j]) : y[n - 1];
+            cmd[q * n + i] = a / o.cmd_gain;
+        }
+    }
     s->nchan = nchan;
     s->frames = n;
     s->is_int = o.adc_bits > 0;
@@ -229,6 +264,16 @@ static void *rig(const struct sim_opts *op, const struct sl_channel *ch, size_t 
             case SL_ROLE_LVDT:
                 si = xb[i];
                 break;
+            case SL_ROLE_COMMAND_H:
+            case SL_ROLE_COMMAND_V:
+                si = cmd[(sl_unit_is_length(q->unit) ? n : 0) + i];
+                si *= q->role == SL_ROLE_COMMAND_V ? o.k : 1.0;
+                break;
+            case SL_ROLE_FEEDBACK_H:
+            case SL_ROLE_FEEDBACK_V:
+                si = sl_unit_is_length(q->unit) ? dg[i] : ag[i];
+                si *= q->role == SL_ROLE_FEEDBACK_V ? o.k : 1.0;
+                break;
             default:
                 si = 0.0;
                 break;
@@ -256,6 +301,8 @@ static void *rig(const struct sim_opts *op, const struct sl_channel *ch, size_t 
     free(ag);
     free(xb);
     free(ab);
+    free(dg);
+    free(cmd);
     sl_record_free(&rec);
     s->rate = rate;
     s->line_s = o.line;
@@ -277,6 +324,8 @@ fail:
     free(ag);
     free(xb);
     free(ab);
+    free(dg);
+    free(cmd);
     if (s)
         free(s->data);
     free(s);

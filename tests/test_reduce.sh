@@ -157,7 +157,7 @@ check '[ "$(red "peak_disp_m IS NULL")" = 1 ]'
 # sqlite3 shell never beside shakelab, busy timeout or not)
 $SL --db "$DB" runs --csv >runs.csv || no "runs --csv"
 id=$(last)
-check 'grep "^$id," runs.csv | grep -q ",0.400[0-9]*,,,,,,,\"no_table_v,no_block_h,no_lvdt\",default,0,no target,,,,,[0-9.e-]*,,,,,,,,,[0-9TZ:.-]*,manual,,$"'
+check 'grep "^$id," runs.csv | grep -q ",0.400[0-9]*,,,,,,,\"no_table_v,no_block_h,no_lvdt\",default,0,no target,,,,,[0-9.e-]*,,,,,,,,,[0-9TZ:.-]*,manual,,,,$"'
 
 # the reduction made while each run streamed in is, to the bit, that of its
 # file read back (reduce again); every column at 17 digits
@@ -436,5 +436,60 @@ check 'agree "$(sqlite3 "$SP" "SELECT file_path FROM run WHERE run_id = (SELECT 
 spr >sp1.csv
 $SL --db "$SP" reduce --all >/dev/null || no "reduce --all with spectra"
 check '[ "$(spr)" = "$(cat sp1.csv)" ]'
+
+# --- the table against its controller (issue 14, item 5): the sim rig's
+# command leads the table by 34 ms at 1 / 0.8 of it. The reduction's lag is
+# where the cross-correlation of command and table peaks; python finds it
+# on the files' own counts (its own sums, the same parabola), and both are
+# 34 ms within 1 ms; the achieved-to-commanded peak is 0.8 like against like
+# (the table's motion: 1 s of the acceleration of (1 - cos 2 pi t)^2 / 4, so
+# it starts and ends at zero and its velocity and displacement come back to
+# zero, as a table's drive does; the peaks, sampled 0.4 of a sample apart,
+# differ by up to (2 pi 2 Hz x 4 ms)^2 / 2 = 1.3e-3)
+CT=$T/ctl.db
+python3 -c "
+import math
+for i in range(101):
+    u = 2 * math.pi * i / 100
+    print(math.sin(u) ** 2 + math.cos(u) - math.cos(u) ** 2)" >cyc.txt
+CSIM="sim:motion=cyc.txt,dt=0.01,mu_d=0.2,adc_bits=24,cmd_lag=0.034,cmd_gain=0.8"
+ctl() { printf '[acquisition]\nrate = 100\n[channel table_h]\ninput = 0\nrole = table_h\nunit = g\nscale = 0.0001\n'
+    printf '[channel cmd]\ninput = 1\nrole = command_h\nunit = %s\nscale = %s\n' "$1" "$2"
+    [ -z "${3:-}" ] || printf '[channel fb]\ninput = 2\nrole = feedback_h\nunit = mm\nscale = 0.001\n'; }
+ctl g 0.0001 fb >ca.ini; ctl mm 0.001 fb >cd.ini; ctl mm 0.001 >cn.ini
+for m in ca cd cn; do
+    $SL --db "$CT" record --quiet --channels $m.ini --hpga 0.5 --driver "$CSIM" || no "controller run $m"
+done
+$SL --db "$CT" record --quiet --channels map.ini --hpga 0.5 --driver "$CSIM" || no "no controller"
+$SL --db "$CT" runs --csv >ctl.csv || no "runs --csv"
+check 'python3 - ctl.csv $(sqlite3 "$CT" "SELECT file_path FROM run ORDER BY run_id") <<"PY"
+import csv, subprocess, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+def chans(path, scales):
+    out = subprocess.run(["sox", path, "-t", "dat", "-"], capture_output=True, text=True, check=True).stdout
+    cols = [[float(v) for v in l.split()[1:]] for l in out.splitlines() if not l.startswith(";")]
+    # 24-bit counts: sox gives count / 2^23; each channel to SI
+    return [[round(c[k] * 2 ** 23) * scales[k] for c in cols] for k in range(len(scales))]
+def lag_ms(x, y, rate=100.0):
+    x = [v - sum(x[:100]) / 100 for v in x]; y = [v - sum(y[:100]) / 100 for v in y]
+    n = len(x)
+    cc = lambda l: sum(x[i] * y[i + l] for i in range(max(0, -l), min(n, n - l)))
+    best = max(range(-50, 51), key=cc)
+    a, b, c = cc(best - 1), cc(best), cc(best + 1)
+    return 1000 * (best + 0.5 * (a - c) / (a - 2 * b + c)) / rate
+g = 9.80665
+acc = lambda d: [0.0] + [(d[i + 1] - 2 * d[i] + d[i - 1]) * 1e4 for i in range(1, len(d) - 1)] + [0.0]
+ca = chans(sys.argv[2], [1e-4 * g, 1e-4 * g, 1e-6])
+cd = chans(sys.argv[3], [1e-4 * g, 1e-6, 1e-6])
+cn = chans(sys.argv[4], [1e-4 * g, 1e-6])
+want = [lag_ms(ca[1], ca[0]), lag_ms(cd[1], cd[2]), lag_ms(acc(cn[1]), cn[0])]
+for r, w in zip(rows[:3], want):
+    got = float(r["command_lag_ms"])
+    assert abs(got - w) < 0.05 and abs(got - 34) < 1.0, (got, w)
+assert abs(float(rows[0]["command_peak_ratio"]) - 0.8) < 2e-3, rows[0]
+assert abs(float(rows[1]["command_peak_ratio"]) - 0.8) < 2e-3, rows[1]
+assert rows[2]["command_peak_ratio"] == "" and rows[3]["command_lag_ms"] == "" and rows[3]["command_peak_ratio"] == "", rows
+print("test_reduce: command lag %.3f, %.3f, %.3f ms (python %.3f, %.3f, %.3f; the rig 34)" % tuple([float(r["command_lag_ms"]) for r in rows[:3]] + want))
+PY'
 
 finish test_reduce

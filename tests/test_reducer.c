@@ -31,10 +31,10 @@ static void reduction(void)
         lv[i] = x + 0.003; /* the LVDT's zero is not the block's */
         bh[i] = (t > 2.0 && t < 3.0) ? -mu * (SL_G + k * a) : a;
     }
-    struct sl_reduce_channel ch[] = {{"th", SL_ROLE_TABLE_H, 0, th},
-                                     {"tv", SL_ROLE_TABLE_V, 0, tv},
-                                     {"bh", SL_ROLE_BLOCK_H, 0, bh},
-                                     {"lv", SL_ROLE_LVDT, 0, lv}};
+    struct sl_reduce_channel ch[] = {{"th", SL_ROLE_TABLE_H, 0, th, 0},
+                                     {"tv", SL_ROLE_TABLE_V, 0, tv, 0},
+                                     {"bh", SL_ROLE_BLOCK_H, 0, bh, 0},
+                                     {"lv", SL_ROLE_LVDT, 0, lv, 0}};
     struct sl_reduce_input in = {rate, N, ch, 4, {0.4, 0.3, NAN, NAN}};
     struct sl_reduce_opts o;
     sl_reduce_defaults(&o);
@@ -114,9 +114,9 @@ static void robust_stats(void)
         if (i >= 101 && i + 2 < N)        /* it and both neighbours slide */
             mu[m++] = fabs(bh[i]) / SL_G; /* the definition, |a| / g (no vertical) */
     }
-    struct sl_reduce_channel ch[] = {{"th", SL_ROLE_TABLE_H, 0, th},
-                                     {"bh", SL_ROLE_BLOCK_H, 0, bh},
-                                     {"lv", SL_ROLE_LVDT, 0, lv}};
+    struct sl_reduce_channel ch[] = {{"th", SL_ROLE_TABLE_H, 0, th, 0},
+                                     {"bh", SL_ROLE_BLOCK_H, 0, bh, 0},
+                                     {"lv", SL_ROLE_LVDT, 0, lv, 0}};
     struct sl_reduce_input in = {100, N, ch, 3, {NAN, NAN, NAN, NAN}};
     struct sl_reduce_opts o;
     sl_reduce_defaults(&o);
@@ -168,8 +168,8 @@ static void onset_window(void)
         th[i] = sn + (i < 73 ? (i % 2 ? -e : e) : 0.0);
         tv[i] = k * sn;
     }
-    struct sl_reduce_channel ch[] = {{"th", SL_ROLE_TABLE_H, 0, th},
-                                     {"tv", SL_ROLE_TABLE_V, 0, tv}};
+    struct sl_reduce_channel ch[] = {{"th", SL_ROLE_TABLE_H, 0, th, 0},
+                                     {"tv", SL_ROLE_TABLE_V, 0, tv, 0}};
     struct sl_reduce_input in = {rate, N, ch, 2, {0.3, 0.25, NAN, NAN}};
     struct sl_reduce_opts o;
     sl_reduce_defaults(&o);
@@ -208,7 +208,7 @@ static void onset_window(void)
     static double z[500];
     for (int i = 0; i < 500; i++)
         z[i] = i % 3 ? 0.0 : 0.001; /* not flat; no table_h, so no onset cut */
-    struct sl_reduce_channel zc[] = {{"aux", SL_ROLE_OTHER, 0, z}};
+    struct sl_reduce_channel zc[] = {{"aux", SL_ROLE_OTHER, 0, z, 0}};
     for (int j = 0; j < 7; j++) {
         struct sl_reduce_input zi = {rate, len[j], zc, 1, {NAN, NAN, NAN, NAN}};
         CHECK(sl_reduce(&zi, &o, &r, &err) == 0);
@@ -248,7 +248,7 @@ static void mu_d_counts(void)
         lv[i] = slide_x(i / rate);
         bh[i] = i < 100 ? 0.0 : -(0.2 + 0.01 * (i % 5 - 2)) * SL_G;
     }
-    struct sl_reduce_channel ch[] = {{"bh", SL_ROLE_BLOCK_H, 0, bh}, {"lv", SL_ROLE_LVDT, 0, lv}};
+    struct sl_reduce_channel ch[] = {{"bh", SL_ROLE_BLOCK_H, 0, bh, 0}, {"lv", SL_ROLE_LVDT, 0, lv, 0}};
     struct sl_reduce_input in = {rate, N, ch, 2, {NAN, NAN, NAN, NAN}};
     struct sl_reduce_opts o;
     sl_reduce_defaults(&o);
@@ -311,8 +311,8 @@ static void spike_limits(void)
             }
             th[150] = by * frac[f] * 20;            /* spike > frac x 20 */
             ax[150] = by * frac[f] / (1 - frac[f]); /* spike > frac (spike + 1) */
-            struct sl_reduce_channel ch[] = {{"th", SL_ROLE_TABLE_H, 10, th},
-                                             {"ax", SL_ROLE_OTHER, 0, ax}};
+            struct sl_reduce_channel ch[] = {{"th", SL_ROLE_TABLE_H, 10, th, 0},
+                                             {"ax", SL_ROLE_OTHER, 0, ax, 0}};
             struct sl_reduce_input in = {100, N, ch, 2, {NAN, NAN, NAN, NAN}};
             struct sl_reduce_opts o;
             sl_reduce_defaults(&o);
@@ -335,10 +335,10 @@ static void clipping(void)
         ca[i] = -1.0, cd[i] = 0.995;
     cb[100] = cb[101] = cb[103] = 1.0, cb[102] = 0.99;
     cc[100] = cc[101] = -1.0;
-    struct sl_reduce_channel ch[] = {{"ca", SL_ROLE_OTHER, 1, ca},
-                                     {"cb", SL_ROLE_OTHER, 1, cb},
-                                     {"cc", SL_ROLE_OTHER, 1, cc},
-                                     {"cd", SL_ROLE_OTHER, 1, cd}};
+    struct sl_reduce_channel ch[] = {{"ca", SL_ROLE_OTHER, 1, ca, 0},
+                                     {"cb", SL_ROLE_OTHER, 1, cb, 0},
+                                     {"cc", SL_ROLE_OTHER, 1, cc, 0},
+                                     {"cd", SL_ROLE_OTHER, 1, cd, 0}};
     struct sl_reduce_input in = {100, N, ch, 4, {NAN, NAN, NAN, NAN}};
     struct sl_reduce_opts o;
     sl_reduce_defaults(&o);
@@ -357,7 +357,7 @@ static void lvdt(void)
     double rate = 100, th[N], lv[N];
     for (int i = 0; i < N; i++)
         th[i] = i < 100 ? 0.0 : 0.3 * SL_G * sin(2 * SL_PI * (i - 100) / rate);
-    struct sl_reduce_channel ch[] = {{"th", SL_ROLE_TABLE_H, 0, th}, {"lv", SL_ROLE_LVDT, 0, lv}};
+    struct sl_reduce_channel ch[] = {{"th", SL_ROLE_TABLE_H, 0, th, 0}, {"lv", SL_ROLE_LVDT, 0, lv, 0}};
     struct sl_reduce_input in = {rate, N, ch, 2, {NAN, NAN, NAN, NAN}};
     struct sl_reduce_opts o;
     sl_reduce_defaults(&o);
@@ -452,7 +452,7 @@ static void velocity_on_a_parabola(void)
         th[i] = 0.0;
         lv[i] = t < 2.0 ? 0.0 : 0.04 * (t - 2.0) * (t - 2.0);
     }
-    struct sl_reduce_channel ch[] = {{"th", SL_ROLE_TABLE_H, 0, th}, {"lv", SL_ROLE_LVDT, 0, lv}};
+    struct sl_reduce_channel ch[] = {{"th", SL_ROLE_TABLE_H, 0, th, 0}, {"lv", SL_ROLE_LVDT, 0, lv, 0}};
     struct sl_reduce_input in = {100, N, ch, 2, {NAN, NAN, NAN, NAN}};
     struct sl_reduce_opts o;
     sl_reduce_defaults(&o);
@@ -494,11 +494,11 @@ static void streaming(double lowpass_hz, double pre_event_s, size_t n)
     x[4][n / 3] = NAN;        /* a non-finite sample */
     for (size_t i = n / 4; i < n / 4 + 5; i++)
         x[1][i] = 1.0 * SL_G; /* table_v at its full scale */
-    struct sl_reduce_channel ch[NC] = {{"th", SL_ROLE_TABLE_H, 2.0 * SL_G, x[0]},
-                                       {"tv", SL_ROLE_TABLE_V, 1.0 * SL_G, x[1]},
-                                       {"bh", SL_ROLE_BLOCK_H, 0, x[2]},
-                                       {"lv", SL_ROLE_LVDT, 0.5, x[3]},
-                                       {"aux", SL_ROLE_OTHER, 0, x[4]}};
+    struct sl_reduce_channel ch[NC] = {{"th", SL_ROLE_TABLE_H, 2.0 * SL_G, x[0], 0},
+                                       {"tv", SL_ROLE_TABLE_V, 1.0 * SL_G, x[1], 0},
+                                       {"bh", SL_ROLE_BLOCK_H, 0, x[2], 0},
+                                       {"lv", SL_ROLE_LVDT, 0.5, x[3], 0},
+                                       {"aux", SL_ROLE_OTHER, 0, x[4], 0}};
     struct sl_reduce_input in = {rate, n, ch, NC, {0.5, 0.3, 0.03, NAN}};
     struct sl_reduce_opts o;
     sl_reduce_defaults(&o);

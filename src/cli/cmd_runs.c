@@ -35,7 +35,8 @@ static const char runs_help[] =
     "excluded_why,marker_left_in,marker_right_in,slid,noise_rms_g:table_h,\n"
     "noise_rms_g:table_v,noise_rms_g:block_h,noise_rms_in:lvdt,k_peaks,\n"
     "mu_d_vs_friction,spectrum_ratio_mean,spectrum_ratio_min,spectrum_ratio_max,\n"
-    "first_frame_utc,trigger,trigger_frame,pre_trigger_s\n"
+    "first_frame_utc,trigger,trigger_frame,pre_trigger_s,command_lag_ms,\n"
+    "command_peak_ratio\n"
     "(target_*: as given; the others achieved, from the reduction; empty until a\n"
     "run is reduced; k by least squares of table_v on table_h, k_peaks VPGA /\n"
     "HPGA; mu_d_vs_friction mu_d identified over the run's surface's mu_d from\n"
@@ -44,7 +45,9 @@ static const char runs_help[] =
     "driver's motion, or the stored motion named as the record; first_frame_utc\n"
     "the UTC of the file's first frame, ISO 8601 to the ms; trigger the start\n"
     "condition, trigger_frame the trigger's frame in the file, pre_trigger_s the\n"
-    "pre-trigger length asked for).\n"
+    "pre-trigger length asked for; command_lag_ms the table's lag behind the\n"
+    "controller's command_h at their cross-correlation's peak, command_peak_ratio\n"
+    "the achieved peak over the commanded, where a run has a command_h).\n"
     "'runs show' gives a run's metadata, channel map, reduction and processing,\n"
     "flags, markers and edits; with --csv its time series (time_s, then each\n"
     "channel: accelerometers in g, the LVDT in in, others in their SI unit).\n"
@@ -315,6 +318,10 @@ static void show_text(const struct sl_run_row *r, const struct sl_run_edit *ed, 
         if (!isnan(r->mu_d) && !isnan(r->mu_d_friction))
             printf("  mu_d_vs_friction %.4f (the surface's friction tests give mu_d %.4f)\n",
                    r->mu_d / r->mu_d_friction, r->mu_d_friction);
+        if (!isnan(r->command_lag_ms))
+            printf("  command          the table %.1f ms behind command_h, its peak %.4f of "
+                   "the commanded\n",
+                   r->command_lag_ms, r->command_peak_ratio);
         if (!isnan(r->spectrum_ratio[0]))
             printf("  spectrum_ratio   %.4f mean, %.4f to %.4f over 0.1-2 s, against %s\n",
                    r->spectrum_ratio[0], r->spectrum_ratio[1], r->spectrum_ratio[2],
@@ -436,7 +443,8 @@ static void list_csv(const struct sl_run_row *rows, size_t n)
            "counts,not_counted_why,excluded_why,marker_left_in,marker_right_in,slid,"
            "noise_rms_g:table_h,noise_rms_g:table_v,noise_rms_g:block_h,noise_rms_in:lvdt,"
            "k_peaks,mu_d_vs_friction,spectrum_ratio_mean,spectrum_ratio_min,"
-           "spectrum_ratio_max,first_frame_utc,trigger,trigger_frame,pre_trigger_s\n");
+           "spectrum_ratio_max,first_frame_utc,trigger,trigger_frame,pre_trigger_s,"
+           "command_lag_ms,command_peak_ratio\n");
     for (size_t i = 0; i < n; i++) {
         const struct sl_run_row *r = &rows[i];
         char h[32], k[32], rep[32] = "", red[9][32];
@@ -489,9 +497,13 @@ static void list_csv(const struct sl_run_row *rows, size_t n)
         char pre[32] = "";
         opt_num(pre, sizeof pre, r->pre_trigger_s, "%g");
         if (r->trigger_frame >= 0)
-            printf(",%lld,%s\n", (long long)r->trigger_frame, pre);
+            printf(",%lld,%s", (long long)r->trigger_frame, pre);
         else
-            printf(",,%s\n", pre);
+            printf(",,%s", pre);
+        char lag[32], ratio[32];
+        opt_num(lag, sizeof lag, r->command_lag_ms, "%.3f");
+        opt_num(ratio, sizeof ratio, r->command_peak_ratio, "%.6g");
+        printf(",%s,%s\n", lag, ratio);
     }
 }
 

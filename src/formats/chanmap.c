@@ -14,8 +14,9 @@
 #include "model/err.h"
 #include "model/units.h"
 
-static const char *const role_names[] = {"table_h", "table_v", "block_h", "block_v",
-                                         "floor_h", "floor_v", "lvdt",    "other"};
+static const char *const role_names[] = {
+    "table_h", "table_v",   "block_h",   "block_v",    "floor_h",    "floor_v",
+    "lvdt",    "command_h", "command_v", "feedback_h", "feedback_v", "other"};
 static const char *const unit_names[] = {"g", "m/s2", "in", "mm", "m", "V"};
 static const char *const aref_names[] = {"ground", "common", "diff", "other"};
 
@@ -34,9 +35,19 @@ const char *sl_aref_name(int a)
     return a >= 0 && a < 4 ? aref_names[a] : "";
 }
 
+int sl_role_is_controller(enum sl_role r)
+{
+    return r >= SL_ROLE_COMMAND_H && r <= SL_ROLE_FEEDBACK_V;
+}
+
 int sl_role_is_accel(enum sl_role r)
 {
-    return r != SL_ROLE_LVDT && r != SL_ROLE_OTHER;
+    return r != SL_ROLE_LVDT && r != SL_ROLE_OTHER && !sl_role_is_controller(r);
+}
+
+int sl_unit_is_length(enum sl_unit u)
+{
+    return u == SL_UNIT_IN || u == SL_UNIT_MM || u == SL_UNIT_M;
 }
 
 double sl_chan_value(const struct sl_channel *c, double raw)
@@ -287,7 +298,8 @@ static int handler(void *user, const struct sl_ini_pos *at, const char *key, con
             }
         return fail(p,
                     "key 'role': unknown role '%s' (table_h, table_v, block_h, block_v, "
-                    "floor_h, floor_v, lvdt, other)%s",
+                    "floor_h, floor_v, lvdt, command_h, command_v, feedback_h, feedback_v, "
+                    "other)%s",
                     value, "");
     case K_UNIT:
         for (int u = 0; u < SL_UNIT_COUNT; u++)

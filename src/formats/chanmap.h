@@ -33,6 +33,12 @@ enum sl_role {
     SL_ROLE_FLOOR_H,
     SL_ROLE_FLOOR_V,
     SL_ROLE_LVDT,
+    /* the table controller's drive signal as it outputs it, and its own
+     * measure of the table (displacement or acceleration: the unit says) */
+    SL_ROLE_COMMAND_H,
+    SL_ROLE_COMMAND_V,
+    SL_ROLE_FEEDBACK_H,
+    SL_ROLE_FEEDBACK_V,
     SL_ROLE_OTHER,
     SL_ROLE_COUNT
 };
@@ -75,6 +81,10 @@ int sl_chanmap_load(const char *path, struct sl_chanmap *m, struct sl_err *err);
 int sl_chanmap_parse(const char *text, const char *name, struct sl_chanmap *m, struct sl_err *err);
 
 const char *sl_role_name(enum sl_role r);
+/* a controller's channel (command_*, feedback_*) */
+int sl_role_is_controller(enum sl_role r);
+/* the unit is a length (in, mm, m) */
+int sl_unit_is_length(enum sl_unit u);
 const char *sl_unit_name(enum sl_unit u);
 const char *sl_aref_name(int a);
 int sl_role_is_accel(enum sl_role r);

@@ -57,8 +57,8 @@ void sl_reduce_channels(const struct sl_chanmap *map, struct sl_reduce_channel *
     for (size_t c = 0; c < map->n; c++) {
         const struct sl_channel *q = &map->ch[c];
         ch[c] = (struct sl_reduce_channel){
-            q->name, q->role, q->full_scale > 0 ? sl_unit_to_si(q->unit, q->full_scale) : 0.0,
-            NULL};
+            q->name, q->role, q->full_scale > 0 ? sl_unit_to_si(q->unit, q->full_scale) : 0.0, NULL,
+            sl_unit_is_length(q->unit)};
     }
 }
 
@@ -162,6 +162,7 @@ struct chan_track {
     double pre_mu, pre_rms, pre_peak;
     double pre_jitter; /* 1.4826 MAD of the pre-event window's steps: the noise
                           a sample-to-sample jump is judged against */
+    int length;        /* in m: a controller's displacement */
 };
 
 /* the last few samples, for the velocity's neighbours and the look back
@@ -188,9 +189,10 @@ struct sl_reducer {
     /* with a low-pass, the role channels kept whole */
     double *keep[SL_ROLE_COUNT];
     size_t nkeep, keep_cap;
-    /* table_h kept whole on request (sl_reducer_keep_table_h) */
+    /* table_h kept whole on request (sl_reducer_keep_table_h, and with a
+     * command channel); command_h and feedback_h, when there is a command */
     int keep_series;
-    double *series;
+    double *series, *ctl[2];
     size_t nseries, series_cap;
     /* the tracked quantities, over the offset (and filtered) role channels */
     size_t i; /* frames tracked */
@@ -255,6 +257,7 @@ struct sl_reducer *sl_reducer_new(double rate_hz, const struct sl_reduce_channel
         struct chan_track *t = &r->ch[c];
         snprintf(t->name, sizeof t->name, "%s", ch[c].name);
         t->role = ch[c].role;
+        t->length = ch[c].length;
         t->fs = ch[c].full_scale_si;
         t->clip_at = t->fs > 0 ? (1.0 - o->clip_fraction) * t->fs : INFINITY;
         t->a = t->b = NAN;
@@ -263,6 +266,8 @@ struct sl_reducer *sl_reducer_new(double rate_hz, const struct sl_reduce_channel
         if (r->idx[t->role] < 0)
             r->idx[t->role] = (int)c;
     }
+    if (r->idx[SL_ROLE_COMMAND_H] >= 0) /* the table is compared with its command */
+        r->keep_series = 1;
     /* the window is the first pre_event_s but at most half the run: known
      * for sure once twice the window has come (and 3 frames, for a velocity) */
     size_t npre0 = (size_t)llround(o->pre_event_s * rate_hz);
@@ -302,6 +307,8 @@ void sl_reducer_free(struct sl_reducer *r)
         return;
     free(r->held);
     free(r->series);
+    free(r->ctl[0]);
+    free(r->ctl[1]);
     for (int k = 0; k < SL_ROLE_COUNT; k++)
         free(r->keep[k]);
     free(r->ring);
@@ -439,6 +446,9 @@ static int track(struct sl_reducer *r, const double *th, const double *tv, const
     return 0;
 }
 
+/* the controller's roles kept with a command: command_h, feedback_h */
+static const enum sl_role ctl_roles[2] = {SL_ROLE_COMMAND_H, SL_ROLE_FEEDBACK_H};
+
 /* the pre-event offsets taken off, then tracked; or kept whole for the filter */
 static int track_raw(struct sl_reducer *r, const double *const *x, size_t n, struct sl_err *err)
 {
@@ -460,13 +470,29 @@ static int track_raw(struct sl_reducer *r, const double *const *x, size_t n, str
         if (r->keep_series && p[0]) {
             if (r->nseries + m > r->series_cap) {
                 size_t cap = r->series_cap ? 2 * r->series_cap : 65536;
-                double *k = realloc(r->series, cap * sizeof *k);
-                if (!k)
-                    return sl_err_set(err, "out of memory");
-                r->series = k;
+                while (cap < r->nseries + m)
+                    cap *= 2;
+                for (int q = -1; q < 2; q++) {
+                    double **to = q < 0 ? &r->series : &r->ctl[q];
+                    if (q >= 0 && r->idx[ctl_roles[q]] < 0)
+                        continue;
+                    double *k = realloc(*to, cap * sizeof *k);
+                    if (!k)
+                        return sl_err_set(err, "out of memory");
+                    *to = k;
+                }
                 r->series_cap = cap;
             }
             memcpy(r->series + r->nseries, p[0], m * sizeof(double));
+            for (int q = 0; q < 2; q++) { /* the controller's, their offsets off */
+                int c = r->idx[ctl_roles[q]];
+                if (c < 0)
+                    continue;
+                const double *in = x[c] + at;
+                double mu = r->off[ctl_roles[q]];
+                for (size_t i = 0; i < m; i++)
+                    r->ctl[q][r->nseries + i] = isfinite(in[i]) ? in[i] - mu : 0.0;
+            }
             r->nseries += m;
         }
         if (r->o.lowpass_hz > 0) { /* the filter needs them whole */
@@ -661,6 +687,68 @@ static void refuse_saturated(const struct sl_reducer *r, struct sl_reduction *re
     }
 }
 
+/* The table against the controller's horizontal command: a command in
+ * acceleration against table_h; a command in displacement against a
+ * feedback_h in displacement, else (differenced twice) against table_h.
+ * The lag is where their cross-correlation peaks within +-0.5 s, to a
+ * fraction of a sample by the parabola through it and its neighbours
+ * (positive: the table after the command); the ratio the achieved peak
+ * over the commanded, like against like (none for a displacement command
+ * without a displacement feedback). */
+static int controller(const struct sl_reducer *r, struct sl_reduction *res, struct sl_err *err)
+{
+    int cc = r->idx[SL_ROLE_COMMAND_H], fb = r->idx[SL_ROLE_FEEDBACK_H];
+    size_t n = r->nseries;
+    if (cc < 0 || !r->ctl[0] || n < 8)
+        return 0;
+    int cmd_len = r->ch[cc].length, fb_len = fb >= 0 && r->ch[fb].length;
+    const double *x = r->ctl[0], *y = cmd_len && fb_len ? r->ctl[1] : r->series;
+    double *acc = NULL;
+    if (cmd_len && !fb_len) { /* the command's acceleration */
+        if (!(acc = calloc(n, sizeof *acc)))
+            return sl_err_set(err, "out of memory");
+        for (size_t i = 1; i + 1 < n; i++)
+            acc[i] = (x[i + 1] - 2.0 * x[i] + x[i - 1]) * r->rate * r->rate;
+        x = acc;
+    }
+    double px = 0.0, py = 0.0;
+    for (size_t i = 0; i < n; i++) {
+        px = fabs(x[i]) > px ? fabs(x[i]) : px;
+        py = fabs(y[i]) > py ? fabs(y[i]) : py;
+    }
+    long L = lround(0.5 * r->rate), best = 0;
+    if (L > (long)n / 4)
+        L = (long)n / 4;
+    double cbest = -INFINITY;
+    for (long l = -L; l <= L; l++) {
+        double c = 0.0; /* sum of x[i] y[i + l] */
+        for (long i = l < 0 ? -l : 0; i < (long)n && i + l < (long)n; i++)
+            c += x[i] * y[i + l];
+        if (c > cbest)
+            cbest = c, best = l;
+    }
+    /* the neighbours of the best lag, for the parabola */
+    double cn[3];
+    for (int k = 0; k < 3; k++) {
+        long l = best - 1 + k;
+        double c = 0.0;
+        for (long i = l < 0 ? -l : 0; i < (long)n && i + l < (long)n; i++)
+            c += x[i] * y[i + l];
+        cn[k] = c;
+    }
+    double den = cn[0] - 2.0 * cn[1] + cn[2];
+    double frac = den < 0.0 ? 0.5 * (cn[0] - cn[2]) / den : 0.0;
+    if (px > 0.0 && cbest > 0.0) {
+        res->command_lag_ms = 1000.0 * (best + frac) / r->rate;
+        /* like against like: a displacement differenced twice is too
+         * rough a peak (a count's step is rate^2 counts of acceleration) */
+        if (!acc)
+            res->command_peak_ratio = py / px;
+    }
+    free(acc);
+    return 0;
+}
+
 int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
                       struct sl_reduction *out, struct sl_err *err)
 {
@@ -692,6 +780,7 @@ int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
             return -1;
     }
     res->pre_event_used_s = r->npre * r->dt;
+    res->command_lag_ms = res->command_peak_ratio = NAN;
     res->k_peaks = res->spectrum_ratio_mean = res->spectrum_ratio_min = NAN;
     res->spectrum_ratio_max = NAN;
     for (int q = 0; q < 4; q++) {
@@ -732,7 +821,9 @@ int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
             faulty[c] = 1;
         }
         double lim = k->role == SL_ROLE_LVDT ? o->pre_noise_lvdt_m : o->pre_noise_g * SL_G;
-        if (k->role != SL_ROLE_OTHER && k->pre_rms > lim) {
+        /* (a command leads the table: its motion begins before the table's) */
+        if (k->role != SL_ROLE_OTHER && k->role != SL_ROLE_COMMAND_H &&
+            k->role != SL_ROLE_COMMAND_V && k->pre_rms > lim) {
             sl_reduction_flag(res, "noisy_pre", k->name);
             faulty[c] = 1;
         }
@@ -792,6 +883,8 @@ int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
         if (peaks[q] < PEAK_OVER_NOISE * r->ch[c].pre_peak)
             sl_reduction_flag(res, "below_noise", r->ch[c].name);
     }
+    if (controller(r, res, err) < 0)
+        return -1;
     if (!x) {
         sl_reduction_flag(res, "no_lvdt", NULL);
         refuse_saturated(r, res);

@@ -71,6 +71,7 @@ struct sl_reduce_channel {
     double full_scale_si; /* 0: not given */
     const double *x;      /* SI (m/s² for accelerometers, m for the LVDT): the
                              samples for sl_reduce; sl_reducer_new ignores it */
+    int length;           /* its SI unit is m (a controller's displacement) */
 };
 
 /* The reducer's view of a map's channels (names point into map). */

@@ -36,6 +36,10 @@ struct sl_reduction {
      * where the run's input is not known; the reducer leaves them so) */
     double spectrum_ratio_mean, spectrum_ratio_min, spectrum_ratio_max;
     char spectrum_input[4200];
+    /* the table against the controller's horizontal command (reduce.h):
+     * its lag behind the command, ms, and the achieved peak over the
+     * commanded; NAN without a command_h channel */
+    double command_lag_ms, command_peak_ratio;
     char flags[SL_REDUCE_FLAGS_LEN];
 };
 

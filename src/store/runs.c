@@ -424,22 +424,24 @@ static int rows_of(struct sl_store *st, int64_t only, struct sl_run_row **rows, 
     *rows = NULL;
     *n = 0;
     sqlite3_stmt *s;
-    if (sl_db_prepare(st,
-                      "SELECT r.run_id, r.label, r.record_name, r.target_hpga_g, r.target_k, "
-                      "r.rep, r.status, coalesce(r.frames, 0), r.file_path, d.hpga_ms2, "
-                      "d.vpga_ms2, d.k, d.peak_disp_m, d.acc_at_peak_ms2, d.residual_disp_m, "
-                      "d.mu_d_identified, d.flags, c.surface, r.excluded_why, r.message, "
-                      "r.started_at, r.sha256, r.driver_uri, d.processing, d.reduced_at, "
-                      "r.rate_hz, d.mu_d_scatter, d.hpga_deviation, d.k_deviation, "
-                      "d.peak_disp_time_s, d.slide_time_s, r.marker_left_m, r.marker_right_m, "
-                      "coalesce(c.hard_reason, ''), coalesce(c.flag_reason, ''), r.channel_map, "
-                      "d.noise_rms_table_h, d.noise_rms_table_v, d.noise_rms_block_h, "
-                      "d.noise_rms_lvdt, d.k_peaks, d.spectrum_ratio_mean, d.spectrum_ratio_min, "
-                      "d.spectrum_ratio_max, d.spectrum_input, r.first_frame_utc, r.clock_source, "
-                      "r.trigger, r.trigger_frame, r.pre_trigger_s, r.trigger_utc FROM run r "
-                      "LEFT JOIN reduction d USING (run_id) JOIN run_count c USING (run_id) "
-                      "WHERE ?1 = 0 OR r.run_id = ?1 ORDER BY r.run_id",
-                      &s, err) < 0)
+    if (sl_db_prepare(
+            st,
+            "SELECT r.run_id, r.label, r.record_name, r.target_hpga_g, r.target_k, "
+            "r.rep, r.status, coalesce(r.frames, 0), r.file_path, d.hpga_ms2, "
+            "d.vpga_ms2, d.k, d.peak_disp_m, d.acc_at_peak_ms2, d.residual_disp_m, "
+            "d.mu_d_identified, d.flags, c.surface, r.excluded_why, r.message, "
+            "r.started_at, r.sha256, r.driver_uri, d.processing, d.reduced_at, "
+            "r.rate_hz, d.mu_d_scatter, d.hpga_deviation, d.k_deviation, "
+            "d.peak_disp_time_s, d.slide_time_s, r.marker_left_m, r.marker_right_m, "
+            "coalesce(c.hard_reason, ''), coalesce(c.flag_reason, ''), r.channel_map, "
+            "d.noise_rms_table_h, d.noise_rms_table_v, d.noise_rms_block_h, "
+            "d.noise_rms_lvdt, d.k_peaks, d.spectrum_ratio_mean, d.spectrum_ratio_min, "
+            "d.spectrum_ratio_max, d.spectrum_input, r.first_frame_utc, r.clock_source, "
+            "r.trigger, r.trigger_frame, r.pre_trigger_s, r.trigger_utc, d.command_lag_ms, "
+            "d.command_peak_ratio FROM run r "
+            "LEFT JOIN reduction d USING (run_id) JOIN run_count c USING (run_id) "
+            "WHERE ?1 = 0 OR r.run_id = ?1 ORDER BY r.run_id",
+            &s, err) < 0)
         return -1;
     sqlite3_bind_int64(s, 1, only);
     size_t cap = 0;
@@ -503,6 +505,8 @@ static int rows_of(struct sl_store *st, int64_t only, struct sl_run_row **rows, 
                 sqlite3_column_type(s, 48) == SQLITE_NULL ? -1 : sqlite3_column_int64(s, 48),
             .pre_trigger_s = sl_db_col_opt_double(s, 49),
             .trigger_utc = sl_db_col_strdup(s, 50, &oom),
+            .command_lag_ms = sl_db_col_opt_double(s, 51),
+            .command_peak_ratio = sl_db_col_opt_double(s, 52),
             .mu_d_friction = NAN,
         };
         snprintf(r->hard_reason, sizeof r->hard_reason, "%s", sqlite3_column_text(s, 33));
@@ -570,9 +574,9 @@ int sl_store_reduction_save(struct sl_store *st, int64_t run_id, const struct sl
                       "noise_rms_table_v, noise_rms_block_h, noise_rms_lvdt, noise_peak_table_h, "
                       "noise_peak_table_v, noise_peak_block_h, noise_peak_lvdt, k_peaks, "
                       "spectrum_input, spectrum_ratio_mean, spectrum_ratio_min, "
-                      "spectrum_ratio_max) VALUES "
+                      "spectrum_ratio_max, command_lag_ms, command_peak_ratio) VALUES "
                       "(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
-                      "?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                      "?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
                       &s, err) < 0)
         return -1;
     sqlite3_bind_int64(s, 1, run_id);
@@ -607,6 +611,8 @@ int sl_store_reduction_save(struct sl_store *st, int64_t run_id, const struct sl
     sl_db_bind_opt_double(s, 32, r->spectrum_ratio_mean);
     sl_db_bind_opt_double(s, 33, r->spectrum_ratio_min);
     sl_db_bind_opt_double(s, 34, r->spectrum_ratio_max);
+    sl_db_bind_opt_double(s, 35, r->command_lag_ms);
+    sl_db_bind_opt_double(s, 36, r->command_peak_ratio);
     int rc = sl_db_step_done(st, s, err, "cannot store the reduction");
     sqlite3_finalize(s);
     return rc;

@@ -139,6 +139,7 @@ struct sl_run_row {
     char *first_frame_utc, *clock_source, *trigger, *trigger_utc;
     int64_t trigger_frame;
     double pre_trigger_s;
+    double command_lag_ms, command_peak_ratio; /* NAN: no command_h channel */
     double mu_d_friction; /* the surface's friction-test mu_d (lab/runs.h fills it), NAN */
     char hard_reason[24], flag_reason[24];
 };
