@@ -133,13 +133,17 @@ out "EXT_RC \$?"
 shakelab --db vm.db record --driver comedi:/dev/comedi0 --channels /map2.ini --duration 0.5 \
     --out after >after.out 2>after.err
 out "AFTER_RC \$?"
+shakelab --db vm.db record --driver comedi:/dev/comedi0 --channels /map8.ini --trigger 'c0>50V' \
+    --out armovr >armovr.out 2>armovr.err & pid=\$!
+sleep 1; kill -STOP \$pid; sleep 2; kill -CONT \$pid; wait \$pid
+out "ARMOVR_RC \$?"
 shakelab --db vm.db runs --csv >runs.csv
 # the run files are named run-NNNNNN-IDENTITY.wav; a source refused leaves no run
 cp runs/run-000001-*.wav rec.wav; cp ovr/run-000002-*.wav ovr.wav; cp cal/run-000003-*.wav cal.wav
 cp trig/run-000004-*.wav trig.wav
 ls dio ext >leftover.txt 2>&1
 for f in rec.err ovr.err bad.err cal.err cal3.err calbad.err runs.csv rec.wav ovr.wav cal.wav \
-    trig.err trig.wav dio0.err dio1.err dio9.err ext.err leftover.txt; do
+    trig.err trig.wav dio0.err dio1.err dio9.err ext.err leftover.txt armovr.err; do
     out "BEGIN \$f"; base64 \$f >/dev/ttyS1; out "END \$f"
 done
 out "DONE"
@@ -160,7 +164,7 @@ tr -d '\r' <data.raw >data.txt   # the serial line ends in CRLF
 grep -q DONE data.txt || { echo "FAIL: the VM did not finish"; tail -30 console.txt; exit 1; }
 extract() { awk -v f="$1" '$0 == "BEGIN " f { on = 1; next } $0 == "END " f { on = 0 } on' data.txt | base64 -d; }
 for f in rec.err ovr.err bad.err cal.err cal3.err calbad.err runs.csv rec.wav ovr.wav cal.wav \
-    trig.err trig.wav dio0.err dio1.err dio9.err ext.err leftover.txt; do
+    trig.err trig.wav dio0.err dio1.err dio9.err ext.err leftover.txt armovr.err; do
     extract $f >$f
 done
 
@@ -269,6 +273,9 @@ check 'grep -q "^DIO9_RC 1$" data.txt && grep -q "has no subdevice 9 (it has 2: 
 check 'grep -q "^EXT_RC 1$" data.txt && grep -q "the board cannot start on an external trigger (its command test grants no TRIG_EXT start); use --trigger dio:SUBDEVICE/LINE" ext.err'
 check 'grep -q "^AFTER_RC 0$" data.txt && grep -q "^5,.*,complete,50," runs.csv'
 check '! grep -q "wav" leftover.txt'   # dio/ and ext/ hold no file
+# 7. an overrun while armed (the recorder paused at 1,000 S/s x 8 channels,
+# waiting for a level it never sees) is reported as any overrun: no run
+check 'grep -q "^ARMOVR_RC 1$" data.txt && grep -q "buffer overrun" armovr.err'
 echo "comedi-vm: comedi_test's DIO line: $(head -1 dio0.err)"
 echo "comedi-vm: comedi_test's TRIG_EXT start: $(head -1 ext.err)"
 

@@ -113,6 +113,10 @@ rec --driver "$SIM" --trigger 'table_h>0.05g' --pre-trigger 1.5 --post-trigger 1
 check '[ "$(sox --i -s "$(file)")" = 300 ]'
 check '[ "$(sox "$TR" -t raw - | head -c 2400 | sha256sum | cut -d" " -f1)" = "$(rawsum "$(file)")" ]'
 
+# --- the longest a triggered run lasts: --duration, the frames kept included
+rec --driver "$SIM" --trigger 'table_h>0.05g' --pre-trigger 1.5 --duration 2 || no "max"
+check '[ "$(sox --i -s "$(file)")" = 200 ] && [ "$(q "SELECT status FROM run WHERE run_id = $(last)")" = complete ]'
+
 # --- a stop on quiet: python finds where table_h has stayed within 0.01 g of
 # the pre-trigger mean for 0.5 s (50 frames) after the trigger
 rec --driver "$SIM" --trigger 'table_h>0.05g' --pre-trigger 1.5 --stop-quiet 0.5 \
