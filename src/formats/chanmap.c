@@ -14,9 +14,9 @@
 #include "model/err.h"
 #include "model/units.h"
 
-static const char *const role_names[] = {
-    "table_h", "table_v",   "block_h",   "block_v",    "floor_h",    "floor_v",
-    "lvdt",    "command_h", "command_v", "feedback_h", "feedback_v", "other"};
+static const char *const role_names[] = {"table_h",   "table_v",    "block_h",    "block_v",
+                                         "floor_h",   "floor_v",    "lvdt",       "command_h",
+                                         "command_v", "feedback_h", "feedback_v", "other"};
 static const char *const unit_names[] = {"g", "m/s2", "in", "mm", "m", "V"};
 static const char *const aref_names[] = {"ground", "common", "diff", "other"};
 
