@@ -248,7 +248,8 @@ static void mu_d_counts(void)
         lv[i] = slide_x(i / rate);
         bh[i] = i < 100 ? 0.0 : -(0.2 + 0.01 * (i % 5 - 2)) * SL_G;
     }
-    struct sl_reduce_channel ch[] = {{"bh", SL_ROLE_BLOCK_H, 0, bh, 0}, {"lv", SL_ROLE_LVDT, 0, lv, 0}};
+    struct sl_reduce_channel ch[] = {{"bh", SL_ROLE_BLOCK_H, 0, bh, 0},
+                                     {"lv", SL_ROLE_LVDT, 0, lv, 0}};
     struct sl_reduce_input in = {rate, N, ch, 2, {NAN, NAN, NAN, NAN}};
     struct sl_reduce_opts o;
     sl_reduce_defaults(&o);
@@ -357,7 +358,8 @@ static void lvdt(void)
     double rate = 100, th[N], lv[N];
     for (int i = 0; i < N; i++)
         th[i] = i < 100 ? 0.0 : 0.3 * SL_G * sin(2 * SL_PI * (i - 100) / rate);
-    struct sl_reduce_channel ch[] = {{"th", SL_ROLE_TABLE_H, 0, th, 0}, {"lv", SL_ROLE_LVDT, 0, lv, 0}};
+    struct sl_reduce_channel ch[] = {{"th", SL_ROLE_TABLE_H, 0, th, 0},
+                                     {"lv", SL_ROLE_LVDT, 0, lv, 0}};
     struct sl_reduce_input in = {rate, N, ch, 2, {NAN, NAN, NAN, NAN}};
     struct sl_reduce_opts o;
     sl_reduce_defaults(&o);
@@ -452,7 +454,8 @@ static void velocity_on_a_parabola(void)
         th[i] = 0.0;
         lv[i] = t < 2.0 ? 0.0 : 0.04 * (t - 2.0) * (t - 2.0);
     }
-    struct sl_reduce_channel ch[] = {{"th", SL_ROLE_TABLE_H, 0, th, 0}, {"lv", SL_ROLE_LVDT, 0, lv, 0}};
+    struct sl_reduce_channel ch[] = {{"th", SL_ROLE_TABLE_H, 0, th, 0},
+                                     {"lv", SL_ROLE_LVDT, 0, lv, 0}};
     struct sl_reduce_input in = {100, N, ch, 2, {NAN, NAN, NAN, NAN}};
     struct sl_reduce_opts o;
     sl_reduce_defaults(&o);
