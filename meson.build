@@ -56,7 +56,7 @@ subdir('schema')
 formats_lib = static_library('sl_formats',
   'src/formats/record.c', 'src/formats/chanmap.c', 'src/formats/chanfile.c',
   'src/formats/hash.c', 'src/formats/runmeta.c', 'src/formats/ini.c', 'src/formats/escape.c',
-  'src/formats/config.c',
+  'src/formats/config.c', 'src/formats/csv.c',
   include_directories: inc, dependencies: [model_dep, inih_dep, sndfile_dep, nettle_dep])
 formats_dep = declare_dependency(link_with: formats_lib,
   dependencies: [model_dep, inih_dep, sndfile_dep, nettle_dep])
@@ -95,6 +95,7 @@ report_dep = declare_dependency(link_with: report_lib, dependencies: [model_dep,
 # it keeps reductions (reduce/reduction.h, a type) without the reducer
 store_lib = static_library('sl_store', 'src/store/store.c', 'src/store/motions.c',
   'src/store/campaigns.c', 'src/store/runs.c', 'src/store/friction.c', 'src/store/turns.c',
+  'src/store/plans.c',
   migrations_c,
   include_directories: inc, dependencies: [formats_dep, sqlite_dep])
 store_dep = declare_dependency(link_with: store_lib, dependencies: [formats_dep, sqlite_dep])
@@ -104,7 +105,7 @@ store_dep = declare_dependency(link_with: store_lib, dependencies: [formats_dep,
 lab_lib = static_library('sl_lab', 'src/lab/runfile.c', 'src/lab/record.c', 'src/lab/runs.c',
   'src/lab/motions.c', 'src/lab/campaign.c', 'src/lab/compare.c', 'src/lab/report.c',
   'src/lab/demo.c', 'src/lab/slide.c', 'src/lab/replay.c', 'src/lab/spectrum.c',
-  'src/lab/drive.c',
+  'src/lab/drive.c', 'src/lab/plan.c',
   include_directories: inc, dependencies: [acq_dep, reduce_dep, store_dep, report_dep])
 lab_dep = declare_dependency(link_with: lab_lib,
   dependencies: [acq_dep, reduce_dep, store_dep, report_dep])
@@ -114,7 +115,7 @@ shakelab = executable('shakelab',
   'src/cli/cmd_predict.c', 'src/cli/cmd_demo.c', 'src/cli/cmd_record.c', 'src/cli/cmd_runs.c',
   'src/cli/cmd_reduce.c', 'src/cli/cmd_friction.c', 'src/cli/cmd_compare.c',
   'src/cli/cmd_report.c', 'src/cli/cmd_config.c', 'src/cli/targets.c',
-  'src/cli/cmd_campaigns.c', 'src/cli/cmd_spectrum.c',
+  'src/cli/cmd_campaigns.c', 'src/cli/cmd_plan.c', 'src/cli/cmd_spectrum.c',
   include_directories: inc,
   dependencies: [lab_dep],
   install: true)

@@ -188,6 +188,7 @@ int cmd_friction(const struct cli *c, int argc, char **argv);
 int cmd_compare(const struct cli *c, int argc, char **argv);
 int cmd_report(const struct cli *c, int argc, char **argv);
 int cmd_campaigns(const struct cli *c, int argc, char **argv);
+int cmd_plan(const struct cli *c, int argc, char **argv);
 int cmd_spectrum(const struct cli *c, int argc, char **argv);
 int cmd_config(const struct cli *c, int argc, char **argv);
 #endif

@@ -373,3 +373,70 @@ int sl_store_motion_named(struct sl_store *st, const char *name, struct sl_motio
     }
     return 1;
 }
+
+/* the motion of set_id whose name is mname (NULL: its one motion): 1, 0 */
+static int ref_row(struct sl_store *st, int64_t set_id, const char *mname, int64_t *motion_id,
+                   struct sl_motion *m, struct sl_err *err)
+{
+    sqlite3_stmt *s;
+    if (sl_db_prepare(st,
+                      "SELECT motion_id, idx, name, source, dt_s, n_samples, acc_ms2 FROM motion "
+                      "WHERE set_id = ?1 AND (?2 IS NULL OR name = ?2) ORDER BY idx LIMIT 1",
+                      &s, err) < 0)
+        return -1;
+    sqlite3_bind_int64(s, 1, set_id);
+    sqlite3_bind_text(s, 2, mname, -1, SQLITE_STATIC);
+    int rc = sqlite3_step(s), found = 0;
+    if (rc == SQLITE_ROW) {
+        *motion_id = sqlite3_column_int64(s, 0);
+        found = 1;
+        if (m) {
+            memset(m, 0, sizeof *m);
+            if (motion_row(st, s, set_id, m, err) < 0)
+                found = -1;
+        }
+    } else if (rc != SQLITE_DONE) {
+        found = sl_db_err(st, err, "cannot read motions");
+    }
+    sqlite3_finalize(s);
+    return found;
+}
+
+int sl_store_motion_ref(struct sl_store *st, const char *ref, int64_t *motion_id,
+                        struct sl_motion *m, struct sl_err *err)
+{
+    int64_t set_id;
+    int found = sl_store_set_find(st, ref, &set_id, NULL, err);
+    if (found < 0)
+        return -1;
+    if (found) {
+        sqlite3_stmt *s;
+        if (sl_db_prepare(st, "SELECT count(*) FROM motion WHERE set_id = ?", &s, err) < 0)
+            return -1;
+        sqlite3_bind_int64(s, 1, set_id);
+        long count = sqlite3_step(s) == SQLITE_ROW ? (long)sqlite3_column_int64(s, 0) : -1;
+        sqlite3_finalize(s);
+        if (count < 0)
+            return sl_db_err(st, err, "cannot count motions");
+        if (count != 1)
+            return sl_err_set(err, "set '%s' holds %ld motions: name one as %s/MOTION", ref, count,
+                              ref),
+                   0;
+        return ref_row(st, set_id, NULL, motion_id, m, err);
+    }
+    const char *slash = strrchr(ref, '/');
+    if (!slash)
+        return sl_err_set(err, "no stored motion set '%s'", ref), 0;
+    char set[256];
+    size_t len = (size_t)(slash - ref);
+    if (len >= sizeof set)
+        return sl_err_set(err, "no stored motion set '%.*s'", (int)len, ref), 0;
+    memcpy(set, ref, len);
+    set[len] = 0;
+    if ((found = sl_store_set_find(st, set, &set_id, NULL, err)) <= 0)
+        return found < 0 ? -1 : (sl_err_set(err, "no stored motion set '%s'", set), 0);
+    found = ref_row(st, set_id, slash + 1, motion_id, m, err);
+    if (found == 0)
+        sl_err_set(err, "set '%s' has no motion '%s'", set, slash + 1);
+    return found;
+}

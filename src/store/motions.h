@@ -79,4 +79,11 @@ void sl_motion_list_free(struct sl_motion_list *l);
 int sl_store_motion_named(struct sl_store *st, const char *name, struct sl_motion_list *out,
                           struct sl_err *err);
 
+/* The stored motion a plan's record names: "SET" when the set holds one
+ * motion, else "SET/MOTION". 1 with its id (and, m not NULL, the motion
+ * itself, its samples malloc'd), 0 with why in err when it names none, -1
+ * on a store error. */
+int sl_store_motion_ref(struct sl_store *st, const char *ref, int64_t *motion_id,
+                        struct sl_motion *m, struct sl_err *err);
+
 #endif

@@ -1,0 +1,45 @@
+/* plans.h — run plans in the store (schema 012): a named list of planned
+ * runs, each a stored motion at a target HPGA and k, with its repetition.
+ * The conventions are store.h's. */
+#ifndef SL_STORE_PLANS_H
+#define SL_STORE_PLANS_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+struct sl_err;
+struct sl_store;
+
+struct sl_plan_row {
+    char *record; /* "SET", or "SET/MOTION" */
+    int64_t motion_id;
+    double hpga_g, k;
+    long rep;
+    char **notes; /* one per note column ("" none); NULL without columns */
+};
+/* A plan: its planned runs in order, and the names of its note columns. */
+struct sl_plan {
+    size_t n, ncols;
+    struct sl_plan_row *row;
+    char **col;
+};
+void sl_plan_free(struct sl_plan *p);
+
+/* A new plan, in one transaction: -1 (nothing stored) when a plan of that
+ * name exists. */
+int sl_store_plan_save(struct sl_store *st, const char *name, const struct sl_plan *p,
+                       int64_t *plan_id, struct sl_err *err);
+/* A plan: 1, 0 when there is no such plan. */
+int sl_store_plan_load(struct sl_store *st, const char *name, struct sl_plan *p,
+                       struct sl_err *err);
+
+struct sl_plan_summary {
+    int64_t plan_id;
+    char *name, *created_at;
+    size_t runs, cells, records;
+};
+int sl_store_plans_list(struct sl_store *st, struct sl_plan_summary **plans, size_t *n,
+                        struct sl_err *err);
+void sl_plan_summaries_free(struct sl_plan_summary *plans, size_t n);
+
+#endif

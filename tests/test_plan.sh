@@ -1,0 +1,114 @@
+#!/usr/bin/env bash
+# test_plan.sh — run plans (issue 15, item 1 and 8): made from a cross
+# product or Table 3.1's counts, imported and exported as CSV (python's csv
+# module reads what shakelab writes), and bad plans refused with their line,
+# nothing stored.
+# usage: test_plan.sh SHAKELAB   (env SHAKELAB_SOURCE, SHAKELAB_SHARED)
+SL=$(realpath "$1")
+SRC=${SHAKELAB_SOURCE:?}
+. "$(dirname "$0")/lib.sh"
+DB=$T/p.db
+q() { sqlite3 -batch -noheader "$DB" "$1"; }
+# the records: five generated motions in one set, and a half-sine alone
+$SL --db "$DB" motion generate --name five --count 5 --duration 4 --seed 3 >/dev/null ||
+    no "generate five"
+$SL --db "$DB" motion import --name hs "$SRC/fixtures/halfsine-0.5g-0.5s.at2" >/dev/null ||
+    no "import hs"
+M1=$(q "SELECT name FROM motion WHERE idx = 0 AND set_id = 1")
+
+# --- Table 3.1's plan: its counts over the five records in turn
+$SL --db "$DB" plan create --name t31 --records five --counts "$SRC/fixtures/plan-table-3.1.csv" \
+    >made.txt || no "plan create --counts"
+check 'grep -qx "plan t31: 228 runs, 20 cells, 5 records" made.txt'
+$SL --db "$DB" plan export t31 >t31.csv || no "plan export"
+check 'python3 - t31.csv "$SRC/fixtures/plan-table-3.1.csv" <<"PY"
+import csv, sys
+from collections import Counter
+from fractions import Fraction
+rows = list(csv.DictReader(open(sys.argv[1], newline="")))
+assert list(rows[0]) == ["record", "hpga_g", "k", "rep"], rows[0]
+got = Counter((Fraction(r["hpga_g"]), Fraction(r["k"])) for r in rows)
+want = {(Fraction(r["hpga_g"]), Fraction(r["k"])): int(r["runs"]) for r in csv.DictReader(open(sys.argv[2]))}
+assert dict(got) == want, (got, want)
+# the records in turn: each cell of 13 gives records 1-3 three reps, 4-5 two
+reps = Counter((r["record"], r["hpga_g"], r["k"]) for r in rows)
+assert sorted(Counter(v for (_, h, k), v in reps.items() if h == "0.5" and k == "0").elements()) == [2, 2, 3, 3, 3], reps
+assert len(set(r["record"] for r in rows)) == 5 and all(r["record"].startswith("five/") for r in rows)
+PY'
+# the fixture is the report's Table 3.1, cell by cell
+P=${SHAKELAB_SHARED:-/nonexistent}/paper/experimental_runs.csv
+if [ -r "$P" ]; then
+    check 'python3 - "$P" "$SRC/fixtures/plan-table-3.1.csv" <<"PY"
+import csv, sys
+paper = {(r["hpga"], r["k"]): r["n_runs"] for r in csv.DictReader(open(sys.argv[1])) if r["k"] != "TOTAL"}
+fix = {(r["hpga_g"], r["k"]): r["runs"] for r in csv.DictReader(open(sys.argv[2]))}
+assert paper == fix and sum(map(int, fix.values())) == 228, (paper, fix)
+PY'
+else
+    echo "test_plan: no ../shared, the fixture is not checked against the report's table"
+fi
+
+# --- the cross product, exported and imported again to the same CSV, notes kept
+$SL --db "$DB" plan create --name x --records "hs,five/$M1" --hpga 0.3,0.5 --k 0,1/3 --reps 2 \
+    >x.txt || no "plan create"
+check 'grep -qx "plan x: 16 runs, 4 cells, 2 records" x.txt'
+$SL --db "$DB" plan export x >x.csv || no "export x"
+# (each cell: the records in turn, each twice)
+check '[ "$(sed -n 2p x.csv)" = "hs,0.3,0,1" ] && [ "$(sed -n 5p x.csv)" = "five/$M1,0.3,0,2" ] && [ "$(sed -n 7p x.csv)" = "five/$M1,0.3,1/3,1" ]'
+python3 - x.csv >xn.csv <<'PY'
+import csv, sys
+rows = list(csv.reader(open(sys.argv[1], newline="")))
+w = csv.writer(sys.stdout, lineterminator="\n")
+w.writerow(["operator"] + rows[0] + ["note, with \"quotes\""])
+for i, r in enumerate(rows[1:]):
+    w.writerow(["ab" if i % 2 else "cd"] + r + ["line\ntwo" if i == 3 else ""])
+PY
+$SL --db "$DB" plan import --name xn xn.csv >/dev/null || no "import with notes"
+$SL --db "$DB" plan export xn >xn2.csv || no "export xn"
+check 'python3 - xn.csv xn2.csv <<"PY"
+import csv, sys
+a = list(csv.DictReader(open(sys.argv[1], newline="")))
+b = list(csv.DictReader(open(sys.argv[2], newline="")))
+assert a == b, (a[:2], b[:2])
+assert b[3]["note, with \"quotes\""] == "line\ntwo"
+PY'
+check '$SL --db "$DB" plan list --csv | python3 -c "
+import csv, sys
+r = list(csv.DictReader(sys.stdin))
+assert [(x[\"name\"], x[\"runs\"], x[\"cells\"], x[\"records\"]) for x in r] == [(\"t31\", \"228\", \"20\", \"5\"), (\"x\", \"16\", \"4\", \"2\"), (\"xn\", \"16\", \"4\", \"2\")], r
+"'
+
+# --- bad plans: each refused with its file and line, exit 2, nothing stored
+n0=$(q "SELECT count(*) FROM plan_run")
+bad() { # bad NAME MESSAGE ROW...: a plan of the rows below a header refused
+    local name=$1 msg=$2; shift 2
+    { echo "record,hpga_g,k,rep"; printf '%s\n' "$@"; } >"$name.csv"
+    expect 2 "$msg" $SL --db "$DB" plan import --name "$name" "$name.csv"
+}
+bad b1 "b1.csv:3: record 'nowhere': no stored motion set 'nowhere'" "hs,0.3,0,1" "nowhere,0.3,0,1"
+bad b2 "b2.csv:2: record 'five': set 'five' holds 5 motions: name one as five/MOTION" "five,0.3,0,1"
+bad b3 "b3.csv:2: record 'five/none': set 'five' has no motion 'none'" "five/none,0.3,0,1"
+bad b4 "b4.csv:3: the HPGA must be above 0 (got 0)" "hs,0.3,0,1" "hs,0,0,1"
+bad b5 "b5.csv:2: k 12 is outside (-10, 10)" "hs,0.3,12,1"
+# (the half-sine is upward only: a k of -2 at 0.7 g takes 1.4 g off the 1 g)
+bad b6 "b6.csv:2: k -2 at HPGA 0.7 g lifts the block off the floor: the vertical reaches -1.4 g" "hs,0.7,-2,1"
+bad b7 "b7.csv:2: rep must be a whole number from 1 (got 0)" "hs,0.3,0,0"
+bad b8 "b8.csv:4: the planned run repeats line 2 (hs, 0.3 g, k 0.333333, rep 1)" \
+    "hs,0.3,1/3,1" "hs,0.5,0,1" "hs,0.3,0.333333333333333333,1"
+bad b9 "b9.csv:2: k 'x' is not a number" "hs,0.3,x,1"
+bad b10 "b10.csv:2: 3 fields, the header has 4" "hs,0.3,0"
+printf 'record,hpga_g,rep\nhs,0.3,1\n' >b11.csv
+expect 2 "b11.csv:1: no column 'k'" $SL --db "$DB" plan import --name b11 b11.csv
+printf 'record,hpga_g,k,rep\n"hs,0.3,0,1\n' >b12.csv
+expect 2 "b12.csv:2: a quoted field is not closed" $SL --db "$DB" plan import --name b12 b12.csv
+expect 2 "a plan 'x' exists already" $SL --db "$DB" plan import --name x x.csv
+expect 2 "lifts the block off the floor" $SL --db "$DB" plan create --name c2 --records hs \
+    --hpga 0.7 --k -2 --reps 1
+expect 2 "--records: no stored motion set 'nope'" $SL --db "$DB" plan create --name c3 \
+    --records nope --hpga 0.3 --k 0 --reps 1
+expect 2 "give --hpga, --k and --reps, or --counts FILE.csv" $SL --db "$DB" plan create \
+    --name c4 --records hs
+expect 1 "no plan 'nothing'" $SL --db "$DB" plan export nothing
+check '[ "$(q "SELECT count(*) FROM plan_run")" = "$n0" ] && [ "$(q "SELECT count(*) FROM plan")" = 3 ]'
+
+finish test_plan
