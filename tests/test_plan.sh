@@ -111,4 +111,58 @@ expect 2 "give --hpga, --k and --reps, or --counts FILE.csv" $SL --db "$DB" plan
 expect 1 "no plan 'nothing'" $SL --db "$DB" plan export nothing
 check '[ "$(q "SELECT count(*) FROM plan_run")" = "$n0" ] && [ "$(q "SELECT count(*) FROM plan")" = 3 ]'
 
+# --- runs linked to their plan (item 2, 3): --next takes the next planned
+# run without an accepted run, --plan-run a given one; the store links
+# each attempt; status counts them per cell against python's own count
+$SL --db "$DB" plan create --name p --records hs --hpga 0.5,0.6 --k 0,1/4 --reps 1 >/dev/null ||
+    no "plan p"
+MAP=$SRC/fixtures/rig.ini
+HSIM="sim:motion=$SRC/fixtures/halfsine-0.5g-0.5s.at2,mu_d=0.2,noise=0.002"
+for i in 1 2 3; do
+    $SL --db "$DB" record --out runs --channels "$MAP" --driver "$HSIM" --plan p --next >rec$i.txt ||
+        no "record --plan p --next ($i)"
+done
+check 'grep -q "^planned run [0-9]* of plan p: hs, 0.6 g, k 0, rep 1 (attempt 1)" rec3.txt'
+check '[ "$(q "SELECT group_concat(r.record_name || \" \" || r.target_hpga_g || \" \" || r.target_k || \" \" || r.rep, \";\") FROM run r JOIN plan_run p USING (plan_run_id) WHERE p.plan_id = (SELECT plan_id FROM plan WHERE name = \"p\")")" = "hs 0.5 0.0 1;hs 0.5 0.25 1;hs 0.6 0.0 1" ]'
+# the fourth planned run (0.6 g, k 1/4) attempted with the first run's file:
+# 0.5 g achieved, off target, so not accepted: to repeat, and flagged
+PR4=$(q "SELECT plan_run_id FROM plan_run WHERE plan_id = (SELECT plan_id FROM plan WHERE name = 'p') AND idx = 3")
+F1=$(q "SELECT file_path FROM run WHERE plan_run_id IS NOT NULL ORDER BY run_id LIMIT 1")
+$SL --db "$DB" record --quiet --out runs --driver "replay:$F1" --plan-run "$PR4" ||
+    no "record --plan-run"
+$SL --db "$DB" plan status p --csv >st.csv || no "plan status --csv"
+$SL --db "$DB" runs --csv >runs.csv || no "runs --csv"
+check 'python3 - st.csv runs.csv <<"PY"
+import csv, sys
+st = {(r["record"], float(r["hpga_g"]), float(r["k"])): r for r in csv.DictReader(open(sys.argv[1]))}
+runs = [r for r in csv.DictReader(open(sys.argv[2])) if r["record_name"] == "hs"]
+assert len(st) == 4 and len(runs) == 4, (st, runs)
+for key, r in st.items():
+    mine = [x for x in runs if float(x["target_hpga_g"]) == key[1] and float(x["target_k"]) == key[2]]
+    ok = [x for x in mine if x["counts"] == "1"]
+    assert int(r["planned"]) == 1 and int(r["recorded"]) == len(mine) and int(r["accepted"]) == len(ok), (r, mine)
+    if ok:
+        h = sum(float(x["hpga_g"]) for x in ok) / len(ok)
+        assert abs(float(r["hpga_achieved_g"]) - h) < 1e-6 and abs(float(r["hpga_deviation"]) - (h / key[1] - 1)) < 1e-6, r
+r = st[("hs", 0.6, 0.25)]
+assert (r["recorded"], r["accepted"], r["flagged"], r["to_repeat"], r["hpga_achieved_g"]) == ("1", "0", "1", "1", ""), r
+PY'
+$SL --db "$DB" plan status p >st.txt || no "plan status"
+check 'grep -q "^repeat planned run $PR4 (hs, 0.6 g, k 1/4, rep 1): run [0-9]* hpga off target, flags hpga_off_target" st.txt && grep -qx "0 of 4 planned runs not yet recorded" st.txt'
+check '$SL --db "$DB" plan next p | grep -q "^planned run $PR4: hs, 0.6 g, k 1/4, rep 1 (attempt 2)"'
+# the repeat, through the sim at the plan's targets: accepted, the plan complete
+$SL --db "$DB" record --quiet --out runs --channels "$MAP" --driver "$HSIM" --plan p --next ||
+    no "the repeat"
+check '[ "$(q "SELECT count(*) FROM plan_run_status WHERE plan_id = (SELECT plan_id FROM plan WHERE name = \"p\") AND accepted_run_id IS NOT NULL")" = 4 ]'
+expect 1 "plan p is complete: every planned run has an accepted run" $SL --db "$DB" plan next p
+expect 1 "plan p is complete" $SL --db "$DB" record --out runs --channels "$MAP" --driver "$HSIM" \
+    --plan p --next
+expect 2 "--plan P goes with --next" $SL --db "$DB" record --channels "$MAP" --driver "$HSIM" --plan p
+expect 2 "give none of them" $SL --db "$DB" record --channels "$MAP" --driver "$HSIM" \
+    --plan-run "$PR4" --hpga 0.5
+expect 2 "--plan-run 999999: no such planned run" $SL --db "$DB" record --channels "$MAP" \
+    --driver "$HSIM" --plan-run 999999
+expect 2 "--plan: no plan 'nope'" $SL --db "$DB" record --channels "$MAP" --driver "$HSIM" \
+    --plan nope --next
+
 finish test_plan

@@ -1,11 +1,14 @@
 /* cmd_plan.c — `shakelab plan`: run plans made, imported, exported and
  * listed (lab/plan.h). */
+#include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
 #include "lab/plan.h"
 #include "model/err.h"
+#include "report/tables.h"
 #include "report/text.h"
 #include "store/plans.h"
 #include "store/store.h"
@@ -16,6 +19,8 @@ static const char help[] =
     "       shakelab plan import --name P FILE.csv\n"
     "       shakelab plan export P\n"
     "       shakelab plan list [--csv]\n"
+    "       shakelab plan status P [--csv] [--runs]\n"
+    "       shakelab plan next P\n"
     "\n"
     "A run plan: the planned runs of a test campaign, each a stored motion at a\n"
     "target HPGA and k, and its repetition. 'plan create' makes one from the\n"
@@ -29,7 +34,13 @@ static const char help[] =
     "the block off the floor, a rep not a whole number from 1, or a row given\n"
     "twice, is refused with its line, and nothing is stored. 'plan export' writes\n"
     "the plan back as that CSV; 'plan list' the plans, with their runs, cells and\n"
-    "records.\n";
+    "records. 'record --plan P --next' records the next planned run without an\n"
+    "accepted run (the latest attempt that counts), 'record --plan-run N' a given\n"
+    "one. 'plan status' gives per cell (record, HPGA, k) the runs planned,\n"
+    "recorded, accepted, flagged and to repeat, and the accepted runs' achieved\n"
+    "HPGA and k; --csv: record,hpga_g,k,planned,recorded,accepted,flagged,\n"
+    "to_repeat,hpga_achieved_g,hpga_deviation,k_achieved,k_deviation; --runs: each\n"
+    "planned run. 'plan next' names the next planned run.\n";
 
 /* "a,b,c" into its parts (in the copy) */
 static char **split(char *s, size_t *n)
@@ -187,8 +198,155 @@ static int list(const struct cli *c, int argc, char **argv)
     return CLI_OK;
 }
 
+static void num(char *buf, size_t len, double v, const char *fmt)
+{
+    if (isnan(v))
+        *buf = 0;
+    else
+        snprintf(buf, len, fmt, v);
+}
+
+static int status(const struct cli *c, int argc, char **argv)
+{
+    int csv = 0, runs = 0;
+    const struct cli_opt opts[] = {
+        CLI_OPT("csv", CLI_FLAG, &csv), CLI_OPT("runs", CLI_FLAG, &runs), {0}};
+    int next, rc = cli_parse("plan status", help, opts, argc, argv, 1, &next);
+    if (rc == CLI_GO_ON && next + 1 != argc)
+        rc = cli_usage("plan status", "give one plan's name");
+    if (rc != CLI_GO_ON)
+        return rc;
+    struct sl_store *st = cli_open_store(c, "plan status", SL_STORE_READ);
+    if (!st)
+        return CLI_FAIL;
+    struct sl_err e;
+    struct sl_lab_plan_status ps;
+    int found = sl_lab_plan_status(st, argv[next], &ps, &e);
+    if (found <= 0) {
+        rc = found < 0 ? cli_fail("plan status", &e)
+                       : cli_error("plan status", "%s: no plan '%s' ('shakelab plan list')",
+                                   sl_store_path(st), argv[next]);
+        sl_store_close(st);
+        return rc;
+    }
+    char kb[32], a[32], b[32], d1[32], d2[32], buf[256];
+    if (runs) { /* each planned run */
+        printf(csv ? "plan_run_id,record,hpga_g,k,rep,attempts,accepted_run_id,last_run_id,"
+                     "last_status,flags,why,hpga_achieved_g,k_achieved\n"
+                   : "%-6s %-24s %6s %5s %3s %8s %8s %6s  %s\n",
+               "prun", "record", "hpga_g", "k", "rep", "attempts", "accepted", "last", "flags");
+        for (size_t i = 0; i < ps.nruns; i++) {
+            const struct sl_plan_run_state *r = &ps.run[i];
+            num(a, sizeof a, r->hpga_achieved_g, "%.6f");
+            num(b, sizeof b, r->k_achieved, "%.6f");
+            if (csv) {
+                printf("%lld,", (long long)r->plan_run_id);
+                sl_csv_text(stdout, r->record);
+                printf(",%g,%.17g,%ld,%ld,", r->hpga_g, r->k, r->rep, r->attempts);
+                if (r->accepted_run_id)
+                    printf("%lld", (long long)r->accepted_run_id);
+                putchar(',');
+                if (r->last_run_id)
+                    printf("%lld", (long long)r->last_run_id);
+                printf(",%s,", r->last_status);
+                sl_csv_text(stdout, r->last_flags);
+                printf(",%s,%s,%s\n", r->last_why, a, b);
+            } else {
+                printf("%-6lld %-24s %6g %5s %3ld %8ld %8lld %6lld  %s\n",
+                       (long long)r->plan_run_id, sl_text_shown(r->record, buf, 25), r->hpga_g,
+                       sl_report_k_label(r->k, kb, sizeof kb), r->rep, r->attempts,
+                       (long long)r->accepted_run_id, (long long)r->last_run_id, r->last_flags);
+            }
+        }
+    } else {
+        printf(csv ? "record,hpga_g,k,planned,recorded,accepted,flagged,to_repeat,"
+                     "hpga_achieved_g,hpga_deviation,k_achieved,k_deviation\n"
+                   : "%-24s %6s %5s %7s %8s %8s %7s %9s %7s %6s\n",
+               "record", "hpga_g", "k", "planned", "recorded", "accepted", "flagged", "to_repeat",
+               "hpga_ac", "k_ac");
+        for (size_t i = 0; i < ps.ncells; i++) {
+            const struct sl_lab_plan_cell_status *cs = &ps.cell[i];
+            num(a, sizeof a, cs->hpga_achieved_g, "%.6f");
+            num(b, sizeof b, cs->k_achieved, "%.6f");
+            num(d1, sizeof d1, cs->hpga_achieved_g / cs->hpga_g - 1.0, "%+.6f");
+            num(d2, sizeof d2, cs->k_achieved - cs->k, "%+.6f");
+            if (csv) {
+                sl_csv_text(stdout, cs->record);
+                printf(",%g,%.17g,%zu,%zu,%zu,%zu,%zu,%s,%s,%s,%s\n", cs->hpga_g, cs->k,
+                       cs->planned, cs->recorded, cs->accepted, cs->flagged, cs->to_repeat, a, d1,
+                       b, d2);
+            } else {
+                printf("%-24s %6g %5s %7zu %8zu %8zu %7zu %9zu %7.7s %6.6s\n",
+                       sl_text_shown(cs->record, buf, 25), cs->hpga_g,
+                       sl_report_k_label(cs->k, kb, sizeof kb), cs->planned, cs->recorded,
+                       cs->accepted, cs->flagged, cs->to_repeat, a, b);
+            }
+        }
+        if (!csv) { /* what to do: the runs to repeat, and how many are missing */
+            size_t missing = 0;
+            for (size_t i = 0; i < ps.nruns; i++) {
+                const struct sl_plan_run_state *r = &ps.run[i];
+                missing += r->attempts == 0;
+                if (r->attempts && !r->accepted_run_id)
+                    printf("repeat planned run %lld (%s, %g g, k %s, rep %ld): run %lld %s%s%s\n",
+                           (long long)r->plan_run_id, sl_text_shown(r->record, buf, 64), r->hpga_g,
+                           sl_report_k_label(r->k, kb, sizeof kb), r->rep,
+                           (long long)r->last_run_id, *r->last_why ? r->last_why : r->last_status,
+                           *r->last_flags ? ", flags " : "", r->last_flags);
+            }
+            printf("%zu of %zu planned runs not yet recorded\n", missing, ps.nruns);
+        }
+    }
+    sl_lab_plan_status_free(&ps);
+    sl_store_close(st);
+    return CLI_OK;
+}
+
+static int next_run(const struct cli *c, int argc, char **argv)
+{
+    const struct cli_opt opts[] = {{0}};
+    int next, rc = cli_parse("plan next", help, opts, argc, argv, 1, &next);
+    if (rc == CLI_GO_ON && next + 1 != argc)
+        rc = cli_usage("plan next", "give one plan's name");
+    if (rc != CLI_GO_ON)
+        return rc;
+    struct sl_store *st = cli_open_store(c, "plan next", SL_STORE_READ);
+    if (!st)
+        return CLI_FAIL;
+    struct sl_err e;
+    struct sl_lab_plan_status ps;
+    int found = sl_lab_plan_status(st, argv[next], &ps, &e);
+    rc = found < 0    ? cli_fail("plan next", &e)
+         : found == 0 ? cli_error("plan next", "%s: no plan '%s' ('shakelab plan list')",
+                                  sl_store_path(st), argv[next])
+                      : CLI_FAIL;
+    for (size_t i = 0; found == 1 && i < ps.nruns && rc == CLI_FAIL; i++) {
+        const struct sl_plan_run_state *r = &ps.run[i];
+        char kb[32];
+        if (r->accepted_run_id)
+            continue;
+        printf("planned run %lld: %s, %g g, k %s, rep %ld (attempt %ld): shakelab record "
+               "--plan-run %lld ...\n",
+               (long long)r->plan_run_id, r->record, r->hpga_g,
+               sl_report_k_label(r->k, kb, sizeof kb), r->rep, r->attempts + 1,
+               (long long)r->plan_run_id);
+        rc = CLI_OK;
+    }
+    if (found == 1 && rc == CLI_FAIL)
+        cli_error("plan next", "plan %s is complete: every planned run has an accepted run",
+                  argv[next]);
+    if (found == 1)
+        sl_lab_plan_status_free(&ps);
+    sl_store_close(st);
+    return rc;
+}
+
 int cmd_plan(const struct cli *c, int argc, char **argv)
 {
+    if (argc > 1 && !strcmp(argv[1], "status"))
+        return status(c, argc - 1, argv + 1);
+    if (argc > 1 && !strcmp(argv[1], "next"))
+        return next_run(c, argc - 1, argv + 1);
     if (argc > 1 && !strcmp(argv[1], "create"))
         return create(c, argc - 1, argv + 1);
     if (argc > 1 && !strcmp(argv[1], "import"))
@@ -202,7 +360,8 @@ int cmd_plan(const struct cli *c, int argc, char **argv)
     if (rc != CLI_GO_ON)
         return rc;
     if (next < argc)
-        return cli_usage("plan", "unknown subcommand '%s' (create, import, export, list)",
+        return cli_usage("plan",
+                         "unknown subcommand '%s' (create, import, export, list, status, next)",
                          argv[next]);
-    return cli_usage("plan", "give a subcommand: create, import, export or list");
+    return cli_usage("plan", "give a subcommand: create, import, export, list, status or next");
 }

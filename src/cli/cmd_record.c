@@ -18,6 +18,7 @@
 #include "reduce/reduce.h"
 #include "report/tables.h"
 #include "report/text.h"
+#include "store/plans.h"
 #include "store/runs.h"
 #include "store/store.h"
 
@@ -30,6 +31,7 @@ static const char help[] =
     "                                  falling:CH<LEVEL|dio:SUBDEV/LINE|ext:LINE]\n"
     "                       [--pre-trigger S] [--post-trigger S]\n"
     "                       [--stop-quiet S --quiet-level LEVEL]\n"
+    "                       [--plan P --next | --plan-run N]\n"
     "       shakelab record --driver list\n"
     "\n"
     "Streams a run from the driver into DIR/run-NNNNNN-ID.wav (default DIR: the\n"
@@ -63,12 +65,18 @@ static const char help[] =
     "(the trigger: the first scan read with it high); ext:LINE starts the board's\n"
     "scans on its external trigger line (TRIG_EXT), where the board can. A stop\n"
     "before the trigger leaves nothing. Each run stores the UTC of its first\n"
-    "frame, and a triggered one its trigger (runs show).\n";
+    "frame, and a triggered one its trigger (runs show).\n"
+    "--plan P --next records the plan's next planned run without an accepted run,\n"
+    "--plan-run N a given one: the record name, --hpga, --k and --rep come from\n"
+    "the plan, and the run is kept as an attempt at it (see 'shakelab plan').\n";
 
 /* the options, as given */
 struct record_args {
     const char *uri, *mapfile, *name, *label, *out, *speed, *surface;
-    const char *trigger, *quiet_level;
+    const char *trigger, *quiet_level, *plan;
+    char *owned_name; /* the planned run's record name (malloc'd) */
+    long plan_run;
+    int next;
     double rate_hz, duration_s, hpga_g, k;
     double pre_s, post_s, quiet_s;
     long rep;
@@ -312,6 +320,67 @@ static int trigger_of(struct record_args *a, const struct sl_chanmap *map, struc
     return CLI_OK;
 }
 
+/* --plan P --next, or --plan-run N: the planned run, its record name,
+ * targets and rep into a (none of them given besides); the store opened */
+static int planned(const struct cli *c, struct record_args *a, struct sl_store **st,
+                   int64_t *plan_run_id)
+{
+    if (a->plan_run && (a->next || a->plan))
+        return cli_usage("record",
+                         "--plan-run N names the planned run itself: no --plan or --next");
+    if (!a->plan_run && !(a->plan && a->next))
+        return cli_usage("record", "--plan P goes with --next (or give --plan-run N)");
+    if (a->name || !isnan(a->hpga_g) || !isnan(a->k) || a->rep >= 0)
+        return cli_usage("record", "a planned run takes its record name, --hpga, --k and --rep "
+                                   "from the plan: give none of them");
+    if (!(*st = cli_open_store(c, "record", SL_STORE_WRITE)))
+        return CLI_FAIL;
+    struct sl_err e;
+    struct sl_plan_run_state one = {0}, *all = NULL, *pick = NULL;
+    size_t n = 0;
+    char *plan = NULL;
+    int found = a->plan_run ? sl_store_plan_run_state(*st, a->plan_run, &one, &plan, &e)
+                            : sl_store_plan_status(*st, a->plan, &all, &n, &e);
+    int rc = CLI_OK;
+    if (found < 0)
+        rc = cli_fail("record", &e);
+    else if (found == 0 && a->plan_run)
+        rc = cli_usage("record", "--plan-run %ld: no such planned run ('shakelab plan status P')",
+                       a->plan_run);
+    else if (found == 0)
+        rc = cli_usage("record", "--plan: no plan '%s' ('shakelab plan list')", a->plan);
+    else if (a->plan_run)
+        pick = &one;
+    for (size_t i = 0; rc == CLI_OK && !pick && i < n; i++)
+        if (!all[i].accepted_run_id)
+            pick = &all[i];
+    if (rc == CLI_OK && !pick)
+        rc = cli_error("record", "plan %s is complete: every planned run has an accepted run",
+                       a->plan);
+    if (rc == CLI_OK && !(a->owned_name = strdup(pick->record)))
+        rc = cli_error("record", "out of memory");
+    if (rc == CLI_OK) {
+        a->name = a->owned_name;
+        a->hpga_g = pick->hpga_g;
+        a->k = pick->k;
+        a->rep = pick->rep;
+        *plan_run_id = pick->plan_run_id;
+        if (!a->quiet)
+            printf("planned run %lld of plan %s: %s, %g g, k %g, rep %ld (attempt %ld)\n",
+                   (long long)pick->plan_run_id, plan ? plan : a->plan, pick->record, pick->hpga_g,
+                   pick->k, pick->rep, pick->attempts + 1);
+    }
+    if (a->plan_run && found == 1) {
+        free(one.record);
+        free(one.last_status);
+        free(one.last_flags);
+        free(one.last_why);
+    }
+    sl_plan_states_free(all, n);
+    free(plan);
+    return rc;
+}
+
 int cmd_record(const struct cli *c, int argc, char **argv)
 {
     /* the run folder and the surface: as configured, else runs/ and 'default' */
@@ -338,6 +407,9 @@ int cmd_record(const struct cli *c, int argc, char **argv)
         CLI_OPT("post-trigger", CLI_DOUBLE, &a.post_s),
         CLI_OPT("stop-quiet", CLI_DOUBLE, &a.quiet_s),
         CLI_OPT("quiet-level", CLI_STRING, &a.quiet_level),
+        CLI_OPT("plan", CLI_STRING, &a.plan),
+        CLI_OPT("next", CLI_FLAG, &a.next),
+        CLI_OPT_INT("plan-run", &a.plan_run, 1, 1L << 53),
         {0},
     };
     int next, rc = cli_parse("record", help, opts, argc, argv, 1, &next);
@@ -367,20 +439,19 @@ int cmd_record(const struct cli *c, int argc, char **argv)
         return cli_usage("record", "--rate must be > 0 (got %g)", a.rate_hz);
     if (a.duration_s < 0)
         return cli_usage("record", "--duration must be >= 0 (got %g)", a.duration_s);
+    /* a planned run: its record, targets and rep from the plan */
+    struct sl_store *st = NULL;
+    int64_t plan_run_id = 0;
     char *uri = NULL;
-    if (!strcmp(drv->prefix, "sim") && (rc = sim_targets(&a, &uri)) != CLI_OK) {
-        free(uri);
-        return rc;
-    }
-    rc = cli_target_plausible("record", "--hpga", a.hpga_g, a.high_g);
-    if (rc != CLI_OK) {
-        free(uri);
-        return rc;
-    }
+    if ((a.plan || a.plan_run || a.next) && (rc = planned(c, &a, &st, &plan_run_id)) != CLI_OK)
+        goto early;
+    if (!strcmp(drv->prefix, "sim") && (rc = sim_targets(&a, &uri)) != CLI_OK)
+        goto early;
+    if ((rc = cli_target_plausible("record", "--hpga", a.hpga_g, a.high_g)) != CLI_OK)
+        goto early;
     struct sl_chanmap map;
     struct sl_err e;
     struct sl_lab_source src = {0};
-    struct sl_store *st = NULL;
     rc = CLI_FAIL;
     if (a.mapfile && sl_chanmap_load(a.mapfile, &map, &e) < 0) {
         cli_fail("record", &e);
@@ -398,7 +469,7 @@ int cmd_record(const struct cli *c, int argc, char **argv)
         cli_fail("record", &e);
         goto out;
     }
-    if (!(st = cli_open_store(c, "record", SL_STORE_WRITE)) ||
+    if ((!st && !(st = cli_open_store(c, "record", SL_STORE_WRITE))) ||
         cli_targets_match("record", st, &a.hpga_g, &a.k) != CLI_OK)
         goto out;
     struct sl_lab_record r = {.uri = uri ? uri : a.uri,
@@ -418,7 +489,8 @@ int cmd_record(const struct cli *c, int argc, char **argv)
                               .source_run_id = src.run_id,
                               .source_store = src.store,
                               .source_sha256 = src.shakelab ? src.sha256 : NULL,
-                              .trigger = &trig};
+                              .trigger = &trig,
+                              .plan_run_id = plan_run_id};
     struct sl_lab_recorded res;
     if (sl_lab_record(st, &r, &res, &e) < 0) /* nothing was recorded, no file made */
         rc = cli_fail("record", &e);
@@ -426,8 +498,10 @@ int cmd_record(const struct cli *c, int argc, char **argv)
         rc = report(st, &a, &res);
     sl_lab_recorded_free(&res);
 out:
-    free(uri);
     sl_lab_source_free(&src);
+early:
+    free(uri);
+    free(a.owned_name);
     if (st)
         sl_store_close(st);
     return rc;

@@ -27,7 +27,7 @@ static const char usage[] =
     "  reduce    reduce runs again (record reduces each run as it ends)\n"
     "  friction  pulling and tilting tests: mu_s, and mu_d for predict\n"
     "  campaigns the stored campaigns; campaigns show C prints one's cells\n"
-    "  plan      run plans: create, import, export and list them\n"
+    "  plan      run plans: create, import, export, list; status and next\n"
     "  compare   experiment beside model per HPGA/k cell, and fragility fits\n"
     "  report    one HTML page: tables, fragility curves, runs, spectra\n"
     "  demo      the report's analytical campaign into a store, with its tables\n"
@@ -71,7 +71,8 @@ static const char *const motion_subs[] = {"generate", "import", "list", "export"
 static const char *const friction_subs[] = {"add", "summary", NULL};
 static const char *const runs_subs[] = {"show", "set", "exclude", "include", "delete", NULL};
 static const char *const campaigns_subs[] = {"show", NULL};
-static const char *const plan_subs[] = {"create", "import", "export", "list", NULL};
+static const char *const plan_subs[] = {"create", "import", "export", "list",
+                                        "status", "next",   NULL};
 static const struct command commands[] = {
     {"motion", cmd_motion, motion_subs, 1},
     {"slide", cmd_slide, NULL, 0},

@@ -419,3 +419,57 @@ int sl_lab_plan_export(struct sl_store *st, const char *name, FILE *out, struct 
     sl_plan_free(&p);
     return 1;
 }
+
+void sl_lab_plan_status_free(struct sl_lab_plan_status *s)
+{
+    for (size_t i = 0; s->cell && i < s->ncells; i++)
+        free(s->cell[i].record);
+    free(s->cell);
+    sl_plan_states_free(s->run, s->nruns);
+    memset(s, 0, sizeof *s);
+}
+
+int sl_lab_plan_status(struct sl_store *st, const char *name, struct sl_lab_plan_status *out,
+                       struct sl_err *err)
+{
+    memset(out, 0, sizeof *out);
+    int found = sl_store_plan_status(st, name, &out->run, &out->nruns, err);
+    if (found <= 0)
+        return found;
+    if (out->nruns && !(out->cell = calloc(out->nruns, sizeof *out->cell)))
+        return sl_lab_plan_status_free(out), sl_err_set(err, "out of memory");
+    for (size_t i = 0; i < out->nruns; i++) {
+        const struct sl_plan_run_state *r = &out->run[i];
+        size_t c = 0;
+        while (c < out->ncells && !(out->cell[c].hpga_g == r->hpga_g && out->cell[c].k == r->k &&
+                                    !strcmp(out->cell[c].record, r->record)))
+            c++;
+        struct sl_lab_plan_cell_status *cs = &out->cell[c];
+        if (c == out->ncells) {
+            *cs = (struct sl_lab_plan_cell_status){.record = strdup(r->record),
+                                                   .hpga_g = r->hpga_g,
+                                                   .k = r->k,
+                                                   .hpga_achieved_g = 0.0,
+                                                   .k_achieved = 0.0};
+            out->ncells++;
+            if (!cs->record)
+                return sl_lab_plan_status_free(out), sl_err_set(err, "out of memory");
+        }
+        cs->planned++;
+        cs->recorded += r->attempts > 0;
+        cs->flagged += *r->last_flags != 0;
+        if (r->accepted_run_id) {
+            cs->accepted++;
+            cs->hpga_achieved_g += r->hpga_achieved_g;
+            cs->k_achieved += r->k_achieved;
+        } else if (r->attempts > 0) {
+            cs->to_repeat++;
+        }
+    }
+    for (size_t c = 0; c < out->ncells; c++) {
+        struct sl_lab_plan_cell_status *cs = &out->cell[c];
+        cs->hpga_achieved_g = cs->accepted ? cs->hpga_achieved_g / cs->accepted : NAN;
+        cs->k_achieved = cs->accepted ? cs->k_achieved / cs->accepted : NAN;
+    }
+    return 1;
+}

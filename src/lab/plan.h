@@ -18,6 +18,7 @@
 #include <stdio.h>
 
 struct sl_err;
+struct sl_plan_run_state;
 struct sl_store;
 
 /* a cell of the plan and its count of runs, the records in turn */
@@ -55,5 +56,26 @@ int sl_lab_plan_cells_read(const char *path, struct sl_lab_plan_cell **cells, si
                            struct sl_err *err);
 /* the plan as its CSV: 1, 0 when there is no such plan */
 int sl_lab_plan_export(struct sl_store *st, const char *name, FILE *out, struct sl_err *err);
+
+/* A plan's progress by cell (record, HPGA, k): planned runs, those
+ * recorded (an attempt or more), accepted (an attempt that counts),
+ * flagged (the latest attempt has flags) and to repeat (recorded, none
+ * accepted), with the accepted runs' mean achieved HPGA and k (NAN: none). */
+struct sl_lab_plan_cell_status {
+    char *record;
+    double hpga_g, k;
+    size_t planned, recorded, accepted, flagged, to_repeat;
+    double hpga_achieved_g, k_achieved;
+};
+struct sl_lab_plan_status {
+    struct sl_lab_plan_cell_status *cell;
+    size_t ncells;
+    struct sl_plan_run_state *run; /* every planned run, in order */
+    size_t nruns;
+};
+/* 1, 0 when there is no such plan */
+int sl_lab_plan_status(struct sl_store *st, const char *name, struct sl_lab_plan_status *out,
+                       struct sl_err *err);
+void sl_lab_plan_status_free(struct sl_lab_plan_status *s);
 
 #endif

@@ -263,7 +263,8 @@ int sl_lab_record(struct sl_store *st, const struct sl_lab_record *r, struct sl_
                             .source_run_id = r->source_run_id,
                             .source_store = r->source_store,
                             .source_sha256 = r->source_sha256,
-                            .timing = &timing};
+                            .timing = &timing,
+                            .plan_run_id = r->plan_run_id};
     /* the run is logged and its file made and locked in one transaction:
      * once the run is seen, its recorder holds its file */
     int rc = sl_store_run_begin(st, &rn, r->map, make_file, &mf, &res->run_id, &res->path, err);

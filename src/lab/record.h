@@ -40,6 +40,7 @@ struct sl_lab_record {
     volatile sig_atomic_t *stop;      /* set by a signal handler */
     int live;                         /* live status on stderr */
     const struct sl_trigger *trigger; /* NULL: manual (acq/trigger.h) */
+    int64_t plan_run_id;              /* the planned run this is an attempt at; 0: none */
 };
 
 struct sl_lab_recorded {

@@ -1,6 +1,7 @@
 /* plans.c — run plans in the store (see plans.h). */
 #include "plans.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -224,6 +225,131 @@ int sl_store_plans_list(struct sl_store *st, struct sl_plan_summary **plans, siz
         *plans = NULL;
         *n = 0;
         return oom ? sl_err_set(err, "out of memory") : sl_db_err(st, err, "cannot read the plans");
+    }
+    return 0;
+}
+
+void sl_plan_states_free(struct sl_plan_run_state *s, size_t n)
+{
+    for (size_t i = 0; s && i < n; i++) {
+        free(s[i].record);
+        free(s[i].last_status);
+        free(s[i].last_flags);
+        free(s[i].last_why);
+    }
+    free(s);
+}
+
+static int states(struct sl_store *st, const char *column, int64_t id,
+                  struct sl_plan_run_state **out, size_t *n, struct sl_err *err);
+
+int sl_store_plan_status(struct sl_store *st, const char *name, struct sl_plan_run_state **out,
+                         size_t *n, struct sl_err *err)
+{
+    *out = NULL;
+    *n = 0;
+    sqlite3_stmt *s;
+    if (sl_db_prepare(st, "SELECT plan_id FROM plan WHERE name = ?", &s, err) < 0)
+        return -1;
+    sqlite3_bind_text(s, 1, name, -1, SQLITE_STATIC);
+    int rc = sqlite3_step(s);
+    int64_t id = rc == SQLITE_ROW ? sqlite3_column_int64(s, 0) : 0;
+    sqlite3_finalize(s);
+    if (rc != SQLITE_ROW)
+        return rc == SQLITE_DONE ? 0 : sl_db_err(st, err, "cannot read the plan");
+    return states(st, "p.plan_id", id, out, n, err) < 0 ? -1 : 1;
+}
+
+int sl_store_plan_run_state(struct sl_store *st, int64_t plan_run_id,
+                            struct sl_plan_run_state *state, char **plan, struct sl_err *err)
+{
+    struct sl_plan_run_state *s;
+    size_t n;
+    if (states(st, "p.plan_run_id", plan_run_id, &s, &n, err) < 0)
+        return -1;
+    if (n == 0) {
+        free(s);
+        return 0;
+    }
+    *state = s[0];
+    free(s);
+    sqlite3_stmt *q;
+    int oom = 0;
+    *plan = NULL;
+    if (sl_db_prepare(st,
+                      "SELECT name FROM plan JOIN plan_run USING (plan_id) WHERE plan_run_id = ?",
+                      &q, err) < 0)
+        return -1;
+    sqlite3_bind_int64(q, 1, plan_run_id);
+    if (sqlite3_step(q) == SQLITE_ROW)
+        *plan = sl_db_col_strdup(q, 0, &oom);
+    sqlite3_finalize(q);
+    if (oom || !*plan) {
+        free(state->record);
+        free(state->last_status);
+        free(state->last_flags);
+        free(state->last_why);
+        return sl_err_set(err, "out of memory");
+    }
+    return 1;
+}
+
+/* the planned runs whose column is id, in order */
+static int states(struct sl_store *st, const char *column, int64_t id,
+                  struct sl_plan_run_state **out, size_t *n, struct sl_err *err)
+{
+    *out = NULL;
+    *n = 0;
+    char sql[1024];
+    snprintf(sql, sizeof sql,
+             "SELECT p.plan_run_id, p.idx, p.record, p.hpga_g, p.k, p.rep, p.attempts, "
+             "coalesce(p.accepted_run_id, 0), coalesce(p.last_run_id, 0), "
+             "coalesce(l.status, ''), coalesce(l.flags, ''), "
+             "coalesce(l.hard_reason, l.flag_reason, ''), a.hpga_g, a.k "
+             "FROM plan_run_status p LEFT JOIN run_count l ON l.run_id = p.last_run_id "
+             "LEFT JOIN run_count a ON a.run_id = p.accepted_run_id "
+             "WHERE %s = ? ORDER BY p.idx",
+             column);
+    sqlite3_stmt *s;
+    if (sl_db_prepare(st, sql, &s, err) < 0)
+        return -1;
+    sqlite3_bind_int64(s, 1, id);
+    int rc;
+    size_t cap = 0;
+    int oom = 0;
+    while (!oom && (rc = sqlite3_step(s)) == SQLITE_ROW) {
+        if (*n == cap) {
+            cap = cap ? 2 * cap : 64;
+            struct sl_plan_run_state *nr = realloc(*out, cap * sizeof *nr);
+            if (!nr) {
+                oom = 1;
+                break;
+            }
+            *out = nr;
+        }
+        (*out)[(*n)++] = (struct sl_plan_run_state){
+            .plan_run_id = sqlite3_column_int64(s, 0),
+            .idx = (size_t)sqlite3_column_int64(s, 1),
+            .record = sl_db_col_strdup(s, 2, &oom),
+            .hpga_g = sqlite3_column_double(s, 3),
+            .k = sqlite3_column_double(s, 4),
+            .rep = (long)sqlite3_column_int64(s, 5),
+            .attempts = (long)sqlite3_column_int64(s, 6),
+            .accepted_run_id = sqlite3_column_int64(s, 7),
+            .last_run_id = sqlite3_column_int64(s, 8),
+            .last_status = sl_db_col_strdup(s, 9, &oom),
+            .last_flags = sl_db_col_strdup(s, 10, &oom),
+            .last_why = sl_db_col_strdup(s, 11, &oom),
+            .hpga_achieved_g = sl_db_col_opt_double(s, 12),
+            .k_achieved = sl_db_col_opt_double(s, 13),
+        };
+    }
+    sqlite3_finalize(s);
+    if (oom || rc != SQLITE_DONE) {
+        sl_plan_states_free(*out, *n);
+        *out = NULL;
+        *n = 0;
+        return oom ? sl_err_set(err, "out of memory") : sl_db_err(st, err, "cannot read the plan");
     }
     return 0;
 }

@@ -42,4 +42,26 @@ int sl_store_plans_list(struct sl_store *st, struct sl_plan_summary **plans, siz
                         struct sl_err *err);
 void sl_plan_summaries_free(struct sl_plan_summary *plans, size_t n);
 
+/* A planned run's state (the plan_run_status view): its attempts, the
+ * accepted one (the latest that counts) and the latest, with that run's
+ * status, flags, why it does not count, and achieved HPGA and k. */
+struct sl_plan_run_state {
+    int64_t plan_run_id;
+    size_t idx;
+    char *record;
+    double hpga_g, k;
+    long rep;
+    long attempts;
+    int64_t accepted_run_id, last_run_id;      /* 0: none */
+    char *last_status, *last_flags, *last_why; /* "" none */
+    double hpga_achieved_g, k_achieved;        /* the accepted run's, else NAN */
+};
+void sl_plan_states_free(struct sl_plan_run_state *s, size_t n);
+/* every planned run of a plan, in order: 1, 0 when there is no such plan */
+int sl_store_plan_status(struct sl_store *st, const char *name, struct sl_plan_run_state **s,
+                         size_t *n, struct sl_err *err);
+/* one planned run by its id, and its plan's name (malloc'd): 1, 0 none */
+int sl_store_plan_run_state(struct sl_store *st, int64_t plan_run_id,
+                            struct sl_plan_run_state *state, char **plan, struct sl_err *err);
+
 #endif

@@ -25,9 +25,9 @@ static int run_row(struct sl_store *st, const struct sl_run_new *r, int64_t *id,
                       "INSERT INTO run (label, record_name, target_hpga_g, target_k, rep, "
                       "driver_uri, rate_hz, channel_map, started_at, status, source_run_id, "
                       "source_store, source_sha256, surface_id, first_frame_utc, clock_source, "
-                      "trigger, trigger_frame, pre_trigger_s, trigger_utc) VALUES (?, ?, ?, ?, "
-                      "?, ?, ?, ?, strftime('%Y-%m-%dT%H:%M:%fZ', 'now'), 'recording', ?, ?, ?, "
-                      "?, ?, ?, ?, ?, ?, ?)",
+                      "trigger, trigger_frame, pre_trigger_s, trigger_utc, plan_run_id) VALUES "
+                      "(?, ?, ?, ?, ?, ?, ?, ?, strftime('%Y-%m-%dT%H:%M:%fZ', 'now'), "
+                      "'recording', ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
                       &s, err) < 0)
         return -1;
     sqlite3_bind_int64(s, 12, surface);
@@ -56,6 +56,8 @@ static int run_row(struct sl_store *st, const struct sl_run_new *r, int64_t *id,
             sl_db_bind_opt_text(s, 18, t->trigger_utc);
         }
     }
+    if (r->plan_run_id > 0)
+        sqlite3_bind_int64(s, 19, r->plan_run_id);
     int rc = sl_db_step_done(st, s, err, "cannot add the run");
     sqlite3_finalize(s);
     if (rc == 0)

@@ -27,6 +27,7 @@ struct sl_run_new {
     int64_t source_run_id;
     const char *source_store, *source_sha256;
     const struct sl_run_timing *timing; /* NULL: not known */
+    int64_t plan_run_id;                /* the planned run it is an attempt at; 0: none */
 };
 
 /* The run (status "recording") and its channels in one transaction, inside
