@@ -119,7 +119,7 @@ P'
 if [ -n "${SHAKELAB_SHARED:-}" ] && [ -r "$SHAKELAB_SHARED/paper/experimental_runs.csv" ]; then
     D=$T/demo.db
     (cd "$T" && $SL --db "$D" demo --out demo-runs >demo.txt 2>demo.err) || no "demo"
-    check 'grep -q "experiments: 228 runs (Table 3.1)" demo.txt && grep -q "experiment (exp) beside model" demo.txt'
+    check 'grep -q "experiments: 228 runs (Table 3.1, plan .table-3.1.)" demo.txt && grep -q "experiment (exp) beside model" demo.txt'
     check 'grep -q "pull 0.143, tilt 0.455 -> mu_s 0.299 -> mu_d = 0.7 mu_s = 0.2093" demo.txt'
     # the runs per cell are the report's (experimental_runs.csv: table,k,hpga,n_runs)
     tail -n +2 "$SHAKELAB_SHARED/paper/experimental_runs.csv" | tr -d '\r' | while IFS=, read -r tab k h n; do
@@ -134,6 +134,22 @@ if [ -n "${SHAKELAB_SHARED:-}" ] && [ -r "$SHAKELAB_SHARED/paper/experimental_ru
     done >cells.txt
     cat cells.txt >&2
     check '[ ! -s cells.txt ]'
+    # the demo ran Table 3.1 as a plan: every planned run recorded and
+    # accepted, and its per-cell plan equals the report's table
+    $SL --db "$D" plan status table-3.1 --csv >plan.csv || no "plan status of the demo"
+    check 'python3 - plan.csv "$SHAKELAB_SHARED/paper/experimental_runs.csv" <<"PY"
+import csv, sys
+from collections import Counter
+from fractions import Fraction
+rows = list(csv.DictReader(open(sys.argv[1])))
+cells = Counter()
+for r in rows:
+    assert r["planned"] == r["recorded"] == r["accepted"] and r["to_repeat"] == "0" and r["flagged"] == "0", r
+    cells[(Fraction(r["hpga_g"]), Fraction(r["k"]).limit_denominator(12))] += int(r["planned"])
+paper = {(Fraction(r["hpga"]), Fraction(r["k"])): int(r["n_runs"]) for r in csv.DictReader(open(sys.argv[2])) if r["k"] != "TOTAL"}
+assert dict(cells) == paper and sum(cells.values()) == 228, (cells, paper)
+PY'
+    check '[ "$(sqlite3 "$D" "SELECT count(*) FROM run WHERE plan_run_id IS NOT NULL")" = 228 ]'
     check '[ "$(sqlite3 "$D" "SELECT count(*) FROM run WHERE label LIKE '"'"'demo%'"'"' AND status = '"'"'complete'"'"'")" = 228 ]'
     # no flag on a run that slid; a run that did not slide has a still LVDT and no mu_d
     # (a slide too short to have 10 samples inside it cannot give mu_d: flagged)

@@ -261,7 +261,7 @@ static int status(const struct cli *c, int argc, char **argv)
     } else {
         printf(csv ? "record,hpga_g,k,planned,recorded,accepted,flagged,to_repeat,"
                      "hpga_achieved_g,hpga_deviation,k_achieved,k_deviation\n"
-                   : "%-24s %6s %5s %7s %8s %8s %7s %9s %7s %6s\n",
+                   : "%-30s %6s %5s %7s %8s %8s %7s %9s %7s %6s\n",
                "record", "hpga_g", "k", "planned", "recorded", "accepted", "flagged", "to_repeat",
                "hpga_ac", "k_ac");
         for (size_t i = 0; i < ps.ncells; i++) {
@@ -276,8 +276,8 @@ static int status(const struct cli *c, int argc, char **argv)
                        cs->planned, cs->recorded, cs->accepted, cs->flagged, cs->to_repeat, a, d1,
                        b, d2);
             } else {
-                printf("%-24s %6g %5s %7zu %8zu %8zu %7zu %9zu %7.7s %6.6s\n",
-                       sl_text_shown(cs->record, buf, 25), cs->hpga_g,
+                printf("%-30s %6g %5s %7zu %8zu %8zu %7zu %9zu %7.7s %6.6s\n",
+                       sl_text_shown(cs->record, buf, 31), cs->hpga_g,
                        sl_report_k_label(cs->k, kb, sizeof kb), cs->planned, cs->recorded,
                        cs->accepted, cs->flagged, cs->to_repeat, a, b);
             }

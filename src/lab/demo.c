@@ -15,6 +15,7 @@
 #include "lab/campaign.h"
 #include "lab/compare.h"
 #include "lab/motions.h"
+#include "lab/plan.h"
 #include "lab/record.h"
 #include "lab/report.h"
 #include "model/nehrp.h"
@@ -24,6 +25,7 @@
 #include "store/campaigns.h"
 #include "store/friction.h"
 #include "store/motions.h"
+#include "store/plans.h"
 #include "store/runs.h"
 #include "store/store.h"
 
@@ -52,6 +54,7 @@ static const char rig_map[] = "[acquisition]\nrate = 100\n\n"
                               "[channel lvdt]\ninput = 3\nrole = lvdt\nunit = in\n"
                               "scale = 0.001\nfull_scale = 30\n";
 #define RUN_LABEL "demo k="
+#define PLAN "table-3.1" /* the demo's plan: Table 3.1 */
 #define SURFACE "demo-raised-floor"
 
 static double seconds(void)
@@ -158,6 +161,7 @@ struct demo_records {
     char *path[RECORDS];
     const char *name[RECORDS];
     double dt_s[RECORDS];
+    char ref[RECORDS][192]; /* the stored motion each is, as a plan names it */
 };
 
 static void records_free(struct demo_records *r)
@@ -186,6 +190,7 @@ static int choose_records(struct sl_store *st, const struct sl_lab_demo *d, cons
         have &= access(r->path[i], R_OK) == 0;
         r->name[i] = records[i].name;
         r->dt_s[i] = records[i].dt_s;
+        snprintf(r->ref[i], sizeof r->ref[i], "%s", records[i].name); /* a set of its own */
     }
     if (have)
         return 0;
@@ -208,6 +213,7 @@ static int choose_records(struct sl_store *st, const struct sl_lab_demo *d, cons
                                  ml.m[i].acc_ms2, ml.m[i].n, err);
         r->name[i] = generated[i];
         r->dt_s[i] = ml.m[i].dt_s;
+        snprintf(r->ref[i], sizeof r->ref[i], "%s/%s", set, ml.m[i].name);
     }
     sl_motion_list_free(&ml);
     if (rc == 0)
@@ -220,7 +226,8 @@ static int choose_records(struct sl_store *st, const struct sl_lab_demo *d, cons
  * as `shakelab record` does it */
 static int experiment(struct sl_store *st, const struct sl_lab_demo *d,
                       const struct sl_chanmap *map, const struct demo_records *rec, int which,
-                      double hpga, double k, int rep, int seed, struct sl_err *err)
+                      double hpga, double k, int rep, int seed, int64_t plan_run_id,
+                      struct sl_err *err)
 {
     char kb[32], label[64];
     snprintf(label, sizeof label, RUN_LABEL "%s", sl_report_k_label(k, kb, sizeof kb));
@@ -244,7 +251,8 @@ static int experiment(struct sl_store *st, const struct sl_lab_demo *d,
                               .target_hpga_g = hpga,
                               .target_k = k,
                               .rep = rep,
-                              .stop = d->stop};
+                              .stop = d->stop,
+                              .plan_run_id = plan_run_id};
     struct sl_lab_recorded res;
     int rc = sl_lab_record(st, &r, &res, err);
     if (rc == 0 && res.acq.failed)
@@ -260,7 +268,52 @@ static int experiment(struct sl_store *st, const struct sl_lab_demo *d,
     return rc;
 }
 
-/* 3. Table 3.1: for each k and HPGA its count of runs, the records in turn */
+/* Table 3.1 as the demo's plan, made once: each SLAMMER record stored as a
+ * set of its own named as the record (the generated ones are motions of
+ * the demo's set already), and the plan of its cells' counts, the records
+ * in turn (fixtures/plan-table-3.1.csv holds the same) */
+static int demo_plan(struct sl_store *st, const struct demo_records *rec, struct sl_err *err)
+{
+    struct sl_plan p;
+    int found = sl_store_plan_load(st, PLAN, &p, err);
+    if (found != 0) {
+        if (found == 1)
+            sl_plan_free(&p);
+        return found < 0 ? -1 : 0;
+    }
+    for (int i = 0; i < RECORDS; i++) {
+        int64_t id;
+        int have = sl_store_set_find(st, rec->ref[i], &id, NULL, err);
+        if (have < 0)
+            return -1;
+        if (have || strchr(rec->ref[i], '/'))
+            continue;
+        struct sl_record *r;
+        const char *path = rec->path[i];
+        if (sl_lab_import_read(&path, 1, rec->dt_s[i], NULL, &r, err) < 0)
+            return -1;
+        int rc = sl_lab_import(st, rec->ref[i], NULL, &path, r, 1, &id, err);
+        sl_lab_records_free(r, 1);
+        if (rc < 0)
+            return -1;
+    }
+    struct sl_lab_plan_cell cells[16 * 16];
+    size_t n = 0;
+    for (size_t ik = 0; ik < sl_paper_nk; ik++)
+        for (size_t ih = 0; ih < sl_paper_nexp_hpga && n < 256; ih++)
+            cells[n++] = (struct sl_lab_plan_cell){sl_paper_exp_hpga_g[ih], sl_paper_k[ik],
+                                                   sl_paper_exp_runs[ih]};
+    const char *refs[RECORDS];
+    for (int i = 0; i < RECORDS; i++)
+        refs[i] = rec->ref[i];
+    struct sl_lab_plan_new q = {
+        .name = PLAN, .records = refs, .nrec = RECORDS, .cells = cells, .ncells = n};
+    struct sl_lab_plan_made made;
+    return sl_lab_plan_create(st, &q, &made, err);
+}
+
+/* 3. Table 3.1's plan run: each planned run through the simulated rig, in
+ * the plan's order */
 static int run_all(struct sl_store *st, const struct sl_lab_demo *d, const struct demo_records *rec,
                    int planned, struct sl_err *err)
 {
@@ -268,25 +321,39 @@ static int run_all(struct sl_store *st, const struct sl_lab_demo *d, const struc
     if (sl_chanmap_parse(rig_map, "demo map", &map, err) < 0)
         return -1;
     double t0 = seconds();
-    int total = 0;
-    for (size_t ik = 0; ik < sl_paper_nk; ik++)
-        for (size_t ih = 0; ih < sl_paper_nexp_hpga; ih++)
-            for (int r = 0; r < sl_paper_exp_runs[ih]; r++) {
-                if (experiment(st, d, &map, rec, r % RECORDS, sl_paper_exp_hpga_g[ih],
-                               sl_paper_k[ik], r / RECORDS + 1, 1000 + total, err) < 0)
-                    return -1;
-                total++;
-                if (d->progress)
-                    fprintf(stderr, "\r  recording the experiments: run %d of %d ", total, planned);
-                if (d->stop && *d->stop)
-                    return sl_err_set(err, "stopped by a signal after %d runs", total);
-            }
+    struct sl_plan_run_state *pr;
+    size_t n;
+    if (demo_plan(st, rec, err) < 0 || sl_store_plan_status(st, PLAN, &pr, &n, err) < 0)
+        return -1;
+    int total = 0, rc = 0;
+    for (size_t i = 0; i < n && rc == 0; i++) {
+        int which = 0;
+        while (which < RECORDS && strcmp(rec->ref[which], pr[i].record))
+            which++;
+        if (which == RECORDS) {
+            rc = sl_err_set(err, "plan %s: record %s is not one of the demo's", PLAN, pr[i].record);
+            break;
+        }
+        if (experiment(st, d, &map, rec, which, pr[i].hpga_g, pr[i].k, (int)pr[i].rep, 1000 + total,
+                       pr[i].plan_run_id, err) < 0) {
+            rc = -1;
+            break;
+        }
+        total++;
+        if (d->progress)
+            fprintf(stderr, "\r  recording the experiments: run %d of %d ", total, planned);
+        if (d->stop && *d->stop)
+            rc = sl_err_set(err, "stopped by a signal after %d runs", total);
+    }
+    sl_plan_states_free(pr, n);
+    if (rc < 0)
+        return -1;
     if (d->progress)
         fputc('\n', stderr);
     fprintf(d->out,
-            "experiments: %d runs (Table 3.1) recorded through the simulated rig into %s/ and "
-            "reduced, in %.2f s\n",
-            total, d->out_dir, seconds() - t0);
+            "experiments: %d runs (Table 3.1, plan '%s') recorded through the simulated rig into "
+            "%s/ and reduced, in %.2f s\n",
+            total, PLAN, d->out_dir, seconds() - t0);
     return 0;
 }
 
