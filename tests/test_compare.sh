@@ -150,6 +150,25 @@ paper = {(Fraction(r["hpga"]), Fraction(r["k"])): int(r["n_runs"]) for r in csv.
 assert dict(cells) == paper and sum(cells.values()) == 228, (cells, paper)
 PY'
     check '[ "$(sqlite3 "$D" "SELECT count(*) FROM run WHERE plan_run_id IS NOT NULL")" = 228 ]'
+    # the report's plan-progress table: Table 3.1's 20 cells, all 228 done
+    check 'python3 - "$T/demo-runs/report.html" <<"PY"
+import sys
+from html.parser import HTMLParser
+class P(HTMLParser):
+    def __init__(s):
+        super().__init__(); s.on = False; s.rows = []; s.cur = None
+    def handle_starttag(s, t, a):
+        if t == "table" and ("class", "plan") in a: s.on = True
+        if s.on and t == "tr": s.cur = []
+    def handle_endtag(s, t):
+        if t == "table": s.on = False
+        if s.on and t == "tr" and s.cur is not None: s.rows.append(s.cur); s.cur = None
+    def handle_data(s, d):
+        if s.on and s.cur is not None and d.strip(): s.cur.append(d.strip())
+p = P(); p.feed(open(sys.argv[1]).read())
+assert len(p.rows) == 22 and p.rows[-1] == ["all", "228", "228", "228", "0", "0"], p.rows
+assert sum(int(r[2]) for r in p.rows[1:-1]) == 228
+PY'
     check '[ "$(sqlite3 "$D" "SELECT count(*) FROM run WHERE label LIKE '"'"'demo%'"'"' AND status = '"'"'complete'"'"'")" = 228 ]'
     # no flag on a run that slid; a run that did not slide has a still LVDT and no mu_d
     # (a slide too short to have 10 samples inside it cannot give mu_d: flagged)
@@ -194,16 +213,18 @@ import csv, sys
 from html.parser import HTMLParser
 class T(HTMLParser):
     def __init__(self):
-        super().__init__(); self.tables = []; self.cell = None
+        super().__init__(); self.tables = []; self.cell = None; self.on = False
     def handle_starttag(self, tag, a):
         a = dict(a)
-        if tag == "table" and a.get("class") == "compare": self.tables.append((float(a["data-k"]), []))
-        elif tag == "tr" and self.tables: self.tables[-1][1].append([])
-        elif tag == "td" and self.tables: self.cell = ""
+        if tag == "table" and a.get("class") == "compare":
+            self.tables.append((float(a["data-k"]), [])); self.on = True
+        elif tag == "tr" and self.on: self.tables[-1][1].append([])
+        elif tag == "td" and self.on: self.cell = ""
     def handle_data(self, d):
         if self.cell is not None: self.cell += d
     def handle_endtag(self, tag):
         if tag == "td" and self.cell is not None: self.tables[-1][1][-1].append(self.cell); self.cell = None
+        if tag == "table": self.on = False
 t = T(); t.feed(open(sys.argv[1]).read())
 want = {}
 for k, h, n, em, mm, ep, mp in csv.reader(open(sys.argv[2])):

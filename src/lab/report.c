@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "lab/compare.h"
+#include "lab/plan.h"
 #include "lab/runfile.h"
 #include "model/nehrp.h"
 #include "model/paper.h"
@@ -15,6 +16,7 @@
 #include "store/campaigns.h"
 #include "store/motions.h"
 #include "store/runs.h"
+#include "store/plans.h"
 #include "store/store.h"
 
 /* the figures' choices: the report's thresholds of Figs 3.25-3.26, its k of
@@ -39,10 +41,17 @@ struct assembly {
     double *spec; /* periods, mean, target */
     struct sl_report_spectrum spectrum;
     int has_spectrum;
+    struct sl_plan_summary *plan_list;
+    struct sl_report_plan *plans;
+    size_t nplans;
 };
 
 static void assembly_free(struct assembly *a)
 {
+    for (size_t i = 0; i < a->nplans; i++)
+        free((void *)a->plans[i].cells);
+    free(a->plans);
+    sl_plan_summaries_free(a->plan_list, a->nplans);
     sl_campaign_info_free(&a->ci);
     sl_lab_compare_free(&a->cmp);
     for (size_t i = 0; i < a->nfrag; i++) {
@@ -154,6 +163,43 @@ static int spectrum(struct sl_store *st, struct assembly *a, struct sl_err *err)
     return rc;
 }
 
+/* each run plan's progress, its records together per HPGA/k cell */
+static int plans(struct sl_store *st, struct assembly *a, struct sl_err *err)
+{
+    size_t n;
+    if (sl_store_plans_list(st, &a->plan_list, &n, err) < 0)
+        return -1;
+    if (n && !(a->plans = calloc(n, sizeof *a->plans)))
+        return sl_plan_summaries_free(a->plan_list, n), a->plan_list = NULL,
+                                                        sl_err_set(err, "out of memory");
+    a->nplans = n;
+    for (size_t i = 0; i < n; i++) {
+        struct sl_lab_plan_status ps;
+        if (sl_lab_plan_status(st, a->plan_list[i].name, &ps, err) < 0)
+            return -1;
+        struct sl_report_plan_cell *cells = calloc(ps.ncells ? ps.ncells : 1, sizeof *cells);
+        size_t nc = 0;
+        for (size_t c = 0; cells && c < ps.ncells; c++) {
+            const struct sl_lab_plan_cell_status *x = &ps.cell[c];
+            size_t j = 0;
+            while (j < nc && !(cells[j].hpga_g == x->hpga_g && cells[j].k == x->k))
+                j++;
+            if (j == nc)
+                cells[nc++] = (struct sl_report_plan_cell){.hpga_g = x->hpga_g, .k = x->k};
+            cells[j].planned += x->planned;
+            cells[j].recorded += x->recorded;
+            cells[j].accepted += x->accepted;
+            cells[j].flagged += x->flagged;
+            cells[j].to_repeat += x->to_repeat;
+        }
+        sl_lab_plan_status_free(&ps);
+        if (!cells)
+            return sl_err_set(err, "out of memory");
+        a->plans[i] = (struct sl_report_plan){a->plan_list[i].name, cells, nc};
+    }
+    return 0;
+}
+
 static int assemble(struct sl_store *st, int64_t id, const struct sl_lab_count_rule *rule,
                     struct assembly *a, struct sl_err *err)
 {
@@ -175,7 +221,7 @@ static int assemble(struct sl_store *st, int64_t id, const struct sl_lab_count_r
     for (size_t r = 0; r < a->nruns; r++)
         if (history(st, a, &a->runs[r], err) < 0)
             return -1;
-    return spectrum(st, a, err);
+    return spectrum(st, a, err) < 0 ? -1 : plans(st, a, err);
 }
 
 int sl_lab_report(struct sl_store *st, int64_t campaign_id, const struct sl_lab_count_rule *rule,
@@ -208,6 +254,8 @@ int sl_lab_report(struct sl_store *st, int64_t campaign_id, const struct sl_lab_
             .histories = a.hist,
             .nhistories = a.nhist,
             .spectrum = a.has_spectrum ? &a.spectrum : NULL,
+            .plans = a.plans,
+            .nplans = a.nplans,
         };
         rc = sl_report_html_write(path, &p, err);
     }

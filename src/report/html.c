@@ -233,6 +233,8 @@ static int spectrum_figure(FILE *o, const struct sl_report_spectrum *s, const ch
     return inline_svg(o, path, cap) < 0 ? sl_err_set(err, "%s: no SVG drawn", path) : 0;
 }
 
+static void plan_tables(FILE *o, const struct sl_report_plan *pl, size_t n);
+
 static int page(FILE *o, const struct sl_report_page *p, const char *tmp, struct sl_err *err)
 {
     header(o, &p->campaign);
@@ -240,6 +242,7 @@ static int page(FILE *o, const struct sl_report_page *p, const char *tmp, struct
         friction_table(o, &p->campaign);
     if (compare_tables(o, p->cells, p->ncells) < 0)
         return sl_err_set(err, "out of memory");
+    plan_tables(o, p->plans, p->nplans);
     /* fragility curves (Figs 3.25-3.26) */
     fprintf(o, "<h2>Fragility curves</h2>\n");
     for (size_t i = 0; i < p->nfragility; i++)
@@ -254,6 +257,38 @@ static int page(FILE *o, const struct sl_report_page *p, const char *tmp, struct
         return -1;
     fprintf(o, "</body></html>\n");
     return 0;
+}
+
+/* each run plan's progress: a row per HPGA/k cell */
+static void plan_tables(FILE *o, const struct sl_report_plan *pl, size_t n)
+{
+    if (!n)
+        return;
+    fprintf(o, "<h2>Plan progress</h2>\n<p>Planned runs per cell; accepted: a planned run's "
+               "latest attempt that counts; to repeat: attempted, none accepted.</p>\n");
+    for (size_t i = 0; i < n; i++) {
+        size_t tot[5] = {0};
+        fprintf(o, "<h3>Plan ");
+        esc(o, pl[i].name);
+        fprintf(o, "</h3>\n<table class=\"plan\"><tr><th>HPGA (g)</th><th>k</th><th>planned</th>"
+                   "<th>recorded</th><th>accepted</th><th>flagged</th><th>to repeat</th></tr>\n");
+        for (size_t c = 0; c < pl[i].ncells; c++) {
+            const struct sl_report_plan_cell *x = &pl[i].cells[c];
+            char kb[32];
+            fprintf(o,
+                    "<tr><td>%g</td><td>%s</td><td>%zu</td><td>%zu</td><td>%zu</td><td>%zu</td>"
+                    "<td>%zu</td></tr>\n",
+                    x->hpga_g, sl_report_k_label(x->k, kb, sizeof kb), x->planned, x->recorded,
+                    x->accepted, x->flagged, x->to_repeat);
+            const size_t v[5] = {x->planned, x->recorded, x->accepted, x->flagged, x->to_repeat};
+            for (int j = 0; j < 5; j++)
+                tot[j] += v[j];
+        }
+        fprintf(o,
+                "<tr><th>all</th><th></th><th>%zu</th><th>%zu</th><th>%zu</th><th>%zu</th>"
+                "<th>%zu</th></tr></table>\n",
+                tot[0], tot[1], tot[2], tot[3], tot[4]);
+    }
 }
 
 /* a temporary file beside path, with the permissions a new file gets */

@@ -55,6 +55,17 @@ struct sl_report_spectrum {
     char site;
 };
 
+/* a plan's progress per HPGA/k cell (its records together) */
+struct sl_report_plan_cell {
+    double hpga_g, k;
+    size_t planned, recorded, accepted, flagged, to_repeat;
+};
+struct sl_report_plan {
+    const char *name;
+    const struct sl_report_plan_cell *cells;
+    size_t ncells;
+};
+
 struct sl_report_page {
     struct sl_report_campaign campaign;
     const struct sl_cell_compare *cells; /* ordered by k, HPGA, threshold */
@@ -64,6 +75,8 @@ struct sl_report_page {
     const struct sl_report_history *histories;
     size_t nhistories;
     const struct sl_report_spectrum *spectrum; /* NULL: none */
+    const struct sl_report_plan *plans;        /* the store's run plans */
+    size_t nplans;
 };
 
 int sl_report_html_write(const char *path, const struct sl_report_page *p, struct sl_err *err);
