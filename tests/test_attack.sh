@@ -291,7 +291,7 @@ check 'python3 - "$LBL2" <<PY
 import csv, sys
 runs = list(csv.reader(open("runs.csv", newline="")))
 sets = list(csv.reader(open("sets.csv", newline="")))
-assert len(runs) == 2 and len(runs[1]) == len(runs[0]) == 39, runs
+assert len(runs) == 2 and len(runs[1]) == len(runs[0]) == 41, runs
 assert runs[1][1] == sys.argv[1] and runs[1][2] == "x,y" and runs[1][6] == "complete", runs
 assert len(sets) == 2 and len(sets[1]) == len(sets[0]) and sets[1][1] == "set, \"one\"", sets
 PY'

@@ -69,7 +69,7 @@ check '[ "$roles" = "table_h:g,table_v:g,block_h:g,lvdt:in" ]'
 # that low) and +4 sigma (p ~ 3e-4 that one of ten passes it); seeded: 5007
 peak=$(sox $F1 -n remix 1 stat 2>&1 | awk '/Maximum amplitude/ { print $3 }')
 check 'awk -v p="$peak" "BEGIN { c = p * 32768; exit !(c > 4950 && c < 5080) }"'
-check '$SL --db "$DB" runs --csv | head -1 | grep -qx "run_id,label,record_name,target_hpga_g,target_k,rep,status,frames,file,hpga_g,vpga_g,k,peak_disp_in,acc_at_peak_g,residual_disp_in,mu_d_identified,flags,surface,counts,not_counted_why,excluded_why,marker_left_in,marker_right_in,slid,noise_rms_g:table_h,noise_rms_g:table_v,noise_rms_g:block_h,noise_rms_in:lvdt,k_peaks,mu_d_vs_friction,spectrum_ratio_mean,spectrum_ratio_min,spectrum_ratio_max,first_frame_utc,trigger,trigger_frame,pre_trigger_s,command_lag_ms,command_peak_ratio"'
+check '$SL --db "$DB" runs --csv | head -1 | grep -qx "run_id,label,record_name,target_hpga_g,target_k,rep,status,frames,file,hpga_g,vpga_g,k,peak_disp_in,acc_at_peak_g,residual_disp_in,mu_d_identified,flags,surface,counts,not_counted_why,excluded_why,marker_left_in,marker_right_in,slid,noise_rms_g:table_h,noise_rms_g:table_v,noise_rms_g:block_h,noise_rms_in:lvdt,k_peaks,mu_d_vs_friction,spectrum_ratio_mean,spectrum_ratio_min,spectrum_ratio_max,first_frame_utc,trigger,trigger_frame,pre_trigger_s,command_lag_ms,command_peak_ratio,plan,plan_run_id"'
 check '$SL --db "$DB" runs --csv | grep -q "^1,,hs,0.5,0.250000,1,complete,501,$F1,"'
 
 # --- round trip: replay the run and record it again

@@ -124,6 +124,14 @@ for i in 1 2 3; do
 done
 check 'grep -q "^planned run [0-9]* of plan p: hs, 0.6 g, k 0, rep 1 (attempt 1)" rec3.txt'
 check '[ "$(q "SELECT group_concat(r.record_name || \" \" || r.target_hpga_g || \" \" || r.target_k || \" \" || r.rep, \";\") FROM run r JOIN plan_run p USING (plan_run_id) WHERE p.plan_id = (SELECT plan_id FROM plan WHERE name = \"p\")")" = "hs 0.5 0.0 1;hs 0.5 0.25 1;hs 0.6 0.0 1" ]'
+# runs shows the planned run each is an attempt at
+L1=$(q "SELECT run_id || ',' || plan_run_id FROM run WHERE plan_run_id IS NOT NULL ORDER BY run_id LIMIT 1")
+check '$SL --db "$DB" runs --csv | python3 -c "
+import csv, sys
+r = {x[\"run_id\"]: x for x in csv.DictReader(sys.stdin)}[\"${L1%%,*}\"]
+assert r[\"plan\"] == \"p\" and r[\"plan_run_id\"] == \"${L1#*,}\", r
+"'
+check '$SL --db "$DB" runs show "${L1%%,*}" | grep -q "^  planned run   ${L1#*,} of plan p$"'
 # the fourth planned run (0.6 g, k 1/4) attempted with the first run's file:
 # 0.5 g achieved, off target, so not accepted: to repeat, and flagged
 PR4=$(q "SELECT plan_run_id FROM plan_run WHERE plan_id = (SELECT plan_id FROM plan WHERE name = 'p') AND idx = 3")

@@ -36,7 +36,7 @@ static const char runs_help[] =
     "noise_rms_g:table_v,noise_rms_g:block_h,noise_rms_in:lvdt,k_peaks,\n"
     "mu_d_vs_friction,spectrum_ratio_mean,spectrum_ratio_min,spectrum_ratio_max,\n"
     "first_frame_utc,trigger,trigger_frame,pre_trigger_s,command_lag_ms,\n"
-    "command_peak_ratio\n"
+    "command_peak_ratio,plan,plan_run_id\n"
     "(target_*: as given; the others achieved, from the reduction; empty until a\n"
     "run is reduced; k by least squares of table_v on table_h, k_peaks VPGA /\n"
     "HPGA; mu_d_vs_friction mu_d identified over the run's surface's mu_d from\n"
@@ -47,7 +47,8 @@ static const char runs_help[] =
     "condition, trigger_frame the trigger's frame in the file, pre_trigger_s the\n"
     "pre-trigger length asked for; command_lag_ms the table's lag behind the\n"
     "controller's command_h at their cross-correlation's peak, command_peak_ratio\n"
-    "the achieved peak over the commanded, where a run has a command_h).\n"
+    "the achieved peak over the commanded, where a run has a command_h; plan and\n"
+    "plan_run_id the planned run it is an attempt at).\n"
     "'runs show' gives a run's metadata, channel map, reduction and processing,\n"
     "flags, markers and edits; with --csv its time series (time_s, then each\n"
     "channel: accelerometers in g, the LVDT in in, others in their SI unit).\n"
@@ -272,6 +273,9 @@ static void show_text(const struct sl_run_row *r, const struct sl_run_edit *ed, 
     printf("  recorded      %s from %s at %g samples/s: %lld frames (%.2f s)\n", r->started_at,
            sl_text_shown(r->driver_uri, buf, sizeof buf), r->rate_hz, (long long)r->frames,
            r->rate_hz > 0 ? (double)r->frames / r->rate_hz : 0.0);
+    if (r->plan_run_id)
+        printf("  planned run   %lld of plan %s\n", (long long)r->plan_run_id,
+               sl_text_shown(r->plan, buf, sizeof buf));
     if (*r->first_frame_utc)
         printf("  first frame   %s (%s)\n", r->first_frame_utc, r->clock_source);
     if (r->trigger_frame >= 0)
@@ -444,7 +448,7 @@ static void list_csv(const struct sl_run_row *rows, size_t n)
            "noise_rms_g:table_h,noise_rms_g:table_v,noise_rms_g:block_h,noise_rms_in:lvdt,"
            "k_peaks,mu_d_vs_friction,spectrum_ratio_mean,spectrum_ratio_min,"
            "spectrum_ratio_max,first_frame_utc,trigger,trigger_frame,pre_trigger_s,"
-           "command_lag_ms,command_peak_ratio\n");
+           "command_lag_ms,command_peak_ratio,plan,plan_run_id\n");
     for (size_t i = 0; i < n; i++) {
         const struct sl_run_row *r = &rows[i];
         char h[32], k[32], rep[32] = "", red[9][32];
@@ -503,7 +507,13 @@ static void list_csv(const struct sl_run_row *rows, size_t n)
         char lag[32], ratio[32];
         opt_num(lag, sizeof lag, r->command_lag_ms, "%.3f");
         opt_num(ratio, sizeof ratio, r->command_peak_ratio, "%.6g");
-        printf(",%s,%s\n", lag, ratio);
+        printf(",%s,%s,", lag, ratio);
+        sl_csv_text(stdout, r->plan);
+        if (r->plan_run_id)
+            printf(",%lld", (long long)r->plan_run_id);
+        else
+            putchar(',');
+        putchar('\n');
     }
 }
 

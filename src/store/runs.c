@@ -440,7 +440,9 @@ static int rows_of(struct sl_store *st, int64_t only, struct sl_run_row **rows, 
             "d.noise_rms_lvdt, d.k_peaks, d.spectrum_ratio_mean, d.spectrum_ratio_min, "
             "d.spectrum_ratio_max, d.spectrum_input, r.first_frame_utc, r.clock_source, "
             "r.trigger, r.trigger_frame, r.pre_trigger_s, r.trigger_utc, d.command_lag_ms, "
-            "d.command_peak_ratio FROM run r "
+            "d.command_peak_ratio, coalesce(r.plan_run_id, 0), coalesce((SELECT p.name "
+            "FROM plan_run q JOIN plan p USING (plan_id) WHERE q.plan_run_id = "
+            "r.plan_run_id), '') FROM run r "
             "LEFT JOIN reduction d USING (run_id) JOIN run_count c USING (run_id) "
             "WHERE ?1 = 0 OR r.run_id = ?1 ORDER BY r.run_id",
             &s, err) < 0)
@@ -509,6 +511,8 @@ static int rows_of(struct sl_store *st, int64_t only, struct sl_run_row **rows, 
             .trigger_utc = sl_db_col_strdup(s, 50, &oom),
             .command_lag_ms = sl_db_col_opt_double(s, 51),
             .command_peak_ratio = sl_db_col_opt_double(s, 52),
+            .plan_run_id = sqlite3_column_int64(s, 53),
+            .plan = sl_db_col_strdup(s, 54, &oom),
             .mu_d_friction = NAN,
         };
         snprintf(r->hard_reason, sizeof r->hard_reason, "%s", sqlite3_column_text(s, 33));
@@ -557,7 +561,7 @@ void sl_run_row_free(struct sl_run_row *r)
                        r->flags,        r->surface,     r->message,        r->excluded_why,
                        r->started_at,   r->sha256,      r->driver_uri,     r->processing,
                        r->reduced_at,   r->channel_map, r->spectrum_input, r->first_frame_utc,
-                       r->clock_source, r->trigger,     r->trigger_utc};
+                       r->clock_source, r->trigger,     r->trigger_utc,    r->plan};
     for (size_t i = 0; i < sizeof f / sizeof f[0]; i++)
         free(f[i]);
     memset(r, 0, sizeof *r);

@@ -141,6 +141,8 @@ struct sl_run_row {
     int64_t trigger_frame;
     double pre_trigger_s;
     double command_lag_ms, command_peak_ratio; /* NAN: no command_h channel */
+    int64_t plan_run_id;                       /* the planned run it is an attempt at; 0: none */
+    char *plan;                                /* that run's plan; "" none */
     double mu_d_friction; /* the surface's friction-test mu_d (lab/runs.h fills it), NAN */
     char hard_reason[24], flag_reason[24];
 };
