@@ -148,8 +148,9 @@ check '[ $rc = 1 ] && grep -q "stopped before the trigger (table_h>0.05g) fired:
 check '[ "$(last)" = "$n" ] && [ "$(ls runs | wc -l)" = "$nf" ]'
 
 # --- live status while armed: on a terminal (script(1)), the trigger
-# channel's level against the trigger, then the run's own line
-script -qec "stty cols 200; $SL --db $DB record --driver '$SIM' --channels $MAP --hpga 0.5 --k 1/4 --speed 10 --out runs --trigger 'table_h>0.05g'" \
+# channel's level against the trigger, then the run's own line (at 4 times
+# real time the 3 s before the motion are 0.75 s armed: three statuses)
+script -qec "stty cols 200; $SL --db $DB record --driver '$SIM' --channels $MAP --hpga 0.5 --k 1/4 --speed 4 --out runs --trigger 'table_h>0.05g'" \
     /dev/null >tty.txt 2>&1
 check 'grep -q "armed | table_h .* g, trigger table_h>0.05g" tty.txt && grep -q "frames | table_h" tty.txt'
 n=$(last)
