@@ -74,6 +74,7 @@ struct sl_acq {
     size_t block;
     double peak[SL_MAX_CHANNELS];
     double t0, last_sync, last_live;
+    double pace_t0; /* when the source started: frame n is due n / (rate x speed) after */
     /* armed: the frames before the trigger in a ring, the trigger channel's
      * values summed over it (its offset), and the trigger's block from the
      * trigger on; after it, the stop on quiet */
@@ -285,8 +286,10 @@ static int block(struct sl_acq *a, uint64_t limit, struct sl_acq_result *res, st
     if (o->live)
         live(a, got, res, t);
     if (o->speed > 0 && !a->si.realtime) {
-        /* pace: frame n is due at n / (rate x speed) */
-        double due = a->t0 + (double)res->frames / (o->rate_hz * o->speed), wait = due - now();
+        /* pace: the source's frame n is due n / (rate x speed) after its start,
+         * armed or not */
+        double due = a->pace_t0 + (double)a->src_frames / (o->rate_hz * o->speed),
+               wait = due - now();
         if (wait > 0) {
             struct timespec ts = {(time_t)wait, (long)((wait - floor(wait)) * 1e9)};
             nanosleep(&ts, NULL);
@@ -419,7 +422,7 @@ int sl_acq_arm(struct sl_acq *a, struct sl_acq_armed *ar, struct sl_err *err)
                                  "by its depth in the buffer"
                                : "CLOCK_REALTIME as each block was read (not a real-time "
                                  "source: its frames are not on this clock)";
-    a->t0 = a->last_live = now();
+    a->t0 = a->pace_t0 = a->last_live = now();
     if (ext ? a->d->start_external(a->ctx, t->line, err) < 0
             : a->d->start && a->d->start(a->ctx, err) < 0)
         return -1;
@@ -461,7 +464,7 @@ int sl_acq_arm(struct sl_acq *a, struct sl_acq_armed *ar, struct sl_err *err)
         if (o->live && level)
             live_armed(a, a->buf + ((size_t)got - 1) * a->fsize, tn);
         if (o->speed > 0 && !a->si.realtime) {
-            double due = a->t0 + (double)a->src_frames / (o->rate_hz * o->speed),
+            double due = a->pace_t0 + (double)a->src_frames / (o->rate_hz * o->speed),
                    wait = due - now();
             if (wait > 0) {
                 struct timespec ts = {(time_t)wait, (long)((wait - floor(wait)) * 1e9)};
