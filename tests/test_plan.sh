@@ -138,6 +138,12 @@ PR4=$(q "SELECT plan_run_id FROM plan_run WHERE plan_id = (SELECT plan_id FROM p
 F1=$(q "SELECT file_path FROM run WHERE plan_run_id IS NOT NULL ORDER BY run_id LIMIT 1")
 $SL --db "$DB" record --quiet --out runs --driver "replay:$F1" --plan-run "$PR4" ||
     no "record --plan-run"
+# a planned run of a multi-motion set (SET/MOTION) is an input the
+# reduction's spectrum check finds: the stored motion the plan names
+PRX=$(q "SELECT plan_run_id FROM plan_run WHERE plan_id = (SELECT plan_id FROM plan WHERE name = 'x') AND record LIKE 'five/%' ORDER BY idx LIMIT 1")
+$SL --db "$DB" record --quiet --out runs --driver "replay:$F1" --plan-run "$PRX" ||
+    no "record a five/ planned run"
+check '[ "$(q "SELECT spectrum_input FROM reduction WHERE run_id = (SELECT max(run_id) FROM run)")" = "the stored motion '"'five/$M1'"'" ] && [ -n "$(q "SELECT spectrum_ratio_mean FROM reduction WHERE run_id = (SELECT max(run_id) FROM run)")" ]'
 $SL --db "$DB" plan status p --csv >st.csv || no "plan status --csv"
 $SL --db "$DB" runs --csv >runs.csv || no "runs --csv"
 check 'python3 - st.csv runs.csv <<"PY"

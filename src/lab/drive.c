@@ -4,6 +4,7 @@
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "drivers/driver.h"
@@ -89,6 +90,20 @@ int sl_lab_drive_resolve(struct sl_store *st, const char *driver_uri, const char
     if (found == 1) {
         d->known = check_psa(ml.m[0].acc_ms2, ml.m[0].n, ml.m[0].dt_s, peak, d->psa_ms2, &why) == 0;
         sl_motion_list_free(&ml);
+    } else if (found == 0 && strchr(record_name, '/')) { /* a plan's SET/MOTION */
+        struct sl_motion m;
+        int64_t id;
+        struct sl_err no;
+        int got = sl_store_motion_ref(st, record_name, &id, &m, &no);
+        if (got < 0)
+            return sl_err_set(err, "%s", no.msg);
+        if (got == 1) {
+            found = 1;
+            d->known = check_psa(m.acc_ms2, m.n, m.dt_s, peak, d->psa_ms2, &why) == 0;
+            free(m.name);
+            free(m.source);
+            free(m.acc_ms2);
+        }
     }
     if (d->known)
         say(d, "the stored motion '%s'", record_name);

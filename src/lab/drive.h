@@ -18,7 +18,8 @@ struct sl_store;
  * +-SL_LAB_SPECTRUM_TOL at any period flags spectrum_off_target.
  *
  * The input is the driver's own (sim: its motion= record), else the stored
- * motion named as the run's record. */
+ * motion named as the run's record (a motion's name, a one-motion set's,
+ * or a plan's SET/MOTION). */
 #define SL_LAB_CHECK_NP 14
 #define SL_LAB_SPECTRUM_TOL 0.20
 struct sl_lab_drive {
