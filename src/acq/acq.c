@@ -212,6 +212,20 @@ static void live(struct sl_acq *a, long got, const struct sl_acq_result *res, do
     }
 }
 
+/* a source that does not pace itself, paced: its frame n is due
+ * n / (rate x speed) after its start, armed or not */
+static void pace(const struct sl_acq *a)
+{
+    const struct sl_acq_opts *o = a->o;
+    if (!(o->speed > 0) || a->si.realtime)
+        return;
+    double due = a->pace_t0 + (double)a->src_frames / (o->rate_hz * o->speed), wait = due - now();
+    if (wait > 0) {
+        struct timespec ts = {(time_t)wait, (long)((wait - floor(wait)) * 1e9)};
+        nanosleep(&ts, NULL);
+    }
+}
+
 /* how many of n frames from the trigger on to keep: all, or up to the one
  * that makes the trigger channel quiet for long enough */
 static size_t quiet_cut(struct sl_acq *a, const unsigned char *frames, size_t n)
@@ -285,16 +299,7 @@ static int block(struct sl_acq *a, uint64_t limit, struct sl_acq_result *res, st
     }
     if (o->live)
         live(a, got, res, t);
-    if (o->speed > 0 && !a->si.realtime) {
-        /* pace: the source's frame n is due n / (rate x speed) after its start,
-         * armed or not */
-        double due = a->pace_t0 + (double)a->src_frames / (o->rate_hz * o->speed),
-               wait = due - now();
-        if (wait > 0) {
-            struct timespec ts = {(time_t)wait, (long)((wait - floor(wait)) * 1e9)};
-            nanosleep(&ts, NULL);
-        }
-    }
+    pace(a);
     return got < all ? 0 : 1; /* quiet long enough: the run ends here */
 }
 
@@ -463,14 +468,7 @@ int sl_acq_arm(struct sl_acq *a, struct sl_acq_armed *ar, struct sl_err *err)
         double tn = now();
         if (o->live && level)
             live_armed(a, a->buf + ((size_t)got - 1) * a->fsize, tn);
-        if (o->speed > 0 && !a->si.realtime) {
-            double due = a->pace_t0 + (double)a->src_frames / (o->rate_hz * o->speed),
-                   wait = due - now();
-            if (wait > 0) {
-                struct timespec ts = {(time_t)wait, (long)((wait - floor(wait)) * 1e9)};
-                nanosleep(&ts, NULL);
-            }
-        }
+        pace(a);
     }
 }
 
