@@ -15,6 +15,7 @@ comedi_dep = dependency('comedilib', required: get_option('comedi'))
 inih_dep = dependency('inih')
 nettle_dep = dependency('nettle')
 plplot_dep = dependency('plplot')
+soxr_dep = dependency('soxr')
 
 inc = include_directories('.', 'src')
 
@@ -42,6 +43,7 @@ model_lib = static_library('sl_model',
   'src/model/fragility.c',
   'src/model/friction.c',
   'src/model/paper.c',
+  'src/model/baseline.c',
   include_directories: inc,
   # GCC's -O2 'very cheap' model leaves the synthesis and oscillator lanes
   # scalar; these loops are element-wise, so vectorising changes no value
@@ -56,7 +58,7 @@ subdir('schema')
 formats_lib = static_library('sl_formats',
   'src/formats/record.c', 'src/formats/chanmap.c', 'src/formats/chanfile.c',
   'src/formats/hash.c', 'src/formats/runmeta.c', 'src/formats/ini.c', 'src/formats/escape.c',
-  'src/formats/config.c', 'src/formats/csv.c',
+  'src/formats/config.c', 'src/formats/csv.c', 'src/formats/table.c', 'src/formats/drivefile.c',
   include_directories: inc, dependencies: [model_dep, inih_dep, sndfile_dep, nettle_dep])
 formats_dep = declare_dependency(link_with: formats_lib,
   dependencies: [model_dep, inih_dep, sndfile_dep, nettle_dep])
@@ -80,8 +82,8 @@ acq_dep = declare_dependency(link_with: acq_lib, dependencies: [drivers_dep])
 
 # reduce/ — signal processing and per-run reduction (pure)
 reduce_lib = static_library('sl_reduce', 'src/reduce/signal.c', 'src/reduce/reduce.c',
-  include_directories: inc, dependencies: [formats_dep])
-reduce_dep = declare_dependency(link_with: reduce_lib, dependencies: [formats_dep])
+  include_directories: inc, dependencies: [formats_dep, soxr_dep])
+reduce_dep = declare_dependency(link_with: reduce_lib, dependencies: [formats_dep, soxr_dep])
 
 # report/ — what shakelab shows: the terminal and CSV tables, the HTML report
 # and its figures (PLplot), rendered from plain data; no store inside
@@ -105,7 +107,7 @@ store_dep = declare_dependency(link_with: store_lib, dependencies: [formats_dep,
 lab_lib = static_library('sl_lab', 'src/lab/runfile.c', 'src/lab/record.c', 'src/lab/runs.c',
   'src/lab/motions.c', 'src/lab/campaign.c', 'src/lab/compare.c', 'src/lab/report.c',
   'src/lab/demo.c', 'src/lab/slide.c', 'src/lab/replay.c', 'src/lab/spectrum.c',
-  'src/lab/drive.c', 'src/lab/plan.c',
+  'src/lab/drive.c', 'src/lab/plan.c', 'src/lab/drivefiles.c',
   include_directories: inc, dependencies: [acq_dep, reduce_dep, store_dep, report_dep])
 lab_dep = declare_dependency(link_with: lab_lib,
   dependencies: [acq_dep, reduce_dep, store_dep, report_dep])
@@ -116,6 +118,7 @@ shakelab = executable('shakelab',
   'src/cli/cmd_reduce.c', 'src/cli/cmd_friction.c', 'src/cli/cmd_compare.c',
   'src/cli/cmd_report.c', 'src/cli/cmd_config.c', 'src/cli/targets.c',
   'src/cli/cmd_campaigns.c', 'src/cli/cmd_plan.c', 'src/cli/cmd_spectrum.c',
+  'src/cli/cmd_drive.c',
   include_directories: inc,
   dependencies: [lab_dep],
   install: true)

@@ -27,12 +27,14 @@ enum sl_raw_kind {
 };
 
 /* The drive a source plays: a record file as formats/record.h reads it
- * (dt_s <= 0: the file's own; unit "" : g), scaled so its peak is hpga_g. */
+ * (dt_s <= 0: the file's own; unit "" : g), scaled so its peak is hpga_g;
+ * or (drive_file 1) a drive file (formats/drivefile.h) played as it is. */
 struct sl_drive_input {
     char path[4096];
     double dt_s;
     char unit[16];
     double hpga_g;
+    int drive_file;
 };
 
 /* What the driver delivers, filled in by open. */

@@ -1,9 +1,12 @@
 /* sim.c — the simulated rig: `sim:motion=FILE,dt=S,hpga=G,k=K,mu_s=M,mu_d=M
  * [,noise=G][,seed=N][,adc_bits=16,adc_volts=10][,pre=1][,post=2][,unit=g]
- * [,line=S][,cmd_lag=S][,cmd_gain=G]`.
+ * [,line=S][,cmd_lag=S][,cmd_gain=G]`, or `sim:drive=FILE,mu_s=M,mu_d=M...`.
  *
  * The table follows the motion (resampled to the rate, linearly) scaled so
- * its peak is HPGA, the vertical k times the horizontal; the block follows
+ * its peak is HPGA, the vertical k times the horizontal. With drive=FILE it
+ * plays a drive file (formats/drivefile.h) as it is, horizontal and
+ * vertical channels both (resampled linearly), and the block's k is the
+ * file's, the vertical being k times the horizontal; the block follows
  * the exact solver. Each mapped channel gets the raw value that the map's
  * calibration turns into its role's quantity: table, floor and block
  * accelerations in the channel's unit, the LVDT's relative displacement,
@@ -21,6 +24,7 @@
 
 #include "drivers/driver.h"
 #include "formats/chanmap.h"
+#include "formats/drivefile.h"
 #include "formats/record.h"
 #include "model/err.h"
 #include "model/prng.h"
@@ -36,8 +40,8 @@ struct sim {
 };
 
 struct sim_opts {
-    char *copy;                /* the options, cut into their values */
-    const char *motion, *unit; /* point into copy */
+    char *copy;                        /* the options, cut into their values */
+    const char *motion, *unit, *drive; /* point into copy */
     double dt, hpga, k, mu_s, mu_d, noise, adc_volts, pre, post, seed, adc_bits, line;
     double cmd_lag, cmd_gain; /* the controller: its command leads the table by
                                  cmd_lag s, and the table is cmd_gain times it */
@@ -46,6 +50,7 @@ struct sim_opts {
 static int parse_opts(const char *s, struct sim_opts *o, struct sl_err *err)
 {
     *o = (struct sim_opts){.motion = "",
+                           .drive = "",
                            .unit = NULL,
                            .dt = -1,
                            .hpga = NAN,
@@ -85,6 +90,10 @@ static int parse_opts(const char *s, struct sim_opts *o, struct sl_err *err)
             o->unit = v;
             continue;
         }
+        if (!strcmp(k, "drive")) {
+            o->drive = v;
+            continue;
+        }
         double *dst = NULL;
         for (size_t i = 0; i < sizeof numbers / sizeof numbers[0]; i++)
             if (!strcmp(k, numbers[i].name))
@@ -107,9 +116,12 @@ static int parse_opts(const char *s, struct sim_opts *o, struct sl_err *err)
     if (o->seed != floor(o->seed) || !(fabs(o->seed) < 9007199254740992.0) ||
         o->adc_bits != floor(o->adc_bits))
         return sl_err_set(err, "sim: seed and adc_bits are whole numbers");
-    if (!*o->motion)
-        return sl_err_set(err, "sim: motion=FILE is required");
-    if (!(o->hpga > 0))
+    if (*o->drive && (*o->motion || !isnan(o->hpga) || o->k != 0 || o->unit || o->dt != -1))
+        return sl_err_set(err, "sim: drive=FILE plays the drive file as it is: it takes no "
+                               "motion, hpga, k, unit or dt");
+    if (!*o->motion && !*o->drive)
+        return sl_err_set(err, "sim: motion=FILE (or drive=FILE) is required");
+    if (*o->motion && !(o->hpga > 0))
         return sl_err_set(err, "sim: hpga=G (> 0) is required");
     if (isnan(o->mu_d))
         return sl_err_set(err, "sim: mu_d=M is required");
@@ -156,11 +168,40 @@ static int raw_for(const struct sl_channel *q, double u, double *raw)
     return q->npoly > 2 ? -1 : 0;
 }
 
+/* x (n samples dt apart, lasting dur) at time t, linear between samples;
+ * 0 before it starts (t < 0) and after it ends */
+static double at_time(const double *x, size_t n, double dt, double t, double dur)
+{
+    if (t < 0.0 || t > dur + 1e-12)
+        return 0.0;
+    double u = t / dt;
+    size_t j = (size_t)floor(u);
+    double f = u - j;
+    return j + 1 < n ? x[j] + f * (x[j + 1] - x[j]) : x[n - 1];
+}
+
+/* the block's solver takes the vertical as k times the horizontal: a drive
+ * file whose vertical channel is not is refused */
+static int vertical_check(const struct sl_drive_loaded *d, struct sl_err *err)
+{
+    double peak = 0.0, off = 0.0;
+    for (size_t i = 0; i < d->s.n; i++) {
+        peak = fmax(peak, fabs(d->s.acc_h_ms2[i]));
+        off = fmax(off, fabs(d->s.acc_v_ms2[i] - d->k * d->s.acc_h_ms2[i]));
+    }
+    if (!(fabs(d->k) < SL_K_MAX) || !(off <= 1e-9 * peak))
+        return sl_err_set(err,
+                          "sim: the drive file's vertical channel is not k = %g times its "
+                          "horizontal (off by up to %g g): the rig's block needs it to be",
+                          d->k, off / SL_G);
+    return 0;
+}
+
 /* the rig's samples for the options (the channels' raw values) */
 static void *rig(const struct sim_opts *op, const struct sl_channel *ch, size_t nchan, double rate,
                  struct sl_stream_info *info, struct sl_err *err)
 {
-    const struct sim_opts o = *op;
+    struct sim_opts o = *op;
     struct sl_slide_params sp = {.mu_s = o.mu_s, .mu_d = o.mu_d, .k = o.k, .g = SL_G};
     if (sl_slide_params_check(&sp, err) < 0)
         return NULL;
@@ -171,9 +212,20 @@ static void *rig(const struct sim_opts *op, const struct sl_channel *ch, size_t 
                               "non-zero linear term",
                               ch[c].name),
                    NULL;
-    struct sl_record rec;
-    if (sl_record_read(o.motion, o.dt, o.unit, &rec, err) < 0)
+    struct sl_record rec = {0};
+    struct sl_drive_loaded dl = {0};
+    if (*o.drive) {
+        if (sl_drivefile_read(o.drive, &dl, err) < 0 || vertical_check(&dl, err) < 0) {
+            sl_drive_loaded_free(&dl);
+            return NULL;
+        }
+        sp.k = o.k = dl.k;
+        rec.dt_s = 1.0 / dl.s.rate_hz;
+        rec.n = dl.s.n;
+        rec.acc_ms2 = dl.s.acc_h_ms2;
+    } else if (sl_record_read(o.motion, o.dt, o.unit, &rec, err) < 0) {
         return NULL;
+    }
     double peak = 0;
     for (size_t i = 0; i < rec.n; i++)
         peak = fabs(rec.acc_ms2[i]) > peak ? fabs(rec.acc_ms2[i]) : peak;
@@ -183,25 +235,22 @@ static void *rig(const struct sim_opts *op, const struct sl_channel *ch, size_t 
     size_t n = npre + nmot + (size_t)llround(o.post * rate);
     double *ag = malloc(n * sizeof *ag), *xb = malloc(n * sizeof *xb);
     double *ab = malloc(n * sizeof *ab), *dg = NULL, *cmd = NULL;
-    if (!s || !ag || !xb || !ab || !(peak > 0)) {
+    double *av = malloc(n * sizeof *av);
+    if (!s || !ag || !xb || !ab || !av || !(peak > 0)) {
         if (!(peak > 0))
-            sl_err_set(err, "sim: %s is all zero", o.motion);
+            sl_err_set(err, "sim: %s is all zero", *o.drive ? o.drive : o.motion);
         else
             sl_err_set(err, "out of memory");
         goto fail;
     }
-    /* the table: the record resampled to the rate, scaled to HPGA */
-    double scale = sl_scale_to(peak, o.hpga * SL_G);
+    /* the table: the record resampled to the rate, scaled to HPGA (a
+     * drive file as it is, its vertical channel too) */
+    double scale = *o.drive ? 1.0 : sl_scale_to(peak, o.hpga * SL_G);
     for (size_t i = 0; i < n; i++) {
-        double t = ((double)i - (double)npre) * h, a = 0.0;
-        if (i >= npre && t <= dur + 1e-12) {
-            double u = t / rec.dt_s;
-            size_t j = (size_t)floor(u);
-            double f = u - j;
-            a = j + 1 < rec.n ? rec.acc_ms2[j] + f * (rec.acc_ms2[j + 1] - rec.acc_ms2[j])
-                              : rec.acc_ms2[rec.n - 1];
-        }
-        ag[i] = scale * a;
+        double t = ((double)i - (double)npre) * h;
+        ag[i] = scale * at_time(rec.acc_ms2, rec.n, rec.dt_s, i >= npre ? t : -1.0, dur);
+        av[i] = *o.drive ? at_time(dl.s.acc_v_ms2, rec.n, rec.dt_s, i >= npre ? t : -1.0, dur)
+                         : o.k * ag[i];
     }
     /* the block: the exact solver on that table motion */
     struct sl_slide_history hist = {.x_m = xb, .abs_acc_ms2 = ab};
@@ -256,7 +305,7 @@ static void *rig(const struct sim_opts *op, const struct sl_channel *ch, size_t 
             case SL_ROLE_TABLE_V:
             case SL_ROLE_FLOOR_V:
             case SL_ROLE_BLOCK_V:
-                si = o.k * ag[i];
+                si = av[i];
                 break;
             case SL_ROLE_BLOCK_H:
                 si = ab[i];
@@ -299,11 +348,15 @@ static void *rig(const struct sim_opts *op, const struct sl_channel *ch, size_t 
             }
         }
     free(ag);
+    free(av);
     free(xb);
     free(ab);
     free(dg);
     free(cmd);
-    sl_record_free(&rec);
+    if (*o.drive)
+        sl_drive_loaded_free(&dl);
+    else
+        sl_record_free(&rec);
     s->rate = rate;
     s->line_s = o.line;
     *info = (struct sl_stream_info){.rate_hz = rate,
@@ -322,6 +375,7 @@ static void *rig(const struct sim_opts *op, const struct sl_channel *ch, size_t 
     return s;
 fail:
     free(ag);
+    free(av);
     free(xb);
     free(ab);
     free(dg);
@@ -329,7 +383,10 @@ fail:
     if (s)
         free(s->data);
     free(s);
-    sl_record_free(&rec);
+    if (*o.drive)
+        sl_drive_loaded_free(&dl);
+    else
+        sl_record_free(&rec);
     return NULL;
 }
 
@@ -379,7 +436,8 @@ static int sim_input(const char *options, struct sl_drive_input *in, struct sl_e
     struct sim_opts o;
     int rc = parse_opts(options, &o, err);
     if (rc == 0) {
-        int np = snprintf(in->path, sizeof in->path, "%s", o.motion);
+        in->drive_file = *o.drive != 0;
+        int np = snprintf(in->path, sizeof in->path, "%s", *o.drive ? o.drive : o.motion);
         int nu = snprintf(in->unit, sizeof in->unit, "%s", o.unit ? o.unit : "");
         in->dt_s = o.dt;
         in->hpga_g = o.hpga;

@@ -43,6 +43,9 @@ test('trigger', find_program('test_trigger.sh'), args: [shakelab], env: test_env
 # run plans: made, imported, exported, and bad ones refused by line
 test('plan', find_program('test_plan.sh'), args: [shakelab], env: test_env, suite: 'cli',
   timeout: 300)
+# drive files: made, read by python and sox, checked against a table, played
+test('drive', find_program('test_drive.sh'), args: [shakelab], env: test_env, suite: 'cli',
+  timeout: 300)
 # help, the man page and bash completion against what --help lists
 test('help', find_program('test_help.sh'),
   args: [shakelab, meson.project_source_root(), meson.project_build_root()], env: test_env,

@@ -334,7 +334,7 @@ int main(void)
     CHECK(dr->open(fixture("halfsine-run.wav"), rig.ch, rig.n, 200.0, &si, &why) == NULL &&
           strstr(why.msg, "is at 100 samples/s, not 200"));
     CHECK(ds->open("hpga=0.5", rig.ch, rig.n, 100.0, &si, &why) == NULL &&
-          strstr(why.msg, "motion=FILE is required"));
+          strstr(why.msg, "motion=FILE (or drive=FILE) is required"));
     /* a map's input is one of the file's channels: 0 to 3 of 4, not 4 */
     struct sl_chanmap past = rig;
     past.ch[3].input = 4;

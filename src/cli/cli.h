@@ -189,6 +189,14 @@ int cmd_compare(const struct cli *c, int argc, char **argv);
 int cmd_report(const struct cli *c, int argc, char **argv);
 int cmd_campaigns(const struct cli *c, int argc, char **argv);
 int cmd_plan(const struct cli *c, int argc, char **argv);
+int cmd_drive(const struct cli *c, int argc, char **argv);
 int cmd_spectrum(const struct cli *c, int argc, char **argv);
 int cmd_config(const struct cli *c, int argc, char **argv);
+/* drive and plan check: their shared --table, --mass-kg and --taper
+ * checked into o (table holds the limits read): CLI_GO_ON, or the exit
+ * code after saying why */
+struct sl_table;
+struct sl_lab_drive_opts;
+int cli_drive_opts(const char *cmd, const char *table_path, double mass_kg, double taper_s,
+                   struct sl_table *table, struct sl_lab_drive_opts *o);
 #endif

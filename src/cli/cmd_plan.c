@@ -6,6 +6,8 @@
 #include <string.h>
 
 #include "cli.h"
+#include "formats/table.h"
+#include "lab/drivefiles.h"
 #include "lab/plan.h"
 #include "model/err.h"
 #include "report/tables.h"
@@ -21,6 +23,7 @@ static const char help[] =
     "       shakelab plan list [--csv]\n"
     "       shakelab plan status P [--csv] [--runs]\n"
     "       shakelab plan next P\n"
+    "       shakelab plan check P --table FILE [--mass-kg M] [--taper S]\n"
     "\n"
     "A run plan: the planned runs of a test campaign, each a stored motion at a\n"
     "target HPGA and k, and its repetition. 'plan create' makes one from the\n"
@@ -40,7 +43,10 @@ static const char help[] =
     "recorded, accepted, flagged and to repeat, and the accepted runs' achieved\n"
     "HPGA and k; --csv: record,hpga_g,k,planned,recorded,accepted,flagged,\n"
     "to_repeat,hpga_achieved_g,hpga_deviation,k_achieved,k_deviation; --runs: each\n"
-    "planned run. 'plan next' names the next planned run.\n";
+    "planned run. 'plan next' names the next planned run and its drive file.\n"
+    "'plan check' makes every planned run's drive signal as 'shakelab drive' does\n"
+    "and says which exceed the table's limits (exit 1 when any does), writing\n"
+    "nothing.\n";
 
 /* "a,b,c" into its parts (in the copy) */
 static char **split(char *s, size_t *n)
@@ -320,7 +326,8 @@ static int next_run(const struct cli *c, int argc, char **argv)
          : found == 0 ? cli_error("plan next", "%s: no plan '%s' ('shakelab plan list')",
                                   sl_store_path(st), argv[next])
                       : CLI_FAIL;
-    for (size_t i = 0; found == 1 && i < ps.nruns && rc == CLI_FAIL; i++) {
+    int named = 0;
+    for (size_t i = 0; found == 1 && i < ps.nruns && !named; i++) {
         const struct sl_plan_run_state *r = &ps.run[i];
         char kb[32];
         if (r->accepted_run_id)
@@ -330,9 +337,21 @@ static int next_run(const struct cli *c, int argc, char **argv)
                (long long)r->plan_run_id, r->record, r->hpga_g,
                sl_report_k_label(r->k, kb, sizeof kb), r->rep, r->attempts + 1,
                (long long)r->plan_run_id);
-        rc = CLI_OK;
+        named = 1;
+        char *wav;
+        int has = sl_store_plan_drive_wav(st, r->plan_run_id, &wav, &e);
+        if (has < 0)
+            rc = cli_fail("plan next", &e);
+        else if (has)
+            rc = printf("drive file: %s\n", wav) < 0 ? CLI_FAIL : CLI_OK;
+        else
+            rc = printf("drive file: none yet (shakelab drive --plan %s --run %lld --out DIR)\n",
+                        argv[next], (long long)r->plan_run_id) < 0
+                     ? CLI_FAIL
+                     : CLI_OK;
+        free(wav);
     }
-    if (found == 1 && rc == CLI_FAIL)
+    if (found == 1 && !named)
         cli_error("plan next", "plan %s is complete: every planned run has an accepted run",
                   argv[next]);
     if (found == 1)
@@ -341,8 +360,52 @@ static int next_run(const struct cli *c, int argc, char **argv)
     return rc;
 }
 
+static int check(const struct cli *c, int argc, char **argv)
+{
+    const char *table_path = NULL;
+    double mass = NAN, taper = SL_LAB_TAPER_S;
+    const struct cli_opt opts[] = {
+        CLI_OPT("table", CLI_STRING, &table_path),
+        CLI_OPT("mass-kg", CLI_DOUBLE, &mass),
+        CLI_OPT("taper", CLI_DOUBLE, &taper),
+        {0},
+    };
+    int next, rc = cli_parse("plan check", help, opts, argc, argv, 1, &next);
+    if (rc == CLI_GO_ON && next + 1 != argc)
+        rc = cli_usage("plan check", "give one plan's name");
+    else if (rc == CLI_GO_ON && !table_path)
+        rc = cli_usage("plan check", "--table FILE is required (the table's limits)");
+    struct sl_table table;
+    struct sl_lab_drive_opts o;
+    if (rc == CLI_GO_ON)
+        rc = cli_drive_opts("plan check", table_path, mass, taper, &table, &o);
+    if (rc != CLI_GO_ON)
+        return rc;
+    struct sl_store *st = cli_open_store(c, "plan check", SL_STORE_READ);
+    if (!st)
+        return CLI_FAIL;
+    struct sl_err e;
+    struct sl_lab_drives d;
+    if (sl_lab_drives(st, argv[next], 0, &o, NULL, &d, &e) < 0) {
+        rc = d.bad ? cli_usage("plan check", "%s", e.msg) : cli_fail("plan check", &e);
+    } else {
+        fputs(d.why, stdout);
+        printf("plan %s: %zu of %zu planned runs within the limits of %s (largest displacement "
+               "%.4g m of +-%.4g, velocity %.4g m/s of %.4g)%s\n",
+               argv[next], d.runs - d.refused, d.runs, table_path, d.max_disp_m, table.stroke_m,
+               d.max_vel_ms, table.velocity_ms,
+               isnan(mass) ? "; payload not checked (no --mass-kg)" : "");
+        rc = d.refused ? CLI_FAIL : CLI_OK;
+    }
+    sl_lab_drives_free(&d);
+    sl_store_close(st);
+    return rc;
+}
+
 int cmd_plan(const struct cli *c, int argc, char **argv)
 {
+    if (argc > 1 && !strcmp(argv[1], "check"))
+        return check(c, argc - 1, argv + 1);
     if (argc > 1 && !strcmp(argv[1], "status"))
         return status(c, argc - 1, argv + 1);
     if (argc > 1 && !strcmp(argv[1], "next"))
@@ -360,8 +423,9 @@ int cmd_plan(const struct cli *c, int argc, char **argv)
     if (rc != CLI_GO_ON)
         return rc;
     if (next < argc)
-        return cli_usage("plan",
-                         "unknown subcommand '%s' (create, import, export, list, status, next)",
-                         argv[next]);
-    return cli_usage("plan", "give a subcommand: create, import, export, list, status or next");
+        return cli_usage(
+            "plan", "unknown subcommand '%s' (create, import, export, list, status, next, check)",
+            argv[next]);
+    return cli_usage("plan",
+                     "give a subcommand: create, import, export, list, status, next or check");
 }

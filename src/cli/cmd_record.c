@@ -243,7 +243,7 @@ static int sim_key(const char *uri, const char *key, double *v)
 
 /* The sim address and --hpga/--k: each fills in what the other leaves
  * out; a disagreement is a usage error. *uri (malloc'd) the address to
- * drive with. */
+ * drive with (a drive= address as given). */
 static int sim_targets(struct record_args *a, char **uri)
 {
     const struct {
@@ -254,6 +254,10 @@ static int sim_targets(struct record_args *a, char **uri)
     if (!(*uri = malloc(len)))
         return cli_error("record", "out of memory");
     snprintf(*uri, len, "%s", a->uri);
+    const char *o = strchr(a->uri, ':');
+    for (o = o ? o + 1 : a->uri; *o; o += strcspn(o, ",") + (o[strcspn(o, ",")] == ','))
+        if (!strncmp(o, "drive=", 6))
+            return CLI_OK; /* a drive file plays as it is: the targets are the run's own */
     for (size_t i = 0; i < 2; i++) {
         double av = NAN;
         int given = sim_key(a->uri, t[i].key, &av);

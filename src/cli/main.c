@@ -27,7 +27,8 @@ static const char usage[] =
     "  reduce    reduce runs again (record reduces each run as it ends)\n"
     "  friction  pulling and tilting tests: mu_s, and mu_d for predict\n"
     "  campaigns the stored campaigns; campaigns show C prints one's cells\n"
-    "  plan      run plans: create, import, export, list; status and next\n"
+    "  plan      run plans: create, import, export, list; status, next, check\n"
+    "  drive     drive files for a plan's runs, checked against the table\n"
     "  compare   experiment beside model per HPGA/k cell, and fragility fits\n"
     "  report    one HTML page: tables, fragility curves, runs, spectra\n"
     "  demo      the report's analytical campaign into a store, with its tables\n"
@@ -72,7 +73,7 @@ static const char *const friction_subs[] = {"add", "summary", NULL};
 static const char *const runs_subs[] = {"show", "set", "exclude", "include", "delete", NULL};
 static const char *const campaigns_subs[] = {"show", NULL};
 static const char *const plan_subs[] = {"create", "import", "export", "list",
-                                        "status", "next",   NULL};
+                                        "status", "next",   "check",  NULL};
 static const struct command commands[] = {
     {"motion", cmd_motion, motion_subs, 1},
     {"slide", cmd_slide, NULL, 0},
@@ -85,6 +86,7 @@ static const struct command commands[] = {
     {"friction", cmd_friction, friction_subs, 1},
     {"campaigns", cmd_campaigns, campaigns_subs, 1},
     {"plan", cmd_plan, plan_subs, 0},
+    {"drive", cmd_drive, NULL, 0},
     {"compare", cmd_compare, NULL, 0},
     {"report", cmd_report, NULL, 0},
     {"demo", cmd_demo, NULL, 0},

@@ -400,34 +400,9 @@ int sl_chanmap_parse(const char *text, const char *name, struct sl_chanmap *m, s
 
 int sl_chanmap_load(const char *path, struct sl_chanmap *m, struct sl_err *err)
 {
-    FILE *f = fopen(path, "r");
-    if (!f)
-        return sl_err_set(err, "%s: cannot open: %s", path, strerror(errno));
-    char *text = NULL;
-    size_t cap = 0, len = 0;
-    for (;;) {
-        if (len + 4096 + 1 > cap) {
-            cap = cap ? 2 * cap : 8192;
-            char *t = realloc(text, cap);
-            if (!t) {
-                free(text);
-                fclose(f);
-                return sl_err_set(err, "%s: out of memory", path);
-            }
-            text = t;
-        }
-        size_t r = fread(text + len, 1, 4096, f);
-        len += r;
-        if (r < 4096)
-            break;
-    }
-    int bad = ferror(f);
-    fclose(f);
-    if (bad) {
-        free(text);
-        return sl_err_set(err, "%s: read error", path);
-    }
-    text[len] = 0;
+    char *text = sl_ini_read_file(path, err);
+    if (!text)
+        return -1;
     int rc = sl_chanmap_parse(text, path, m, err);
     free(text);
     return rc;

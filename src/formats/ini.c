@@ -2,9 +2,13 @@
 #include "ini.h"
 
 #include <ctype.h>
+#include <errno.h>
 #include <ini.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "model/err.h"
 
 struct reader {
     const char *text; /* what is left */
@@ -154,4 +158,37 @@ int sl_ini_parse(const char *text, sl_ini_handler handler, void *user)
     if (r.error && (rc == 0 || r.error < rc))
         return r.error;
     return rc;
+}
+
+char *sl_ini_read_file(const char *path, struct sl_err *err)
+{
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return sl_err_set(err, "%s: cannot open: %s", path, strerror(errno)), NULL;
+    char *text = NULL;
+    size_t cap = 0, len = 0;
+    for (;;) {
+        if (len + 4096 + 1 > cap) {
+            cap = cap ? 2 * cap : 8192;
+            char *t = realloc(text, cap);
+            if (!t) {
+                free(text);
+                fclose(f);
+                return sl_err_set(err, "%s: out of memory", path), NULL;
+            }
+            text = t;
+        }
+        size_t r = fread(text + len, 1, 4096, f);
+        len += r;
+        if (r < 4096)
+            break;
+    }
+    int bad = ferror(f);
+    fclose(f);
+    if (bad) {
+        free(text);
+        return sl_err_set(err, "%s: read error", path), NULL;
+    }
+    text[len] = 0;
+    return text;
 }

@@ -28,4 +28,9 @@ typedef int (*sl_ini_handler)(void *user, const struct sl_ini_pos *at, const cha
  * memory */
 int sl_ini_parse(const char *text, sl_ini_handler handler, void *user);
 
+struct sl_err;
+/* A text file whole (malloc'd, NUL-terminated), or NULL with err naming
+ * the file: for the INI files the formats read from a path. */
+char *sl_ini_read_file(const char *path, struct sl_err *err);
+
 #endif

@@ -8,12 +8,14 @@
 #include <string.h>
 
 #include "drivers/driver.h"
+#include "formats/drivefile.h"
 #include "formats/record.h"
 #include "model/err.h"
 #include "model/spectrum.h"
 #include "model/units.h"
 #include "reduce/reduce.h"
 #include "store/motions.h"
+#include "store/plans.h"
 
 /* what into d, cut short if it must be (a path is at most 4095 bytes) */
 #if defined(__GNUC__)
@@ -52,21 +54,50 @@ static int check_psa(const double *acc, size_t n, double dt, double peak_ms2, do
     return 0;
 }
 
+/* a drive file's horizontal as the input: 1 compared, 0 not (why says) */
+static int drive_file_psa(const char *path, double peak, struct sl_lab_drive *d, struct sl_err *why)
+{
+    struct sl_drive_loaded dl;
+    if (sl_drivefile_read(path, &dl, why) < 0)
+        return 0;
+    int ok = check_psa(dl.s.acc_h_ms2, dl.s.n, 1.0 / dl.s.rate_hz, peak, d->psa_ms2, why) == 0;
+    sl_drive_loaded_free(&dl);
+    return ok;
+}
+
 int sl_lab_drive_resolve(struct sl_store *st, const char *driver_uri, const char *record_name,
-                         double target_hpga_g, struct sl_lab_drive *d, struct sl_err *err)
+                         double target_hpga_g, int64_t plan_run_id, struct sl_lab_drive *d,
+                         struct sl_err *err)
 {
     memset(d, 0, sizeof *d);
     struct sl_drive_input in;
     struct sl_err why = {0};
     int got = driver_uri ? sl_driver_input(driver_uri, &in, &why) : 0;
     int named = record_name && *record_name;
-    if (got <= 0 && !named)
+    char *planned = NULL;
+    if (got <= 0 && plan_run_id && sl_store_plan_drive_wav(st, plan_run_id, &planned, err) < 0)
+        return -1;
+    if (got <= 0 && !named && !planned)
         return 0;
     if (!(target_hpga_g > 0.0)) {
         say(d, "not compared: the run has no target HPGA");
+        free(planned);
         return 0;
     }
     double peak = target_hpga_g * SL_G;
+    if (got <= 0 && planned) { /* the planned run's drive file */
+        d->known = drive_file_psa(planned, peak, d, &why);
+        say(d, "%sthe drive file %s%s%s", d->known ? "" : "not compared: ", planned,
+            d->known ? "" : ": ", d->known ? "" : why.msg);
+        free(planned);
+        return 0;
+    }
+    if (got > 0 && in.drive_file) {
+        d->known = drive_file_psa(in.path, peak, d, &why);
+        say(d, "%sthe driver's drive file %s%s%s", d->known ? "" : "not compared: ", in.path,
+            d->known ? "" : ": ", d->known ? "" : why.msg);
+        return 0;
+    }
     if (got > 0) {
         struct sl_record r;
         int ok = sl_record_read(in.path, in.dt_s, *in.unit ? in.unit : NULL, &r, &why) == 0;

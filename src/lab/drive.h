@@ -4,6 +4,7 @@
 #define SL_LAB_DRIVE_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 struct sl_err;
 struct sl_reduction;
@@ -17,9 +18,10 @@ struct sl_store;
  * motion, so that like is divided by like. A ratio beyond
  * +-SL_LAB_SPECTRUM_TOL at any period flags spectrum_off_target.
  *
- * The input is the driver's own (sim: its motion= record), else the stored
- * motion named as the run's record (a motion's name, a one-motion set's,
- * or a plan's SET/MOTION). */
+ * The input is the driver's own (sim: its motion= record or drive= file),
+ * else the drive file written for the run's planned run (plan_drive), else
+ * the stored motion named as the run's record (a motion's name, a
+ * one-motion set's, or a plan's SET/MOTION). */
 #define SL_LAB_CHECK_NP 14
 #define SL_LAB_SPECTRUM_TOL 0.20
 struct sl_lab_drive {
@@ -30,7 +32,8 @@ struct sl_lab_drive {
 /* The run's input: 0 (known or not: an input that cannot be read is "not
  * compared" with the reason in what), -1 only on a store error. */
 int sl_lab_drive_resolve(struct sl_store *st, const char *driver_uri, const char *record_name,
-                         double target_hpga_g, struct sl_lab_drive *d, struct sl_err *err);
+                         double target_hpga_g, int64_t plan_run_id, struct sl_lab_drive *d,
+                         struct sl_err *err);
 /* the check into red (its spectrum fields and flag), from the run's
  * table_h as the reducer kept it; nothing when the input is not known
  * or the reduction refused HPGA */

@@ -185,7 +185,8 @@ int sl_lab_record(struct sl_store *st, const struct sl_lab_record *r, struct sl_
     struct sl_lab_drive *drive = malloc(sizeof *drive);
     if (!drive)
         return sl_err_set(err, "out of memory");
-    if (sl_lab_drive_resolve(st, r->uri, r->record_name, r->target_hpga_g, drive, err) < 0) {
+    if (sl_lab_drive_resolve(st, r->uri, r->record_name, r->target_hpga_g, r->plan_run_id, drive,
+                             err) < 0) {
         free(drive);
         return -1;
     }

@@ -125,7 +125,8 @@ static void job_prepare(struct sl_store *st, int64_t run_id, struct reduce_job *
     if (found == 0)
         sl_err_set(&j->err, "%s: no run %lld", sl_store_path(st), (long long)run_id);
     j->rc = found == 1 && sl_lab_drive_resolve(st, j->ri.driver_uri, j->ri.record_name,
-                                               j->ri.target_hpga_g, &j->drive, &j->err) == 0
+                                               j->ri.target_hpga_g, j->ri.plan_run_id, &j->drive,
+                                               &j->err) == 0
                 ? 0
                 : -1;
 }

@@ -1,7 +1,8 @@
-/* signal.c — zero-phase Butterworth low-pass (see signal.h). */
+/* signal.c — zero-phase Butterworth low-pass and resampling (see signal.h). */
 #include "signal.h"
 
 #include <math.h>
+#include <soxr.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -79,5 +80,34 @@ int sl_lowpass_zero_phase(double *x, size_t n, double rate, double fc, int order
     for (size_t i = 0; i < n; i++)
         x[i] = y[m - 1 - pad - i];
     free(y);
+    return 0;
+}
+
+int sl_resample(const double *x, size_t n, double rate_in, double rate_out, double **y, size_t *m,
+                struct sl_err *err)
+{
+    *y = NULL;
+    *m = 0;
+    if (n < 2 || !(rate_in > 0) || !(rate_out > 0) || !isfinite(rate_in) || !isfinite(rate_out))
+        return sl_err_set(err, "resample: %zu samples from %g to %g Hz (need 2 or more, rates > 0)",
+                          n, rate_in, rate_out);
+    double want = floor((double)(n - 1) * rate_out / rate_in + 1e-9) + 1.0;
+    if (want > 1e9)
+        return sl_err_set(err, "resample: %.0f samples is too many", want);
+    size_t olen = (size_t)want, done = 0;
+    double *out = malloc(olen * sizeof *out);
+    if (!out)
+        return sl_err_set(err, "out of memory");
+    soxr_io_spec_t io = soxr_io_spec(SOXR_FLOAT64_I, SOXR_FLOAT64_I);
+    soxr_quality_spec_t q = soxr_quality_spec(SOXR_VHQ, SOXR_STEEP_FILTER);
+    soxr_error_t e =
+        soxr_oneshot(rate_in, rate_out, 1, x, n, NULL, out, olen, &done, &io, &q, NULL);
+    if (e || done != olen) {
+        free(out);
+        return sl_err_set(err, "resample from %g to %g Hz: %s", rate_in, rate_out,
+                          e ? soxr_strerror(e) : "libsoxr gave too few samples");
+    }
+    *y = out;
+    *m = olen;
     return 0;
 }

@@ -353,3 +353,47 @@ static int states(struct sl_store *st, const char *column, int64_t id,
     }
     return 0;
 }
+
+int sl_store_plan_drive_save(struct sl_store *st, const struct sl_plan_drive *d, struct sl_err *err)
+{
+    sqlite3_stmt *s;
+    if (sl_db_prepare(st,
+                      "INSERT OR REPLACE INTO plan_drive (plan_run_id, csv_path, wav_path, "
+                      "rate_hz, samples, peak_disp_m, peak_vel_m_s, peak_acc_h_g, peak_acc_v_g, "
+                      "v_end_raw_m_s, d_end_raw_m, table_file) "
+                      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                      &s, err) < 0)
+        return -1;
+    sqlite3_bind_int64(s, 1, d->plan_run_id);
+    sqlite3_bind_text(s, 2, d->csv_path, -1, SQLITE_STATIC);
+    sqlite3_bind_text(s, 3, d->wav_path, -1, SQLITE_STATIC);
+    sqlite3_bind_double(s, 4, d->rate_hz);
+    sqlite3_bind_int64(s, 5, (sqlite3_int64)d->samples);
+    const double v[] = {d->peak_disp_m,  d->peak_vel_ms,  d->peak_acc_h_g,
+                        d->peak_acc_v_g, d->v_end_raw_ms, d->d_end_raw_m};
+    for (int i = 0; i < 6; i++)
+        sqlite3_bind_double(s, 6 + i, v[i]);
+    sqlite3_bind_text(s, 12, d->table_file ? d->table_file : "", -1, SQLITE_STATIC);
+    int rc = sl_db_step_done(st, s, err, "cannot note the drive file");
+    sqlite3_finalize(s);
+    return rc;
+}
+
+int sl_store_plan_drive_wav(struct sl_store *st, int64_t plan_run_id, char **wav_path,
+                            struct sl_err *err)
+{
+    *wav_path = NULL;
+    sqlite3_stmt *s;
+    if (sl_db_prepare(st, "SELECT wav_path FROM plan_drive WHERE plan_run_id = ?", &s, err) < 0)
+        return -1;
+    sqlite3_bind_int64(s, 1, plan_run_id);
+    int rc = sqlite3_step(s), oom = 0;
+    if (rc == SQLITE_ROW)
+        *wav_path = sl_db_col_strdup(s, 0, &oom);
+    sqlite3_finalize(s);
+    if (rc != SQLITE_ROW && rc != SQLITE_DONE)
+        return sl_db_err(st, err, "cannot read the drive file's note");
+    if (oom)
+        return sl_err_set(err, "out of memory");
+    return rc == SQLITE_ROW;
+}

@@ -64,4 +64,20 @@ int sl_store_plan_status(struct sl_store *st, const char *name, struct sl_plan_r
 int sl_store_plan_run_state(struct sl_store *st, int64_t plan_run_id,
                             struct sl_plan_run_state *state, char **plan, struct sl_err *err);
 
+/* The drive file written for a planned run (schema 014), the latest. */
+struct sl_plan_drive {
+    int64_t plan_run_id;
+    const char *csv_path, *wav_path, *table_file; /* absolute; table "" none */
+    double rate_hz;
+    size_t samples;
+    double peak_disp_m, peak_vel_ms, peak_acc_h_g, peak_acc_v_g;
+    double v_end_raw_ms, d_end_raw_m;
+};
+/* noted, replacing the planned run's earlier one */
+int sl_store_plan_drive_save(struct sl_store *st, const struct sl_plan_drive *d,
+                             struct sl_err *err);
+/* its WAV's path (malloc'd) in *wav_path: 1, 0 when none was written */
+int sl_store_plan_drive_wav(struct sl_store *st, int64_t plan_run_id, char **wav_path,
+                            struct sl_err *err);
+
 #endif

@@ -229,7 +229,8 @@ int sl_store_run_get(struct sl_store *st, int64_t run_id, struct sl_run_info *ri
     sqlite3_stmt *s;
     if (sl_db_prepare(st,
                       "SELECT status, file_path, target_hpga_g, target_k, marker_left_m, "
-                      "marker_right_m, sha256, driver_uri, record_name FROM run WHERE run_id = ?",
+                      "marker_right_m, sha256, driver_uri, record_name, coalesce(plan_run_id, 0) "
+                      "FROM run WHERE run_id = ?",
                       &s, err) < 0)
         return -1;
     sqlite3_bind_int64(s, 1, run_id);
@@ -251,6 +252,7 @@ int sl_store_run_get(struct sl_store *st, int64_t run_id, struct sl_run_info *ri
     ri->target_k = sl_db_col_opt_double(s, 3);
     ri->marker_left_m = sl_db_col_opt_double(s, 4);
     ri->marker_right_m = sl_db_col_opt_double(s, 5);
+    ri->plan_run_id = sqlite3_column_int64(s, 9);
     sqlite3_finalize(s);
     if (oom) {
         sl_run_info_free(ri);

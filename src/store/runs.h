@@ -58,6 +58,7 @@ struct sl_run_info {
     char *sha256;                   /* its file's, when it ended; "" otherwise */
     char *driver_uri, *record_name; /* "" when not given */
     double target_hpga_g, target_k, marker_left_m, marker_right_m;
+    int64_t plan_run_id; /* 0: none */
 };
 int sl_store_run_get(struct sl_store *st, int64_t run_id, struct sl_run_info *ri,
                      struct sl_err *err);
