@@ -1,1 +1,2 @@
 bench_model = executable('bench_model', 'bench_model.c', dependencies: [model_dep])
+bench_drive = executable('bench_drive', 'bench_drive.c', dependencies: [lab_dep])

@@ -65,6 +65,44 @@ static double value(const struct sl_drive_signal *s, int c, size_t i)
     return v + 0.0;
 }
 
+/* v with dec decimals (at most 10), trailing zeros dropped, at p: the
+ * end. Integer arithmetic (printf's %g is twenty times slower); values too
+ * large for it go through printf. */
+static char *fixed(char *p, double v, int dec)
+{
+    static const long long pow10[] = {
+        1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000, 1000000000, 10000000000LL};
+    long long scale = pow10[dec];
+    if (!(fabs(v) < 1e8))
+        return p + sprintf(p, "%.*g", dec, v);
+    long long q = llround(v * (double)scale);
+    if (q < 0) {
+        *p++ = '-';
+        q = -q;
+    }
+    long long ip = q / scale, fp = q % scale;
+    char d[24];
+    int nd = 0;
+    do
+        d[nd++] = (char)('0' + ip % 10);
+    while ((ip /= 10) > 0);
+    while (nd)
+        *p++ = d[--nd];
+    if (fp) {
+        *p++ = '.';
+        for (int k = dec - 1; k >= 0; k--) {
+            d[k] = (char)('0' + fp % 10);
+            fp /= 10;
+        }
+        int last = dec;
+        while (last > 0 && d[last - 1] == '0')
+            last--;
+        for (int k = 0; k < last; k++)
+            *p++ = d[k];
+    }
+    return p;
+}
+
 static char *temp_name(const char *path)
 {
     size_t n = strlen(path) + 32;
@@ -107,11 +145,15 @@ static int write_csv(const char *path, const char *tmp, const struct sl_drive_me
     for (int c = 0; c < 6; c++)
         fprintf(f, ",%s", column[c]);
     fputc('\n', f);
+    char row[7 * 40];
     for (size_t i = 0; i < s->n; i++) {
-        fprintf(f, "%.10g", (double)i / s->rate_hz);
-        for (int c = 0; c < 6; c++)
-            fprintf(f, ",%.9g", value(s, c, i));
-        fputc('\n', f);
+        char *p = fixed(row, (double)i / s->rate_hz, 10);
+        for (int c = 0; c < 6; c++) {
+            *p++ = ',';
+            p = fixed(p, value(s, c, i), 9);
+        }
+        *p++ = '\n';
+        fwrite(row, 1, (size_t)(p - row), f);
     }
     int bad = ferror(f);
     bad |= fclose(f) != 0;

@@ -6,7 +6,8 @@
  *  - CSV: '#' lines saying what the run is and how the signal was made
  *    (the baseline method and its effect), then the header
  *        time_s,acc_h_g,acc_v_g,vel_h_m_s,disp_h_m,vel_v_m_s,disp_v_m
- *    and a row a sample (%.9g);
+ *    and a row a sample: time to 1e-10 s, the rest to 1e-9 of their unit
+ *    (g, m/s, m), trailing zeros dropped;
  *  - WAV (libsndfile, 64-bit float, the six columns after time_s as its
  *    channels in that order, at the drive's rate), its metadata as INI
  *    text in an "slrn" chunk the way channel files carry theirs

@@ -91,10 +91,9 @@ static void limits(const struct sl_lab_drive_opts *o, struct sl_lab_drive_made *
         exceeds(m, "the specimen's %.4g kg exceeds the payload %.4g kg", o->mass_kg, t->payload_kg);
 }
 
-/* The drive of one planned run on motion mo. */
-static int make(const struct sl_motion *mo, const struct sl_plan_run_state *r,
-                const struct sl_lab_drive_opts *o, struct sl_lab_drive_made *out,
-                struct sl_err *err)
+int sl_lab_drive_make(const struct sl_motion *mo, const struct sl_plan_run_state *r,
+                      const struct sl_lab_drive_opts *o, struct sl_lab_drive_made *out,
+                      struct sl_err *err)
 {
     memset(out, 0, sizeof *out);
     double rate_in = 1.0 / mo->dt_s, rate = o->table ? o->table->rate_hz : rate_in;
@@ -121,6 +120,7 @@ static int make(const struct sl_motion *mo, const struct sl_plan_run_state *r,
         if (rc < 0)
             return -1;
         a = b;
+        a[0] = a[n - 1] = 0.0; /* the resampler's ripple at the ends */
         if (sl_baseline_ends(a, n, 1.0 / rate, &al, &be, err) < 0) {
             free(a);
             return -1;
@@ -317,7 +317,7 @@ int sl_lab_drives(struct sl_store *st, const char *plan, int64_t plan_run_id,
         for (size_t i = first; i < last && rc == 0; i++) {
             const struct sl_motion *mo = motion(st, &cache, runs[i].record, err);
             struct sl_lab_drive_made m;
-            if (!mo || make(mo, &runs[i], o, &m, err) < 0) {
+            if (!mo || sl_lab_drive_make(mo, &runs[i], o, &m, err) < 0) {
                 char label[600];
                 run_label(&runs[i], label, sizeof label);
                 struct sl_err e = *err;

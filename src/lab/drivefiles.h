@@ -37,6 +37,13 @@ struct sl_lab_drive_made {
     char refused[512];
 };
 void sl_lab_drive_made_free(struct sl_lab_drive_made *m);
+/* planned run r's drive made from its motion mo and checked (o->table not
+ * NULL): 0, or -1 with err set */
+struct sl_motion;
+struct sl_plan_run_state;
+int sl_lab_drive_make(const struct sl_motion *mo, const struct sl_plan_run_state *r,
+                      const struct sl_lab_drive_opts *o, struct sl_lab_drive_made *out,
+                      struct sl_err *err);
 
 /* A plan's drives: for every planned run (plan_run_id 0) or one, made and
  * checked; when every one is within the limits and out_dir is not NULL,
