@@ -192,3 +192,10 @@ char *sl_ini_read_file(const char *path, struct sl_err *err)
     text[len] = 0;
     return text;
 }
+
+void sl_ini_verror(struct sl_err *e, const char *file, int line, const char *fmt, va_list ap)
+{
+    int n = snprintf(e->msg, sizeof e->msg, "%s:%d: ", file, line);
+    if (n >= 0 && (size_t)n < sizeof e->msg)
+        vsnprintf(e->msg + n, sizeof e->msg - (size_t)n, fmt, ap);
+}

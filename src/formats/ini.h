@@ -14,6 +14,8 @@
 #ifndef SL_INI_H
 #define SL_INI_H
 
+#include <stdarg.h>
+
 /* where a key is: its section ("" before any header), which header that
  * was (1 for the first, 0 before any) and on which line, and its own line */
 struct sl_ini_pos {
@@ -29,6 +31,8 @@ typedef int (*sl_ini_handler)(void *user, const struct sl_ini_pos *at, const cha
 int sl_ini_parse(const char *text, sl_ini_handler handler, void *user);
 
 struct sl_err;
+/* "FILE:LINE: " and the message into e: how the INI formats name a bad line */
+void sl_ini_verror(struct sl_err *e, const char *file, int line, const char *fmt, va_list ap);
 /* A text file whole (malloc'd, NUL-terminated), or NULL with err naming
  * the file: for the INI files the formats read from a path. */
 char *sl_ini_read_file(const char *path, struct sl_err *err);

@@ -29,12 +29,9 @@ __attribute__((format(printf, 3, 4)))
 static int
 refuse(struct parse *p, int line, const char *fmt, ...)
 {
-    struct sl_err *e = p->err;
-    int n = snprintf(e->msg, sizeof e->msg, "%s:%d: ", p->file, line);
     va_list ap;
     va_start(ap, fmt);
-    if (n >= 0 && (size_t)n < sizeof e->msg)
-        vsnprintf(e->msg + n, sizeof e->msg - (size_t)n, fmt, ap);
+    sl_ini_verror(p->err, p->file, line, fmt, ap);
     va_end(ap);
     p->bad = line;
     return 0;
