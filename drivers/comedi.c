@@ -25,6 +25,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "drivers/driver.h"
@@ -429,10 +430,241 @@ static int cdev_stop(void *ctx, struct sl_err *err)
     return 0;
 }
 
+static double seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* the analogue output subdevice that streams, and its channels checked */
+static int ao_subdevice(comedi_t *dev, const char *path, const struct sl_play *p,
+                        struct sl_err *err)
+{
+    int sub = comedi_find_subdevice_by_type(dev, COMEDI_SUBD_AO, 0);
+    if (sub < 0)
+        return sl_err_set(err,
+                          "comedi: %s (%s) has no analogue output subdevice: it cannot play a "
+                          "drive signal",
+                          path, comedi_get_board_name(dev));
+    int flags = comedi_get_subdevice_flags(dev, (unsigned)sub);
+    if (flags < 0 || !(flags & SDF_CMD_WRITE))
+        return sl_err_set(err,
+                          "comedi: %s: its analogue output (subdevice %d) takes no commands: it "
+                          "cannot stream a drive signal",
+                          path, sub);
+    if (comedi_get_write_subdevice(dev) != sub &&
+        comedi_set_write_subdevice(dev, (unsigned)sub) < 0)
+        return sl_err_set(err, "comedi: %s: subdevice %d cannot be the write subdevice: %s", path,
+                          sub, cerr());
+    int n = comedi_get_n_channels(dev, (unsigned)sub);
+    for (size_t c = 0; c < p->nchan; c++)
+        if (p->chan[c] < 0 || p->chan[c] >= n)
+            return sl_err_set(err, "comedi: %s: the analogue output has %d channels (0-%d), not %d",
+                              path, n, n - 1, p->chan[c]);
+    return sub;
+}
+
+/* every frame as the board's codes (range 0 of each channel), or -1 naming
+ * the channel whose voltage leaves the range */
+static void *ao_codes(comedi_t *dev, const char *path, int sub, int lsampl, const struct sl_play *p,
+                      struct sl_err *err)
+{
+    size_t size = lsampl ? sizeof(lsampl_t) : sizeof(sampl_t);
+    unsigned char *b = malloc(p->n * p->nchan * size);
+    if (!b)
+        return sl_err_set(err, "out of memory"), NULL;
+    for (size_t c = 0; c < p->nchan; c++) {
+        unsigned ch = (unsigned)p->chan[c];
+        comedi_range *rg = comedi_get_range(dev, (unsigned)sub, ch, 0);
+        lsampl_t maxdata = comedi_get_maxdata(dev, (unsigned)sub, ch);
+        if (!rg) {
+            free(b);
+            return sl_err_set(err, "comedi: %s: output channel %u has no range 0: %s", path, ch,
+                              cerr()),
+                   NULL;
+        }
+        size_t lo = 0, hi = 0; /* the drive's extremes on this channel */
+        for (size_t i = 1; i < p->n; i++) {
+            lo = p->volts[i * p->nchan + c] < p->volts[lo * p->nchan + c] ? i : lo;
+            hi = p->volts[i * p->nchan + c] > p->volts[hi * p->nchan + c] ? i : hi;
+        }
+        double vlo = p->volts[lo * p->nchan + c], vhi = p->volts[hi * p->nchan + c];
+        if (!(vlo >= rg->min && vhi <= rg->max)) {
+            free(b);
+            return sl_err_set(err,
+                              "comedi: %s: output channel %u: the drive reaches %.4g V at "
+                              "frame %zu, beyond its range %g to %g V",
+                              path, ch, vhi > rg->max ? vhi : vlo, vhi > rg->max ? hi : lo, rg->min,
+                              rg->max),
+                   NULL;
+        }
+        for (size_t i = 0; i < p->n; i++) {
+            double v = p->volts[i * p->nchan + c];
+            lsampl_t code = comedi_from_phys(v, rg, maxdata);
+            if (lsampl)
+                memcpy(b + (i * p->nchan + c) * size, &code, size);
+            else {
+                sampl_t x = (sampl_t)code;
+                memcpy(b + (i * p->nchan + c) * size, &x, size);
+            }
+        }
+    }
+    return b;
+}
+
+/* bytes out to the board's buffer, all of them unless it fails: 0, or -1
+ * with errno (EPIPE: the command ended, an underrun) */
+static int ao_write(int fd, const unsigned char *b, size_t len, volatile sig_atomic_t *stop,
+                    size_t *done)
+{
+    while (*done < len) {
+        if (stop && *stop)
+            return errno = EINTR, -1;
+        struct pollfd pf = {.fd = fd, .events = POLLOUT};
+        int pr = poll(&pf, 1, 100);
+        if (pr < 0 && errno != EINTR)
+            return -1;
+        if (pr <= 0)
+            continue;
+        ssize_t w = write(fd, b + *done, len - *done);
+        if (w < 0 && (errno == EAGAIN || errno == EINTR))
+            continue;
+        if (w < 0)
+            return -1;
+        if (w == 0)
+            return errno = EPIPE, -1;
+        *done += (size_t)w;
+    }
+    return 0;
+}
+
+static int cdev_play(const char *options, const struct sl_play *p, struct sl_play_report *r,
+                     struct sl_err *err)
+{
+    memset(r, 0, sizeof *r);
+    char path[256], calfile[4096];
+    if (parse_options(options, path, sizeof path, calfile, sizeof calfile, err) < 0)
+        return -1;
+    if (*calfile)
+        return sl_err_set(err, "comedi: cal=FILE calibrates analog input, not the output");
+    if (SL_NEVER(p->nchan < 1 || p->nchan > SL_PLAY_MAX_CHANNELS || p->n < 1))
+        return sl_err_set(err, "comedi: nothing to play");
+    comedi_t *dev = comedi_open(path);
+    if (!dev)
+        return sl_err_set(err, "comedi: %s: not a comedi device: %s", path, cerr());
+    int sub = ao_subdevice(dev, path, p, err);
+    int lsampl = sub >= 0 && (comedi_get_subdevice_flags(dev, (unsigned)sub) & SDF_LSAMPL);
+    size_t size = lsampl ? sizeof(lsampl_t) : sizeof(sampl_t), scan = size * p->nchan;
+    unsigned char *codes = sub >= 0 ? ao_codes(dev, path, sub, lsampl, p, err) : NULL;
+    if (!codes) {
+        comedi_close(dev);
+        return -1;
+    }
+    unsigned chanlist[SL_PLAY_MAX_CHANNELS];
+    for (size_t c = 0; c < p->nchan; c++)
+        chanlist[c] = CR_PACK((unsigned)p->chan[c], 0, AREF_GROUND);
+    comedi_cmd cmd = {.subdev = (unsigned)sub,
+                      .flags = CMDF_WRITE,
+                      .start_src = TRIG_INT,
+                      .start_arg = 0,
+                      .scan_begin_src = TRIG_TIMER,
+                      .scan_begin_arg = (unsigned)llround(1e9 / p->rate_hz),
+                      .convert_src = TRIG_NOW,
+                      .scan_end_src = TRIG_COUNT,
+                      .scan_end_arg = (unsigned)p->nchan,
+                      .stop_src = TRIG_COUNT,
+                      .stop_arg = (unsigned)p->n,
+                      .chanlist = chanlist,
+                      .chanlist_len = (unsigned)p->nchan};
+    unsigned asked = cmd.scan_begin_arg;
+    int rc = comedi_command_test(dev, &cmd);
+    if (rc > 0)
+        rc = comedi_command_test(dev, &cmd);
+    int fail = 0;
+    if (rc != 0 || cmd.start_src != TRIG_INT || cmd.scan_begin_arg != asked)
+        fail = sl_err_set(err,
+                          "comedi: %s: the analogue output cannot play %zu channels at %g S/s "
+                          "from an internal trigger (its command test %s%.4f S/s)",
+                          path, p->nchan, p->rate_hz,
+                          cmd.start_src != TRIG_INT ? "grants no TRIG_INT start; " : "grants ",
+                          cmd.scan_begin_arg ? 1e9 / cmd.scan_begin_arg : 0.0);
+    else if (comedi_command(dev, &cmd) < 0)
+        fail = sl_err_set(err, "comedi: %s: the output command is refused: %s", path, cerr());
+    if (fail) {
+        free(codes);
+        comedi_close(dev);
+        return -1;
+    }
+    int fd = comedi_fileno(dev);
+    fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) | O_NONBLOCK);
+    size_t total = p->n * scan, done = 0;
+    int bufsz = comedi_get_buffer_size(dev, (unsigned)sub);
+    r->buffer_bytes = bufsz > 0 ? (size_t)bufsz : 0;
+    r->rate_hz = 1e9 / cmd.scan_begin_arg;
+    size_t first = total < r->buffer_bytes ? total : r->buffer_bytes / scan * scan;
+    /* the buffer's first part, then the start, then the rest as it drains */
+    int wr = ao_write(fd, codes, first, p->stop, &done);
+    double t0 = seconds(), t1 = t0;
+    if (wr == 0 && comedi_internal_trigger(dev, (unsigned)sub, 0) < 0) {
+        sl_err_set(err, "comedi: %s: the internal trigger is refused: %s", path, cerr());
+        comedi_cancel(dev, (unsigned)sub);
+        free(codes);
+        comedi_close(dev);
+        return -1;
+    }
+    t0 = seconds();
+    if (wr == 0)
+        wr = ao_write(fd, codes, total, p->stop, &done);
+    int e = wr < 0 ? errno : 0;
+    /* then until the board has played the last frame */
+    double limit = t0 + (double)p->n / r->rate_hz + 5.0;
+    while (wr == 0 && (comedi_get_subdevice_flags(dev, (unsigned)sub) & SDF_RUNNING) &&
+           !(p->stop && *p->stop) && seconds() < limit)
+        usleep(500);
+    t1 = seconds();
+    int left = comedi_get_buffer_contents(dev, (unsigned)sub);
+    size_t pending = left > 0 ? (size_t)left : 0;
+    r->consumed = (done > pending ? done - pending : 0) / scan;
+    r->elapsed_s = t1 - t0;
+    r->stopped = e == EINTR || (p->stop && *p->stop);
+    r->underrun = !r->stopped && (e == EPIPE || r->consumed < p->n);
+    if (wr < 0 && !r->stopped && e != EPIPE) {
+        sl_err_set(err, "comedi: %s: write: %s", path, strerror(e));
+        fail = -1;
+    }
+    comedi_cancel(dev, (unsigned)sub);
+    for (size_t c = 0; c < p->nchan; c++) {
+        size_t k = (r->consumed ? r->consumed - 1 : 0) * p->nchan + c;
+        lsampl_t v = 0;
+        if (lsampl)
+            memcpy(&v, codes + k * size, size);
+        else {
+            sampl_t x;
+            memcpy(&x, codes + k * size, size);
+            v = x;
+        }
+        r->last_code[c] = r->consumed ? (long)v : -1;
+        lsampl_t back;
+        unsigned ch = (unsigned)p->chan[c];
+        if (comedi_data_read(dev, (unsigned)sub, ch, 0, AREF_GROUND, &back) >= 0) {
+            r->readback_code[c] = (long)back;
+            r->readback_v[c] = comedi_to_phys(back, comedi_get_range(dev, (unsigned)sub, ch, 0),
+                                              comedi_get_maxdata(dev, (unsigned)sub, ch));
+        } else {
+            r->readback_code[c] = -1;
+            r->readback_v[c] = NAN;
+        }
+    }
+    free(codes);
+    comedi_close(dev);
+    return fail;
+}
+
 const struct sl_driver sl_driver_comedi = {
     .version = SL_DRIVER_VERSION,
     .prefix = "comedi",
-    .description = "a comedi board (libcomedi): streaming analog input",
+    .description = "a comedi board (libcomedi): streaming analog input and output",
     .open = cdev_open,
     .start = cdev_start,
     .read = cdev_read,
@@ -440,4 +672,5 @@ const struct sl_driver sl_driver_comedi = {
     .close = cdev_close,
     .dio_read = cdev_dio_read,
     .start_external = cdev_start_external,
+    .play = cdev_play,
 };

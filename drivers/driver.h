@@ -12,6 +12,7 @@
 #ifndef SL_DRIVER_H
 #define SL_DRIVER_H
 
+#include <signal.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -75,6 +76,28 @@ static inline void sl_stream_phys_identity(struct sl_stream_info *si)
     }
 }
 
+/* A drive signal played on a board's analogue output (sl_driver.play). */
+#define SL_PLAY_MAX_CHANNELS 8
+struct sl_play {
+    size_t n, nchan;                /* frames, and channels a frame */
+    const double *volts;            /* n x nchan, interleaved */
+    int chan[SL_PLAY_MAX_CHANNELS]; /* the output channel of each */
+    double rate_hz;
+    volatile sig_atomic_t *stop; /* set (by a signal): stop at once; NULL: none */
+};
+/* What the board did: frames it took from its buffer, the time from the
+ * start to the last, the rate it was asked, whether it ran out of samples
+ * (an underrun: the drive was not fed fast enough) or was stopped, and per
+ * channel the last code sent and the code read back by instruction after
+ * the end (-1: the board reads none back). */
+struct sl_play_report {
+    size_t consumed, buffer_bytes;
+    double elapsed_s, rate_hz;
+    int underrun, stopped;
+    long last_code[SL_PLAY_MAX_CHANNELS], readback_code[SL_PLAY_MAX_CHANNELS];
+    double readback_v[SL_PLAY_MAX_CHANNELS];
+};
+
 struct sl_driver {
     int version;             /* SL_DRIVER_VERSION */
     const char *prefix;      /* the URI prefix before ':' */
@@ -101,6 +124,14 @@ struct sl_driver {
      * (comedi: start_src TRIG_EXT, the line as start_arg): -1, and nothing
      * started, when the board cannot (NULL: no external start) */
     int (*start_external)(void *ctx, int line, struct sl_err *err);
+    /* Play p on the board's analogue output, as one asynchronous command
+     * started by its internal trigger once the buffer holds its first part,
+     * fed until the last frame is played: 0 with what happened in *r (an
+     * underrun or a stop is 0 too, said in r), -1 when it cannot play
+     * (no analogue output, a rate or a voltage it refuses) with nothing
+     * sent. NULL: the source has no analogue output. */
+    int (*play)(const char *options, const struct sl_play *p, struct sl_play_report *r,
+                struct sl_err *err);
 };
 
 /* The drivers this build has, NULL-terminated; comedi only when built. */

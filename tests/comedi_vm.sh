@@ -137,22 +137,52 @@ shakelab --db vm.db record --driver comedi:/dev/comedi0 --channels /map8.ini --t
     --out armovr >armovr.out 2>armovr.err & pid=\$!
 sleep 1; kill -STOP \$pid; sleep 2; kill -CONT \$pid; wait \$pid
 out "ARMOVR_RC \$?"
+shakelab drive play --driver comedi:/dev/comedi0 --file /ramp.wav --volts-per-g 10 \
+    >play.out 2>play.err
+out "PLAY_RC \$?"
+shakelab drive play --driver comedi:/dev/comedi0 --file /ramp.wav --volts-per-g 10 \
+    >und.out 2>und.err & pid=\$!
+sleep 1; kill -STOP \$pid; sleep 3; kill -CONT \$pid; wait \$pid
+out "UND_RC \$?"
+shakelab drive play --driver comedi:/dev/comedi0 --file /ramp.wav --volts-per-g 100 \
+    >range.out 2>range.err
+out "RANGE_RC \$?"
+shakelab drive play --driver comedi:/dev/comedi0 --file /ramp.wav --volts-per-g 10 --ao 0,9 \
+    >chan.out 2>chan.err
+out "CHAN_RC \$?"
 shakelab --db vm.db runs --csv >runs.csv
 # the run files are named run-NNNNNN-IDENTITY.wav; a source refused leaves no run
 cp runs/run-000001-*.wav rec.wav; cp ovr/run-000002-*.wav ovr.wav; cp cal/run-000003-*.wav cal.wav
 cp trig/run-000004-*.wav trig.wav
 ls dio ext >leftover.txt 2>&1
 for f in rec.err ovr.err bad.err cal.err cal3.err calbad.err runs.csv rec.wav ovr.wav cal.wav \
-    trig.err trig.wav dio0.err dio1.err dio9.err ext.err leftover.txt armovr.err; do
+    trig.err trig.wav dio0.err dio1.err dio9.err ext.err leftover.txt armovr.err play.out \
+    play.err und.out und.err range.err chan.err; do
     out "BEGIN \$f"; base64 \$f >/dev/ttyS1; out "END \$f"
 done
 out "DONE"
 poweroff -f
 EOF2
 chmod +x init
+# a drive file written by python (RIFF by hand: 6 float64 channels at 500 S/s
+# and the [drive] chunk), a ramp to 0.5 g over 6 s, k 1/2: its last frame
+# at 10 V/g is 5 V and 2.5 V, codes 49151 and 40959 of the +-10 V range
+python3 - ramp.wav <<'P' || { echo "FAIL: cannot write the drive file"; exit 1; }
+import struct, sys
+n, rate = 3000, 500
+ini = ("[drive]\nplan = vm\nplan_run_id = 1\nrecord = ramp\nhpga_g = 0.5\nk = 0.5\nrep = 1\n"
+       + "".join("channel%d = %s\n" % (c, x) for c, x in enumerate(
+           ["acc_h_g", "acc_v_g", "vel_h_m_s", "disp_h_m", "vel_v_m_s", "disp_v_m"]))).encode()
+if len(ini) % 2: ini += b"\n"
+data = b"".join(struct.pack("<6d", 0.5 * i / (n - 1), 0.25 * i / (n - 1), 0, 0, 0, 0) for i in range(n))
+fmt = struct.pack("<HHIIHH", 3, 6, rate, rate * 48, 48, 64)
+body = b"WAVE" + b"fmt " + struct.pack("<I", len(fmt)) + fmt + b"slrn" + struct.pack("<I", len(ini)) + ini
+body += b"data" + struct.pack("<I", len(data)) + data
+open(sys.argv[1], "wb").write(b"RIFF" + struct.pack("<I", len(body)) + body)
+P
 python3 "$HERE/vm_initramfs.py" initrd.gz "$SL" "$BB" init "$MOD/comedi.ko" \
     "$MOD/drivers/comedi_test.ko" -- "$T/map2.ini=/map2.ini" "$T/map8.ini=/map8.ini" \
-    "$T/map3.ini=/map3.ini" "$T/cal.txt=/cal.txt" ||
+    "$T/map3.ini=/map3.ini" "$T/cal.txt=/cal.txt" "$T/ramp.wav=/ramp.wav" ||
     { echo "FAIL: cannot build the initramfs"; exit 1; }
 start=$(date +%s)
 timeout 600 qemu-system-x86_64 -accel tcg -m 512 -smp 1 -nodefaults -display none -no-reboot \
@@ -164,7 +194,8 @@ tr -d '\r' <data.raw >data.txt   # the serial line ends in CRLF
 grep -q DONE data.txt || { echo "FAIL: the VM did not finish"; tail -30 console.txt; exit 1; }
 extract() { awk -v f="$1" '$0 == "BEGIN " f { on = 1; next } $0 == "END " f { on = 0 } on' data.txt | base64 -d; }
 for f in rec.err ovr.err bad.err cal.err cal3.err calbad.err runs.csv rec.wav ovr.wav cal.wav \
-    trig.err trig.wav dio0.err dio1.err dio9.err ext.err leftover.txt armovr.err; do
+    trig.err trig.wav dio0.err dio1.err dio9.err ext.err leftover.txt armovr.err play.out \
+    play.err und.out und.err range.err chan.err; do
     extract $f >$f
 done
 
@@ -278,6 +309,28 @@ check '! grep -q "wav" leftover.txt'   # dio/ and ext/ hold no file
 check 'grep -q "^ARMOVR_RC 1$" data.txt && grep -q "buffer overrun" armovr.err'
 echo "comedi-vm: comedi_test's DIO line: $(head -1 dio0.err)"
 echo "comedi-vm: comedi_test's TRIG_EXT start: $(head -1 ext.err)"
+
+# 8. a drive file on the analogue output (issue 15, item 7): one command
+# started by its internal trigger, every frame taken at the rate asked for,
+# the last code read back by instruction equal to the last frame's; a
+# player paused until the 4 KiB buffer drained is an underrun, said; a
+# voltage beyond the range and a channel the board lacks refused
+check 'grep -q "^PLAY_RC 0$" data.txt'
+check 'grep -q "^played /ramp.wav on comedi:/dev/comedi0: 3000 frames at 500 S/s in " play.out'
+check 'python3 - play.out <<"PY"
+import re, sys
+t = open(sys.argv[1]).read()
+el = float(re.search(r"in ([0-9.]+) s \(6.000 s asked\)", t).group(1))
+assert abs(el / 6.0 - 1) < 0.02, el
+assert "output channel 0: last code sent 49151, read back 49151 (" in t, t
+assert "output channel 1: last code sent 40959, read back 40959 (" in t, t
+print("comedi-vm: 3000 frames played at 500 S/s in %.3f s (6 s asked)" % el)
+PY'
+check 'grep -q "^UND_RC 1$" data.txt && grep -q "underrun: the board ran out of samples after" und.err'
+check 'python3 -c "import re, sys; n = int(re.search(r\"after (\d+) frames\", open(sys.argv[1]).read()).group(1)); assert 500 <= n < 3000, n" und.err'
+check 'grep -q "^RANGE_RC 1$" data.txt && grep -q "output channel 0: the drive reaches 50 V at frame 2999, beyond its range -10 to 10 V" range.err'
+check 'grep -q "^CHAN_RC 1$" data.txt && grep -q "the analogue output has 8 channels (0-7), not 9" chan.err'
+echo "comedi-vm: underrun: $(head -1 und.err)"
 
 echo "comedi-vm: $checks checks, $fails failed"
 [ "$fails" -eq 0 ] && [ "$checks" -gt 0 ]

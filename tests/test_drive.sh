@@ -220,4 +220,14 @@ expect 1 "not a drive file" $SL --db "$DB" record --out runs --channels "$MAP" \
     --driver "sim:drive=$SRC/fixtures/halfsine-run.wav,mu_s=0.3,mu_d=0.21"
 expect 1 "it takes no motion, hpga, k, unit or dt" $SL --db "$DB" record --out runs \
     --channels "$MAP" --driver "sim:drive=$T/drv/p-run0011.wav,k=0.5,mu_s=0.3,mu_d=0.21"
+# drive play: the sim rig has no analogue output (the comedi VM test plays
+# on comedi_test's); what it needs is said
+expect 1 "the sim driver has no analogue output: a drive file plays on a board's (comedi:DEVICE)" \
+    $SL drive play --driver "sim:motion=x,hpga=0.5,mu_d=0.2" --file "$T/drv/p-run0011.wav" \
+    --volts-per-g 1
+expect 2 "give --volts-per-g V or --volts-per-m V (one of them)" \
+    $SL drive play --driver comedi:/dev/null --file "$T/drv/p-run0011.wav"
+expect 2 "--ao: '0,0' is not H or H,V (two different channels)" \
+    $SL drive play --driver comedi:/dev/null --file "$T/drv/p-run0011.wav" --volts-per-m 5 --ao 0,0
+expect 2 "--driver comedi:DEVICE and --file DRIVE.wav are required" $SL drive play --volts-per-g 1
 finish test_drive

@@ -30,7 +30,21 @@ static const char help[] =
     "velocity or acceleration exceeds the table's, or a --mass-kg above its\n"
     "payload, is refused with the quantity, its peak and the limit, and then no\n"
     "file is written (exit 1). 'shakelab plan check P --table FILE' checks\n"
-    "without writing.\n";
+    "without writing.\n"
+    "\n"
+    "usage: shakelab drive play --driver comedi:DEVICE --file DRIVE.wav\n"
+    "                           (--volts-per-g V | --volts-per-m V) [--ao H[,V]]\n"
+    "\n"
+    "A drive file played on a board's analogue output, for a small table driven\n"
+    "from a DAQ: acceleration at --volts-per-g, or displacement at --volts-per-m,\n"
+    "the horizontal on output channel H and the vertical on V (--ao, default 0,1;\n"
+    "--ao H alone: no vertical), at the file's rate, as one asynchronous command\n"
+    "started by the board's internal trigger once its buffer holds the first\n"
+    "part, then fed as it drains. It says how many frames the board took in how\n"
+    "long, the last code sent and the code read back on each channel. A board\n"
+    "that ran out of samples (an underrun) or a stop by a signal is said, exit 1;\n"
+    "a voltage beyond the output's range, a rate it refuses or a board without\n"
+    "analogue output is refused before anything is sent.\n";
 
 int cli_drive_opts(const char *cmd, const char *table_path, double mass_kg, double taper_s,
                    struct sl_table *table, struct sl_lab_drive_opts *o)
@@ -51,8 +65,63 @@ int cli_drive_opts(const char *cmd, const char *table_path, double mass_kg, doub
     return CLI_GO_ON;
 }
 
+static int play(const struct cli *c, int argc, char **argv)
+{
+    const char *uri = NULL, *file = NULL, *ao = "0,1";
+    double vg = NAN, vm = NAN;
+    const struct cli_opt opts[] = {
+        CLI_OPT("driver", CLI_STRING, &uri),     CLI_OPT("file", CLI_STRING, &file),
+        CLI_OPT("volts-per-g", CLI_DOUBLE, &vg), CLI_OPT("volts-per-m", CLI_DOUBLE, &vm),
+        CLI_OPT("ao", CLI_STRING, &ao),          {0},
+    };
+    int next, rc = cli_parse("drive play", help, opts, argc, argv, 1, &next);
+    if (rc == CLI_GO_ON && next < argc)
+        rc = cli_usage("drive play", "unexpected argument '%s'", argv[next]);
+    else if (rc == CLI_GO_ON && (!uri || !file))
+        rc = cli_usage("drive play", "--driver comedi:DEVICE and --file DRIVE.wav are required");
+    else if (rc == CLI_GO_ON && isnan(vg) == isnan(vm))
+        rc = cli_usage("drive play", "give --volts-per-g V or --volts-per-m V (one of them)");
+    else if (rc == CLI_GO_ON && !((isnan(vg) ? vm : vg) > 0))
+        rc = cli_usage("drive play", "the volts per unit must be above 0");
+    int h = 0, v = -1;
+    char tail[2];
+    int got = rc == CLI_GO_ON ? sscanf(ao, "%d,%d%1s", &h, &v, tail) : 0;
+    if (rc == CLI_GO_ON && (got < 1 || got > 2 || h < 0 || (got == 2 && (v < 0 || v == h))))
+        rc = cli_usage("drive play", "--ao: '%s' is not H or H,V (two different channels)", ao);
+    if (rc != CLI_GO_ON)
+        return rc;
+    if (got == 1)
+        v = -1;
+    struct sl_lab_play_opts o = {.uri = uri,
+                                 .file = file,
+                                 .volts_per_g = isnan(vg) ? 0 : vg,
+                                 .volts_per_m = isnan(vm) ? 0 : vm,
+                                 .ao_h = h,
+                                 .ao_v = v,
+                                 .stop = c->stop};
+    struct sl_play_report r;
+    struct sl_err e;
+    if (sl_lab_drive_play(&o, &r, &e) < 0)
+        return cli_fail("drive play", &e);
+    printf("played %s on %s: %zu frames at %g S/s in %.3f s (%.3f s asked)\n", file, uri,
+           r.consumed, r.rate_hz, r.elapsed_s, (double)r.consumed / r.rate_hz);
+    for (int k = 0; k < (v >= 0 ? 2 : 1); k++)
+        printf("output channel %d: last code sent %ld, read back %ld (%.6g V)\n", k ? v : h,
+               r.last_code[k], r.readback_code[k], r.readback_v[k]);
+    if (r.stopped)
+        return cli_error("drive play", "stopped by a signal after %zu frames", r.consumed);
+    if (r.underrun)
+        return cli_error("drive play",
+                         "underrun: the board ran out of samples after %zu frames (the drive "
+                         "was not fed fast enough; its buffer holds %zu bytes)",
+                         r.consumed, r.buffer_bytes);
+    return CLI_OK;
+}
+
 int cmd_drive(const struct cli *c, int argc, char **argv)
 {
+    if (argc > 1 && !strcmp(argv[1], "play"))
+        return play(c, argc - 1, argv + 1);
     const char *plan = NULL, *table_path = NULL, *out = NULL;
     long run = 0;
     double mass = NAN, taper = SL_LAB_TAPER_S;

@@ -74,6 +74,7 @@ static const char *const runs_subs[] = {"show", "set", "exclude", "include", "de
 static const char *const campaigns_subs[] = {"show", NULL};
 static const char *const plan_subs[] = {"create", "import", "export", "list",
                                         "status", "next",   "check",  NULL};
+static const char *const drive_subs[] = {"play", NULL};
 static const struct command commands[] = {
     {"motion", cmd_motion, motion_subs, 1},
     {"slide", cmd_slide, NULL, 0},
@@ -86,7 +87,7 @@ static const struct command commands[] = {
     {"friction", cmd_friction, friction_subs, 1},
     {"campaigns", cmd_campaigns, campaigns_subs, 1},
     {"plan", cmd_plan, plan_subs, 0},
-    {"drive", cmd_drive, NULL, 0},
+    {"drive", cmd_drive, drive_subs, 0},
     {"compare", cmd_compare, NULL, 0},
     {"report", cmd_report, NULL, 0},
     {"demo", cmd_demo, NULL, 0},

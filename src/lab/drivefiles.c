@@ -343,3 +343,43 @@ int sl_lab_drives(struct sl_store *st, const char *plan, int64_t plan_run_id,
     sl_plan_states_free(runs, n);
     return rc;
 }
+
+int sl_lab_drive_play(const struct sl_lab_play_opts *o, struct sl_play_report *r,
+                      struct sl_err *err)
+{
+    const char *options;
+    const struct sl_driver *drv = sl_driver_find(o->uri, &options);
+    if (!drv)
+        return sl_err_set(err, "no driver for '%s' ('shakelab record --driver list')", o->uri);
+    if (!drv->play)
+        return sl_err_set(err,
+                          "the %s driver has no analogue output: a drive file plays on a "
+                          "board's (comedi:DEVICE)",
+                          drv->prefix);
+    struct sl_drive_loaded d;
+    if (sl_drivefile_read(o->file, &d, err) < 0)
+        return -1;
+    int disp = o->volts_per_m > 0;
+    double k = disp ? o->volts_per_m : o->volts_per_g / SL_G;
+    const double *h = disp ? d.s.disp_h_m : d.s.acc_h_ms2, *v = disp ? d.s.disp_v_m : d.s.acc_v_ms2;
+    struct sl_play p = {.n = d.s.n,
+                        .nchan = o->ao_v >= 0 ? 2 : 1,
+                        .chan = {o->ao_h, o->ao_v},
+                        .rate_hz = d.s.rate_hz,
+                        .stop = o->stop};
+    double *volts = malloc(p.n * p.nchan * sizeof *volts);
+    if (!volts) {
+        sl_drive_loaded_free(&d);
+        return sl_err_set(err, "out of memory");
+    }
+    for (size_t i = 0; i < p.n; i++) {
+        volts[i * p.nchan] = k * h[i];
+        if (p.nchan == 2)
+            volts[i * p.nchan + 1] = k * v[i];
+    }
+    p.volts = volts;
+    int rc = drv->play(options, &p, r, err);
+    free(volts);
+    sl_drive_loaded_free(&d);
+    return rc;
+}
