@@ -539,32 +539,68 @@ static int ao_write(int fd, const unsigned char *b, size_t len, volatile sig_ato
     return 0;
 }
 
-static int cdev_play(const char *options, const struct sl_play *p, struct sl_play_report *r,
-                     struct sl_err *err)
+/* a drive signal on the analogue output, armed, started, fed */
+struct cplay {
+    comedi_t *dev;
+    int sub, fd, lsampl;
+    size_t size, scan, total, done, n, nchan;
+    int chan[SL_PLAY_MAX_CHANNELS];
+    unsigned char *codes;
+    double rate, t0;
+    volatile sig_atomic_t *stop;
+    int wr, started;
+    char path[256];
+};
+
+static void cplay_close(void *ctx)
 {
-    memset(r, 0, sizeof *r);
+    struct cplay *c = ctx;
+    if (!c)
+        return;
+    if (c->started >= 0)
+        comedi_cancel(c->dev, (unsigned)c->sub);
+    comedi_close(c->dev);
+    free(c->codes);
+    free(c);
+}
+
+/* the command given and the buffer's first part written: nothing plays yet */
+static void *cplay_open(const char *options, const struct sl_play *p, struct sl_err *err)
+{
     char path[256], calfile[4096];
     if (parse_options(options, path, sizeof path, calfile, sizeof calfile, err) < 0)
-        return -1;
+        return NULL;
     if (*calfile)
-        return sl_err_set(err, "comedi: cal=FILE calibrates analog input, not the output");
+        return sl_err_set(err, "comedi: cal=FILE calibrates analog input, not the output"), NULL;
     if (SL_NEVER(p->nchan < 1 || p->nchan > SL_PLAY_MAX_CHANNELS || p->n < 1))
-        return sl_err_set(err, "comedi: nothing to play");
-    comedi_t *dev = comedi_open(path);
-    if (!dev)
-        return sl_err_set(err, "comedi: %s: not a comedi device: %s", path, cerr());
-    int sub = ao_subdevice(dev, path, p, err);
-    int lsampl = sub >= 0 && (comedi_get_subdevice_flags(dev, (unsigned)sub) & SDF_LSAMPL);
-    size_t size = lsampl ? sizeof(lsampl_t) : sizeof(sampl_t), scan = size * p->nchan;
-    unsigned char *codes = sub >= 0 ? ao_codes(dev, path, sub, lsampl, p, err) : NULL;
-    if (!codes) {
-        comedi_close(dev);
-        return -1;
+        return sl_err_set(err, "comedi: nothing to play"), NULL;
+    struct cplay *c = calloc(1, sizeof *c);
+    if (!c)
+        return sl_err_set(err, "out of memory"), NULL;
+    c->started = -1; /* no command yet */
+    snprintf(c->path, sizeof c->path, "%s", path);
+    if (!(c->dev = comedi_open(path))) {
+        sl_err_set(err, "comedi: %s: not a comedi device: %s", path, cerr());
+        free(c);
+        return NULL;
+    }
+    c->sub = ao_subdevice(c->dev, path, p, err);
+    c->lsampl = c->sub >= 0 && (comedi_get_subdevice_flags(c->dev, (unsigned)c->sub) & SDF_LSAMPL);
+    c->size = c->lsampl ? sizeof(lsampl_t) : sizeof(sampl_t);
+    c->nchan = p->nchan;
+    c->n = p->n;
+    c->scan = c->size * p->nchan;
+    c->total = p->n * c->scan;
+    c->stop = p->stop;
+    memcpy(c->chan, p->chan, sizeof c->chan);
+    if (c->sub < 0 || !(c->codes = ao_codes(c->dev, path, c->sub, c->lsampl, p, err))) {
+        cplay_close(c);
+        return NULL;
     }
     unsigned chanlist[SL_PLAY_MAX_CHANNELS];
-    for (size_t c = 0; c < p->nchan; c++)
-        chanlist[c] = CR_PACK((unsigned)p->chan[c], 0, AREF_GROUND);
-    comedi_cmd cmd = {.subdev = (unsigned)sub,
+    for (size_t k = 0; k < p->nchan; k++)
+        chanlist[k] = CR_PACK((unsigned)p->chan[k], 0, AREF_GROUND);
+    comedi_cmd cmd = {.subdev = (unsigned)c->sub,
                       .flags = CMDF_WRITE,
                       .start_src = TRIG_INT,
                       .start_arg = 0,
@@ -578,9 +614,9 @@ static int cdev_play(const char *options, const struct sl_play *p, struct sl_pla
                       .chanlist = chanlist,
                       .chanlist_len = (unsigned)p->nchan};
     unsigned asked = cmd.scan_begin_arg;
-    int rc = comedi_command_test(dev, &cmd);
+    int rc = comedi_command_test(c->dev, &cmd);
     if (rc > 0)
-        rc = comedi_command_test(dev, &cmd);
+        rc = comedi_command_test(c->dev, &cmd);
     int fail = 0;
     if (rc != 0 || cmd.start_src != TRIG_INT || cmd.scan_begin_arg != asked)
         fail = sl_err_set(err,
@@ -589,75 +625,88 @@ static int cdev_play(const char *options, const struct sl_play *p, struct sl_pla
                           path, p->nchan, p->rate_hz,
                           cmd.start_src != TRIG_INT ? "grants no TRIG_INT start; " : "grants ",
                           cmd.scan_begin_arg ? 1e9 / cmd.scan_begin_arg : 0.0);
-    else if (comedi_command(dev, &cmd) < 0)
+    else if (comedi_command(c->dev, &cmd) < 0)
         fail = sl_err_set(err, "comedi: %s: the output command is refused: %s", path, cerr());
     if (fail) {
-        free(codes);
-        comedi_close(dev);
-        return -1;
+        cplay_close(c);
+        return NULL;
     }
-    int fd = comedi_fileno(dev);
-    fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) | O_NONBLOCK);
-    size_t total = p->n * scan, done = 0;
-    int bufsz = comedi_get_buffer_size(dev, (unsigned)sub);
+    c->started = 0;
+    c->rate = 1e9 / cmd.scan_begin_arg;
+    c->fd = comedi_fileno(c->dev);
+    fcntl(c->fd, F_SETFL, fcntl(c->fd, F_GETFL) | O_NONBLOCK);
+    int bufsz = comedi_get_buffer_size(c->dev, (unsigned)c->sub);
+    size_t cap = bufsz > 0 ? (size_t)bufsz / c->scan * c->scan : 0;
+    c->wr = ao_write(c->fd, c->codes, c->total < cap ? c->total : cap, c->stop, &c->done);
+    if (c->wr < 0 && errno != EINTR) {
+        sl_err_set(err, "comedi: %s: write: %s", path, strerror(errno));
+        cplay_close(c);
+        return NULL;
+    }
+    return c;
+}
+
+/* the internal trigger: the board begins to play */
+static int cplay_start(void *ctx, struct sl_err *err)
+{
+    struct cplay *c = ctx;
+    if (comedi_internal_trigger(c->dev, (unsigned)c->sub, 0) < 0)
+        return sl_err_set(err, "comedi: %s: the internal trigger is refused: %s", c->path, cerr());
+    c->t0 = seconds();
+    c->started = 1;
+    return 0;
+}
+
+/* the rest fed as the buffer drains, until the last frame is played or it
+ * ran out, or a stop; what happened in r, each channel read back */
+static int cplay_finish(void *ctx, struct sl_play_report *r, struct sl_err *err)
+{
+    struct cplay *c = ctx;
+    memset(r, 0, sizeof *r);
+    int bufsz = comedi_get_buffer_size(c->dev, (unsigned)c->sub);
     r->buffer_bytes = bufsz > 0 ? (size_t)bufsz : 0;
-    r->rate_hz = 1e9 / cmd.scan_begin_arg;
-    size_t first = total < r->buffer_bytes ? total : r->buffer_bytes / scan * scan;
-    /* the buffer's first part, then the start, then the rest as it drains */
-    int wr = ao_write(fd, codes, first, p->stop, &done);
-    double t0 = seconds(), t1 = t0;
-    if (wr == 0 && comedi_internal_trigger(dev, (unsigned)sub, 0) < 0) {
-        sl_err_set(err, "comedi: %s: the internal trigger is refused: %s", path, cerr());
-        comedi_cancel(dev, (unsigned)sub);
-        free(codes);
-        comedi_close(dev);
-        return -1;
-    }
-    t0 = seconds();
-    if (wr == 0)
-        wr = ao_write(fd, codes, total, p->stop, &done);
-    int e = wr < 0 ? errno : 0;
-    /* then until the board has played the last frame */
-    double limit = t0 + (double)p->n / r->rate_hz + 5.0;
-    while (wr == 0 && (comedi_get_subdevice_flags(dev, (unsigned)sub) & SDF_RUNNING) &&
-           !(p->stop && *p->stop) && seconds() < limit)
+    r->rate_hz = c->rate;
+    if (c->wr == 0)
+        c->wr = ao_write(c->fd, c->codes, c->total, c->stop, &c->done);
+    int e = c->wr < 0 ? errno : 0;
+    double limit = c->t0 + (double)c->n / c->rate + 5.0; /* then until the last frame */
+    while (c->wr == 0 && (comedi_get_subdevice_flags(c->dev, (unsigned)c->sub) & SDF_RUNNING) &&
+           !(c->stop && *c->stop) && seconds() < limit)
         usleep(500);
-    t1 = seconds();
-    int left = comedi_get_buffer_contents(dev, (unsigned)sub);
+    r->elapsed_s = seconds() - c->t0;
+    int left = comedi_get_buffer_contents(c->dev, (unsigned)c->sub);
     size_t pending = left > 0 ? (size_t)left : 0;
-    r->consumed = (done > pending ? done - pending : 0) / scan;
-    r->elapsed_s = t1 - t0;
-    r->stopped = e == EINTR || (p->stop && *p->stop);
-    r->underrun = !r->stopped && (e == EPIPE || r->consumed < p->n);
-    if (wr < 0 && !r->stopped && e != EPIPE) {
-        sl_err_set(err, "comedi: %s: write: %s", path, strerror(e));
-        fail = -1;
-    }
-    comedi_cancel(dev, (unsigned)sub);
-    for (size_t c = 0; c < p->nchan; c++) {
-        size_t k = (r->consumed ? r->consumed - 1 : 0) * p->nchan + c;
+    r->consumed = (c->done > pending ? c->done - pending : 0) / c->scan;
+    r->stopped = e == EINTR || (c->stop && *c->stop);
+    r->underrun = !r->stopped && (e == EPIPE || r->consumed < c->n);
+    int fail = 0;
+    if (c->wr < 0 && !r->stopped && e != EPIPE)
+        fail = sl_err_set(err, "comedi: %s: write: %s", c->path, strerror(e));
+    comedi_cancel(c->dev, (unsigned)c->sub);
+    c->started = -1;
+    for (size_t k = 0; k < c->nchan; k++) {
+        size_t at = ((r->consumed ? r->consumed - 1 : 0) * c->nchan + k) * c->size;
         lsampl_t v = 0;
-        if (lsampl)
-            memcpy(&v, codes + k * size, size);
-        else {
+        if (c->lsampl) {
+            memcpy(&v, c->codes + at, c->size);
+        } else {
             sampl_t x;
-            memcpy(&x, codes + k * size, size);
+            memcpy(&x, c->codes + at, c->size);
             v = x;
         }
-        r->last_code[c] = r->consumed ? (long)v : -1;
+        r->last_code[k] = r->consumed ? (long)v : -1;
         lsampl_t back;
-        unsigned ch = (unsigned)p->chan[c];
-        if (comedi_data_read(dev, (unsigned)sub, ch, 0, AREF_GROUND, &back) >= 0) {
-            r->readback_code[c] = (long)back;
-            r->readback_v[c] = comedi_to_phys(back, comedi_get_range(dev, (unsigned)sub, ch, 0),
-                                              comedi_get_maxdata(dev, (unsigned)sub, ch));
+        unsigned ch = (unsigned)c->chan[k];
+        if (comedi_data_read(c->dev, (unsigned)c->sub, ch, 0, AREF_GROUND, &back) >= 0) {
+            r->readback_code[k] = (long)back;
+            r->readback_v[k] =
+                comedi_to_phys(back, comedi_get_range(c->dev, (unsigned)c->sub, ch, 0),
+                               comedi_get_maxdata(c->dev, (unsigned)c->sub, ch));
         } else {
-            r->readback_code[c] = -1;
-            r->readback_v[c] = NAN;
+            r->readback_code[k] = -1;
+            r->readback_v[k] = NAN;
         }
     }
-    free(codes);
-    comedi_close(dev);
     return fail;
 }
 
@@ -672,5 +721,8 @@ const struct sl_driver sl_driver_comedi = {
     .close = cdev_close,
     .dio_read = cdev_dio_read,
     .start_external = cdev_start_external,
-    .play = cdev_play,
+    .play_open = cplay_open,
+    .play_start = cplay_start,
+    .play_finish = cplay_finish,
+    .play_close = cplay_close,
 };

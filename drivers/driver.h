@@ -124,14 +124,23 @@ struct sl_driver {
      * (comedi: start_src TRIG_EXT, the line as start_arg): -1, and nothing
      * started, when the board cannot (NULL: no external start) */
     int (*start_external)(void *ctx, int line, struct sl_err *err);
-    /* Play p on the board's analogue output, as one asynchronous command
-     * started by its internal trigger once the buffer holds its first part,
-     * fed until the last frame is played: 0 with what happened in *r (an
-     * underrun or a stop is 0 too, said in r), -1 when it cannot play
-     * (no analogue output, a rate or a voltage it refuses) with nothing
-     * sent. NULL: the source has no analogue output. */
-    int (*play)(const char *options, const struct sl_play *p, struct sl_play_report *r,
-                struct sl_err *err);
+    /* A drive signal on the board's analogue output, as one asynchronous
+     * command started by its internal trigger (NULL: the source has no
+     * analogue output):
+     *  - play_open: the command given and the buffer's first part written,
+     *    nothing played yet; NULL when it cannot play (no analogue output,
+     *    a rate, channel or voltage it refuses), nothing sent;
+     *  - play_start: the internal trigger, the board begins;
+     *  - play_finish: fed as the buffer drains until the last frame is
+     *    played: 0 with what happened in *r (an underrun or a stop is 0 too,
+     *    said in r), -1 on another failure;
+     *  - play_close: stopped if still playing, and freed.
+     * p need last only until play_open returns, but for p->stop, which
+     * play_finish watches. */
+    void *(*play_open)(const char *options, const struct sl_play *p, struct sl_err *err);
+    int (*play_start)(void *pctx, struct sl_err *err);
+    int (*play_finish)(void *pctx, struct sl_play_report *r, struct sl_err *err);
+    void (*play_close)(void *pctx);
 };
 
 /* The drivers this build has, NULL-terminated; comedi only when built. */

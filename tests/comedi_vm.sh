@@ -151,13 +151,16 @@ shakelab drive play --driver comedi:/dev/comedi0 --file /ramp.wav --volts-per-g 
     >chan.out 2>chan.err
 out "CHAN_RC \$?"
 shakelab --db vm.db runs --csv >runs.csv
+shakelab --db vm.db record --driver comedi:/dev/comedi0 --channels /map2.ini --play /ramp.wav \
+    --volts-per-g 10 --out played >recplay.out 2>recplay.err
+out "RECPLAY_RC \$?"
 # the run files are named run-NNNNNN-IDENTITY.wav; a source refused leaves no run
 cp runs/run-000001-*.wav rec.wav; cp ovr/run-000002-*.wav ovr.wav; cp cal/run-000003-*.wav cal.wav
 cp trig/run-000004-*.wav trig.wav
 ls dio ext >leftover.txt 2>&1
 for f in rec.err ovr.err bad.err cal.err cal3.err calbad.err runs.csv rec.wav ovr.wav cal.wav \
     trig.err trig.wav dio0.err dio1.err dio9.err ext.err leftover.txt armovr.err play.out \
-    play.err und.out und.err range.err chan.err; do
+    play.err und.out und.err range.err chan.err recplay.out recplay.err; do
     out "BEGIN \$f"; base64 \$f >/dev/ttyS1; out "END \$f"
 done
 out "DONE"
@@ -195,7 +198,7 @@ grep -q DONE data.txt || { echo "FAIL: the VM did not finish"; tail -30 console.
 extract() { awk -v f="$1" '$0 == "BEGIN " f { on = 1; next } $0 == "END " f { on = 0 } on' data.txt | base64 -d; }
 for f in rec.err ovr.err bad.err cal.err cal3.err calbad.err runs.csv rec.wav ovr.wav cal.wav \
     trig.err trig.wav dio0.err dio1.err dio9.err ext.err leftover.txt armovr.err play.out \
-    play.err und.out und.err range.err chan.err; do
+    play.err und.out und.err range.err chan.err recplay.out recplay.err; do
     extract $f >$f
 done
 
@@ -331,6 +334,17 @@ check 'python3 -c "import re, sys; n = int(re.search(r\"after (\d+) frames\", op
 check 'grep -q "^RANGE_RC 1$" data.txt && grep -q "output channel 0: the drive reaches 50 V at frame 2999, beyond its range -10 to 10 V" range.err'
 check 'grep -q "^CHAN_RC 1$" data.txt && grep -q "the analogue output has 8 channels (0-7), not 9" chan.err'
 echo "comedi-vm: underrun: $(head -1 und.err)"
+# the drive started with a recording: its output command armed first and
+# triggered the moment the acquisition starts; the run lasts the drive and
+# 1 s more (700 frames at 100 S/s), the drive plays whole
+check 'grep -q "^RECPLAY_RC 0$" data.txt && grep -q "^run 6 complete: 700 frames" recplay.out'
+check 'python3 - recplay.out <<"PY"
+import re, sys
+t = open(sys.argv[1]).read()
+m = re.search(r"drive +/ramp.wav: 3000 frames at 500 S/s in ([0-9.]+) s", t)
+assert m and abs(float(m.group(1)) / 6.0 - 1) < 0.02, t
+print("comedi-vm: recorded while playing: 700 frames at 100 S/s, the drive 3000 frames in %s s" % m.group(1))
+PY'
 
 echo "comedi-vm: $checks checks, $fails failed"
 [ "$fails" -eq 0 ] && [ "$checks" -gt 0 ]

@@ -230,4 +230,10 @@ expect 2 "give --volts-per-g V or --volts-per-m V (one of them)" \
 expect 2 "--ao: '0,0' is not H or H,V (two different channels)" \
     $SL drive play --driver comedi:/dev/null --file "$T/drv/p-run0011.wav" --volts-per-m 5 --ao 0,0
 expect 2 "--driver comedi:DEVICE and --file DRIVE.wav are required" $SL drive play --volts-per-g 1
+expect 1 "the sim driver has no analogue output" $SL --db "$DB" record --out runs \
+    --channels "$MAP" --driver "sim:drive=$T/drv/p-run0011.wav,mu_s=0.3,mu_d=0.21" \
+    --play "$T/drv/p-run0011.wav" --volts-per-g 1
+expect 2 "--ao, --volts-per-g and --volts-per-m go with --play" $SL --db "$DB" record \
+    --out runs --channels "$MAP" --driver "sim:drive=$T/drv/p-run0011.wav,mu_s=0.3,mu_d=0.21" \
+    --volts-per-g 1
 finish test_drive

@@ -432,6 +432,8 @@ int sl_acq_arm(struct sl_acq *a, struct sl_acq_armed *ar, struct sl_err *err)
             : a->d->start && a->d->start(a->ctx, err) < 0)
         return -1;
     a->started = 1;
+    if (o->on_start && o->on_start(o->start_user, err) < 0)
+        return -1;
     for (;;) {
         if (o->stop && *o->stop)
             return 0;

@@ -39,6 +39,10 @@ struct sl_acq_opts {
      * failed write, the frames that did reach it) */
     void (*sink)(void *user, const struct sl_stream_info *si, const void *frames, size_t n);
     void *sink_user;
+    /* optional: called the moment the driver has started (what must begin
+     * with the acquisition: a drive's output); -1 fails the start */
+    int (*on_start)(void *user, struct sl_err *err);
+    void *start_user;
 };
 
 struct sl_acq_result {

@@ -199,4 +199,10 @@ struct sl_table;
 struct sl_lab_drive_opts;
 int cli_drive_opts(const char *cmd, const char *table_path, double mass_kg, double taper_s,
                    struct sl_table *table, struct sl_lab_drive_opts *o);
+/* drive play and record --play: the drive file on uri's analogue output,
+ * --volts-per-g or --volts-per-m and --ao (NULL: 0,1) checked into o:
+ * CLI_GO_ON, or the exit code after saying why */
+struct sl_lab_play_opts;
+int cli_play_opts(const char *cmd, const char *uri, const char *file, double vg, double vm,
+                  const char *ao, struct sl_lab_play_opts *o);
 #endif

@@ -8,6 +8,7 @@
 #include "cli.h"
 #include "formats/table.h"
 #include "lab/drivefiles.h"
+#include "lab/play.h"
 #include "model/err.h"
 #include "store/store.h"
 
@@ -65,9 +66,30 @@ int cli_drive_opts(const char *cmd, const char *table_path, double mass_kg, doub
     return CLI_GO_ON;
 }
 
+int cli_play_opts(const char *cmd, const char *uri, const char *file, double vg, double vm,
+                  const char *ao, struct sl_lab_play_opts *o)
+{
+    if (isnan(vg) == isnan(vm))
+        return cli_usage(cmd, "give --volts-per-g V or --volts-per-m V (one of them)");
+    if (!((isnan(vg) ? vm : vg) > 0))
+        return cli_usage(cmd, "the volts per unit must be above 0");
+    int h = 0, v = -1;
+    char tail[2];
+    int got = sscanf(ao ? ao : "0,1", "%d,%d%1s", &h, &v, tail);
+    if (got < 1 || got > 2 || h < 0 || (got == 2 && (v < 0 || v == h)))
+        return cli_usage(cmd, "--ao: '%s' is not H or H,V (two different channels)", ao);
+    *o = (struct sl_lab_play_opts){.uri = uri,
+                                   .file = file,
+                                   .volts_per_g = isnan(vg) ? 0 : vg,
+                                   .volts_per_m = isnan(vm) ? 0 : vm,
+                                   .ao_h = h,
+                                   .ao_v = got == 2 ? v : -1};
+    return CLI_GO_ON;
+}
+
 static int play(const struct cli *c, int argc, char **argv)
 {
-    const char *uri = NULL, *file = NULL, *ao = "0,1";
+    const char *uri = NULL, *file = NULL, *ao = NULL;
     double vg = NAN, vm = NAN;
     const struct cli_opt opts[] = {
         CLI_OPT("driver", CLI_STRING, &uri),     CLI_OPT("file", CLI_STRING, &file),
@@ -79,26 +101,13 @@ static int play(const struct cli *c, int argc, char **argv)
         rc = cli_usage("drive play", "unexpected argument '%s'", argv[next]);
     else if (rc == CLI_GO_ON && (!uri || !file))
         rc = cli_usage("drive play", "--driver comedi:DEVICE and --file DRIVE.wav are required");
-    else if (rc == CLI_GO_ON && isnan(vg) == isnan(vm))
-        rc = cli_usage("drive play", "give --volts-per-g V or --volts-per-m V (one of them)");
-    else if (rc == CLI_GO_ON && !((isnan(vg) ? vm : vg) > 0))
-        rc = cli_usage("drive play", "the volts per unit must be above 0");
-    int h = 0, v = -1;
-    char tail[2];
-    int got = rc == CLI_GO_ON ? sscanf(ao, "%d,%d%1s", &h, &v, tail) : 0;
-    if (rc == CLI_GO_ON && (got < 1 || got > 2 || h < 0 || (got == 2 && (v < 0 || v == h))))
-        rc = cli_usage("drive play", "--ao: '%s' is not H or H,V (two different channels)", ao);
+    struct sl_lab_play_opts o;
+    if (rc == CLI_GO_ON)
+        rc = cli_play_opts("drive play", uri, file, vg, vm, ao, &o);
     if (rc != CLI_GO_ON)
         return rc;
-    if (got == 1)
-        v = -1;
-    struct sl_lab_play_opts o = {.uri = uri,
-                                 .file = file,
-                                 .volts_per_g = isnan(vg) ? 0 : vg,
-                                 .volts_per_m = isnan(vm) ? 0 : vm,
-                                 .ao_h = h,
-                                 .ao_v = v,
-                                 .stop = c->stop};
+    o.stop = c->stop;
+    int h = o.ao_h, v = o.ao_v;
     struct sl_play_report r;
     struct sl_err e;
     if (sl_lab_drive_play(&o, &r, &e) < 0)

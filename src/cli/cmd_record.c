@@ -11,6 +11,7 @@
 #include "drivers/driver.h"
 #include "acq/trigger.h"
 #include "formats/chanmap.h"
+#include "lab/play.h"
 #include "lab/record.h"
 #include "lab/replay.h"
 #include "model/err.h"
@@ -32,6 +33,8 @@ static const char help[] =
     "                       [--pre-trigger S] [--post-trigger S]\n"
     "                       [--stop-quiet S --quiet-level LEVEL]\n"
     "                       [--plan P --next | --plan-run N]\n"
+    "                       [--play DRIVE.wav (--volts-per-g V | --volts-per-m V)\n"
+    "                        [--ao H[,V]]]\n"
     "       shakelab record --driver list\n"
     "\n"
     "Streams a run from the driver into DIR/run-NNNNNN-ID.wav (default DIR: the\n"
@@ -68,12 +71,18 @@ static const char help[] =
     "frame, and a triggered one its trigger (runs show).\n"
     "--plan P --next records the plan's next planned run without an accepted run,\n"
     "--plan-run N a given one: the record name, --hpga, --k and --rep come from\n"
-    "the plan, and the run is kept as an attempt at it (see 'shakelab plan').\n";
+    "the plan, and the run is kept as an attempt at it (see 'shakelab plan').\n"
+    "--play DRIVE.wav plays a drive file on the same board's analogue output as\n"
+    "'shakelab drive play' does, its command armed before and started by its\n"
+    "internal trigger the moment the acquisition starts; without --duration the\n"
+    "run lasts the drive and 1 s more. An underrun or a drive cut short by the\n"
+    "run's end is said (exit 1); the run is kept.\n";
 
 /* the options, as given */
 struct record_args {
     const char *uri, *mapfile, *name, *label, *out, *speed, *surface;
-    const char *trigger, *quiet_level, *plan;
+    const char *trigger, *quiet_level, *plan, *play, *ao;
+    double volts_per_g, volts_per_m;
     char *owned_name; /* the planned run's record name (malloc'd) */
     long plan_run;
     int next;
@@ -214,6 +223,24 @@ static int report(struct sl_store *st, const struct record_args *a,
                res->sha256);
         if (res->logged)
             summary(st, res->run_id);
+    }
+    if (a->play && res->play_started) {
+        const struct sl_play_report *p = &res->play;
+        if (!a->quiet)
+            printf("  drive      %s: %zu frames at %g S/s in %.3f s from the acquisition's "
+                   "start\n",
+                   a->play, p->consumed, p->rate_hz, p->elapsed_s);
+        if (!res->played)
+            return cli_error("record", "run %lld: the drive failed: %s", (long long)res->run_id,
+                             res->play_err.msg);
+        if (p->underrun)
+            return cli_error("record",
+                             "run %lld: the drive underran: the board ran out of samples after "
+                             "%zu frames",
+                             (long long)res->run_id, p->consumed);
+        if (p->stopped)
+            return cli_error("record", "run %lld: the drive was cut short after %zu frames",
+                             (long long)res->run_id, p->consumed);
     }
     return rc;
 }
@@ -388,8 +415,14 @@ static int planned(const struct cli *c, struct record_args *a, struct sl_store *
 int cmd_record(const struct cli *c, int argc, char **argv)
 {
     /* the run folder and the surface: as configured, else runs/ and 'default' */
-    struct record_args a = {
-        .out = c->out_dir, .surface = c->surface, .hpga_g = NAN, .k = NAN, .rep = -1, .pre_s = NAN};
+    struct record_args a = {.out = c->out_dir,
+                            .surface = c->surface,
+                            .hpga_g = NAN,
+                            .k = NAN,
+                            .rep = -1,
+                            .pre_s = NAN,
+                            .volts_per_g = NAN,
+                            .volts_per_m = NAN};
     const struct cli_opt opts[] = {
         CLI_OPT("driver", CLI_STRING, &a.uri),
         CLI_OPT("channels", CLI_STRING, &a.mapfile),
@@ -414,6 +447,10 @@ int cmd_record(const struct cli *c, int argc, char **argv)
         CLI_OPT("plan", CLI_STRING, &a.plan),
         CLI_OPT("next", CLI_FLAG, &a.next),
         CLI_OPT_INT("plan-run", &a.plan_run, 1, 1L << 53),
+        CLI_OPT("play", CLI_STRING, &a.play),
+        CLI_OPT("volts-per-g", CLI_DOUBLE, &a.volts_per_g),
+        CLI_OPT("volts-per-m", CLI_DOUBLE, &a.volts_per_m),
+        CLI_OPT("ao", CLI_STRING, &a.ao),
         {0},
     };
     int next, rc = cli_parse("record", help, opts, argc, argv, 1, &next);
@@ -495,6 +532,17 @@ int cmd_record(const struct cli *c, int argc, char **argv)
                               .source_sha256 = src.shakelab ? src.sha256 : NULL,
                               .trigger = &trig,
                               .plan_run_id = plan_run_id};
+    struct sl_lab_play_opts play;
+    if (a.play) {
+        if ((rc = cli_play_opts("record", r.uri, a.play, a.volts_per_g, a.volts_per_m, a.ao,
+                                &play)) != CLI_GO_ON)
+            goto out;
+        rc = CLI_FAIL;
+        r.play = &play;
+    } else if (a.ao || !isnan(a.volts_per_g) || !isnan(a.volts_per_m)) {
+        rc = cli_usage("record", "--ao, --volts-per-g and --volts-per-m go with --play");
+        goto out;
+    }
     struct sl_lab_recorded res;
     if (sl_lab_record(st, &r, &res, &e) < 0) /* nothing was recorded, no file made */
         rc = cli_fail("record", &e);

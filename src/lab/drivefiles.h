@@ -11,7 +11,6 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "drivers/driver.h"
 #include "formats/drivefile.h"
 #include "model/baseline.h"
 
@@ -65,20 +64,5 @@ void sl_lab_drives_free(struct sl_lab_drives *d);
 int sl_lab_drives(struct sl_store *st, const char *plan, int64_t plan_run_id,
                   const struct sl_lab_drive_opts *o, const char *out_dir, struct sl_lab_drives *out,
                   struct sl_err *err);
-
-/* A drive file played on a board's analogue output (drivers/driver.h's
- * play): the horizontal on channel ao_h and, ao_v >= 0, the vertical on
- * ao_v, as acceleration at volts_per_g V/g or (volts_per_m > 0 instead)
- * as displacement at volts_per_m V/m, at the file's rate. */
-struct sl_lab_play_opts {
-    const char *uri, *file;
-    double volts_per_g, volts_per_m; /* one of them > 0 */
-    int ao_h, ao_v;
-    volatile sig_atomic_t *stop;
-};
-/* 0 with the board's report (an underrun or a stop said there); -1 when it
- * cannot be played, nothing sent */
-int sl_lab_drive_play(const struct sl_lab_play_opts *o, struct sl_play_report *r,
-                      struct sl_err *err);
 
 #endif

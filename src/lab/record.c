@@ -2,6 +2,7 @@
 #include "record.h"
 
 #include <errno.h>
+#include <pthread.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -17,6 +18,7 @@
 #include "lab/runs.h"
 #include "model/campaign.h"
 #include "model/paper.h"
+#include "lab/play.h"
 #include "store/campaigns.h"
 #include "store/runs.h"
 #include "store/store.h"
@@ -171,6 +173,52 @@ static void log_end(struct sl_store *st, const struct sl_reduce_opts *ro, struct
     }
 }
 
+/* the drive played with the run: started with the acquisition, fed on a
+ * thread of its own until its end, stopped when the run ends first */
+struct player {
+    struct sl_lab_play *pl;
+    struct sl_lab_play_opts o;
+    volatile sig_atomic_t stop;
+    pthread_t thread;
+    int started;
+    struct sl_lab_recorded *res;
+};
+
+static void *player_feed(void *user)
+{
+    struct player *p = user;
+    p->res->played = sl_lab_play_finish(p->pl, &p->res->play, &p->res->play_err) == 0;
+    return NULL;
+}
+
+static int player_start(void *user, struct sl_err *err)
+{
+    struct player *p = user;
+    if (sl_lab_play_start(p->pl, err) < 0)
+        return -1;
+    if (pthread_create(&p->thread, NULL, player_feed, p) != 0) {
+        p->stop = 1; /* the board plays what its buffer holds, then stops */
+        return sl_err_set(err, "cannot start the drive's feeder thread");
+    }
+    p->started = p->res->play_started = 1;
+    return 0;
+}
+
+/* the run over: the drive stopped if it still plays, its thread joined */
+static void player_end(struct player *p)
+{
+    if (!p->pl)
+        return;
+    if (p->started) {
+        p->stop = 1;
+        pthread_join(p->thread, NULL);
+    } else {
+        sl_err_set(&p->res->play_err, "the drive was never started");
+    }
+    sl_lab_play_close(p->pl);
+    p->pl = NULL;
+}
+
 int sl_lab_record(struct sl_store *st, const struct sl_lab_record *r, struct sl_lab_recorded *res,
                   struct sl_err *err)
 {
@@ -202,8 +250,30 @@ int sl_lab_record(struct sl_store *st, const struct sl_lab_record *r, struct sl_
                              .sink = stream_reduce_block,
                              .sink_user = &sr,
                              .trigger = r->trigger};
+    /* a drive to play: read and armed (nothing plays yet) before the source */
+    struct player *player = calloc(1, sizeof *player);
+    if (!player) {
+        free(drive);
+        return sl_err_set(err, "out of memory");
+    }
+    player->res = res;
+    if (r->play) {
+        player->o = *r->play;
+        player->o.stop = &player->stop;
+        if (!(player->pl = sl_lab_play_open(&player->o, err))) {
+            free(player);
+            free(drive);
+            return -1;
+        }
+        ao.on_start = player_start;
+        ao.start_user = player;
+        if (!(ao.duration_s > 0))
+            ao.duration_s = sl_lab_play_duration(player->pl) + 1.0;
+    }
     struct make_file mf = {.acq = sl_acq_open(&ao, err)};
     if (!mf.acq) {
+        player_end(player);
+        free(player);
         free(drive);
         return -1;
     }
@@ -218,6 +288,8 @@ int sl_lab_record(struct sl_store *st, const struct sl_lab_record *r, struct sl_
                        what);
         res->never_fired = armed == 0;
         sl_acq_close(mf.acq);
+        player_end(player);
+        free(player);
         free(drive);
         return -1;
     }
@@ -236,6 +308,8 @@ int sl_lab_record(struct sl_store *st, const struct sl_lab_record *r, struct sl_
             sl_err_set(err, "out of memory");
         free(map_text);
         sl_acq_close(mf.acq);
+        player_end(player);
+        free(player);
         free(drive);
         return -1;
     }
@@ -272,11 +346,15 @@ int sl_lab_record(struct sl_store *st, const struct sl_lab_record *r, struct sl_
     free(map_text);
     if (rc < 0) {
         sl_acq_close(mf.acq);
+        player_end(player);
+        free(player);
         free(drive);
         return -1;
     }
     sl_acq_record(mf.acq, &res->acq, &res->acq_err);
     sl_acq_close(mf.acq);
+    player_end(player);
+    free(player);
     struct sl_reduce_targets t = {r->target_hpga_g, r->target_k, NAN, NAN};
     log_end(st, &ro, &sr, &t, res);
     sl_reducer_free(sr.r);

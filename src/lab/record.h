@@ -15,8 +15,11 @@
 #include <stdint.h>
 
 #include "acq/acq.h"
+#include "drivers/driver.h"
 #include "model/err.h"
 #include "reduce/reduce.h"
+
+struct sl_lab_play_opts;
 
 struct sl_chanmap;
 struct sl_store;
@@ -41,6 +44,10 @@ struct sl_lab_record {
     int live;                         /* live status on stderr */
     const struct sl_trigger *trigger; /* NULL: manual (acq/trigger.h) */
     int64_t plan_run_id;              /* the planned run this is an attempt at; 0: none */
+    /* a drive file played on the board's analogue output, started the
+     * moment the acquisition starts (lab/drivefiles.h; NULL: none); without
+     * a duration the run lasts the drive and 1 s more */
+    const struct sl_lab_play_opts *play;
 };
 
 struct sl_lab_recorded {
@@ -58,6 +65,11 @@ struct sl_lab_recorded {
     struct sl_err reduce_err;
     struct sl_acq_armed armed; /* where the run began in the source */
     int never_fired;           /* -1 returned: a stop or the source's end came first */
+    /* the drive played with it: started, and what the board did (played,
+     * else play_err says why not) */
+    int play_started, played;
+    struct sl_play_report play;
+    struct sl_err play_err;
 };
 
 /* 0 once the run's file exists (res says how the run went); -1 when nothing
