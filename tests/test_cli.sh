@@ -40,7 +40,44 @@ check 'SHAKELAB_DB="$DB" $SL motion list --csv | grep -q "^2,s6b,"'
 # --- predict: CSV contract, and the store's aggregates against sqlite3's own
 $SL --db "$DB" predict --motions s6 --mu-d 0.2,0.3 --hpga 0.3:0.5:0.1 --k 0,1/3 --threads 2 \
     --name two --csv >p2.csv || no "predict"
-check '[ "$(head -1 p2.csv)" = "hpga_g,k,mu_d,n_motions,mean_peak_disp_in,mean_acc_at_peak_g,threshold_in,p_exceed" ]'
+check '[ "$(head -1 p2.csv)" = "hpga_g,k,mu_d,n_motions,mean_peak_disp_in,mean_acc_at_peak_g,threshold_in,p_exceed,se_mean_peak_disp_in,se_p" ]'
+# the Monte-Carlo errors (issue 16, item 3) against python's statistics module
+# on the stored solutions: the mean's standard error and the binomial one
+sqlite3 -csv "$DB" "SELECT mu_d, hpga_g, k, peak_disp_m FROM prediction_full WHERE campaign_id = 1" >sol.csv
+check 'python3 - sol.csv p2.csv <<"PY"
+import csv, math, statistics, sys
+from collections import defaultdict
+peaks = defaultdict(list)
+for mu, h, k, x in csv.reader(open(sys.argv[1])):
+    peaks[(round(float(mu), 9), round(float(h), 9), round(float(k), 6))].append(float(x) / 0.0254)
+rows = list(csv.DictReader(open(sys.argv[2])))
+for r in rows:
+    x = peaks[(round(float(r["mu_d"]), 9), round(float(r["hpga_g"]), 9), round(float(r["k"]), 6))]
+    n = len(x)
+    assert n == int(r["n_motions"]) == 6
+    se = statistics.stdev(x) / math.sqrt(n)
+    p = sum(v > float(r["threshold_in"]) for v in x) / n
+    assert abs(float(r["se_mean_peak_disp_in"]) - se) <= 1e-6 + 1e-6 * se, (r, se)
+    assert abs(float(r["se_p"]) - math.sqrt(p * (1 - p) / n)) <= 1e-6, (r, p)
+assert any(float(r["se_p"]) > 0 for r in rows) and any(float(r["se_mean_peak_disp_in"]) > 0 for r in rows)
+PY'
+# a store from before schema 015 gets the standard deviations from its
+# solutions: the column and view taken back to 014's, then migrated again
+cp "$DB" old15.db
+sqlite3 old15.db "SELECT cell_id, sd_peak_disp_m FROM prediction_cell ORDER BY cell_id" >sd_new.txt
+sqlite3 old15.db "DROP VIEW cell_prediction;
+  CREATE VIEW cell_prediction AS SELECT c.campaign_id, c.mu_d, c.hpga_g, c.k, e.threshold_in, c.n,
+    c.mean_peak_disp_m / 0.0254 AS mean_peak_disp_in, c.mean_acc_at_peak_ms2 / 9.80665 AS mean_acc_at_peak_g,
+    CAST(e.n_exceed AS REAL) / c.n AS p_exceed FROM prediction_cell c JOIN prediction_exceed e USING (cell_id)
+    WHERE c.campaign_id IN (SELECT campaign_id FROM campaign WHERE status = 'complete');
+  ALTER TABLE prediction_cell DROP COLUMN sd_peak_disp_m; PRAGMA user_version = 14;" || no "downgrade"
+$SL --db old15.db campaigns >/dev/null || no "migrate 14 -> 15"
+check 'python3 - sd_new.txt <<PY
+import sqlite3, sys
+new = dict(tuple(map(float, l.split("|"))) for l in open(sys.argv[1]))
+got = dict(sqlite3.connect("old15.db").execute("SELECT cell_id, sd_peak_disp_m FROM prediction_cell"))
+assert len(got) == len(new) > 0 and all(abs(got[c] - new[c]) <= 1e-12 * (1 + new[c]) for c in new), (got, new)
+PY'
 check '[ "$(tail -n +2 p2.csv | wc -l)" = 96 ]'
 check 'grep -q "^0.4,0.333333,0.2,6," p2.csv'
 check '[ "$(q "SELECT count(*) FROM prediction_full WHERE campaign_id = 1")" = 72 ]'
@@ -79,7 +116,7 @@ sid=$(q "SELECT campaign_id FROM campaign WHERE name = 'still'")
 check '[ "$(q "SELECT count(*), max(peak_disp_m), max(slide_time_s) FROM prediction_full WHERE campaign_id = $sid")" = "12|0.0|0.0" ]'
 check '[ "$(q "SELECT count(*) FROM prediction_full WHERE campaign_id = $sid AND NOT abs(acc_at_peak_ms2 - hpga_g * 9.80665) < 1e-12")" = 0 ]'
 check '[ "$(q "SELECT mu_s FROM campaign WHERE campaign_id = $sid")" = 0.50005 ]'
-check 'grep -q "^0.5,0.000000,0.2,6,0.000000,0.500000,0.1,0.000000$" still.csv'
+check 'grep -q "^0.5,0.000000,0.2,6,0.000000,0.500000,0.1,0.000000,0.000000,0.000000$" still.csv'
 $SL --db "$DB" predict --motions s6 --mu-d 0.2 --mu-s 0.49995 --hpga 0.5 --k 0 --name moves \
     >/dev/null || no "predict mu_s < HPGA"
 check '[ "$(q "SELECT count(*) FROM prediction_full p JOIN campaign c USING (campaign_id) WHERE c.name = '\''moves'\'' AND p.peak_disp_m > 0")" = 6 ]'

@@ -255,6 +255,12 @@ void sl_campaign_cell(const struct sl_prediction *out, size_t nm, const struct s
     c->n = nm;
     c->mean_peak_disp_m = nm ? sp / nm : 0.0;
     c->mean_acc_at_peak_ms2 = nm ? sa / nm : 0.0;
+    double ss = 0.0; /* about the mean, a second pass: no cancellation */
+    for (size_t im = 0; im < nm; im++) {
+        double d = out[sl_grid_slot(g, im, iu, ih, ik)].peak_disp_m - c->mean_peak_disp_m;
+        ss += d * d;
+    }
+    c->sd_peak_disp_m = nm > 1 ? sqrt(ss / (double)(nm - 1)) : 0.0;
 }
 
 void sl_campaign_cells(const struct sl_prediction *out, size_t nm, const struct sl_grid *g,

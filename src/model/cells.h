@@ -13,6 +13,10 @@ struct sl_cell_model {
     int n; /* motions */
     double mean_peak_disp_in, mean_acc_at_peak_g;
     double p_exceed; /* the fraction of motions sliding beyond the threshold */
+    /* Monte-Carlo standard errors: of the mean peak (sd / sqrt n; NAN for a
+     * campaign stored before schema 015 without its solutions), and the
+     * binomial sqrt(p (1 - p) / n) of p_exceed */
+    double se_mean_peak_disp_in, se_p;
 };
 
 /* experiment beside model for a cell that has runs (the cell_compare view,

@@ -47,15 +47,20 @@ static const struct sl_cell_model *cell_at(const struct sl_cell_model *c, size_t
     return NULL;
 }
 
+static void num(FILE *out, const char *fmt, int width, double v);
+
 int sl_report_model_cells(FILE *out, const struct sl_cell_model *c, size_t n, int csv)
 {
     if (csv) {
         fprintf(out, "hpga_g,k,mu_d,n_motions,mean_peak_disp_in,mean_acc_at_peak_g,threshold_in,"
-                     "p_exceed\n");
-        for (size_t i = 0; i < n; i++)
-            fprintf(out, "%g,%.6f,%g,%d,%.6f,%.6f,%g,%.6f\n", c[i].hpga_g, c[i].k, c[i].mu_d,
-                    c[i].n, c[i].mean_peak_disp_in, c[i].mean_acc_at_peak_g, c[i].threshold_in,
+                     "p_exceed,se_mean_peak_disp_in,se_p\n");
+        for (size_t i = 0; i < n; i++) {
+            fprintf(out, "%g,%.6f,%g,%d,%.6f,%.6f,%g,%.6f,", c[i].hpga_g, c[i].k, c[i].mu_d, c[i].n,
+                    c[i].mean_peak_disp_in, c[i].mean_acc_at_peak_g, c[i].threshold_in,
                     c[i].p_exceed);
+            num(out, "%.6f", 0, c[i].se_mean_peak_disp_in);
+            fprintf(out, ",%.6f\n", c[i].se_p);
+        }
         return 0;
     }
     size_t nmu, nh, nk, nt;

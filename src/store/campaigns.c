@@ -294,6 +294,7 @@ static int add_cell(struct writer *w, int64_t id, size_t ic, sqlite3_int64 *cell
     sqlite3_bind_int64(sc, 5, (sqlite3_int64)w->cell.n);
     sqlite3_bind_double(sc, 6, w->cell.mean_peak_disp_m);
     sqlite3_bind_double(sc, 7, w->cell.mean_acc_at_peak_ms2);
+    sqlite3_bind_double(sc, 8, w->cell.sd_peak_disp_m);
     if (sl_db_step_done(w->st, sc, err, "cannot add a cell") < 0)
         return -1;
     *cell_id = sqlite3_last_insert_rowid(w->st->db);
@@ -348,7 +349,8 @@ static int write_rows(struct writer *w, int64_t id, struct sl_err *err)
     if (sl_db_prepare(st, "INSERT INTO campaign_threshold VALUES (?, ?)", &w->thr, err) < 0 ||
         sl_db_prepare(st,
                       "INSERT INTO prediction_cell (campaign_id, mu_d, hpga_g, k, n, "
-                      "mean_peak_disp_m, mean_acc_at_peak_ms2) VALUES (?, ?, ?, ?, ?, ?, ?)",
+                      "mean_peak_disp_m, mean_acc_at_peak_ms2, sd_peak_disp_m) "
+                      "VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
                       &w->cell_row, err) < 0 ||
         sl_db_prepare(st, "INSERT INTO prediction_exceed VALUES (?, ?, ?)", &w->exceed, err) < 0 ||
         sl_db_prepare(st, many_sql, &w->many, err) < 0 ||
@@ -670,6 +672,8 @@ static void model_row(sqlite3_stmt *s, void *out)
         .mean_peak_disp_in = sqlite3_column_double(s, 5),
         .mean_acc_at_peak_g = sqlite3_column_double(s, 6),
         .p_exceed = sqlite3_column_double(s, 7),
+        .se_mean_peak_disp_in = sl_db_col_opt_double(s, 8),
+        .se_p = sqlite3_column_double(s, 9),
     };
 }
 
@@ -679,7 +683,8 @@ int sl_store_cells_model(struct sl_store *st, int64_t id, struct sl_cell_model *
     sqlite3_stmt *s;
     if (sl_db_prepare(st,
                       "SELECT mu_d, hpga_g, k, threshold_in, n, mean_peak_disp_in, "
-                      "mean_acc_at_peak_g, p_exceed FROM cell_prediction WHERE campaign_id = ? "
+                      "mean_acc_at_peak_g, p_exceed, se_mean_peak_disp_in, se_p "
+                      "FROM cell_prediction WHERE campaign_id = ? "
                       "ORDER BY mu_d, hpga_g, k, threshold_in",
                       &s, err) < 0)
         return -1;
