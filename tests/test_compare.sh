@@ -46,9 +46,20 @@ check '[ "$(q "SELECT count(*) FROM cell_compare WHERE campaign_id = 1")" = 16 ]
 mp=$(q "SELECT printf('%.6f', avg(peak_disp_m) / 0.0254) FROM prediction_full WHERE campaign_id = 1 AND hpga_g = 0.5")
 check '[ "$(q "SELECT printf('"'"'%.6f'"'"', model_mean_peak_disp_in) FROM cell_compare WHERE hpga_g = 0.5 AND threshold_in = 1.0")" = "$mp" ]'
 $SL --db "$DB" compare --campaign small --csv >c.csv || no "compare"
-check '[ "$(head -1 c.csv)" = "hpga_g,k,n_runs,exp_mean_peak_disp_in,model_mean_peak_disp_in,threshold_in,exp_p,model_p,n_excluded,excluded,exp_mean_acc_at_peak_g,model_mean_acc_at_peak_g,n_motions,campaign_id,mu_d" ]'
+check '[ "$(head -1 c.csv)" = "hpga_g,k,n_runs,exp_mean_peak_disp_in,model_mean_peak_disp_in,threshold_in,exp_p,model_p,n_excluded,excluded,exp_mean_acc_at_peak_g,model_mean_acc_at_peak_g,n_motions,campaign_id,mu_d,se_mean_peak_disp_in,se_p" ]'
 check 'grep -q "^0.5,0.000000,3,0.866667,$mp,0.1,0.666667,[0-9.]*,2,\"aborted 1, failed 1\",0.200000," c.csv'
 check '[ "$(tail -n +2 c.csv | wc -l)" = 16 ]'
+# the model's Monte-Carlo errors beside it: predict's for the same cell
+$SL --db "$DB" campaigns show small --csv >cs.csv 2>/dev/null || $SL --db "$DB" campaigns show 1 --csv >cs.csv
+check 'python3 - c.csv cs.csv <<"PY"
+import csv, sys
+c = list(csv.DictReader(open(sys.argv[1])))
+m = {(r["hpga_g"], r["k"], r["threshold_in"]): r for r in csv.DictReader(open(sys.argv[2]))}
+for r in c:
+    p = m[(r["hpga_g"], r["k"], r["threshold_in"])]
+    assert r["se_mean_peak_disp_in"] == p["se_mean_peak_disp_in"] and r["se_p"] == p["se_p"], (r, p)
+assert any(float(r["se_p"]) > 0 for r in c)
+PY'
 check '[ "$(tail -n +2 c.csv | cut -d, -f1-8)" = "$(view_csv "$DB" 1)" ]'
 $SL --db "$DB" compare --campaign 1 --thresholds 0.5 --csv >c5.csv
 check '[ "$(tail -n +2 c5.csv | wc -l)" = 2 ] && grep -q ",0.5,0.333333," c5.csv'

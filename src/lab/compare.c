@@ -247,7 +247,9 @@ static int cells(const struct sl_run_count *runs, const struct bin *bins, size_t
                                           .exp_p = NAN,
                                           .model_mean_peak_disp_in = NAN,
                                           .model_mean_acc_at_peak_g = NAN,
-                                          .model_p = NAN};
+                                          .model_p = NAN,
+                                          .model_se_mean_peak_disp_in = NAN,
+                                          .model_se_p = NAN};
             reasons(x, o->excluded, sizeof o->excluded);
             if (x->n) {
                 int z = 0;
@@ -267,6 +269,8 @@ static int cells(const struct sl_run_count *runs, const struct bin *bins, size_t
                 o->model_p = m->p_exceed;
                 o->model_mean_peak_disp_in = m->mean_peak_disp_in;
                 o->model_mean_acc_at_peak_g = m->mean_acc_at_peak_g;
+                o->model_se_mean_peak_disp_in = m->se_mean_peak_disp_in;
+                o->model_se_p = m->se_p;
             }
         }
     }

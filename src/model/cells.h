@@ -31,6 +31,7 @@ struct sl_cell_compare {
     double exp_mean_acc_at_peak_g, model_mean_acc_at_peak_g;
     double exp_p, model_p; /* exp NAN when no run counts */
     int exp_n_exceed, model_n;
+    double model_se_mean_peak_disp_in, model_se_p; /* the model's Monte-Carlo errors; NAN: none */
 };
 
 #endif

@@ -129,7 +129,7 @@ static void compare_csv(FILE *out, int64_t campaign_id, double mu_d,
 {
     fprintf(out, "hpga_g,k,n_runs,exp_mean_peak_disp_in,model_mean_peak_disp_in,threshold_in,"
                  "exp_p,model_p,n_excluded,excluded,exp_mean_acc_at_peak_g,"
-                 "model_mean_acc_at_peak_g,n_motions,campaign_id,mu_d\n");
+                 "model_mean_acc_at_peak_g,n_motions,campaign_id,mu_d,se_mean_peak_disp_in,se_p\n");
     for (size_t i = 0; i < n; i++) {
         const struct sl_cell_compare *x = &c[i];
         fprintf(out, "%g,%.6f,%d,", x->hpga_g, x->k, x->n_runs);
@@ -149,7 +149,11 @@ static void compare_csv(FILE *out, int64_t campaign_id, double mu_d,
         fputc(',', out);
         if (x->has_model)
             fprintf(out, "%d", x->model_n);
-        fprintf(out, ",%lld,%.6g\n", (long long)campaign_id, mu_d);
+        fprintf(out, ",%lld,%.6g,", (long long)campaign_id, mu_d);
+        num(out, "%.6f", 0, x->model_se_mean_peak_disp_in);
+        fputc(',', out);
+        num(out, "%.6f", 0, x->model_se_p);
+        fputc('\n', out);
     }
 }
 

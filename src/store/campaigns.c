@@ -707,6 +707,8 @@ static void compare_row(sqlite3_stmt *s, void *out)
         .model_n = sqlite3_column_int(s, 9),
         .exp_mean_acc_at_peak_g = sl_db_col_opt_double(s, 10),
         .model_mean_acc_at_peak_g = sl_db_col_opt_double(s, 11),
+        .model_se_mean_peak_disp_in = NAN,
+        .model_se_p = NAN,
         .has_model = 1,
     };
 }
