@@ -219,21 +219,34 @@ PY'
         sqlite3 -csv "$D" "SELECT k, printf('%g', hpga_g), n_runs, printf('%.3f', exp_mean_peak_disp_in),
             printf('%.3f', model_mean_peak_disp_in), printf('%.3f', exp_p), printf('%.3f', model_p)
             FROM cell_compare WHERE campaign_id = $last ORDER BY k, hpga_g, threshold_in" >want.csv
-        check 'python3 - dom.html want.csv <<'"'"'P'"'"'
+        sqlite3 -csv "$D" "SELECT printf('%.3f', model_se) FROM (
+            SELECT DISTINCT c.hpga_g, c.k, 'm' AS w, p.se_mean_peak_disp_in AS model_se FROM cell_compare c
+              JOIN cell_prediction p ON p.campaign_id = c.campaign_id AND round(p.hpga_g, 9) = round(c.hpga_g, 9)
+               AND round(p.k, 9) = round(c.k, 9) AND round(p.mu_d, 9) = round(c.mu_d, 9)
+             WHERE c.campaign_id = $last
+            UNION ALL
+            SELECT c.hpga_g, c.k, c.threshold_in, p.se_p FROM cell_compare c
+              JOIN cell_prediction p ON p.campaign_id = c.campaign_id AND round(p.hpga_g, 9) = round(c.hpga_g, 9)
+               AND round(p.k, 9) = round(c.k, 9) AND round(p.mu_d, 9) = round(c.mu_d, 9) AND p.threshold_in = c.threshold_in
+             WHERE c.campaign_id = $last)" >want_se.csv
+        check 'python3 - dom.html want.csv want_se.csv <<'"'"'P'"'"'
 import csv, sys
 from html.parser import HTMLParser
 class T(HTMLParser):
     def __init__(self):
-        super().__init__(); self.tables = []; self.cell = None; self.on = False
+        super().__init__(); self.tables = []; self.cell = None; self.on = False; self.se = None; self.ses = []
     def handle_starttag(self, tag, a):
         a = dict(a)
         if tag == "table" and a.get("class") == "compare":
             self.tables.append((float(a["data-k"]), [])); self.on = True
         elif tag == "tr" and self.on: self.tables[-1][1].append([])
-        elif tag == "td" and self.on: self.cell = ""
+        elif tag == "td" and self.on: self.cell = ""; self.se = None
+        elif tag == "span" and a.get("class") == "se" and self.cell is not None: self.se = ""
     def handle_data(self, d):
-        if self.cell is not None: self.cell += d
+        if self.se is not None: self.se += d
+        elif self.cell is not None: self.cell += d
     def handle_endtag(self, tag):
+        if tag == "span" and self.se is not None: self.ses.append(self.se.strip()); self.se = None
         if tag == "td" and self.cell is not None: self.tables[-1][1][-1].append(self.cell); self.cell = None
         if tag == "table": self.on = False
 t = T(); t.feed(open(sys.argv[1]).read())
@@ -246,7 +259,12 @@ rows = sum(1 for k, rs in t.tables for r in rs if r)
 ok = len(t.tables) == 4 and rows == len(want) == 20 and all(
     any(abs(k - gk) < 1e-12 and h == gh and r == g for (gk, gh), g in got.items())
     for (k, h), r in want.items())
-sys.exit(0 if ok and len(next(iter(want.values()))) == 4 + 2 * 8 else 1)
+# the model standard errors, each "+- x.xxx" beside its value: one for the
+# mean peak and one per threshold in every row, as the cell_prediction view has them
+ses = [float(x.replace("\u00b1", "").strip()) for x in t.ses]
+assert len(ses) == 20 * (1 + 8) and all(x >= 0 for x in ses) and any(x > 0 for x in ses), t.ses[:5]
+want_se = sorted(float(x) for x in open(sys.argv[3]).read().split())
+sys.exit(0 if ok and len(next(iter(want.values()))) == 4 + 2 * 8 and sorted(ses) == want_se else 1)
 P'
         check 'grep -q "probability of exceeding" dom.html && grep -q "relative displacement, in" dom.html'
         timeout 120 "$CHROME" $flags --window-size=1000,3000 --screenshot="$T/shot.png" "file://$R" >/dev/null 2>&1

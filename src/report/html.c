@@ -62,7 +62,7 @@ static void header(FILE *o, const struct sl_report_campaign *c)
             "<title>shakelab report: campaign %lld</title><style>body{font-family:sans-"
             "serif;max-width:900px;margin:2em auto;color:#111}table{border-collapse:"
             "collapse;font-size:11px}td,th{border:1px solid #bbb;padding:2px 4px;text-align:"
-            "right}.wide{overflow-x:auto}figure{margin:1em "
+            "right}.se{color:#666;font-size:9px}.wide{overflow-x:auto}figure{margin:1em "
             "0}svg{max-width:100%%;height:auto}</style></head><body>\n",
             (long long)c->id);
     fprintf(o,
@@ -114,6 +114,16 @@ static void cell(FILE *o, double v)
         fprintf(o, "<td>%.3f</td>", v);
 }
 
+/* a model's value and its Monte-Carlo standard error beside it, smaller */
+static void cell_se(FILE *o, double v, double se)
+{
+    if (isnan(v) || isnan(se)) {
+        cell(o, v);
+        return;
+    }
+    fprintf(o, "<td>%.3f<span class=\"se\"> &plusmn; %.3f</span></td>", v, se);
+}
+
 /* experiment beside model: a table per k, a row per HPGA, the mean peak
  * and the fraction beyond each threshold side by side */
 static int compare_tables(FILE *o, const struct sl_cell_compare *c, size_t n)
@@ -136,7 +146,9 @@ static int compare_tables(FILE *o, const struct sl_cell_compare *c, size_t n)
     fprintf(o, "<h2>Experiment beside model</h2>\n<p>Runs binned by target HPGA and k: the "
                "number that count and why the others do not (shakelab runs), the mean peak sliding "
                "and the fraction sliding beyond each threshold, "
-               "the experiment's (exp) beside the model's.</p>\n");
+               "the experiment's (exp) beside the model's, with the model's Monte-Carlo "
+               "standard error (&plusmn;: of the mean over its motions, and binomial for "
+               "each fraction).</p>\n");
     double k_at = NAN, h_at = NAN;
     char kb[32];
     for (size_t i = 0; i < n; i++) {
@@ -168,11 +180,11 @@ static int compare_tables(FILE *o, const struct sl_cell_compare *c, size_t n)
             }
             fputs("</td>", o);
             cell(o, c[i].exp_mean_peak_disp_in);
-            cell(o, c[i].model_mean_peak_disp_in);
+            cell_se(o, c[i].model_mean_peak_disp_in, c[i].model_se_mean_peak_disp_in);
             h_at = h;
         }
         cell(o, c[i].exp_p);
-        cell(o, c[i].model_p);
+        cell_se(o, c[i].model_p, c[i].model_se_p);
     }
     if (!isnan(k_at))
         fprintf(o, "</tr></table></div>\n");
