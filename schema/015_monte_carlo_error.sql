@@ -1,6 +1,6 @@
 -- 015: every model cell carries its Monte-Carlo error. prediction_cell keeps
--- the sample standard deviation of its motions' peaks (n - 1; 0 for one
--- motion), found again here for the campaigns stored before, from their
+-- the sample standard deviation of its motions' peaks (n - 1; NULL, not
+-- known, for one motion), found again here for the campaigns stored before, from their
 -- solutions; cell_prediction gives the standard error of the mean peak
 -- (sd / sqrt n, in inches) and the binomial one of each exceedance
 -- probability, sqrt(p (1 - p) / n).
@@ -9,7 +9,7 @@ UPDATE prediction_cell SET sd_peak_disp_m = (
     SELECT CASE WHEN count(*) > 1
                 THEN sqrt(sum((p.peak_disp_m - prediction_cell.mean_peak_disp_m) *
                               (p.peak_disp_m - prediction_cell.mean_peak_disp_m)) / (count(*) - 1))
-                WHEN count(*) = 1 THEN 0.0 END
+                END
     FROM prediction p WHERE p.cell_id = prediction_cell.cell_id);
 
 DROP VIEW cell_prediction;

@@ -4,6 +4,7 @@
 # usage: test_cli.sh SHAKELAB
 SL=$(realpath "$1")
 . "$(dirname "$0")/lib.sh"
+q2() { sqlite3 -batch -noheader "$T/until.db" "$1"; }
 q() { sqlite3 -batch -noheader "$DB" "$1"; }
 # expect CODE SUBSTRING CMD...: exit code and a message on stderr
 counts() { q "SELECT (SELECT count(*) FROM motion_set), (SELECT count(*) FROM motion),
@@ -245,4 +246,40 @@ check '[ "$(sha256sum new.db)" = "$sum" ] && [ ! -e new.db-wal ]'
 echo "not a database" >junk.db
 expect 1 "junk.db" $SL --db junk.db motion list
 
+# --- predict --until-se (issue 16, item 3): a 30-motion set given more
+# motions in seeded batches of 30 until every cell's mean is resolved to
+# 5 %; the motions added are those a fresh 90-motion set of the same seed
+# holds, byte for byte, and every cell of the CSV is then resolved
+U=$T/until.db
+$SL --db "$U" motion generate --name u --count 30 --seed 5 --duration 8 >/dev/null || no "generate u"
+$SL --db "$U" motion generate --name fresh --count 90 --seed 5 --duration 8 >/dev/null || no "generate fresh"
+$SL --db "$U" predict --motions u --mu-d 0.21 --hpga 0.5,0.7 --k 0,1/2 --until-se 0.05 \
+    --max-motions 300 --csv >u.csv 2>u.err || no "predict --until-se"
+N=$(sed -n 's/.*--until-se 0.05: \([0-9]*\) motions (\([0-9]*\) added to u); 0 cells not resolved$/\1 \2/p' u.err)
+check '[ -n "$N" ] && [ "${N#* }" = $(( ${N% *} - 30 )) ] && [ $(( ${N% *} % 30 )) = 0 ]'
+check '[ "$(q2 "SELECT count(*) FROM motion a JOIN motion b USING (idx) WHERE a.set_id = 1 AND b.set_id = 2 AND a.acc_ms2 = b.acc_ms2 AND a.name = b.name")" = "${N% *}" ]'
+check 'python3 - u.csv <<"PY"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert rows and all(float(r["mean_peak_disp_in"]) == 0 or float(r["se_mean_peak_disp_in"]) / float(r["mean_peak_disp_in"]) < 0.05 for r in rows)
+PY'
+# a target not reached by the maximum: said, cell by cell, with its error
+$SL --db "$U" predict --motions fresh --mu-d 0.21 --hpga 0.5,0.7 --k 0,1/2 --until-se 0.01 \
+    --max-motions 120 --csv >u2.csv 2>u2.err || no "predict --until-se 0.01"
+check 'grep -q "until-se 0.01: 120 motions (30 added to fresh); 4 cells not resolved" u2.err'
+check 'python3 - u2.csv u2.err <<"PY"
+import csv, re, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+said = dict(re.findall(r"^0.21/([0-9.]+/[0-9.]+): ([0-9.]+)$", open(sys.argv[2]).read(), re.M))
+assert len(said) == 4, said
+for r in rows:
+    key = "%g/%.4g" % (float(r["hpga_g"]), float(r["k"]))
+    rel = float(r["se_mean_peak_disp_in"]) / float(r["mean_peak_disp_in"])
+    assert int(r["n_motions"]) == 120 and abs(float(said[key]) - rel) < 1e-3, (key, said, rel)
+PY'
+$SL --db "$U" motion import --name hs "$SHAKELAB_SOURCE/fixtures/halfsine-0.5g-0.5s.at2" >/dev/null
+expect 1 "motion set 'hs' was imported; only a generated (SIMQKE) set can be given more motions" \
+    $SL --db "$U" predict --motions hs --mu-d 0.2 --hpga 0.5 --k 0 --until-se 0.05
+expect 2 "--until-se must be a relative error in (0, 1) (got 2)" \
+    $SL --db "$U" predict --motions u --mu-d 0.2 --until-se 2
 finish test_cli

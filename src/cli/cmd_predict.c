@@ -20,7 +20,8 @@ static const char help[] =
     "                        [--mu-s M] [--hpga 0.3:1.0:0.1] [--k 0,1/4,1/3,1/2]\n"
     "                        [--thresholds 0.1,0.2,0.5,0.75,1,2,2.5,3]\n"
     "                        [--campaign NAME] [--threads N] [--high-g]\n"
-    "                        [--slope-deg A] [--csv]\n"
+    "                        [--slope-deg A] [--until-se REL [--max-motions N]]\n"
+    "                        [--csv]\n"
     "\n"
     "Solves every motion of SET at every HPGA (g; each motion scaled so its peak\n"
     "is HPGA), every k (vertical = k x horizontal) and every mu_d, stores every\n"
@@ -33,8 +34,14 @@ static const char help[] =
     "summary; the surface as there), stored with the campaign. An HPGA above\n"
     "2.5 g needs --high-g. --slope-deg A: the floor sloped along the motion, as\n"
     "slide --slope-deg (stored with the campaign).\n"
+    "--until-se REL: until every cell's mean peak has a relative Monte-Carlo\n"
+    "error (sd / sqrt n / mean) below REL, SET (a generated one) is given more\n"
+    "motions in batches of its size, from its own seed and settings, up to\n"
+    "--max-motions (default 1000); it says how many it used and which cells did\n"
+    "not reach REL (a cell that never slides is resolved).\n"
     "--csv: hpga_g,k,mu_d,n_motions,mean_peak_disp_in,\n"
-    "mean_acc_at_peak_g,threshold_in,p_exceed.\n";
+    "mean_acc_at_peak_g,threshold_in,p_exceed,se_mean_peak_disp_in,se_p: the\n"
+    "mean's standard error and the binomial one of p_exceed.\n";
 
 /* --mu-d: a list, or "friction" */
 struct mu_d_arg {
@@ -73,7 +80,8 @@ static int run(struct sl_store *st, const struct sl_lab_predict *req, int csv)
     struct sl_cell_model *cells = NULL;
     size_t ncells = 0;
     int rc = CLI_FAIL;
-    if (sl_lab_predict(st, req, &id, &e) < 0 ||
+    struct sl_lab_until u = {0};
+    if (sl_lab_predict(st, req, &id, &u, &e) < 0 ||
         sl_store_cells_model(st, id, &cells, &ncells, &e) < 0) {
         cli_fail("predict", &e);
     } else if (sl_report_model_cells(stdout, cells, ncells, csv) < 0) {
@@ -84,6 +92,15 @@ static int run(struct sl_store *st, const struct sl_lab_predict *req, int csv)
                    req->friction ? " (mu_d from the friction tests)" : "");
         rc = CLI_OK;
     }
+    if (req->until_se > 0 && rc == CLI_OK) {
+        fprintf(stderr,
+                "shakelab: predict: --until-se %g: %zu motions (%zu added to %s); %zu cells not "
+                "resolved%s\n%s",
+                req->until_se, u.motions, u.added, req->set_name, u.unresolved,
+                u.unresolved ? " (mu_d/HPGA/k: relative error of the mean peak):" : "",
+                u.cells ? u.cells : "");
+    }
+    free(u.cells);
     free(cells);
     return rc;
 }
@@ -96,8 +113,11 @@ int cmd_predict(const struct cli *c, int argc, char **argv)
     const char *set = NULL, *name = NULL, *surface = NULL;
     long threads = cli_threads_default();
     int csv = 0, high_g = 0;
-    double slope_deg = 0.0;
+    double slope_deg = 0.0, until_se = 0.0;
+    long max_motions = 1000;
     const struct cli_opt opts[] = {
+        CLI_OPT("until-se", CLI_DOUBLE, &until_se),
+        CLI_OPT_INT("max-motions", &max_motions, 1, 100000),
         CLI_OPT("motions", CLI_STRING, &set),
         CLI_OPT_CALL("mu-d", &mu, mu_d_of),
         CLI_OPT_IN("mu-s", CLI_DOUBLE, &mu_s, &cli_mu_s),
@@ -130,6 +150,10 @@ int cmd_predict(const struct cli *c, int argc, char **argv)
     }
     if (!mu.list.v && !mu.friction) {
         cli_usage("predict", "--mu-d is required");
+        goto out;
+    }
+    if (!(until_se >= 0 && until_se < 1)) {
+        cli_usage("predict", "--until-se must be a relative error in (0, 1) (got %g)", until_se);
         goto out;
     }
     if (mu.friction) {
@@ -172,7 +196,9 @@ int cmd_predict(const struct cli *c, int argc, char **argv)
                                  .thresholds_in = thr.v,
                                  .nthr = thr.n,
                                  .threads = (int)threads,
-                                 .friction = mu.friction ? &fe : NULL};
+                                 .friction = mu.friction ? &fe : NULL,
+                                 .until_se = until_se,
+                                 .max_motions = (size_t)max_motions};
     rc = run(st, &req, csv);
 out:
     sl_store_close(st);

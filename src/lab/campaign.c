@@ -2,8 +2,12 @@
  * campaign.h). */
 #include "campaign.h"
 
+#include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
+#include "lab/motions.h"
 #include "model/paper.h"
 #include "store/campaigns.h"
 #include "store/motions.h"
@@ -33,8 +37,81 @@ int sl_lab_friction(struct sl_store *st, const char *surface, double scale,
     return 0;
 }
 
+/* the cells whose mean peak is not resolved to rel, over nm motions solved
+ * into pred: their count, and (cells not NULL) their lines appended */
+static size_t unresolved(const struct sl_prediction *pred, size_t nm, const struct sl_grid *g,
+                         double rel, char **cells)
+{
+    size_t n = 0, nc = g->nmu * g->nh * g->nk;
+    for (size_t ic = 0; ic < nc; ic++) {
+        struct sl_cell c = {0};
+        sl_campaign_cell(pred, nm, g, ic, NULL, 0, &c);
+        double r =
+            c.mean_peak_disp_m > 0 ? c.sd_peak_disp_m / sqrt((double)nm) / c.mean_peak_disp_m : 0.0;
+        if (!(r < rel)) {
+            n++;
+            size_t ik = ic % g->nk, ih = ic / g->nk % g->nh, iu = ic / g->nk / g->nh;
+            char line[96];
+            int len = snprintf(line, sizeof line, "%g/%g/%.4g: %.3f\n", g->mu_d[iu], g->hpga_g[ih],
+                               g->k[ik], r);
+            size_t at = *cells ? strlen(*cells) : 0;
+            char *grown = realloc(*cells, at + (size_t)len + 1);
+            if (grown) {
+                memcpy(grown + at, line, (size_t)len + 1);
+                *cells = grown;
+            }
+        }
+    }
+    return n;
+}
+
+/* --until-se: the set given more motions until every cell is resolved or
+ * it holds max_motions */
+static int until_resolved(struct sl_store *st, const struct sl_lab_predict *r, int64_t set_id,
+                          int64_t seed, struct sl_lab_until *u, struct sl_err *err)
+{
+    size_t batch = 0;
+    for (;;) {
+        struct sl_motion_list ml;
+        if (sl_store_motions_load(st, set_id, &ml, err) < 0)
+            return -1;
+        size_t nm = ml.count;
+        batch = batch ? batch : nm;
+        struct sl_motion_ref *refs = calloc(nm ? nm : 1, sizeof *refs);
+        struct sl_prediction *pred = malloc((sl_grid_size(&r->grid, nm) + 1) * sizeof *pred);
+        int rc = refs && pred ? 0 : sl_err_set(err, "out of memory");
+        for (size_t i = 0; rc == 0 && i < nm; i++)
+            refs[i] = (struct sl_motion_ref){ml.m[i].acc_ms2, ml.m[i].n, ml.m[i].dt_s};
+        if (rc == 0 && nm == 0)
+            rc = sl_err_set(err, "motion set '%s' has no motions", r->set_name);
+        if (rc == 0)
+            rc = sl_campaign_run(refs, nm, &r->grid, r->threads, pred, err);
+        free(u->cells);
+        u->cells = NULL;
+        if (rc == 0)
+            u->unresolved = unresolved(pred, nm, &r->grid, r->until_se, &u->cells);
+        free(refs);
+        free(pred);
+        sl_motion_list_free(&ml);
+        if (rc < 0)
+            return -1;
+        u->motions = nm;
+        if (!u->unresolved || nm >= r->max_motions)
+            return 0;
+        size_t add = r->max_motions - nm < batch ? r->max_motions - nm : batch;
+        if (seed < 0)
+            return sl_err_set(err,
+                              "--until-se: motion set '%s' was imported; only a generated "
+                              "(SIMQKE) set can be given more motions",
+                              r->set_name);
+        if (sl_lab_generate_more(st, set_id, (uint64_t)seed, nm, add, r->threads, err) < 0)
+            return -1;
+        u->added += add;
+    }
+}
+
 int sl_lab_predict(struct sl_store *st, const struct sl_lab_predict *r, int64_t *campaign_id,
-                   struct sl_err *err)
+                   struct sl_lab_until *until, struct sl_err *err)
 {
     int64_t set_id, seed;
     int f = sl_store_set_find(st, r->set_name, &set_id, &seed, err);
@@ -42,6 +119,10 @@ int sl_lab_predict(struct sl_store *st, const struct sl_lab_predict *r, int64_t 
         return -1;
     if (f == 0)
         return sl_err_set(err, "%s: no motion set named '%s'", sl_store_path(st), r->set_name);
+    if (until)
+        *until = (struct sl_lab_until){0};
+    if (r->until_se > 0 && (!until || until_resolved(st, r, set_id, seed, until, err) < 0))
+        return -1;
     struct sl_motion_list ml;
     if (sl_store_motions_load(st, set_id, &ml, err) < 0)
         return -1;

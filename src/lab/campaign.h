@@ -27,11 +27,24 @@ struct sl_lab_predict {
     size_t nthr;
     int threads;
     const struct sl_surface_friction *friction; /* mu_d from these tests; NULL: given */
+    /* > 0: until every cell's mean peak has a relative Monte-Carlo error
+     * (sd / sqrt n / mean) below it, the set (a generated one) given more
+     * motions in seeded batches of its own size, up to max_motions; a cell
+     * that never slides is resolved. The campaign is then run on them all. */
+    double until_se;
+    size_t max_motions;
+};
+/* What --until-se did: the motions the campaign ran on, those it added to
+ * the set, and the cells (mu_d, HPGA, k) still above the target, with
+ * their relative errors, as "0.21/0.3/0: 0.089" lines (malloc'd; "" none). */
+struct sl_lab_until {
+    size_t motions, added, unresolved;
+    char *cells;
 };
 /* Every motion of the set solved at every point of the grid, stored with
  * the campaign's parameters in one transaction. */
 int sl_lab_predict(struct sl_store *st, const struct sl_lab_predict *r, int64_t *campaign_id,
-                   struct sl_err *err);
+                   struct sl_lab_until *until, struct sl_err *err);
 
 /* The campaign to compare with: by id or name, else (campaign NULL) the
  * latest whose mu_d came from the current friction estimate of the surface

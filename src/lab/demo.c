@@ -112,7 +112,7 @@ static int campaign(struct sl_store *st, const struct sl_lab_demo *d, const char
         req.grid.mu_d = &friction->est.mu_d;
         req.grid.nmu = 1;
     }
-    return sl_lab_predict(st, &req, id, err);
+    return sl_lab_predict(st, &req, id, NULL, err);
 }
 
 /* 2. the report's friction tests, once: pulling 14.0 ... 14.2 N on 100 N

@@ -12,9 +12,13 @@
 #include "store/motions.h"
 #include "store/store.h"
 
-int sl_lab_generate(struct sl_store *st, const char *name, uint64_t seed, size_t count,
-                    const struct sl_simqke_opts *so, const struct sl_nehrp *target, int threads,
-                    int64_t *set_id, struct sl_err *err)
+/* count SIMQKE motions from index first, named simqke-NNNN by index: saved
+ * by save (a new set, or more of one) */
+static int generate(uint64_t seed, size_t first, size_t count, const struct sl_simqke_opts *so,
+                    const struct sl_nehrp *target, int threads,
+                    int (*save)(void *user, const struct sl_motion_new *m, size_t n,
+                                struct sl_err *err),
+                    void *user, struct sl_err *err)
 {
     struct sl_simqke_plan *plan = sl_simqke_plan_new(so, sl_nehrp_target_ms2, target, err);
     if (!plan)
@@ -28,20 +32,68 @@ int sl_lab_generate(struct sl_store *st, const char *name, uint64_t seed, size_t
         sl_err_set(err, "out of memory for %zu motions", count);
         goto out;
     }
-    if (sl_simqke_generate(plan, seed, 0, count, threads, acc, err) < 0)
+    if (sl_simqke_generate(plan, seed, first, count, threads, acc, err) < 0)
         goto out;
     for (size_t i = 0; i < count; i++) {
-        snprintf(names[i], sizeof names[i], "simqke-%04zu", i);
+        snprintf(names[i], sizeof names[i], "simqke-%04zu", first + i);
         m[i] = (struct sl_motion_new){names[i], "simqke", so->dt_s, acc + i * n, n};
     }
-    struct sl_set_new set = {.name = name, .simqke = so, .target = target, .seed = seed};
-    rc = sl_store_set_save(st, &set, m, count, set_id, err);
+    rc = save(user, m, count, err);
 out:
     free(names);
     free(m);
     free(acc);
     sl_simqke_plan_free(plan);
     return rc;
+}
+
+struct new_set {
+    struct sl_store *st;
+    const struct sl_set_new *set;
+    int64_t *set_id;
+};
+
+static int save_new(void *user, const struct sl_motion_new *m, size_t n, struct sl_err *err)
+{
+    struct new_set *ns = user;
+    return sl_store_set_save(ns->st, ns->set, m, n, ns->set_id, err);
+}
+
+int sl_lab_generate(struct sl_store *st, const char *name, uint64_t seed, size_t count,
+                    const struct sl_simqke_opts *so, const struct sl_nehrp *target, int threads,
+                    int64_t *set_id, struct sl_err *err)
+{
+    struct sl_set_new set = {.name = name, .simqke = so, .target = target, .seed = seed};
+    struct new_set ns = {st, &set, set_id};
+    return generate(seed, 0, count, so, target, threads, save_new, &ns, err);
+}
+
+struct more {
+    struct sl_store *st;
+    int64_t set_id;
+    size_t first;
+};
+
+static int save_more(void *user, const struct sl_motion_new *m, size_t n, struct sl_err *err)
+{
+    struct more *mo = user;
+    return sl_store_set_extend(mo->st, mo->set_id, (int)mo->first, m, n, err);
+}
+
+int sl_lab_generate_more(struct sl_store *st, int64_t set_id, uint64_t seed, size_t first,
+                         size_t count, int threads, struct sl_err *err)
+{
+    struct sl_simqke_opts so;
+    struct sl_nehrp target;
+    int got = sl_store_set_simqke(st, set_id, &so, &target, err);
+    if (got <= 0)
+        return got < 0 ? -1
+                       : sl_err_set(err,
+                                    "motion set %lld was imported: only a generated "
+                                    "(SIMQKE) set can be given more motions",
+                                    (long long)set_id);
+    struct more mo = {st, set_id, first};
+    return generate(seed, first, count, &so, &target, threads, save_more, &mo, err);
 }
 
 int sl_lab_import_read(const char *const *paths, size_t n, double dt_s, const char *unit,

@@ -19,6 +19,12 @@ int sl_lab_generate(struct sl_store *st, const char *name, uint64_t seed, size_t
                     const struct sl_simqke_opts *so, const struct sl_nehrp *target, int threads,
                     int64_t *set_id, struct sl_err *err);
 
+/* count more SIMQKE motions for a generated set, from index first (its
+ * count), with its seed and its own settings: the same motions a set made
+ * with first + count motions holds */
+int sl_lab_generate_more(struct sl_store *st, int64_t set_id, uint64_t seed, size_t first,
+                         size_t count, int threads, struct sl_err *err);
+
 /* Every file read before the store is touched (record.h's layouts; dt_s <= 0
  * not given; unit "g", "m/s2" or NULL, not given): records[n] (malloc'd),
  * or -1 naming the first file that is bad. */

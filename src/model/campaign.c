@@ -260,7 +260,7 @@ void sl_campaign_cell(const struct sl_prediction *out, size_t nm, const struct s
         double d = out[sl_grid_slot(g, im, iu, ih, ik)].peak_disp_m - c->mean_peak_disp_m;
         ss += d * d;
     }
-    c->sd_peak_disp_m = nm > 1 ? sqrt(ss / (double)(nm - 1)) : 0.0;
+    c->sd_peak_disp_m = nm > 1 ? sqrt(ss / (double)(nm - 1)) : NAN; /* one motion: unknown */
 }
 
 void sl_campaign_cells(const struct sl_prediction *out, size_t nm, const struct sl_grid *g,

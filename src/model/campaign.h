@@ -95,7 +95,7 @@ void sl_campaign_solve_end(struct sl_campaign_solve *c);
 struct sl_cell {
     size_t n;
     double mean_peak_disp_m;
-    double sd_peak_disp_m; /* the sample standard deviation (n - 1); 0 for one motion */
+    double sd_peak_disp_m; /* the sample standard deviation (n - 1); NAN for one motion */
     double mean_acc_at_peak_ms2;
     size_t *n_exceed; /* one count per threshold: peak > threshold */
 };

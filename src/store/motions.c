@@ -440,3 +440,86 @@ int sl_store_motion_ref(struct sl_store *st, const char *ref, int64_t *motion_id
         sl_err_set(err, "set '%s' has no motion '%s'", set, slash + 1);
     return found;
 }
+
+int sl_store_set_simqke(struct sl_store *st, int64_t set_id, struct sl_simqke_opts *so,
+                        struct sl_nehrp *target, struct sl_err *err)
+{
+    static const char *const num[] = {"duration_s", "dt_s",   "trise_s", "tlvl_s", "a0",
+                                      "alfa0",      "beta0",  "ipow",    "ts_s",   "tl_s",
+                                      "periods",    "cycles", "damping", "p",      "agmx_ms2",
+                                      "psd_floor",  "ss",     "s1"};
+    enum { NNUM = sizeof num / sizeof num[0] };
+    char sql[2048];
+    int at = snprintf(sql, sizeof sql,
+                      "SELECT kind, json_extract(params, '$.site'), json_extract(params, "
+                      "'$.envelope'), json_extract(params, '$.peak_adjust')");
+    for (int i = 0; i < NNUM; i++)
+        at += snprintf(sql + at, sizeof sql - (size_t)at, ", json_extract(params, '$.%s')", num[i]);
+    snprintf(sql + at, sizeof sql - (size_t)at, " FROM motion_set WHERE set_id = ?");
+    sqlite3_stmt *s;
+    if (sl_db_prepare(st, sql, &s, err) < 0)
+        return -1;
+    sqlite3_bind_int64(s, 1, set_id);
+    int rc = sqlite3_step(s), found = 0;
+    if (rc != SQLITE_ROW) {
+        sqlite3_finalize(s);
+        return rc == SQLITE_DONE ? 0 : sl_db_err(st, err, "cannot read the set");
+    }
+    const char *kind = (const char *)sqlite3_column_text(s, 0);
+    if (kind && !strcmp(kind, "simqke")) {
+        double v[NNUM];
+        int whole = 1;
+        for (int i = 0; i < NNUM; i++) {
+            whole &= sqlite3_column_type(s, 4 + i) != SQLITE_NULL;
+            v[i] = sqlite3_column_double(s, 4 + i);
+        }
+        const char *site = (const char *)sqlite3_column_text(s, 1);
+        const char *env = (const char *)sqlite3_column_text(s, 2);
+        const char *adj = (const char *)sqlite3_column_text(s, 3);
+        int envelope = -1;
+        for (int e = SL_ENV_STATIONARY; env && e <= SL_ENV_COMPOUND; e++)
+            if (!strcmp(env, sl_simqke_envelope_name(e)))
+                envelope = e;
+        if (!whole || !site || !adj || envelope < 0) {
+            found = sl_err_set(err, "%s: motion set %lld is damaged: its SIMQKE settings", st->path,
+                               (long long)set_id);
+        } else {
+            *so = (struct sl_simqke_opts){.duration_s = v[0],
+                                          .dt_s = v[1],
+                                          .envelope = envelope,
+                                          .trise_s = v[2],
+                                          .tlvl_s = v[3],
+                                          .a0 = v[4],
+                                          .alfa0 = v[5],
+                                          .beta0 = v[6],
+                                          .ipow = (int)v[7],
+                                          .ts_s = v[8],
+                                          .tl_s = v[9],
+                                          .nkk = (int)v[10],
+                                          .ncycle = (int)v[11],
+                                          .damping = v[12],
+                                          .p = v[13],
+                                          .agmx_ms2 = v[14],
+                                          .psd_floor = v[15],
+                                          .peak_adjust_each_cycle = !strcmp(adj, "each")};
+            found = sl_nehrp_init(target, site[0], v[16], v[17], err) < 0 ? -1 : 1;
+        }
+    }
+    sqlite3_finalize(s);
+    return found;
+}
+
+int sl_store_set_extend(struct sl_store *st, int64_t set_id, int first,
+                        const struct sl_motion_new *m, size_t n, struct sl_err *err)
+{
+    if (sl_store_begin(st, err) < 0)
+        return -1;
+    int rc = 0;
+    for (size_t i = 0; i < n && rc == 0; i++)
+        rc = motion_add(st, set_id, first + (int)i, m[i].name, m[i].source, m[i].dt_s, m[i].acc_ms2,
+                        m[i].n, err);
+    if (rc == 0)
+        return sl_store_commit(st, err);
+    sl_store_rollback(st);
+    return -1;
+}

@@ -68,6 +68,15 @@ struct sl_motion_list {
     size_t count;
     struct sl_motion *m;
 };
+/* A generated set's SIMQKE settings and target, read back from what the
+ * set keeps of them: 1, 0 for an imported set, -1 on error. */
+int sl_store_set_simqke(struct sl_store *st, int64_t set_id, struct sl_simqke_opts *so,
+                        struct sl_nehrp *target, struct sl_err *err);
+/* n motions added to a set after its last (index first ..), in one
+ * transaction: all or none. */
+int sl_store_set_extend(struct sl_store *st, int64_t set_id, int first,
+                        const struct sl_motion_new *m, size_t n, struct sl_err *err);
+
 /* every motion of a set, in index order */
 int sl_store_motions_load(struct sl_store *st, int64_t set_id, struct sl_motion_list *out,
                           struct sl_err *err);
