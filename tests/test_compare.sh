@@ -64,7 +64,7 @@ check '[ "$(tail -n +2 c.csv | cut -d, -f1-8)" = "$(view_csv "$DB" 1)" ]'
 $SL --db "$DB" compare --campaign 1 --thresholds 0.5 --csv >c5.csv
 check '[ "$(tail -n +2 c5.csv | wc -l)" = 2 ] && grep -q ",0.5,0.333333," c5.csv'
 $SL --db "$DB" compare --campaign small --fits --boot 50 --csv >f.csv || no "fits"
-check '[ "$(head -1 f.csv)" = "source,k,threshold_in,status,theta_g,beta,theta_lo_g,theta_hi_g,beta_lo,beta_hi,nll" ]'
+check '[ "$(head -1 f.csv)" = "source,k,threshold_in,status,theta_g,beta,theta_lo_g,theta_hi_g,beta_lo,beta_hi,nll,p_shared" ]'
 check 'grep -q "^experiment,0.000000,0.1,separated," f.csv'   # 0 of 1 at 0.3, then 2 of 3
 expect 1 "no campaign 'nope'" $SL --db "$DB" compare --campaign nope
 expect 1 "no friction tests for surface 'default'" $SL --db "$DB" compare
@@ -104,7 +104,8 @@ def nll(d, th, be):
 data = {}
 for src, t, x, n, z in csv.reader(open(sys.argv[2])):
     data.setdefault((src, float(t)), []).append((float(x), int(n), int(z)))
-rows = list(csv.DictReader(open(sys.argv[1])))
+allrows = list(csv.DictReader(open(sys.argv[1])))
+rows = [r for r in allrows if r["source"] != "shared"]
 ok = len(rows) == 16 and {r["source"] for r in rows} == {"model", "experiment"}
 nok = set()
 for r in rows:
@@ -123,6 +124,30 @@ for r in rows:
     for a, b in ((th * 1.001, be), (th / 1.001, be), (th, be * 1.001), (th, be / 1.001)):
         if nll(d, a, b) < v - 1e-6:
             print("not the maximum", r, a, b); ok = False
+# one curve for both (issue 16, item 4): per threshold the pooled fit is the
+# maximum for the stripes of both, and p_shared is exp(-LR/2) from the -ln L
+# of the three fits; where experiment or model has no finite maximum, untested
+fit = {(r["source"], float(r["threshold_in"])): r for r in rows}
+shared = [r for r in allrows if r["source"] == "shared"]
+ok = ok and len(shared) == 8
+tested = 0
+for r in shared:
+    t = float(r["threshold_in"])
+    e, m = fit[("experiment", t)], fit[("model", t)]
+    if "ok" not in (e["status"], m["status"]) or e["status"] != "ok" or m["status"] != "ok":
+        if r["status"] != "untested" or r["p_shared"] != "":
+            print("untested", r); ok = False
+        continue
+    tested += 1
+    d = data[("experiment", t)] + data[("model", t)]
+    th, be, v = float(r["theta_g"]), float(r["beta"]), float(r["nll"])
+    lr = max(0.0, 2 * (v - float(e["nll"]) - float(m["nll"])))
+    if abs(nll(d, th, be) / v - 1) > 1e-5 or abs(float(r["p_shared"]) - math.exp(-lr / 2)) > 1e-4 + 1e-3 * math.exp(-lr / 2):
+        print("shared", r, nll(d, th, be), math.exp(-lr / 2)); ok = False
+    for a, b in ((th * 1.001, be), (th / 1.001, be), (th, be * 1.001), (th, be / 1.001)):
+        if nll(d, a, b) < v - 1e-6:
+            print("shared: not the maximum", r, a, b); ok = False
+print("shared fits tested:", tested, file=sys.stderr)
 sys.exit(0 if ok and len(nok) >= 5 else 1)
 P'
 
@@ -204,6 +229,27 @@ PY'
     expect 1 "no friction tests for surface 'default'" $SL --db "$D" compare
     last=$(sqlite3 "$D" "SELECT max(campaign_id) FROM campaign")
     check '[ "$(tail -n +2 dc.csv | cut -d, -f1-8)" = "$(view_csv "$D" "$last")" ]'
+    # experiment and model one curve? On the demo every shared fit whose two
+    # fits have a maximum is tested, its p exp(-LR/2) from the three -ln L
+    $SL --db "$D" compare --campaign "$last" --fits --boot 0 --csv >dfits.csv || no "demo fits"
+    check 'python3 - dfits.csv <<"PY"
+import csv, math, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+fit = {(r["source"], r["k"], r["threshold_in"]): r for r in rows}
+tested = 0
+for r in rows:
+    if r["source"] != "shared":
+        continue
+    e, m = fit[("experiment", r["k"], r["threshold_in"])], fit[("model", r["k"], r["threshold_in"])]
+    if e["status"] == m["status"] == "ok":
+        lr = max(0.0, 2 * (float(r["nll"]) - float(e["nll"]) - float(m["nll"])))
+        assert abs(float(r["p_shared"]) - math.exp(-lr / 2)) <= 1e-4 + 1e-3 * math.exp(-lr / 2), r
+        tested += 1
+    else:
+        assert r["status"] == "untested" and r["p_shared"] == "", r
+assert tested >= 8, tested
+print("test_compare: the demo, %d shared fits tested, %d with p < 0.05" % (tested, sum(1 for r in rows if r["source"] == "shared" and r["p_shared"] and float(r["p_shared"]) < 0.05)))
+PY'
     # the report, rendered by headless Chromium: the page, its table and plots
     R=$T/demo-runs/report.html
     check 'grep -q "the report: demo-runs/report.html" demo.txt && [ -s "$R" ]'

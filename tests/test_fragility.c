@@ -74,8 +74,85 @@ static double q7(const double *v, int n, double q)
     return r;
 }
 
+/* z[j] of n[j] trials beyond a lognormal fragility (theta, beta) at x[j] */
+static void draw(struct sl_prng *r, const double *x, const int *n, size_t m, double theta,
+                 double beta, int *z)
+{
+    for (size_t j = 0; j < m; j++) {
+        double p = 0.5 * erfc(-log(x[j] / theta) / (beta * sqrt(2.0)));
+        z[j] = 0;
+        for (int i = 0; i < n[j]; i++)
+            z[j] += sl_prng_uniform(r) < p;
+    }
+}
+
+/* the likelihood-ratio test of a shared fragility (issue 16, item 4) on
+ * made-up data with known answers: drawn from one curve, its p-values are
+ * uniform over seeds; drawn 0.2 g apart with 100 runs a stripe, p < 0.01
+ * every time; LR is the three fits' own nll, p its chi-squared(2) survival;
+ * separated data get no number */
+static void lr_test(void)
+{
+    double x[] = {0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0};
+    int n30[8], n100[8], za[8], zb[8];
+    for (int j = 0; j < 8; j++)
+        n30[j] = 30, n100[j] = 100;
+    struct sl_err e;
+    struct sl_fragility_lr t;
+    int made = 0, below05 = 0, below50 = 0;
+    double sum = 0;
+    for (uint64_t seed = 1; seed <= 200; seed++) {
+        struct sl_prng r;
+        sl_prng_seed(&r, seed, 0x1e57);
+        draw(&r, x, n30, 8, 0.6, 0.4, za);
+        draw(&r, x, n30, 8, 0.6, 0.4, zb);
+        CHECK(sl_fragility_lr_test(x, n30, za, 8, x, n30, zb, 8, &t, &e) == 0);
+        if (isfinite(t.p)) {
+            made++;
+            below05 += t.p < 0.05;
+            below50 += t.p < 0.5;
+            sum += t.p;
+        }
+    }
+    printf("shared curve, 200 seeds: %d tests, %d with p < 0.05, %d with p < 0.5, mean p %.3f\n",
+           made, below05, below50, sum / made);
+    CHECK(made >= 190);
+    CHECK(below05 >= 0.01 * made && below05 <= 0.10 * made);
+    CHECK(below50 >= 0.40 * made && below50 <= 0.60 * made);
+    CHECK_ABS(sum / made, 0.5, 0.06);
+    double worst = 0;
+    for (uint64_t seed = 1; seed <= 20; seed++) {
+        struct sl_prng r;
+        sl_prng_seed(&r, seed, 0x5417);
+        draw(&r, x, n100, 8, 0.5, 0.4, za);
+        draw(&r, x, n100, 8, 0.7, 0.4, zb);
+        CHECK(sl_fragility_lr_test(x, n100, za, 8, x, n100, zb, 8, &t, &e) == 0);
+        CHECK(isfinite(t.p) && t.p < 0.01);
+        worst = fmax(worst, t.p);
+        /* the statistic from the three fits made apart */
+        struct sl_fragility fa, fb, fp;
+        double xp[16];
+        int np_[16], zp[16];
+        for (int j = 0; j < 16; j++)
+            xp[j] = x[j % 8], np_[j] = 100, zp[j] = j < 8 ? za[j] : zb[j - 8];
+        CHECK(sl_fragility_fit(x, n100, za, 8, &fa, &e) == 0 &&
+              sl_fragility_fit(x, n100, zb, 8, &fb, &e) == 0 &&
+              sl_fragility_fit(xp, np_, zp, 16, &fp, &e) == 0);
+        CHECK_REL(t.lr, 2 * (fp.nll - fa.nll - fb.nll), 1e-12);
+        CHECK_REL(t.p, exp(-t.lr / 2), 1e-15);
+    }
+    printf("0.2 g apart, 100 runs a stripe, 20 seeds: the largest p %.2e\n", worst);
+    int sep[] = {0, 0, 0, 0, 30, 30, 30, 30};
+    struct sl_prng r;
+    sl_prng_seed(&r, 7, 0x1e57);
+    draw(&r, x, n30, 8, 0.6, 0.4, zb);
+    CHECK(sl_fragility_lr_test(x, n30, sep, 8, x, n30, zb, 8, &t, &e) == 0);
+    CHECK(t.a.status == SL_FIT_SEPARATED && isnan(t.lr) && isnan(t.p));
+}
+
 int main(void)
 {
+    lr_test();
     /* Baker 2015: IM 0.2 ... 1.0, 40 records each, 0 0 0 4 6 13 12 16 exceed:
      * theta = 1.0761, beta = 0.4292, -ln L = 10.7977. 5e-5: half a unit of
      * the published fourth decimal. */

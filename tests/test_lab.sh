@@ -164,7 +164,7 @@ check 'python3 -c "
 import csv
 rows = [r for r in csv.DictReader(open(\"fits.csv\")) if r[\"source\"] == \"experiment\"]
 assert len(rows) == 1 and rows[0][\"status\"] == \"ok\", rows
-r = {k: float(v) for k, v in rows[0].items() if k not in (\"source\", \"status\")}
+r = {k: float(v) for k, v in rows[0].items() if k not in (\"source\", \"status\", \"p_shared\")}
 assert r[\"theta_lo_g\"] <= r[\"theta_g\"] <= r[\"theta_hi_g\"], r
 assert r[\"beta_lo\"] <= r[\"beta\"] <= r[\"beta_hi\"], r
 assert r[\"theta_lo_g\"] < r[\"theta_hi_g\"], r

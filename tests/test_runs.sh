@@ -208,7 +208,7 @@ for out in "runs" "compare --campaign 1" "campaigns" "compare --campaign 1 --fit
     check '! grep -qi "nan" w.txt'
 done
 S compare --campaign 1 --fits --csv >fits.csv
-check '! grep -qi nan fits.csv && grep -q ",all_exceed,,,,,,,$" fits.csv'   # all slide beyond 3 in at 0.5 g
+check '! grep -qi nan fits.csv && grep -q ",all_exceed,,,,,,,,$" fits.csv'   # all slide beyond 3 in at 0.5 g
 check 'S compare --campaign 1 --fits | grep -q "none beyond the threshold: theta above 0.5 g\|all beyond the threshold: theta below 0.5 g"'
 
 # mu_d identified against the surface's friction tests (issue 13, item 8):

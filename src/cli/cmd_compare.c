@@ -30,12 +30,16 @@ static const char help[] =
     "friction of 'default', or of the one surface with tests). By default the\n"
     "campaign is the latest whose mu_d came from that friction estimate.\n"
     "--fits adds lognormal fragility fits (Baker 2015, maximum likelihood; theta\n"
-    "in g, beta, 90 % bootstrap intervals). --wide: one row per HPGA with all.\n"
+    "in g, beta, 90 % bootstrap intervals) and, per k and threshold, whether\n"
+    "experiment and model share one curve: the likelihood-ratio test of one fit\n"
+    "to both (source 'shared') against the two, its p-value p_shared (untested\n"
+    "where a fit has no finite maximum). --wide: one row per HPGA with all.\n"
     "--csv: hpga_g,k,n_runs,exp_mean_peak_disp_in,model_mean_peak_disp_in,\n"
     "threshold_in,exp_p,model_p,n_excluded,excluded,exp_mean_acc_at_peak_g,\n"
-    "model_mean_acc_at_peak_g,n_motions,campaign_id,mu_d (empty: no value);\n"
-    "with --fits: source,k,threshold_in,status,theta_g,beta,theta_lo_g,\n"
-    "theta_hi_g,beta_lo,beta_hi,nll.\n";
+    "model_mean_acc_at_peak_g,n_motions,campaign_id,mu_d,se_mean_peak_disp_in,\n"
+    "se_p (the model's Monte-Carlo errors; empty: no value); with --fits:\n"
+    "source,k,threshold_in,status,theta_g,beta,theta_lo_g,theta_hi_g,beta_lo,\n"
+    "beta_hi,nll,p_shared.\n";
 
 int cmd_compare(const struct cli *c, int argc, char **argv)
 {

@@ -96,14 +96,20 @@ static int fits(struct sl_store *st, struct sl_lab_compare *c, int boot, struct 
         int rc = se.m ? sl_fragility_fit_boot(se.hpga_g, se.n, se.n_exceed, se.m, boot,
                                               SL_FIT_SEED_EXPERIMENT, &f->experiment, err)
                       : 0;
-        sl_stripes_free(&se);
         if (rc < 0 || sl_store_stripes_model(st, c->campaign_id, c->mu_d, r[a].k, r[a].threshold_in,
-                                             &ms, err) < 0)
+                                             &ms, err) < 0) {
+            sl_stripes_free(&se);
             return -1;
+        }
         f->have_model = ms.m > 0;
         if (ms.m && sl_fragility_fit_boot(ms.hpga_g, ms.n, ms.n_exceed, ms.m, boot,
                                           SL_FIT_SEED_MODEL, &f->model, err) < 0)
             rc = -1;
+        if (rc == 0 && se.m && ms.m &&
+            sl_fragility_lr_test(se.hpga_g, se.n, se.n_exceed, se.m, ms.hpga_g, ms.n, ms.n_exceed,
+                                 ms.m, &f->shared, err) < 0)
+            rc = -1;
+        sl_stripes_free(&se);
         sl_stripes_free(&ms);
         if (rc < 0)
             return -1;

@@ -200,3 +200,35 @@ int sl_fragility_fit_boot(const double *x, const int *n, const int *z, size_t m,
     free(zb);
     return 0;
 }
+
+int sl_fragility_lr_test(const double *xa, const int *na, const int *za, size_t ma,
+                         const double *xb, const int *nb, const int *zb, size_t mb,
+                         struct sl_fragility_lr *t, struct sl_err *err)
+{
+    t->lr = t->p = NAN;
+    size_t m = ma + mb;
+    double *x = malloc((m ? m : 1) * sizeof *x);
+    int *n = malloc((m ? m : 1) * sizeof *n), *z = malloc((m ? m : 1) * sizeof *z);
+    int rc = x && n && z ? 0 : sl_err_set(err, "out of memory");
+    for (size_t i = 0; rc == 0 && i < m; i++) {
+        x[i] = i < ma ? xa[i] : xb[i - ma];
+        n[i] = i < ma ? na[i] : nb[i - ma];
+        z[i] = i < ma ? za[i] : zb[i - ma];
+    }
+    if (rc == 0)
+        rc = sl_fragility_fit(xa, na, za, ma, &t->a, err);
+    if (rc == 0)
+        rc = sl_fragility_fit(xb, nb, zb, mb, &t->b, err);
+    if (rc == 0)
+        rc = sl_fragility_fit(x, n, z, m, &t->pooled, err);
+    if (rc == 0 && t->a.status == SL_FIT_OK && t->b.status == SL_FIT_OK &&
+        t->pooled.status == SL_FIT_OK) {
+        double lr = 2.0 * (t->pooled.nll - t->a.nll - t->b.nll);
+        t->lr = lr > 0.0 ? lr : 0.0; /* the pooled fit cannot be better: rounding */
+        t->p = exp(-0.5 * t->lr);
+    }
+    free(x);
+    free(n);
+    free(z);
+    return rc;
+}

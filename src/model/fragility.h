@@ -51,4 +51,20 @@ int sl_fragility_fit(const double *x, const int *n, const int *z, size_t m, stru
 int sl_fragility_fit_boot(const double *x, const int *n, const int *z, size_t m, int B,
                           uint64_t seed, struct sl_fragility *f, struct sl_err *err);
 
+/* Do two sets of stripes (experiment and model) share one lognormal
+ * fragility? The likelihood-ratio test of one fit to both pooled against a
+ * fit to each: LR = 2 (nll_pooled - nll_a - nll_b), chi-squared with 2
+ * degrees of freedom under the shared curve, whose survival is exactly
+ * exp(-LR / 2). Made only when all three fits have a finite maximum
+ * (status SL_FIT_OK each); otherwise lr and p are NAN and the statuses say
+ * why (a separated or no-transition set is reported by its status, not as
+ * a number). */
+struct sl_fragility_lr {
+    struct sl_fragility a, b, pooled;
+    double lr, p;
+};
+int sl_fragility_lr_test(const double *xa, const int *na, const int *za, size_t ma,
+                         const double *xb, const int *nb, const int *zb, size_t mb,
+                         struct sl_fragility_lr *t, struct sl_err *err);
+
 #endif

@@ -4,6 +4,7 @@
 #include <math.h>
 #include <stddef.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "model/paper.h"
 #include "model/units.h"
@@ -286,18 +287,28 @@ const char *sl_report_fit_words(const struct sl_fragility *f, char *buf, size_t 
 }
 
 static void print_fit(FILE *out, int csv, const char *src, double k, double t,
-                      const struct sl_fragility *f)
+                      const struct sl_fragility *f, double p_shared)
 {
     static const char *const st[] = {"ok", "no_exceedance", "all_exceed", "separated"};
     if (csv) {
-        fprintf(out, "%s,%.6f,%g,%s", src, k, t, st[f->status]);
+        int shared = !strcmp(src, "shared");
+        fprintf(out, "%s,%.6f,%g,%s", src, k, t,
+                shared && isnan(p_shared) ? "untested" : st[f->status]);
         const double v[] = {f->theta,   f->beta,    f->theta_lo, f->theta_hi,
-                            f->beta_lo, f->beta_hi, f->nll};
+                            f->beta_lo, f->beta_hi, f->nll,      p_shared};
         for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) {
             fputc(',', out);
             num(out, "%.6g", 0, v[i]); /* empty where the fit has no value */
         }
         fputc('\n', out);
+        return;
+    }
+    if (!strcmp(src, "shared")) {
+        if (isnan(p_shared))
+            fprintf(out, "  %-10s not tested: a fit has no finite maximum\n", src);
+        else
+            fprintf(out, "  %-10s theta %6.3f g, beta %6.3f; one curve for both: p = %.3g\n", src,
+                    f->theta, f->beta, p_shared);
         return;
     }
     if (f->status == SL_FIT_OK)
@@ -315,7 +326,7 @@ void sl_report_fits(FILE *out, int64_t campaign_id, double mu_d, const struct sl
     char kb[32];
     if (csv)
         fprintf(out, "source,k,threshold_in,status,theta_g,beta,theta_lo_g,theta_hi_g,beta_lo,"
-                     "beta_hi,nll\n");
+                     "beta_hi,nll,p_shared\n");
     else
         fprintf(out, "campaign %lld, mu_d = %g: lognormal fragility fits (Baker 2015)\n",
                 (long long)campaign_id, mu_d);
@@ -324,9 +335,12 @@ void sl_report_fits(FILE *out, int64_t campaign_id, double mu_d, const struct sl
             fprintf(out, "\nk = %s, threshold %g in\n", sl_report_k_label(f[i].k, kb, sizeof kb),
                     f[i].threshold_in);
         if (f[i].have_experiment)
-            print_fit(out, csv, "experiment", f[i].k, f[i].threshold_in, &f[i].experiment);
+            print_fit(out, csv, "experiment", f[i].k, f[i].threshold_in, &f[i].experiment, NAN);
         if (f[i].have_model)
-            print_fit(out, csv, "model", f[i].k, f[i].threshold_in, &f[i].model);
+            print_fit(out, csv, "model", f[i].k, f[i].threshold_in, &f[i].model, NAN);
+        if (f[i].have_experiment && f[i].have_model)
+            print_fit(out, csv, "shared", f[i].k, f[i].threshold_in, &f[i].shared.pooled,
+                      f[i].shared.p);
     }
 }
 

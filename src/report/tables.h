@@ -52,9 +52,13 @@ struct sl_report_fit {
     double k, threshold_in;
     struct sl_fragility experiment, model;
     int have_experiment, have_model;
+    /* both: do they share one curve (fragility.h's likelihood-ratio test) */
+    struct sl_fragility_lr shared;
 };
 /* CSV: source,k,threshold_in,status,theta_g,beta,theta_lo_g,theta_hi_g,
- * beta_lo,beta_hi,nll */
+ * beta_lo,beta_hi,nll,p_shared: the experiment's fit, the model's, and
+ * (both there) the fit to both pooled, "shared", with the test's p-value,
+ * or status "untested" (a fit with no finite maximum) and no p */
 void sl_report_fits(FILE *out, int64_t campaign_id, double mu_d, const struct sl_report_fit *f,
                     size_t n, int csv);
 
