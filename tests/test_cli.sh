@@ -186,6 +186,18 @@ check '[ "$($SL slide p.at2 --mu-d 0.6 --hpga 0.25 --csv | tail -1)" = "0.000000
 check '$SL slide p.at2 --mu-d 0.2 --b-over-h 0.3 --csv 2>&1 >/dev/null | grep -q "rocking can start"'
 $SL slide p.at2 --mu-d 0.1 --history h.csv >/dev/null
 check '[ "$(wc -l <h.csv)" = 7 ] && head -1 h.csv | grep -q "^time_s,floor_acc_g,block_abs_acc_g,rel_disp_in,rel_vel_in_s$"'
+# --vertical: the same record at a third of it is --k 1/3 (solver.h: to
+# rounding, so the CSV's six decimals are the same); at 17 digits a number
+# of the full precision
+printf 'T\nE\nACCELERATION TIME SERIES IN UNITS OF G\nNPTS=    6, DT=   .0100 SEC\n0 0.1 0.16666666666666666 0.13333333333333333 0.033333333333333333\n0\n' >pv.at2
+check '[ "$($SL slide p.at2 --mu-d 0.15 --mu-s 0.2 --vertical pv.at2 --csv | tail -1)" = "$($SL slide p.at2 --mu-d 0.15 --mu-s 0.2 --k 1/3 --csv | tail -1)" ]'
+check '$SL slide p.at2 --mu-d 0.15 --mu-s 0.2 --vertical pv.at2 --csv | tail -1 | grep -q "^0\.0[0-9]*,0\.1[0-9]*,"'
+check '[ "$($SL slide p.at2 --mu-d 0.15 --vertical pv.at2 --csv --digits 17 | tail -1 | cut -d, -f1 | tr -d -c 0-9 | wc -c)" -ge 15 ]'
+check '[ "$($SL slide p.at2 --mu-d 0.15 --vertical pv.at2 --csv | tail -1)" != "$($SL slide p.at2 --mu-d 0.15 --csv | tail -1)" ]'
+expect 2 "give one or the other" $SL slide p.at2 --mu-d 0.2 --vertical pv.at2 --k 0.5
+expect 2 "--digits N is for --csv" $SL slide p.at2 --mu-d 0.2 --digits 9
+printf 'T\nE\nACCELERATION TIME SERIES IN UNITS OF G\nNPTS=    3, DT=   .0100 SEC\n0 0.1 0\n' >p3.at2
+expect 1 "p3.at2: 3 samples at dt 0.01 s, but p.at2 has 6 at dt 0.01 s: the vertical goes with the horizontal" $SL slide p.at2 --mu-d 0.2 --vertical p3.at2
 R=${SHAKELAB_SHARED:-}/records/Cape_Mendocino_1992__PET-000.txt
 if [ -r "$R" ]; then
     cm=$($SL slide "$R" --dt 0.02 --mu-d 0.1 --csv | tail -1 | cut -d, -f1)

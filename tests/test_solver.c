@@ -587,8 +587,116 @@ static void motion_type(void)
     CHECK(sl_motion_type(b, 3, SL_G, 0.3, 0.9, SL_G, 10.0) & SL_MOTION_JUMP);
 }
 
+/* The vertical measured: at acc_v = k acc_h the answer is sl_slide's at k
+ * (two codings of one exact solution: the thresholds a > mu_s (g + k a)
+ * solved for a once, or tested as they stand), on the rough and the smooth
+ * record, both phases, mu_s > mu_d and = mu_d. 1e-11: rounding in the
+ * thresholds and the event times (measured: <= 1.7e-14). */
+static void xy_is_k(void)
+{
+    enum { N = 1501 };
+    static double a[N], v[N], x[N];
+    const double dt = 0.01;
+    const struct sl_slide_params ps[] = {par(0.25, 0.2, 0.25), par(0.2, 0.2, 1.0 / 3.0),
+                                         par(0.3, 0.15, -0.5), par(0.12, 0.1, 0.0)};
+    for (int rec = 0; rec < 2; rec++) {
+        if (rec == 0)
+            rough_record(a, N, dt, 0.6 * SL_G, 9191u);
+        else
+            smooth_record(a, N, dt, 0.7 * SL_G);
+        for (size_t ip = 0; ip < sizeof ps / sizeof *ps; ip++) {
+            for (size_t i = 0; i < N; i++)
+                v[i] = ps[ip].k * a[i];
+            struct sl_slide_params p0 = ps[ip];
+            p0.k = 0.0;
+            struct sl_slide_result rk, rx;
+            struct sl_slide_history h = {.x_m = x};
+            struct sl_err e;
+            CHECK(sl_slide(a, N, dt, 1.0, &ps[ip], &rk, NULL, &e) == 0);
+            CHECK(sl_slide_xy(a, v, N, dt, &p0, &rx, &h, &e) == 0);
+            CHECK(rk.slide_time_s > 0.5 && rk.peak_disp_m > 1e-3);
+            same_result(&rx, &rk, 1e-11);
+            CHECK(rx.residual_disp_m == x[N - 1]);
+        }
+    }
+}
+
+/* A rectangular horizontal pulse A over t0 with a vertical pulse B over its
+ * first t1 only (no k makes them proportional), against kinematics:
+ * relative deceleration A - mu (g + B) to t1, A - mu g to t0, then -mu g to
+ * the stop. The samples ramp over one step at each jump, an O(dt) error that
+ * one Richardson step removes (1e-7: measured 6e-10). */
+static double xy_pulse_run(double A, double t0, double B, double t1, double mu, int per)
+{
+    double dt = t0 / per, T = 10 * t0 + 3;
+    size_t n = (size_t)(T / dt) + 1;
+    double *a = malloc(n * sizeof *a), *v = malloc(n * sizeof *v);
+    for (size_t i = 0; i < n; i++) {
+        double t = (double)i * dt;
+        a[i] = i >= 1 && t <= t0 + 1e-12 ? A : 0.0;
+        v[i] = i >= 1 && t <= t1 + 1e-12 ? B : 0.0;
+    }
+    struct sl_slide_params p = par(mu, mu, 0.0);
+    struct sl_slide_result r;
+    struct sl_err e;
+    CHECK(sl_slide_xy(a, v, n, dt, &p, &r, NULL, &e) == 0);
+    free(a);
+    free(v);
+    return r.peak_disp_m;
+}
+
+static void xy_pulse(double A, double t0, double B, double t1, double mu)
+{
+    double f1 = mu * (SL_G + B), f2 = mu * SL_G;
+    double v1 = (A - f1) * t1, x1 = 0.5 * (A - f1) * t1 * t1, L = t0 - t1;
+    double v2 = v1 + (A - f2) * L, x2 = x1 + v1 * L + 0.5 * (A - f2) * L * L;
+    double want = x2 + v2 * v2 / (2.0 * f2);
+    double c = xy_pulse_run(A, t0, B, t1, mu, 2000), f = xy_pulse_run(A, t0, B, t1, mu, 4000);
+    CHECK_REL(f, want, 1e-3);
+    CHECK_REL(2.0 * f - c, want, 1e-7);
+}
+
+/* A constant vertical is gravity changed: g + c */
+static void xy_gravity(void)
+{
+    enum { N = 1201 };
+    static double a[N], v[N];
+    smooth_record(a, N, 0.01, 0.6 * SL_G);
+    const double c = -0.15 * SL_G;
+    for (size_t i = 0; i < N; i++)
+        v[i] = c;
+    struct sl_slide_params px = par(0.3, 0.21, 0.0), pg = px;
+    pg.g = SL_G + c;
+    struct sl_slide_result rx, rg;
+    struct sl_err e;
+    CHECK(sl_slide_xy(a, v, N, 0.01, &px, &rx, NULL, &e) == 0);
+    CHECK(sl_slide(a, N, 0.01, 1.0, &pg, &rg, NULL, &e) == 0);
+    CHECK(rg.peak_disp_m > 0.01);
+    CHECK_REL(rx.peak_disp_m, rg.peak_disp_m, 1e-12);
+    CHECK_REL(rx.slide_time_s, rg.slide_time_s, 1e-12);
+    CHECK_REL(rx.acc_at_peak_ms2, rg.acc_at_peak_ms2, 1e-12);
+    CHECK_REL(rx.min_normal_ms2, SL_G + c, 1e-15);
+}
+
+static void xy_bad_input(void)
+{
+    double a[4] = {0, 1, 2, 0}, v[4] = {0, 0, -11.0, 0}, w[4] = {0, NAN, 0, 0};
+    struct sl_slide_params p = par(0.3, 0.2, 0.0), pk = par(0.3, 0.2, 0.25);
+    struct sl_slide_result r;
+    struct sl_err e;
+    CHECK(sl_slide_xy(a, v, 4, 0.01, &pk, &r, NULL, &e) < 0 && strstr(e.msg, "k = 0"));
+    CHECK(sl_slide_xy(a, v, 4, 0.01, &p, &r, NULL, &e) < 0 && strstr(e.msg, "t = 0.020 s"));
+    CHECK(sl_slide_xy(a, w, 4, 0.01, &p, &r, NULL, &e) < 0 &&
+          strstr(e.msg, "the vertical: sample 1"));
+}
+
 int main(void)
 {
+    xy_is_k();
+    xy_pulse(0.5 * SL_G, 0.3, 0.2 * SL_G, 0.15, 0.2); /* t1 on a sample at both steps */
+    xy_pulse(0.6 * SL_G, 0.25, -0.3 * SL_G, 0.2, 0.25);
+    xy_gravity();
+    xy_bad_input();
     rect_pulse(0.5 * SL_G, 0.3, 0.2, 0.0);
     rect_pulse(0.8 * SL_G, 0.15, 0.35, 0.0);
     rect_pulse(0.5 * SL_G, 0.3, 0.2, 0.25);

@@ -12,12 +12,15 @@
 static const char help[] =
     "usage: shakelab slide FILE --mu-d M [--mu-s M] [--k K] [--hpga G] [--dt S]\n"
     "                      [--unit g|m/s2] [--b-over-h X] [--history CSV] [--high-g]\n"
-    "                      [--one-way --ky G [--inverse]] [--slope-deg A] [--csv]\n"
+    "                      [--one-way --ky G [--inverse]] [--slope-deg A]\n"
+    "                      [--vertical FILE] [--csv [--digits N]]\n"
     "\n"
     "Solves eq. 2.14 exactly for the record in FILE (PEER AT2, one value per line\n"
     "with --dt, or time,acceleration columns). Without --hpga the record is used\n"
     "as it is; with it, it is scaled so that its peak is HPGA (g). The vertical is\n"
-    "k times the horizontal. mu_s defaults to mu_d. --b-over-h checks Table 1.1\n"
+    "k times the horizontal, or (--vertical FILE) the floor's vertical as\n"
+    "recorded, a record of the same layout and samples scaled with the\n"
+    "horizontal. mu_s defaults to mu_d. --b-over-h checks Table 1.1\n"
     "(rocking). --history writes time_s,floor_acc_g,block_abs_acc_g,\n"
     "rel_disp_in,rel_vel_in_s for every sample. A peak above 2.5 g (an HPGA, or\n"
     "the record's own) needs --high-g: was the record in m/s2 (--unit m/s2)?\n"
@@ -29,13 +32,15 @@ static const char help[] =
     "sin A) g down the slope, (mu_s cos A + sin A) g up it; the normal force\n"
     "g cos A + k a).\n"
     "\n"
-    "Prints peak_disp_in,acc_at_peak_g,residual_disp_in,slide_time_s.\n";
+    "Prints peak_disp_in,acc_at_peak_g,residual_disp_in,slide_time_s; --digits N\n"
+    "gives the CSV's numbers to N significant digits (1-17).\n";
 
 int cmd_slide(const struct cli *c, int argc, char **argv)
 {
     (void)c;
     double mu_d = NAN, mu_s = NAN, k = 0.0, hpga = NAN, dt = NAN, boh = INFINITY;
-    const char *unit = NULL, *history = NULL;
+    const char *unit = NULL, *history = NULL, *vertical = NULL;
+    long digits = 0;
     int csv = 0, high_g = 0, one_way = 0, inverse = 0;
     double ky = NAN, slope_deg = 0.0;
     const struct cli_opt opts[] = {
@@ -53,6 +58,8 @@ int cmd_slide(const struct cli *c, int argc, char **argv)
         CLI_OPT_IN("ky", CLI_DOUBLE, &ky, &cli_mu_d),
         CLI_OPT("inverse", CLI_FLAG, &inverse),
         CLI_OPT("slope-deg", CLI_DOUBLE, &slope_deg),
+        CLI_OPT("vertical", CLI_STRING, &vertical),
+        CLI_OPT_INT("digits", &digits, 1, 17),
         {0},
     };
     int next, rc = cli_parse("slide", help, opts, argc, argv, 1, &next);
@@ -71,6 +78,11 @@ int cmd_slide(const struct cli *c, int argc, char **argv)
     }
     if (isnan(mu_d))
         return cli_usage("slide", "--mu-d is required");
+    if (vertical && k != 0.0)
+        return cli_usage("slide", "--vertical is the vertical as recorded: --k is for the "
+                                  "vertical k times the horizontal, give one or the other");
+    if (digits != 0 && !csv)
+        return cli_usage("slide", "--digits N is for --csv");
     if (isnan(mu_s))
         mu_s = mu_d;
     if (!isnan(dt) && !(dt > 0))
@@ -89,7 +101,8 @@ int cmd_slide(const struct cli *c, int argc, char **argv)
                                    .slope_rad = slope_deg * SL_PI / 180.0},
                              .inverse = inverse,
                              .b_over_h = boh,
-                             .history_csv = history};
+                             .history_csv = history,
+                             .vertical = vertical};
     struct sl_err e;
     if (sl_slide_params_check(&s.p, &e) < 0)
         return cli_usage("slide", "%s", e.msg);
@@ -111,11 +124,18 @@ int cmd_slide(const struct cli *c, int argc, char **argv)
     double rin = r->residual_disp_m / SL_M_PER_IN;
     if (csv) {
         printf("peak_disp_in,acc_at_peak_g,residual_disp_in,slide_time_s\n");
-        printf("%.6f,%.6f,%.6f,%.4f\n", pin, acc, rin, r->slide_time_s);
+        if (digits)
+            printf("%.*g,%.*g,%.*g,%.*g\n", (int)digits, pin, (int)digits, acc, (int)digits, rin,
+                   (int)digits, r->slide_time_s);
+        else
+            printf("%.6f,%.6f,%.6f,%.4f\n", pin, acc, rin, r->slide_time_s);
     } else {
         printf("record            %s (%zu samples, dt %g s, peak %.4f g)\n", argv[next], out.n,
                out.dt_s, out.peak_g);
-        printf("mu_d, mu_s, k     %g, %g, %g\n", mu_d, mu_s, k);
+        if (vertical)
+            printf("mu_d, mu_s        %g, %g (vertical %s)\n", mu_d, mu_s, vertical);
+        else
+            printf("mu_d, mu_s, k     %g, %g, %g\n", mu_d, mu_s, k);
         printf("peak displacement %.6f in (%.3f cm)\n", pin, r->peak_disp_m * 100);
         printf("accel at the peak %.6f g\n", acc);
         printf("residual          %.6f in\n", rin);

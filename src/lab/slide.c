@@ -49,7 +49,32 @@ int sl_lab_slide(const struct sl_lab_slide *s, struct sl_lab_slid *out, struct s
     out->n = r.n;
     out->dt_s = r.dt_s;
     out->peak_g = scale * peak / SL_G;
-    out->motion = sl_motion_type(r.acc_ms2, r.n, scale, s->p.mu_s, s->p.k, s->p.g, s->b_over_h);
+    struct sl_record rv = {0};
+    double *v = NULL;
+    if (s->vertical) {
+        if (sl_record_read(s->vertical, s->dt_s > 0 ? s->dt_s : r.dt_s, s->unit, &rv, err) < 0) {
+            sl_record_free(&r);
+            return -1;
+        }
+        if (rv.n != r.n || rv.dt_s != r.dt_s) {
+            sl_err_set(err,
+                       "%s: %zu samples at dt %g s, but %s has %zu at dt %g s: the vertical "
+                       "goes with the horizontal sample by sample",
+                       s->vertical, rv.n, rv.dt_s, s->record, r.n, r.dt_s);
+            sl_record_free(&rv);
+            sl_record_free(&r);
+            return -1;
+        }
+        v = rv.acc_ms2;
+        for (size_t i = 0; i < r.n; i++)
+            v[i] *= fabs(scale); /* the exact product sl_slide would form */
+        for (size_t i = 0; i < r.n; i++)
+            r.acc_ms2[i] *= scale;
+        scale = 1.0;
+        out->motion = sl_motion_type_xy(r.acc_ms2, v, r.n, 1.0, s->p.mu_s, s->p.g, s->b_over_h);
+    } else {
+        out->motion = sl_motion_type(r.acc_ms2, r.n, scale, s->p.mu_s, s->p.k, s->p.g, s->b_over_h);
+    }
     struct sl_slide_history h = {0};
     int rc = -1;
     if (s->history_csv) {
@@ -61,8 +86,10 @@ int sl_lab_slide(const struct sl_lab_slide *s, struct sl_lab_slid *out, struct s
             goto out;
         }
     }
-    if (sl_slide(r.acc_ms2, r.n, r.dt_s, scale, &s->p, &out->r, s->history_csv ? &h : NULL, err) <
-        0)
+    if (v ? sl_slide_xy(r.acc_ms2, v, r.n, r.dt_s, &s->p, &out->r, s->history_csv ? &h : NULL,
+                        err) < 0
+          : sl_slide(r.acc_ms2, r.n, r.dt_s, scale, &s->p, &out->r, s->history_csv ? &h : NULL,
+                     err) < 0)
         goto out;
     if (s->history_csv && write_history(s->history_csv, &r, scale, &h, err) < 0)
         goto out;
@@ -71,6 +98,7 @@ out:
     free(h.x_m);
     free(h.v_ms);
     free(h.abs_acc_ms2);
+    sl_record_free(&rv);
     sl_record_free(&r);
     return rc;
 }

@@ -19,6 +19,10 @@ struct sl_lab_slide {
     double b_over_h;         /* INFINITY: no rocking check */
     const char *history_csv; /* NULL: none */
     int inverse;             /* the record turned over (SLAMMER's inverse) */
+    /* the floor's vertical, a record of the same layout, samples and step
+     * (scaled with the horizontal, never turned over); NULL: k times the
+     * horizontal (p.k), else p.k must be 0 */
+    const char *vertical;
 };
 
 struct sl_lab_slid {

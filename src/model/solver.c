@@ -101,6 +101,39 @@ static inline void note_peak(struct state *s, const struct coef *c, double a_now
     }
 }
 
+/* Slide over the rest L of a step, x'' = c0 + c1 tau: to its end
+ * (returns -1) or to the stop inside it (returns when, the block at rest) */
+static double slide_span(struct state *s, double c0, double c1, double L)
+{
+    double sg = s->sgn;
+    double u0 = sg * s->v, b = sg * c0, q = 0.5 * sg * c1;
+    if (s->fresh) {
+        u0 = 0.0;
+        if (b < 0.0)
+            b = 0.0;
+        s->fresh = 0;
+    }
+    double uL = u0 + L * (b + q * L);
+    double tr = -1.0;
+    if (uL <= 0.0) {
+        tr = first_root(u0, b, q, L);
+    } else if (q > 0.0 && b < 0.0) {
+        double tv = -b / (2.0 * q);
+        if (tv < L && u0 + tv * (b + q * tv) <= 0.0)
+            tr = first_root(u0, b, q, L);
+    }
+    if (tr < 0.0) {
+        s->x += L * (s->v + L * (0.5 * c0 + c1 * L / 6.0));
+        s->v += L * (c0 + 0.5 * c1 * L);
+        s->slide_time += L;
+        return -1.0;
+    }
+    s->x += tr * (s->v + tr * (0.5 * c0 + c1 * tr / 6.0));
+    s->v = 0.0;
+    s->slide_time += tr;
+    return tr;
+}
+
 /* Advance the state over one step of length h in which the floor
  * acceleration goes linearly from a0 to a1. */
 static void step(struct state *s, const struct coef *c, double a0, double a1, double h)
@@ -132,35 +165,12 @@ static void step(struct state *s, const struct coef *c, double a0, double a1, do
             continue;
         }
         double sg = s->sgn;
-        double L = h - tau;
         double p = 1.0 + sg * c->mu_d * c->k;
         double c0 = -p * at - c->f[s->sgn + 1]; /* x'' at tau (eq. 2.14) */
         double c1 = -p * (da / h);              /* its slope */
-        double u0 = sg * s->v, b = sg * c0, q = 0.5 * sg * c1;
-        if (s->fresh) {
-            u0 = 0.0;
-            if (b < 0.0)
-                b = 0.0;
-            s->fresh = 0;
-        }
-        double uL = u0 + L * (b + q * L);
-        double tr = -1.0;
-        if (uL <= 0.0) {
-            tr = first_root(u0, b, q, L);
-        } else if (q > 0.0 && b < 0.0) {
-            double tv = -b / (2.0 * q);
-            if (tv < L && u0 + tv * (b + q * tv) <= 0.0)
-                tr = first_root(u0, b, q, L);
-        }
-        if (tr < 0.0) {
-            s->x += L * (s->v + L * (0.5 * c0 + c1 * L / 6.0));
-            s->v += L * (c0 + 0.5 * c1 * L);
-            s->slide_time += L;
+        double tr = slide_span(s, c0, c1, h - tau);
+        if (tr < 0.0)
             return;
-        }
-        s->x += tr * (s->v + tr * (0.5 * c0 + c1 * tr / 6.0));
-        s->v = 0.0;
-        s->slide_time += tr;
         tau += tr;
         double an = a0 + da * (tau / h);
         note_peak(s, c, an);
@@ -425,6 +435,143 @@ int sl_slide_pl(const double *t, const double *a, size_t n, const struct sl_slid
     return 0;
 }
 
+/* The vertical measured (sl_slide_xy): the normal force gc + v(t) with v
+ * linear between samples like the horizontal, so that the breakaway excess
+ * and the relative acceleration are linear within a step and every event is
+ * still a closed-form root. */
+struct coef_xy {
+    double mu_s, mu_d, gc, gs;
+    int one_way;
+};
+
+/* > 0: the floor pulls harder than friction holds. up: a beyond gs +
+ * mu_s N, the block slides back (-1); down: the other way (+1) */
+static inline double excess_up(const struct coef_xy *c, double a, double v)
+{
+    return (a - c->gs) - c->mu_s * (c->gc + v);
+}
+
+static inline double excess_down(const struct coef_xy *c, double a, double v)
+{
+    return c->one_way ? -INFINITY : (c->gs - a) - c->mu_s * (c->gc + v);
+}
+
+static inline void note_peak_xy(struct state *s, const struct coef_xy *c, double v_now)
+{
+    double ax = fabs(s->x);
+    if (ax > s->peak) {
+        s->peak = ax;
+        s->acc_at_peak = fabs(c->gs - s->sgn * c->mu_d * (c->gc + v_now));
+    }
+}
+
+/* step() with the vertical its own: a from a0 to a1, v from v0 to v1 */
+static void step_xy(struct state *s, const struct coef_xy *c, double a0, double a1, double v0,
+                    double v1, double h)
+{
+    if (SL_NEVER(!(h > 0)))
+        return;
+    double tau = 0.0, da = a1 - a0, dv = v1 - v0;
+    for (int pass = 0; tau < h && pass < 64; pass++) { /* as step() */
+        double at = a0 + da * (tau / h), vt = v0 + dv * (tau / h);
+        if (s->sgn == 0) {
+            double ut = excess_up(c, at, vt), dt = excess_down(c, at, vt);
+            double u1 = excess_up(c, a1, v1), d1 = excess_down(c, a1, v1);
+            double tc;
+            if (ut > 0.0 || dt > 0.0) {
+                tc = tau;
+                s->sgn = ut > 0.0 ? -1 : 1;
+            } else if (u1 > 0.0) {
+                tc = tau + (h - tau) * (-ut / (u1 - ut));
+                s->sgn = -1;
+            } else if (d1 > 0.0) {
+                tc = tau + (h - tau) * (-dt / (d1 - dt));
+                s->sgn = 1;
+            } else {
+                return;
+            }
+            tau = tc > tau ? (tc < h ? tc : h) : tau;
+            s->fresh = 1;
+            continue;
+        }
+        double sg = s->sgn;
+        double c0 = c->gs - at - sg * c->mu_d * (c->gc + vt); /* x'' at tau */
+        double c1 = -(da + sg * c->mu_d * dv) / h;            /* its slope */
+        double tr = slide_span(s, c0, c1, h - tau);
+        if (tr < 0.0)
+            return;
+        tau += tr;
+        double an = a0 + da * (tau / h), vn = v0 + dv * (tau / h);
+        note_peak_xy(s, c, vn);
+        s->sgn = excess_up(c, an, vn) > 0.0 ? -1 : (excess_down(c, an, vn) > 0.0 ? 1 : 0);
+        s->fresh = 1;
+    }
+}
+
+int sl_slide_xy(const double *acc_h, const double *acc_v, size_t n, double dt,
+                const struct sl_slide_params *p, struct sl_slide_result *r,
+                struct sl_slide_history *hist, struct sl_err *err)
+{
+    if (sl_slide_params_check(p, err) < 0)
+        return -1;
+    if (p->k != 0.0)
+        return sl_err_set(err, "with the vertical measured k is not used: give k = 0 (got %g)",
+                          p->k);
+    struct sl_record_stats sh, sv;
+    if (sl_record_check(acc_h, n, dt, &sh, err) < 0)
+        return -1;
+    struct sl_err ev;
+    if (sl_record_check(acc_v, n, dt, &sv, &ev) < 0)
+        return sl_err_set(err, "the vertical: %s", ev.msg);
+    struct coef_xy c = {.mu_s = p->mu_s,
+                        .mu_d = p->mu_d,
+                        .gc = p->slope_rad == 0.0 ? p->g : p->g * cos(p->slope_rad),
+                        .gs = p->slope_rad == 0.0 ? 0.0 : p->g * sin(p->slope_rad),
+                        .one_way = p->one_way};
+    for (size_t i = 0; i < n; i++)
+        if (!(c.gc + acc_v[i] > 0.0))
+            return sl_err_set(err,
+                              "the vertical %.4g g makes the normal force vanish at t = %.3f s: "
+                              "the block would jump (Table 1.1), no pure sliding",
+                              acc_v[i] / p->g, (double)i * dt);
+    struct state s = {0};
+    if (hist) {
+        if (hist->x_m)
+            hist->x_m[0] = 0.0;
+        if (hist->v_ms)
+            hist->v_ms[0] = 0.0;
+        if (hist->abs_acc_ms2)
+            hist->abs_acc_ms2[0] = acc_h[0];
+    }
+    for (size_t i = 1; i < n; i++) {
+        double a1 = acc_h[i], v1 = acc_v[i];
+        if (s.sgn != 0 || excess_up(&c, a1, v1) > 0.0 || excess_down(&c, a1, v1) > 0.0)
+            step_xy(&s, &c, acc_h[i - 1], a1, acc_v[i - 1], v1, dt);
+        if (hist) {
+            if (hist->x_m)
+                hist->x_m[i] = s.x;
+            if (hist->v_ms)
+                hist->v_ms[i] = s.v;
+            if (hist->abs_acc_ms2)
+                hist->abs_acc_ms2[i] = s.sgn ? c.gs - s.sgn * c.mu_d * (c.gc + v1) : a1;
+        }
+    }
+    double v_end = acc_v[n - 1];
+    double ax = fabs(s.x);
+    if (ax > s.peak) {
+        s.peak = ax;
+        s.acc_at_peak =
+            s.sgn ? fabs(c.gs - s.sgn * c.mu_d * (c.gc + v_end)) : c.mu_d * (c.gc + v_end);
+    }
+    r->peak_disp_m = s.peak;
+    r->acc_at_peak_ms2 = s.slide_time > 0.0 ? s.acc_at_peak : sh.peak_abs;
+    r->residual_disp_m = s.x;
+    r->slide_time_s = s.slide_time;
+    r->peak_floor_acc_ms2 = sh.peak_abs;
+    r->min_normal_ms2 = p->g + sv.min;
+    return 0;
+}
+
 int sl_normal_check(const double *acc, size_t n, double dt, double scale, double k, double g,
                     struct sl_err *err)
 {
@@ -437,6 +584,22 @@ int sl_normal_check(const double *acc, size_t n, double dt, double scale, double
                               k, (double)i * dt, a / g);
     }
     return 0;
+}
+
+int sl_motion_type_xy(const double *acc_h, const double *acc_v, size_t n, double scale, double mu_s,
+                      double g, double b_over_h)
+{
+    int m = 0;
+    for (size_t i = 0; i < n; i++) {
+        double a = scale * acc_h[i], nf = g + fabs(scale) * acc_v[i];
+        if (nf < 0.0)
+            m |= SL_MOTION_JUMP;
+        if (fabs(a) > mu_s * nf)
+            m |= SL_MOTION_SLIDE;
+        if (fabs(a) > b_over_h * nf)
+            m |= SL_MOTION_ROCK;
+    }
+    return m;
 }
 
 int sl_motion_type(const double *acc, size_t n, double scale, double mu_s, double k, double g,

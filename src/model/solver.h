@@ -98,6 +98,17 @@ void sl_slide_fast(const double *acc, size_t n, double dt, double scale,
 int sl_slide_pl(const double *t, const double *a, size_t n, const struct sl_slide_params *p,
                 struct sl_slide_result *r, struct sl_slide_history *hist, struct sl_err *err);
 
+/* The floor's vertical acceleration measured rather than k times the
+ * horizontal (a shaking-table run's table_v beside its table_h): acc_v[i]
+ * (m/s², up positive) with acc_h[i], both linear between samples, so the
+ * normal force g + yg'' (g cos of the slope) is linear within a step and
+ * every start and stop is still a closed-form root. p->k must be 0. With
+ * acc_v = k acc_h the answer is sl_slide's at k, to rounding. Returns 0, or
+ * -1 on bad input (as sl_slide; a normal force that vanishes names when). */
+int sl_slide_xy(const double *acc_h, const double *acc_v, size_t n, double dt,
+                const struct sl_slide_params *p, struct sl_slide_result *r,
+                struct sl_slide_history *hist, struct sl_err *err);
+
 /* Table 1.1: which motion a record can initiate. Bits of the result. */
 enum {
     SL_MOTION_SLIDE = 1, /* |xg''| > mu_s (g + yg'') somewhere */
@@ -106,5 +117,9 @@ enum {
 };
 int sl_motion_type(const double *acc, size_t n, double scale, double mu_s, double k, double g,
                    double b_over_h);
+/* the same with the vertical measured: acc_h times scale, acc_v times
+ * |scale| (a record turned over keeps its vertical) */
+int sl_motion_type_xy(const double *acc_h, const double *acc_v, size_t n, double scale, double mu_s,
+                      double g, double b_over_h);
 
 #endif
