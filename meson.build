@@ -106,7 +106,7 @@ store_dep = declare_dependency(link_with: store_lib, dependencies: [formats_dep,
 # reduced again and recovered, motion sets, campaigns, the demo
 lab_lib = static_library('sl_lab', 'src/lab/runfile.c', 'src/lab/record.c', 'src/lab/runs.c',
   'src/lab/motions.c', 'src/lab/campaign.c', 'src/lab/compare.c', 'src/lab/report.c',
-  'src/lab/demo.c', 'src/lab/slide.c', 'src/lab/replay.c', 'src/lab/spectrum.c',
+  'src/lab/demo.c', 'src/lab/slide.c', 'src/lab/runmodel.c', 'src/lab/replay.c', 'src/lab/spectrum.c',
   'src/lab/drive.c', 'src/lab/plan.c', 'src/lab/drivefiles.c', 'src/lab/play.c',
   include_directories: inc, dependencies: [acq_dep, reduce_dep, store_dep, report_dep])
 lab_dep = declare_dependency(link_with: lab_lib,

@@ -147,7 +147,7 @@ cp keep.wav "$fa"
 check '$SL --db A.db reduce 1 >/dev/null'
 # an existing file is never written over (a run id taken again by hand)
 before=$(sha256sum <"$fa")
-sqlite3 A.db "DELETE FROM reduction; DELETE FROM channel; DELETE FROM run; DELETE FROM sqlite_sequence" 2>/dev/null
+sqlite3 A.db "DELETE FROM run_model; DELETE FROM reduction; DELETE FROM channel; DELETE FROM run; DELETE FROM sqlite_sequence" 2>/dev/null
 expect 1 "the file exists" $SL --db A.db record --quiet --driver "$SIM" --channels "$MAP" --out shared
 check '[ "$(sha256sum <"$fa")" = "$before" ] && [ "$(sqlite3 A.db "SELECT count(*) FROM run")" = 0 ]'
 
@@ -291,7 +291,7 @@ check 'python3 - "$LBL2" <<PY
 import csv, sys
 runs = list(csv.reader(open("runs.csv", newline="")))
 sets = list(csv.reader(open("sets.csv", newline="")))
-assert len(runs) == 2 and len(runs[1]) == len(runs[0]) == 41, runs
+assert len(runs) == 2 and len(runs[1]) == len(runs[0]) == 50, runs
 assert runs[1][1] == sys.argv[1] and runs[1][2] == "x,y" and runs[1][6] == "complete", runs
 assert len(sets) == 2 and len(sets[1]) == len(sets[0]) and sets[1][1] == "set, \"one\"", sets
 PY'

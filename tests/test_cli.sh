@@ -71,7 +71,8 @@ sqlite3 old15.db "DROP VIEW cell_prediction;
     c.mean_peak_disp_m / 0.0254 AS mean_peak_disp_in, c.mean_acc_at_peak_ms2 / 9.80665 AS mean_acc_at_peak_g,
     CAST(e.n_exceed AS REAL) / c.n AS p_exceed FROM prediction_cell c JOIN prediction_exceed e USING (cell_id)
     WHERE c.campaign_id IN (SELECT campaign_id FROM campaign WHERE status = 'complete');
-  ALTER TABLE prediction_cell DROP COLUMN sd_peak_disp_m; PRAGMA user_version = 14;" || no "downgrade"
+  ALTER TABLE prediction_cell DROP COLUMN sd_peak_disp_m; DROP VIEW run_compare; DROP TABLE run_model;
+  PRAGMA user_version = 14;" || no "downgrade"
 $SL --db old15.db campaigns >/dev/null || no "migrate 14 -> 15"
 check 'python3 - sd_new.txt <<PY
 import sqlite3, sys

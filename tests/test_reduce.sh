@@ -157,7 +157,7 @@ check '[ "$(red "peak_disp_m IS NULL")" = 1 ]'
 # sqlite3 shell never beside shakelab, busy timeout or not)
 $SL --db "$DB" runs --csv >runs.csv || no "runs --csv"
 id=$(last)
-check 'grep "^$id," runs.csv | grep -q ",0.400[0-9]*,,,,,,,\"no_table_v,no_block_h,no_lvdt\",default,0,no target,,,,,[0-9.e-]*,,,,,,,,,[0-9TZ:.-]*,manual,,,,,,$"'
+check 'grep "^$id," runs.csv | grep -q ",0.400[0-9]*,,,,,,,\"no_table_v,no_block_h,no_lvdt\",default,0,no target,,,,,[0-9.e-]*,,,,,,,,,[0-9TZ:.-]*,manual,,,,,,,,,,,,,,,0$"'
 
 # the reduction made while each run streamed in is, to the bit, that of its
 # file read back (reduce again); every column at 17 digits

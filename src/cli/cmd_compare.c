@@ -16,6 +16,7 @@ static const char help[] =
     "usage: shakelab compare [--campaign C] [--surface S] [--mu-d M]\n"
     "                        [--thresholds 0.1,...] [--include-flagged]\n"
     "                        [--fits [--boot 1000]] [--csv] [--wide]\n"
+    "       shakelab compare --per-run [--surface S] [--include-flagged] [--csv]\n"
     "\n"
     "Experiment beside model per HPGA/k cell and threshold: the runs that\n"
     "count, those that do not and why, their mean peak displacement and\n"
@@ -39,7 +40,48 @@ static const char help[] =
     "model_mean_acc_at_peak_g,n_motions,campaign_id,mu_d,se_mean_peak_disp_in,\n"
     "se_p (the model's Monte-Carlo errors; empty: no value); with --fits:\n"
     "source,k,threshold_in,status,theta_g,beta,theta_lo_g,theta_hi_g,beta_lo,\n"
-    "beta_hi,nll,p_shared.\n";
+    "beta_hi,nll,p_shared.\n"
+    "\n"
+    "--per-run: each run that counts against the model driven by its own table\n"
+    "channels as recorded (no campaign: the exact solver at the run's achieved\n"
+    "input, at the surface's friction-test mu_d and at the run's identified\n"
+    "mu_d, stored with its reduction), with the ratio measured / model (where\n"
+    "the model slid 0.01 in or more); per cell the mean ratio and its scatter.\n"
+    "CSV: level (run, cell),run_id,record_name,target_hpga_g,target_k,hpga_g,k,\n"
+    "n_runs,peak_disp_in,mu_d_identified,mu_d_friction,\n"
+    "model_peak_disp_in_friction,model_peak_disp_in_identified,ratio_friction,\n"
+    "ratio_identified,sd_ratio_friction,sd_ratio_identified,\n"
+    "model_acc_at_peak_g_friction,acc_at_peak_g,vertical.\n";
+
+/* compare --per-run */
+static int per_run_show(struct sl_store *st, const struct sl_lab_count_rule *rule, int csv)
+{
+    struct sl_lab_per_run p;
+    struct sl_err e;
+    if (sl_lab_compare_runs(st, rule, &p, &e) < 0)
+        return cli_fail("compare", &e);
+    if (!p.nruns) {
+        sl_lab_per_run_free(&p);
+        sl_err_set(&e, "no run counts (shakelab runs says why)");
+        return cli_fail("compare", &e);
+    }
+    sl_report_per_run(stdout, p.runs, p.nruns, p.cells, p.ncells, csv);
+    if (p.n_stale)
+        fprintf(stderr,
+                "shakelab: compare: %zu run%s model at the friction-test mu_d %s solved at "
+                "another mu_d than the friction tests give now, and left out: 'shakelab "
+                "reduce --all' solves %s again\n",
+                p.n_stale, p.n_stale == 1 ? "'s" : "s'", p.n_stale == 1 ? "was" : "were",
+                p.n_stale == 1 ? "it" : "them");
+    if (p.n_unsolved)
+        fprintf(stderr,
+                "shakelab: compare: %zu run%s no model at %s input (reduced before shakelab "
+                "solved one, or the table's channels were refused): 'shakelab reduce --all'\n",
+                p.n_unsolved, p.n_unsolved == 1 ? " has" : "s have",
+                p.n_unsolved == 1 ? "its" : "their");
+    sl_lab_per_run_free(&p);
+    return CLI_OK;
+}
 
 int cmd_compare(const struct cli *c, int argc, char **argv)
 {
@@ -49,7 +91,7 @@ int cmd_compare(const struct cli *c, int argc, char **argv)
     double muv = NAN;
     struct cli_list thr = {0};
     long boot = 1000;
-    int fits = 0, csv = 0, wide = 0, include_flagged = 0;
+    int fits = 0, csv = 0, wide = 0, include_flagged = 0, per_run = 0;
     const struct cli_opt opts[] = {
         CLI_OPT("campaign", CLI_STRING, &camp),
         CLI_OPT("surface", CLI_STRING, &surface),
@@ -60,11 +102,16 @@ int cmd_compare(const struct cli *c, int argc, char **argv)
         CLI_OPT_INT("boot", &boot, 0, 100000),
         CLI_OPT("csv", CLI_FLAG, &csv),
         CLI_OPT("wide", CLI_FLAG, &wide),
+        CLI_OPT("per-run", CLI_FLAG, &per_run),
         {0},
     };
     int next, rc = cli_parse("compare", help, opts, argc, argv, 1, &next);
     if (rc == CLI_GO_ON && next != argc)
         rc = cli_usage("compare", "unexpected argument '%s'", argv[next]);
+    if (rc == CLI_GO_ON && per_run && (camp || fits || wide || !isnan(muv) || thr.n))
+        rc = cli_usage("compare", "--per-run compares each run with the model at its own input: "
+                                  "no campaign, so no --campaign, --mu-d, --thresholds, --fits "
+                                  "or --wide");
     if (rc != CLI_GO_ON) {
         cli_opts_free(opts);
         return rc;
@@ -79,9 +126,11 @@ int cmd_compare(const struct cli *c, int argc, char **argv)
     rc = CLI_OK;
     struct sl_lab_compare cmp;
     const struct sl_lab_count_rule rule = {surface, include_flagged};
-    if (sl_lab_campaign(st, camp, surface, &id, &e) < 0 ||
-        sl_lab_compare(st, id, isnan(muv) ? NULL : &muv, thr.v, thr.n, fits ? (int)boot : -1, &rule,
-                       &cmp, &e) < 0) {
+    if (per_run) {
+        rc = per_run_show(st, &rule, csv);
+    } else if (sl_lab_campaign(st, camp, surface, &id, &e) < 0 ||
+               sl_lab_compare(st, id, isnan(muv) ? NULL : &muv, thr.v, thr.n, fits ? (int)boot : -1,
+                              &rule, &cmp, &e) < 0) {
         rc = cli_fail("compare", &e);
     } else {
         if (cmp.n_surfaces > 1)

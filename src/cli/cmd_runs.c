@@ -332,6 +332,19 @@ static void show_text(const struct sl_run_row *r, const struct sl_run_edit *ed, 
                    sl_text_shown(r->spectrum_input, buf, sizeof buf));
         else if (*r->spectrum_input)
             printf("  spectrum         %s\n", sl_text_shown(r->spectrum_input, buf, sizeof buf));
+        static const char *const src[SL_MODEL_SOURCES] = {"friction-test", "identified"};
+        for (int m = 0; m < SL_MODEL_SOURCES; m++) {
+            const struct sl_reduction_model *x = &r->model[m];
+            if (isnan(x->mu_d))
+                continue;
+            printf("  model, %-13s peak %.4f in, acc at the peak %.4f g, residual %.4f in "
+                   "(mu_d %.4f, mu_s %.4f, the table's own motion, vertical %s)%s\n",
+                   src[m], x->peak_disp_m / SL_M_PER_IN, x->acc_at_peak_ms2 / SL_G,
+                   x->residual_disp_m / SL_M_PER_IN, x->mu_d, x->mu_s, r->model_vertical,
+                   m == SL_MODEL_FRICTION && r->model_stale
+                       ? ": stale, the friction tests changed since ('shakelab reduce')"
+                       : "");
+        }
     }
     if (*r->flags) {
         printf("\nflags\n");
@@ -448,7 +461,11 @@ static void list_csv(const struct sl_run_row *rows, size_t n)
            "noise_rms_g:table_h,noise_rms_g:table_v,noise_rms_g:block_h,noise_rms_in:lvdt,"
            "k_peaks,mu_d_vs_friction,spectrum_ratio_mean,spectrum_ratio_min,"
            "spectrum_ratio_max,first_frame_utc,trigger,trigger_frame,pre_trigger_s,"
-           "command_lag_ms,command_peak_ratio,plan,plan_run_id\n");
+           "command_lag_ms,command_peak_ratio,plan,plan_run_id,model_peak_disp_in_friction,"
+           "model_peak_disp_in_identified,model_acc_at_peak_g_friction,"
+           "model_acc_at_peak_g_identified,model_residual_disp_in_friction,"
+           "model_residual_disp_in_identified,model_mu_d_friction,model_vertical,"
+           "model_stale\n");
     for (size_t i = 0; i < n; i++) {
         const struct sl_run_row *r = &rows[i];
         char h[32], k[32], rep[32] = "", red[9][32];
@@ -513,7 +530,23 @@ static void list_csv(const struct sl_run_row *rows, size_t n)
             printf(",%lld", (long long)r->plan_run_id);
         else
             putchar(',');
-        putchar('\n');
+        /* a stale friction model is not shown as if it were of today's mu_d */
+        const struct sl_reduction_model *mf = &r->model[SL_MODEL_FRICTION],
+                                        *mi = &r->model[SL_MODEL_IDENTIFIED];
+        double fs = r->model_stale ? NAN : 1.0;
+        const double mv[7] = {fs * mf->peak_disp_m / SL_M_PER_IN,
+                              mi->peak_disp_m / SL_M_PER_IN,
+                              fs * mf->acc_at_peak_ms2 / SL_G,
+                              mi->acc_at_peak_ms2 / SL_G,
+                              fs * mf->residual_disp_m / SL_M_PER_IN,
+                              mi->residual_disp_m / SL_M_PER_IN,
+                              mf->mu_d};
+        for (int j = 0; j < 7; j++) {
+            char b[32];
+            opt_num(b, sizeof b, mv[j], "%.6f");
+            printf(",%s", b);
+        }
+        printf(",%s,%d\n", r->model_vertical, r->model_stale);
     }
 }
 
@@ -593,6 +626,15 @@ int cmd_runs(const struct cli *c, int argc, char **argv)
         list_csv(rows, n);
     else
         list_text(rows, n, wide);
+    size_t stale = 0;
+    for (size_t i = 0; i < n; i++)
+        stale += rows[i].model_stale;
+    if (stale)
+        fprintf(stderr,
+                "shakelab: runs: %zu run%s model at the friction-test mu_d %s solved at another "
+                "mu_d than the friction tests give now: 'shakelab reduce' solves %s again\n",
+                stale, stale == 1 ? "'s" : "s'", stale == 1 ? "was" : "were",
+                stale == 1 ? "it" : "them");
     sl_run_rows_free(rows, n);
     return CLI_OK;
 }

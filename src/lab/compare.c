@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "lab/runmodel.h"
 #include "model/paper.h"
 #include "store/campaigns.h"
 #include "store/runs.h"
@@ -377,4 +378,110 @@ void sl_lab_compare_free(struct sl_lab_compare *c)
     free(c->cells);
     free(c->fits);
     memset(c, 0, sizeof *c);
+}
+
+static int cell_order(const void *a, const void *b)
+{
+    const struct sl_cell_ratio *x = a, *y = b;
+    if (x->k != y->k)
+        return x->k < y->k ? -1 : 1;
+    return x->hpga_g < y->hpga_g ? -1 : x->hpga_g > y->hpga_g;
+}
+
+int sl_lab_cell_ratios(const struct sl_run_vs_model *runs, size_t n, struct sl_cell_ratio **cells,
+                       size_t *ncells, struct sl_err *err)
+{
+    *cells = NULL;
+    *ncells = 0;
+    struct sl_cell_ratio *c = malloc((n ? n : 1) * sizeof *c);
+    if (!c)
+        return sl_err_set(err, "out of memory");
+    size_t nc = 0;
+    for (size_t i = 0; i < n; i++) {
+        size_t j = 0;
+        while (j < nc && !(c[j].hpga_g == runs[i].target_hpga_g && c[j].k == runs[i].target_k))
+            j++;
+        if (j == nc)
+            c[nc++] =
+                (struct sl_cell_ratio){.hpga_g = runs[i].target_hpga_g, .k = runs[i].target_k};
+    }
+    qsort(c, nc, sizeof *c, cell_order);
+    for (size_t j = 0; j < nc; j++) {
+        struct sl_cell_ratio *x = &c[j];
+        double sum_p = 0, sum_m[2] = {0, 0}, sum[2] = {0, 0};
+        int nm[2] = {0, 0};
+        for (size_t i = 0; i < n; i++) {
+            const struct sl_run_vs_model *r = &runs[i];
+            if (r->target_hpga_g != x->hpga_g || r->target_k != x->k)
+                continue;
+            x->n_runs++;
+            sum_p += r->peak_disp_in;
+            for (int m = 0; m < 2; m++) {
+                if (!isnan(r->model_peak_disp_in[m])) {
+                    sum_m[m] += r->model_peak_disp_in[m];
+                    nm[m]++;
+                }
+                if (!isnan(r->ratio[m])) {
+                    sum[m] += r->ratio[m];
+                    x->n_ratio[m]++;
+                }
+            }
+        }
+        x->exp_mean_peak_disp_in = sum_p / x->n_runs;
+        for (int m = 0; m < 2; m++) {
+            /* the model's mean over the same runs as the experiment's, or none */
+            x->model_mean_peak_disp_in[m] = nm[m] == x->n_runs ? sum_m[m] / nm[m] : NAN;
+            int k = x->n_ratio[m];
+            x->mean_ratio[m] = k ? sum[m] / k : NAN;
+            double ss = 0;
+            for (size_t i = 0; i < n && k > 1; i++)
+                if (runs[i].target_hpga_g == x->hpga_g && runs[i].target_k == x->k &&
+                    !isnan(runs[i].ratio[m]))
+                    ss += (runs[i].ratio[m] - x->mean_ratio[m]) *
+                          (runs[i].ratio[m] - x->mean_ratio[m]);
+            x->sd_ratio[m] = k > 1 ? sqrt(ss / (k - 1)) : NAN;
+        }
+    }
+    *cells = c;
+    *ncells = nc;
+    return 0;
+}
+
+int sl_lab_compare_runs(struct sl_store *st, const struct sl_lab_count_rule *rule,
+                        struct sl_lab_per_run *out, struct sl_err *err)
+{
+    memset(out, 0, sizeof *out);
+    if (sl_store_run_compare(st, rule->surface, rule->include_flagged, &out->runs, &out->nruns,
+                             err) < 0)
+        return -1;
+    /* each surface's friction-test mu_d now, against the one each run's
+     * model was solved at */
+    for (size_t i = 0; i < out->nruns; i++) {
+        struct sl_run_vs_model *r = &out->runs[i];
+        if (!*r->vertical) {
+            out->n_unsolved++;
+            continue;
+        }
+        struct sl_lab_friction_mu f;
+        if (sl_lab_friction_mu(st, r->surface, &f, err) < 0) {
+            sl_lab_per_run_free(out);
+            return -1;
+        }
+        if (!isnan(f.mu_d) && !(r->mu_d_friction == f.mu_d)) {
+            out->n_stale++;
+            r->model_peak_disp_in[0] = r->model_acc_at_peak_g[0] = r->ratio[0] = NAN;
+        }
+    }
+    if (sl_lab_cell_ratios(out->runs, out->nruns, &out->cells, &out->ncells, err) < 0) {
+        sl_lab_per_run_free(out);
+        return -1;
+    }
+    return 0;
+}
+
+void sl_lab_per_run_free(struct sl_lab_per_run *p)
+{
+    free(p->runs);
+    free(p->cells);
+    memset(p, 0, sizeof *p);
 }

@@ -49,4 +49,24 @@ int sl_lab_stripes_experiment(const struct sl_lab_compare *c, double k, double t
                               struct sl_stripes *out, struct sl_err *err);
 void sl_lab_compare_free(struct sl_lab_compare *c);
 
+/* The runs that count (rule) measured against the model at their own
+ * achieved input (lab/runmodel.h), run by run, and per HPGA/k cell (by
+ * target) the mean ratio measured / model with its scatter. A friction
+ * model solved at another mu_d than its surface's friction tests give now
+ * is left out (NAN) and counted in n_stale; a run reduced before the model
+ * existed, in n_unsolved. */
+struct sl_lab_per_run {
+    struct sl_run_vs_model *runs;
+    size_t nruns;
+    struct sl_cell_ratio *cells; /* ordered by k, then HPGA */
+    size_t ncells;
+    size_t n_stale, n_unsolved;
+};
+int sl_lab_compare_runs(struct sl_store *st, const struct sl_lab_count_rule *rule,
+                        struct sl_lab_per_run *out, struct sl_err *err);
+/* the cells of runs (ordered by k, then HPGA): the pure part of the above */
+int sl_lab_cell_ratios(const struct sl_run_vs_model *runs, size_t n, struct sl_cell_ratio **cells,
+                       size_t *ncells, struct sl_err *err);
+void sl_lab_per_run_free(struct sl_lab_per_run *p);
+
 #endif

@@ -19,6 +19,7 @@
 #include "model/campaign.h"
 #include "model/paper.h"
 #include "lab/play.h"
+#include "lab/runmodel.h"
 #include "store/campaigns.h"
 #include "store/runs.h"
 #include "store/store.h"
@@ -92,6 +93,7 @@ struct stream_reduce {
     int failed;
     struct sl_err *err;
     const struct sl_lab_drive *drive; /* the run's input, to check its table against */
+    struct sl_lab_friction_mu fric;   /* the surface's, for the model at the achieved input */
     double rate_hz;
 };
 
@@ -113,8 +115,7 @@ static void stream_reduce_block(void *user, const struct sl_stream_info *si, con
             s->failed = 1;
             return;
         }
-        if (s->drive->known)
-            sl_reducer_keep_table_h(s->r);
+        sl_reducer_keep_table_h(s->r); /* the spectrum check and the model at the input */
         s->rate_hz = si->rate_hz;
     }
     if (sl_reducer_feed_raw(s->r, s->conv, s->col, frames, si->kind == SL_RAW_INT32, si->nchan, n,
@@ -169,7 +170,9 @@ static void log_end(struct sl_store *st, const struct sl_reduce_opts *ro, struct
         size_t nh;
         const double *h = sl_reducer_table_h(sr->r, &nh);
         sl_lab_drive_judge(sr->drive, h, nh, sr->rate_hz, &red);
-        res->reduced = sl_lab_reduction_save(st, res->run_id, ro, &red, &res->reduce_err) == 0;
+        res->reduced =
+            sl_lab_run_model(sr->r, sr->rate_hz, &sr->fric, &red, &res->reduce_err) == 0 &&
+            sl_lab_reduction_save(st, res->run_id, ro, &red, &res->reduce_err) == 0;
     }
 }
 
@@ -239,6 +242,10 @@ int sl_lab_record(struct sl_store *st, const struct sl_lab_record *r, struct sl_
         return -1;
     }
     struct stream_reduce sr = {.map = r->map, .o = &ro, .err = &res->reduce_err, .drive = drive};
+    if (sl_lab_friction_mu(st, r->surface ? r->surface : "default", &sr.fric, err) < 0) {
+        free(drive);
+        return -1;
+    }
     sl_err_set(&res->reduce_err, "nothing was recorded");
     struct sl_acq_opts ao = {.uri = r->uri,
                              .map = r->map,

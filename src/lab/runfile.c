@@ -8,6 +8,7 @@
 #include "formats/hash.h"
 #include "formats/runmeta.h"
 #include "lab/drive.h"
+#include "lab/runmodel.h"
 #include "model/err.h"
 #include "store/runs.h"
 #include "store/store.h"
@@ -153,16 +154,16 @@ int sl_lab_runfile_at(const char *path, struct sl_lab_runfile *rf, struct sl_err
 }
 
 int sl_lab_runfile_reduce(struct sl_lab_runfile *rf, const struct sl_reduce_opts *o,
-                          const struct sl_lab_drive *drive, struct sl_reduction *out,
-                          struct sl_err *err)
+                          const struct sl_lab_drive *drive, const struct sl_lab_friction_mu *fric,
+                          struct sl_reduction *out, struct sl_err *err)
 {
     size_t chunk = 4096;
     struct sl_reduce_channel ch[SL_MAX_CHANNELS];
     sl_reduce_channels(rf->map, ch);
     void *raw = sl_lab_runfile_buffer(rf, chunk);
     struct sl_reducer *r = raw ? sl_reducer_new(rf->info.rate_hz, ch, rf->map->n, o, err) : NULL;
-    if (r && drive && drive->known)
-        sl_reducer_keep_table_h(r);
+    if (r)
+        sl_reducer_keep_table_h(r); /* the spectrum check and the model at the input */
     int rc = -1;
     if (!raw)
         sl_err_set(err, "out of memory");
@@ -171,10 +172,12 @@ int sl_lab_runfile_reduce(struct sl_lab_runfile *rf, const struct sl_reduce_opts
         if (sl_reducer_feed_raw(r, rf->conv, rf->col, raw, rf->info.is_int,
                                 (size_t)rf->info.channels, (size_t)got, err) < 0)
             break;
-    if (r && got == 0 && (rc = sl_reducer_finish(r, &rf->targets, out, err)) == 0 && drive) {
+    if (r && got == 0 && (rc = sl_reducer_finish(r, &rf->targets, out, err)) == 0) {
         size_t nh;
         const double *h = sl_reducer_table_h(r, &nh);
-        sl_lab_drive_judge(drive, h, nh, rf->info.rate_hz, out);
+        if (drive)
+            sl_lab_drive_judge(drive, h, nh, rf->info.rate_hz, out);
+        rc = sl_lab_run_model(r, rf->info.rate_hz, fric, out, err);
     }
     sl_reducer_free(r);
     free(raw);

@@ -54,11 +54,14 @@ int sl_lab_runfile_open(struct sl_store *st, int64_t run_id, struct sl_lab_runfi
 int sl_lab_runfile_at(const char *path, struct sl_lab_runfile *rf, struct sl_err *err);
 void sl_lab_runfile_close(struct sl_lab_runfile *rf);
 /* the file reduced as `reduce` does, from its first frame to its last,
- * its table motion checked against drive (NULL: not checked; lab/drive.h) */
+ * its table motion checked against drive (NULL: not checked; lab/drive.h)
+ * and the model solved at its achieved input at fric (NULL: no friction
+ * tests; lab/runmodel.h) */
 struct sl_lab_drive;
+struct sl_lab_friction_mu;
 int sl_lab_runfile_reduce(struct sl_lab_runfile *rf, const struct sl_reduce_opts *o,
-                          const struct sl_lab_drive *drive, struct sl_reduction *out,
-                          struct sl_err *err);
+                          const struct sl_lab_drive *drive, const struct sl_lab_friction_mu *fric,
+                          struct sl_reduction *out, struct sl_err *err);
 /* room for `frames` raw frames of the file (malloc'd) */
 void *sl_lab_runfile_buffer(const struct sl_lab_runfile *rf, size_t frames);
 

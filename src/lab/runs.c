@@ -13,6 +13,7 @@
 #include "formats/hash.h"
 #include "lab/drive.h"
 #include "lab/runfile.h"
+#include "lab/runmodel.h"
 #include "model/paper.h"
 #include "store/friction.h"
 #include "store/runs.h"
@@ -41,7 +42,8 @@ int sl_lab_runs_refresh(struct sl_store *st, struct sl_err *err)
 }
 
 /* each run's surface's mu_d from its friction tests (the report's scale),
- * where it has tests: what mu_d identified is compared with */
+ * where it has tests: what mu_d identified is compared with; and whether
+ * its model at the achieved input was solved at another */
 static int friction_mu_d(struct sl_store *st, struct sl_run_row *rows, size_t n, struct sl_err *err)
 {
     for (size_t i = 0; i < n; i++) {
@@ -50,17 +52,14 @@ static int friction_mu_d(struct sl_store *st, struct sl_run_row *rows, size_t n,
             j++;
         if (j < i) {
             rows[i].mu_d_friction = rows[j].mu_d_friction;
-            continue;
+        } else if (*rows[i].surface) {
+            struct sl_lab_friction_mu f;
+            if (sl_lab_friction_mu(st, rows[i].surface, &f, err) < 0)
+                return -1;
+            rows[i].mu_d_friction = f.mu_d;
         }
-        if (!*rows[i].surface)
-            continue;
-        struct sl_surface_friction f;
-        int found =
-            sl_store_surface_friction(st, rows[i].surface, SL_PAPER_MU_D_OVER_MU_S, &f, err);
-        if (found < 0)
-            return -1;
-        rows[i].mu_d_friction = found ? f.est.mu_d : NAN;
-        sl_surface_friction_free(&f);
+        double now = rows[i].mu_d_friction, was = rows[i].model[SL_MODEL_FRICTION].mu_d;
+        rows[i].model_stale = *rows[i].model_vertical && !isnan(now) && !(was == now);
     }
     return 0;
 }
@@ -112,6 +111,7 @@ struct reduce_job {
     int64_t run_id;
     struct sl_run_info ri;
     struct sl_lab_drive drive;
+    struct sl_lab_friction_mu fric; /* its surface's */
     struct sl_reduction red;
     struct sl_err err;
     int rc; /* 0: to do, then done; -1: failed, err says why */
@@ -124,11 +124,13 @@ static void job_prepare(struct sl_store *st, int64_t run_id, struct reduce_job *
     int found = sl_store_run_get(st, run_id, &j->ri, &j->err);
     if (found == 0)
         sl_err_set(&j->err, "%s: no run %lld", sl_store_path(st), (long long)run_id);
-    j->rc = found == 1 && sl_lab_drive_resolve(st, j->ri.driver_uri, j->ri.record_name,
-                                               j->ri.target_hpga_g, j->ri.plan_run_id, &j->drive,
-                                               &j->err) == 0
-                ? 0
-                : -1;
+    j->rc =
+        found == 1 &&
+                sl_lab_drive_resolve(st, j->ri.driver_uri, j->ri.record_name, j->ri.target_hpga_g,
+                                     j->ri.plan_run_id, &j->drive, &j->err) == 0 &&
+                sl_lab_friction_mu(st, j->ri.surface, &j->fric, &j->err) == 0
+            ? 0
+            : -1;
 }
 
 static void job_work(struct reduce_job *j, const char *ident, const struct sl_reduce_opts *o)
@@ -146,7 +148,7 @@ static void job_work(struct reduce_job *j, const char *ident, const struct sl_re
         j->rc = -1;
         return;
     }
-    j->rc = sl_lab_runfile_reduce(&rf, o, &j->drive, &j->red, &j->err);
+    j->rc = sl_lab_runfile_reduce(&rf, o, &j->drive, &j->fric, &j->red, &j->err);
     sl_lab_runfile_close(&rf);
 }
 

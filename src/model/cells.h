@@ -34,4 +34,29 @@ struct sl_cell_compare {
     double model_se_mean_peak_disp_in, model_se_p; /* the model's Monte-Carlo errors; NAN: none */
 };
 
+/* one run measured against the model at its own achieved input (the
+ * run_compare view): by mu_d source, SL_MODEL_FRICTION (the surface's
+ * friction-test mu_d) and SL_MODEL_IDENTIFIED (the run's own), reduction.h's
+ * order; NAN where not solved, or (friction) stale */
+struct sl_run_vs_model {
+    long long run_id;
+    char record_name[64], surface[64];
+    double target_hpga_g, target_k, hpga_g, k;
+    double peak_disp_in, acc_at_peak_g, mu_d_identified, mu_d_friction;
+    double model_peak_disp_in[2], model_acc_at_peak_g[2];
+    double ratio[2];   /* measured / model peak; NAN where the model slid < 0.01 in */
+    char vertical[12]; /* the model's: "measured", "none" */
+};
+
+/* a cell's runs against the model at their own inputs: the mean of their
+ * ratios (measured / model peak) and its scatter (the sample standard
+ * deviation; NAN for one), over the runs with a ratio, per source */
+struct sl_cell_ratio {
+    double hpga_g, k;
+    int n_runs;
+    int n_ratio[2];
+    double mean_ratio[2], sd_ratio[2];
+    double exp_mean_peak_disp_in, model_mean_peak_disp_in[2]; /* over the cell's runs */
+};
+
 #endif

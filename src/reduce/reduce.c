@@ -189,10 +189,11 @@ struct sl_reducer {
     /* with a low-pass, the role channels kept whole */
     double *keep[SL_ROLE_COUNT];
     size_t nkeep, keep_cap;
-    /* table_h kept whole on request (sl_reducer_keep_table_h, and with a
-     * command channel); command_h and feedback_h, when there is a command */
+    /* table_h and table_v kept whole on request (sl_reducer_keep_table_h,
+     * and with a command channel); command_h and feedback_h, when there is
+     * a command */
     int keep_series;
-    double *series, *ctl[2];
+    double *series, *series_v, *ctl[2];
     size_t nseries, series_cap;
     /* the tracked quantities, over the offset (and filtered) role channels */
     size_t i; /* frames tracked */
@@ -301,12 +302,25 @@ const double *sl_reducer_table_h(const struct sl_reducer *r, size_t *n)
     return r->series;
 }
 
+const double *sl_reducer_table_v(const struct sl_reducer *r, size_t *n)
+{
+    *n = r->series_v ? r->nseries : 0;
+    return r->series_v;
+}
+
+double sl_reducer_offset(const struct sl_reducer *r, enum sl_role role)
+{
+    return r->started && role >= 0 && role < SL_ROLE_COUNT && r->idx[role] >= 0 ? r->off[role]
+                                                                                : NAN;
+}
+
 void sl_reducer_free(struct sl_reducer *r)
 {
     if (!r)
         return;
     free(r->held);
     free(r->series);
+    free(r->series_v);
     free(r->ctl[0]);
     free(r->ctl[1]);
     for (int k = 0; k < SL_ROLE_COUNT; k++)
@@ -472,8 +486,10 @@ static int track_raw(struct sl_reducer *r, const double *const *x, size_t n, str
                 size_t cap = r->series_cap ? 2 * r->series_cap : 65536;
                 while (cap < r->nseries + m)
                     cap *= 2;
-                for (int q = -1; q < 2; q++) {
-                    double **to = q < 0 ? &r->series : &r->ctl[q];
+                for (int q = -2; q < 2; q++) {
+                    double **to = q == -2 ? &r->series_v : q < 0 ? &r->series : &r->ctl[q];
+                    if (q == -2 && !p[1])
+                        continue;
                     if (q >= 0 && r->idx[ctl_roles[q]] < 0)
                         continue;
                     double *k = realloc(*to, cap * sizeof *k);
@@ -484,6 +500,8 @@ static int track_raw(struct sl_reducer *r, const double *const *x, size_t n, str
                 r->series_cap = cap;
             }
             memcpy(r->series + r->nseries, p[0], m * sizeof(double));
+            if (p[1])
+                memcpy(r->series_v + r->nseries, p[1], m * sizeof(double));
             for (int q = 0; q < 2; q++) { /* the controller's, their offsets off */
                 int c = r->idx[ctl_roles[q]];
                 if (c < 0)
@@ -783,6 +801,10 @@ int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
     res->command_lag_ms = res->command_peak_ratio = NAN;
     res->k_peaks = res->spectrum_ratio_mean = res->spectrum_ratio_min = NAN;
     res->spectrum_ratio_max = NAN;
+    for (int m = 0; m < SL_MODEL_SOURCES; m++)
+        res->model[m] = (struct sl_reduction_model){NAN, NAN, NAN, NAN, NAN, NAN};
+    res->model_offset_h_ms2 = res->model_offset_v_ms2 = NAN;
+    res->model_vertical = 0;
     for (int q = 0; q < 4; q++) {
         int c = r->idx[tracked[q]];
         res->noise_rms[q] = c >= 0 ? r->ch[c].pre_rms : NAN;

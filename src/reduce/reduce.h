@@ -111,12 +111,18 @@ int sl_reducer_feed_raw(struct sl_reducer *r, const struct sl_si_conv *conv, con
                         const void *raw, int is_int, size_t stride, size_t n, struct sl_err *err);
 int sl_reducer_finish(struct sl_reducer *r, const struct sl_reduce_targets *t,
                       struct sl_reduction *out, struct sl_err *err);
-/* Keep the table_h channel whole, its pre-event offset taken off and before
- * any filter (call before the first block): sl_reducer_table_h gives it,
- * the frames fed so far, for checks outside the reducer (the achieved
- * spectrum, lab/spectrum.h). NULL and 0 when not kept or no table_h. */
+/* Keep the table_h channel whole, and table_v beside it, their pre-event
+ * offsets taken off and before any filter (call before the first block):
+ * sl_reducer_table_h gives it, the frames fed so far, for the work outside
+ * the reducer (the achieved spectrum, lab/spectrum.h; the model at the
+ * achieved input, lab/runmodel.h). NULL and 0 when not kept or no table_h. */
 void sl_reducer_keep_table_h(struct sl_reducer *r);
 const double *sl_reducer_table_h(const struct sl_reducer *r, size_t *n);
+/* table_v kept the same way, beside it (NULL and 0: no table_v) */
+const double *sl_reducer_table_v(const struct sl_reducer *r, size_t *n);
+/* the pre-event offset taken off a role's channel, SI; NAN before the
+ * window is known or without the channel */
+double sl_reducer_offset(const struct sl_reducer *r, enum sl_role role);
 void sl_reducer_free(struct sl_reducer *r);
 
 /* Add a flag (what, or what:chan) to a reduction's flags, once. */

@@ -17,6 +17,15 @@
 
 enum { SL_NOISE_TABLE_H, SL_NOISE_TABLE_V, SL_NOISE_BLOCK_H, SL_NOISE_LVDT };
 
+/* the model at the run's achieved input (lab/runmodel.h): at the surface's
+ * friction-test mu_d, and at the run's own identified mu_d */
+enum { SL_MODEL_FRICTION, SL_MODEL_IDENTIFIED, SL_MODEL_SOURCES };
+
+struct sl_reduction_model {
+    double mu_s, mu_d; /* what it was solved at; NAN: not solved */
+    double peak_disp_m, acc_at_peak_ms2, residual_disp_m, slide_time_s;
+};
+
 struct sl_reduction {
     double hpga_ms2, hpga_time_s, vpga_ms2, vpga_time_s, k;
     double hpga_deviation, k_deviation; /* (HPGA - target) / target, k - target */
@@ -40,6 +49,13 @@ struct sl_reduction {
      * its lag behind the command, ms, and the achieved peak over the
      * commanded; NAN without a command_h channel */
     double command_lag_ms, command_peak_ratio;
+    /* the exact solver driven by the table's own channels, their pre-event
+     * offsets (SI) taken off as here, the vertical as measured (model_vertical
+     * 1) or none (0: no table_v); the reducer leaves them NAN and the lab
+     * fills them (lab/runmodel.h) */
+    struct sl_reduction_model model[SL_MODEL_SOURCES];
+    double model_offset_h_ms2, model_offset_v_ms2;
+    int model_vertical;
     char flags[SL_REDUCE_FLAGS_LEN];
 };
 

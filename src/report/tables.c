@@ -384,3 +384,102 @@ void sl_report_spectrum(FILE *out, char *const *names, size_t nm, const double *
             }
         }
 }
+
+void sl_report_per_run(FILE *out, const struct sl_run_vs_model *r, size_t n,
+                       const struct sl_cell_ratio *c, size_t nc, int csv)
+{
+    char kb[32];
+    if (csv) {
+        fprintf(out, "level,run_id,record_name,target_hpga_g,target_k,hpga_g,k,n_runs,"
+                     "peak_disp_in,mu_d_identified,mu_d_friction,model_peak_disp_in_friction,"
+                     "model_peak_disp_in_identified,ratio_friction,ratio_identified,"
+                     "sd_ratio_friction,sd_ratio_identified,model_acc_at_peak_g_friction,"
+                     "acc_at_peak_g,vertical\n");
+        for (size_t i = 0; i < n; i++) {
+            const struct sl_run_vs_model *x = &r[i];
+            fprintf(out, "run,%lld,", x->run_id);
+            sl_csv_text(out, x->record_name);
+            fprintf(out, ",%g,%.6f,", x->target_hpga_g, x->target_k);
+            const double v[] = {x->hpga_g,
+                                x->k,
+                                NAN,
+                                x->peak_disp_in,
+                                x->mu_d_identified,
+                                x->mu_d_friction,
+                                x->model_peak_disp_in[0],
+                                x->model_peak_disp_in[1],
+                                x->ratio[0],
+                                x->ratio[1],
+                                NAN,
+                                NAN,
+                                x->model_acc_at_peak_g[0],
+                                x->acc_at_peak_g};
+            for (size_t q = 0; q < sizeof v / sizeof *v; q++) {
+                num(out, "%.6f", 0, v[q]);
+                fputc(',', out);
+            }
+            fprintf(out, "%s\n", x->vertical);
+        }
+        for (size_t j = 0; j < nc; j++) {
+            const struct sl_cell_ratio *x = &c[j];
+            fprintf(out, "cell,,,%g,%.6f,,,%d,", x->hpga_g, x->k, x->n_runs);
+            const double v[] = {x->exp_mean_peak_disp_in,
+                                NAN,
+                                NAN,
+                                x->model_mean_peak_disp_in[0],
+                                x->model_mean_peak_disp_in[1],
+                                x->mean_ratio[0],
+                                x->mean_ratio[1],
+                                x->sd_ratio[0],
+                                x->sd_ratio[1],
+                                NAN,
+                                NAN};
+            for (size_t q = 0; q < sizeof v / sizeof *v; q++) {
+                num(out, "%.6f", 0, v[q]);
+                fputc(',', out);
+            }
+            fputc('\n', out);
+        }
+        return;
+    }
+    fprintf(out, "runs against the model at their own achieved input (the table's channels as "
+                 "recorded),\nat the friction-test mu_d and at each run's identified mu_d; "
+                 "ratio = measured / model\n\n");
+    fprintf(out, "%-5s %-14s %6s %-5s %8s %9s %8s %7s %9s %8s\n", "run", "record", "hpga_g", "k",
+            "meas_in", "model_fr", "ratio_fr", "mu_d_id", "model_id", "ratio_id");
+    for (size_t i = 0; i < n; i++) {
+        const struct sl_run_vs_model *x = &r[i];
+        char name[64];
+        fprintf(out, "%-5lld %-14.14s %6g %-5s %8.3f ", x->run_id,
+                sl_text_shown(x->record_name, name, sizeof name), x->target_hpga_g,
+                sl_report_k_label(x->target_k, kb, sizeof kb), x->peak_disp_in);
+        num(out, "%*.3f", 9, x->model_peak_disp_in[0]);
+        fputc(' ', out);
+        num(out, "%*.3f", 8, x->ratio[0]);
+        fputc(' ', out);
+        num(out, "%*.4f", 7, x->mu_d_identified);
+        fputc(' ', out);
+        num(out, "%*.3f", 9, x->model_peak_disp_in[1]);
+        fputc(' ', out);
+        num(out, "%*.3f", 8, x->ratio[1]);
+        fputc('\n', out);
+    }
+    fprintf(out, "\nper cell: the runs' mean peak and the model's over the same runs, and the "
+                 "mean ratio\n(sd: its scatter over the runs with a ratio, the model sliding "
+                 ">= 0.01 in)\n\n");
+    fprintf(out, "%6s %-5s %3s %8s %9s %15s %9s %15s\n", "hpga_g", "k", "n", "meas_in", "model_fr",
+            "ratio_fr (sd)", "model_id", "ratio_id (sd)");
+    for (size_t j = 0; j < nc; j++) {
+        const struct sl_cell_ratio *x = &c[j];
+        fprintf(out, "%6g %-5s %3d %8.3f ", x->hpga_g, sl_report_k_label(x->k, kb, sizeof kb),
+                x->n_runs, x->exp_mean_peak_disp_in);
+        for (int m = 0; m < 2; m++) {
+            num(out, "%*.3f", 9, x->model_mean_peak_disp_in[m]);
+            char b[40] = "-";
+            if (!isnan(x->mean_ratio[m]))
+                snprintf(b, sizeof b, isnan(x->sd_ratio[m]) ? "%.3f" : "%.3f (%.3f)",
+                         x->mean_ratio[m], x->sd_ratio[m]);
+            fprintf(out, " %15s%s", b, m ? "\n" : " ");
+        }
+    }
+}

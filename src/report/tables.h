@@ -62,4 +62,16 @@ struct sl_report_fit {
 void sl_report_fits(FILE *out, int64_t campaign_id, double mu_d, const struct sl_report_fit *f,
                     size_t n, int csv);
 
+/* Runs against the model at their own achieved input: run by run the
+ * measured peak, the model's at the friction-test mu_d and at the run's
+ * identified mu_d, and measured / model; then per cell the mean ratio and
+ * its scatter. CSV: level,run_id,record_name,target_hpga_g,target_k,hpga_g,
+ * k,n_runs,peak_disp_in,mu_d_identified,mu_d_friction,
+ * model_peak_disp_in_friction,model_peak_disp_in_identified,ratio_friction,
+ * ratio_identified,sd_ratio_friction,sd_ratio_identified,
+ * model_acc_at_peak_g_friction,acc_at_peak_g,vertical; level "run" per run,
+ * "cell" per cell (its means in the run's columns, no run_id) */
+void sl_report_per_run(FILE *out, const struct sl_run_vs_model *r, size_t n,
+                       const struct sl_cell_ratio *c, size_t nc, int csv);
+
 #endif

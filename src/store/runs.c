@@ -10,6 +10,7 @@
 
 #include "formats/chanmap.h"
 #include "formats/runmeta.h"
+#include "model/cells.h"
 #include "model/err.h"
 #include "model/paper.h"
 #include "store/db.h"
@@ -229,7 +230,8 @@ int sl_store_run_get(struct sl_store *st, int64_t run_id, struct sl_run_info *ri
     sqlite3_stmt *s;
     if (sl_db_prepare(st,
                       "SELECT status, file_path, target_hpga_g, target_k, marker_left_m, "
-                      "marker_right_m, sha256, driver_uri, record_name, coalesce(plan_run_id, 0) "
+                      "marker_right_m, sha256, driver_uri, record_name, coalesce(plan_run_id, 0), "
+                      "(SELECT name FROM surface s WHERE s.surface_id = run.surface_id) "
                       "FROM run WHERE run_id = ?",
                       &s, err) < 0)
         return -1;
@@ -253,6 +255,7 @@ int sl_store_run_get(struct sl_store *st, int64_t run_id, struct sl_run_info *ri
     ri->marker_left_m = sl_db_col_opt_double(s, 4);
     ri->marker_right_m = sl_db_col_opt_double(s, 5);
     ri->plan_run_id = sqlite3_column_int64(s, 9);
+    ri->surface = sl_db_col_strdup(s, 10, &oom);
     sqlite3_finalize(s);
     if (oom) {
         sl_run_info_free(ri);
@@ -268,6 +271,7 @@ void sl_run_info_free(struct sl_run_info *ri)
     free(ri->sha256);
     free(ri->driver_uri);
     free(ri->record_name);
+    free(ri->surface);
     memset(ri, 0, sizeof *ri);
 }
 
@@ -444,8 +448,13 @@ static int rows_of(struct sl_store *st, int64_t only, struct sl_run_row **rows, 
             "r.trigger, r.trigger_frame, r.pre_trigger_s, r.trigger_utc, d.command_lag_ms, "
             "d.command_peak_ratio, coalesce(r.plan_run_id, 0), coalesce((SELECT p.name "
             "FROM plan_run q JOIN plan p USING (plan_id) WHERE q.plan_run_id = "
-            "r.plan_run_id), '') FROM run r "
+            "r.plan_run_id), '') , mf.mu_s, mf.mu_d, mf.peak_disp_m, mf.acc_at_peak_ms2, "
+            "mf.residual_disp_m, mf.slide_time_s, mi.mu_s, mi.mu_d, mi.peak_disp_m, "
+            "mi.acc_at_peak_ms2, mi.residual_disp_m, mi.slide_time_s, "
+            "coalesce(mf.vertical, mi.vertical, '') FROM run r "
             "LEFT JOIN reduction d USING (run_id) JOIN run_count c USING (run_id) "
+            "LEFT JOIN run_model mf ON mf.run_id = r.run_id AND mf.mu_source = 'friction' "
+            "LEFT JOIN run_model mi ON mi.run_id = r.run_id AND mi.mu_source = 'identified' "
             "WHERE ?1 = 0 OR r.run_id = ?1 ORDER BY r.run_id",
             &s, err) < 0)
         return -1;
@@ -517,6 +526,13 @@ static int rows_of(struct sl_store *st, int64_t only, struct sl_run_row **rows, 
             .plan = sl_db_col_strdup(s, 54, &oom),
             .mu_d_friction = NAN,
         };
+        for (int m = 0; m < SL_MODEL_SOURCES; m++) {
+            double v[6];
+            for (int q = 0; q < 6; q++)
+                v[q] = sl_db_col_opt_double(s, 55 + 6 * m + q);
+            r->model[m] = (struct sl_reduction_model){v[0], v[1], v[2], v[3], v[4], v[5]};
+        }
+        snprintf(r->model_vertical, sizeof r->model_vertical, "%s", sqlite3_column_text(s, 67));
         snprintf(r->hard_reason, sizeof r->hard_reason, "%s", sqlite3_column_text(s, 33));
         snprintf(r->flag_reason, sizeof r->flag_reason, "%s", sqlite3_column_text(s, 34));
     }
@@ -569,8 +585,66 @@ void sl_run_row_free(struct sl_run_row *r)
     memset(r, 0, sizeof *r);
 }
 
+/* the model at the run's achieved input, beside its reduction */
+static int run_models_save(struct sl_store *st, int64_t run_id, const struct sl_reduction *r,
+                           struct sl_err *err)
+{
+    static const char *const source[SL_MODEL_SOURCES] = {"friction", "identified"};
+    sqlite3_stmt *s;
+    if (sl_db_prepare(st, "DELETE FROM run_model WHERE run_id = ?", &s, err) < 0)
+        return -1;
+    sqlite3_bind_int64(s, 1, run_id);
+    int rc = sl_db_step_done(st, s, err, "cannot store the run's model");
+    sqlite3_finalize(s);
+    for (int m = 0; m < SL_MODEL_SOURCES && rc == 0; m++) {
+        const struct sl_reduction_model *x = &r->model[m];
+        if (isnan(x->mu_d))
+            continue;
+        if (sl_db_prepare(st,
+                          "INSERT INTO run_model (run_id, mu_source, mu_s, mu_d, vertical, "
+                          "offset_h_ms2, offset_v_ms2, peak_disp_m, acc_at_peak_ms2, "
+                          "residual_disp_m, slide_time_s) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                          &s, err) < 0)
+            return -1;
+        sqlite3_bind_int64(s, 1, run_id);
+        sqlite3_bind_text(s, 2, source[m], -1, SQLITE_STATIC);
+        sqlite3_bind_double(s, 3, x->mu_s);
+        sqlite3_bind_double(s, 4, x->mu_d);
+        sqlite3_bind_text(s, 5, r->model_vertical ? "measured" : "none", -1, SQLITE_STATIC);
+        sqlite3_bind_double(s, 6, r->model_offset_h_ms2);
+        sl_db_bind_opt_double(s, 7, r->model_vertical ? r->model_offset_v_ms2 : NAN);
+        sqlite3_bind_double(s, 8, x->peak_disp_m);
+        sqlite3_bind_double(s, 9, x->acc_at_peak_ms2);
+        sqlite3_bind_double(s, 10, x->residual_disp_m);
+        sqlite3_bind_double(s, 11, x->slide_time_s);
+        rc = sl_db_step_done(st, s, err, "cannot store the run's model");
+        sqlite3_finalize(s);
+    }
+    return rc;
+}
+
+static int reduction_save(struct sl_store *st, int64_t run_id, const struct sl_reduction *r,
+                          const char *processing_json, struct sl_err *err);
+
 int sl_store_reduction_save(struct sl_store *st, int64_t run_id, const struct sl_reduction *r,
                             const char *processing_json, struct sl_err *err)
+{
+    /* the reduction and its model together, or neither */
+    int own = !sl_store_in_transaction(st);
+    if (own && sl_store_begin(st, err) < 0)
+        return -1;
+    int rc = reduction_save(st, run_id, r, processing_json, err);
+    if (rc == 0)
+        rc = run_models_save(st, run_id, r, err);
+    if (own && rc == 0)
+        rc = sl_store_commit(st, err);
+    if (own && rc < 0)
+        sl_store_rollback(st);
+    return rc;
+}
+
+static int reduction_save(struct sl_store *st, int64_t run_id, const struct sl_reduction *r,
+                          const char *processing_json, struct sl_err *err)
 {
     sqlite3_stmt *s;
     if (sl_db_prepare(st,
@@ -624,6 +698,86 @@ int sl_store_reduction_save(struct sl_store *st, int64_t run_id, const struct sl
     int rc = sl_db_step_done(st, s, err, "cannot store the reduction");
     sqlite3_finalize(s);
     return rc;
+}
+
+/* text into a fixed field, cut at a UTF-8 character's start */
+static void field_copy(char *dst, size_t len, const unsigned char *src)
+{
+    size_t n = src ? strlen((const char *)src) : 0;
+    if (n >= len) {
+        n = len - 1;
+        while (n > 0 && (src[n] & 0xC0) == 0x80)
+            n--;
+    }
+    if (n)
+        memcpy(dst, src, n);
+    dst[n] = 0;
+}
+
+int sl_store_run_compare(struct sl_store *st, const char *surface, int include_flagged,
+                         struct sl_run_vs_model **rows, size_t *n, struct sl_err *err)
+{
+    *rows = NULL;
+    *n = 0;
+    sqlite3_stmt *s;
+    if (sl_db_prepare(st,
+                      "SELECT run_id, record_name, surface, target_hpga_g, target_k, hpga_g, k, "
+                      "peak_disp_in, acc_at_peak_g, mu_d_identified, mu_d_friction, "
+                      "model_peak_disp_in_friction, model_peak_disp_in_identified, "
+                      "model_acc_at_peak_g_friction, model_acc_at_peak_g_identified, "
+                      "ratio_friction, ratio_identified, coalesce(vertical, '') FROM run_compare "
+                      "WHERE (?1 IS NULL OR surface = ?1) AND hard_reason IS NULL AND "
+                      "(flag_reason IS NULL OR ?2) ORDER BY run_id",
+                      &s, err) < 0)
+        return -1;
+    sl_db_bind_opt_text(s, 1, surface);
+    sqlite3_bind_int(s, 2, include_flagged != 0);
+    size_t cap = 0;
+    int rc;
+    while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
+        if (*n == cap) {
+            cap = cap ? 2 * cap : 256;
+            struct sl_run_vs_model *nr = realloc(*rows, cap * sizeof *nr);
+            if (!nr) {
+                sqlite3_finalize(s);
+                free(*rows);
+                *rows = NULL;
+                *n = 0;
+                return sl_err_set(err, "out of memory");
+            }
+            *rows = nr;
+        }
+        struct sl_run_vs_model *r = &(*rows)[(*n)++];
+        memset(r, 0, sizeof *r);
+        r->run_id = sqlite3_column_int64(s, 0);
+        field_copy(r->record_name, sizeof r->record_name, sqlite3_column_text(s, 1));
+        field_copy(r->surface, sizeof r->surface, sqlite3_column_text(s, 2));
+        double *const v[] = {&r->target_hpga_g,
+                             &r->target_k,
+                             &r->hpga_g,
+                             &r->k,
+                             &r->peak_disp_in,
+                             &r->acc_at_peak_g,
+                             &r->mu_d_identified,
+                             &r->mu_d_friction,
+                             &r->model_peak_disp_in[0],
+                             &r->model_peak_disp_in[1],
+                             &r->model_acc_at_peak_g[0],
+                             &r->model_acc_at_peak_g[1],
+                             &r->ratio[0],
+                             &r->ratio[1]};
+        for (int q = 0; q < 14; q++)
+            *v[q] = sl_db_col_opt_double(s, 3 + q);
+        field_copy(r->vertical, sizeof r->vertical, sqlite3_column_text(s, 17));
+    }
+    sqlite3_finalize(s);
+    if (rc != SQLITE_DONE) {
+        free(*rows);
+        *rows = NULL;
+        *n = 0;
+        return sl_db_err(st, err, "cannot read the runs against the model");
+    }
+    return 0;
 }
 
 int sl_store_run_counts(struct sl_store *st, const char *surface, struct sl_run_count **rows,

@@ -59,6 +59,7 @@ struct sl_run_info {
     char *driver_uri, *record_name; /* "" when not given */
     double target_hpga_g, target_k, marker_left_m, marker_right_m;
     int64_t plan_run_id; /* 0: none */
+    char *surface;       /* its surface's name; "" when it has none */
 };
 int sl_store_run_get(struct sl_store *st, int64_t run_id, struct sl_run_info *ri,
                      struct sl_err *err);
@@ -145,6 +146,13 @@ struct sl_run_row {
     int64_t plan_run_id;                       /* the planned run it is an attempt at; 0: none */
     char *plan;                                /* that run's plan; "" none */
     double mu_d_friction; /* the surface's friction-test mu_d (lab/runs.h fills it), NAN */
+    /* the model at the run's achieved input (lab/runmodel.h), NAN where not
+     * solved; its vertical "measured", "none" or "" (no model); stale: the
+     * friction row was solved at another mu_d than the surface's friction
+     * tests give now (lab/runs.h finds it) */
+    struct sl_reduction_model model[SL_MODEL_SOURCES];
+    char model_vertical[12];
+    int model_stale;
     char hard_reason[24], flag_reason[24];
 };
 int sl_store_runs_list(struct sl_store *st, struct sl_run_row **rows, size_t *n,
@@ -168,6 +176,14 @@ struct sl_run_count {
 };
 int sl_store_run_counts(struct sl_store *st, const char *surface, struct sl_run_count **rows,
                         size_t *n, struct sl_err *err);
+
+/* Every run that counts (as sl_run_counts; include_flagged: the flagged
+ * too) measured against the model at its own input (the run_compare view),
+ * in run order; a name longer than the row's field is cut at a character.
+ * surface NULL: every run. */
+struct sl_run_vs_model;
+int sl_store_run_compare(struct sl_store *st, const char *surface, int include_flagged,
+                         struct sl_run_vs_model **rows, size_t *n, struct sl_err *err);
 
 /* Numbers from the processing (JSON) of a run's stored reduction, each at
  * its JSON path (NAN where it has none): 1, or 0 when the run has no

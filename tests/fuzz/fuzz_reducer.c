@@ -18,7 +18,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t n)
     struct sl_reduce_opts o;
     sl_reduce_defaults(&o);
     struct sl_reduction red;
-    if (sl_lab_runfile_reduce(&rf, &o, NULL, &red, &e) < 0)
+    if (sl_lab_runfile_reduce(&rf, &o, NULL, NULL, &red, &e) < 0)
         FUZZ_ASSERT(e.msg[0] != 0);
     sl_lab_runfile_close(&rf);
     return 0;
