@@ -55,7 +55,7 @@ int main(int argc, char **argv)
         static const double hpga[] = {0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0};
         static const double k[] = {0.0, 0.25, 1.0 / 3.0, 0.5};
         static const double mu[] = {0.1, 0.2, 0.21, 0.3, 0.4};
-        struct sl_grid g = {hpga, 8, k, 4, mu, 5, 0.0, 0.0};
+        struct sl_grid g = {hpga, 8, k, 4, mu, 5, 0.0, 0.0, NULL};
         struct sl_motion_ref m[90];
         for (size_t i = 0; i < nm; i++)
             m[i] = (struct sl_motion_ref){acc + i * n, n, o.dt_s};

@@ -17,12 +17,6 @@
 #include "model/solver.h"
 #include "model/units.h"
 
-static double normal(struct sl_prng *g) /* Box-Muller */
-{
-    double u = 1.0 - sl_prng_uniform(g), w = sl_prng_uniform(g);
-    return sqrt(-2.0 * log(u)) * cos(2.0 * SL_PI * w);
-}
-
 static double now(void)
 {
     struct timespec t;
@@ -53,8 +47,8 @@ int main(int argc, char **argv)
         }
         for (size_t i = 0; i < n; i++) {
             x[i] *= hpga / peak;
-            y[i] = x[i] / 3 + 0.002 * SL_G * normal(&g);
-            x[i] += 0.002 * SL_G * normal(&g);
+            y[i] = x[i] / 3 + 0.002 * SL_G * sl_prng_normal(&g);
+            x[i] += 0.002 * SL_G * sl_prng_normal(&g);
         }
     }
     double best = 1e9, slid = 0;

@@ -36,6 +36,9 @@ test('daq', find_program('test_daq.sh'), args: [shakelab], env: test_env, suite:
   timeout: 300)
 test('reduce', find_program('test_reduce.sh'), args: [shakelab], env: test_env, suite: 'daq',
   timeout: 300)
+# mu_d as a distribution: a spread of 0 is the fixed campaign, the draws, the bands
+test('mudist', find_program('test_mudist.sh'), args: [shakelab], env: test_env, suite: 'cli',
+  timeout: 300)
 # the model at each run's achieved input: sox and slide as the oracle
 test('runmodel', find_program('test_runmodel.sh'), args: [shakelab], env: test_env, suite: 'daq',
   timeout: 300)

@@ -41,7 +41,7 @@ check 'SHAKELAB_DB="$DB" $SL motion list --csv | grep -q "^2,s6b,"'
 # --- predict: CSV contract, and the store's aggregates against sqlite3's own
 $SL --db "$DB" predict --motions s6 --mu-d 0.2,0.3 --hpga 0.3:0.5:0.1 --k 0,1/3 --threads 2 \
     --name two --csv >p2.csv || no "predict"
-check '[ "$(head -1 p2.csv)" = "hpga_g,k,mu_d,n_motions,mean_peak_disp_in,mean_acc_at_peak_g,threshold_in,p_exceed,se_mean_peak_disp_in,se_p" ]'
+check '[ "$(head -1 p2.csv)" = "hpga_g,k,mu_d,n_motions,mean_peak_disp_in,mean_acc_at_peak_g,threshold_in,p_exceed,se_mean_peak_disp_in,se_p,p05_peak_disp_in,p95_peak_disp_in" ]'
 # the Monte-Carlo errors (issue 16, item 3) against python's statistics module
 # on the stored solutions: the mean's standard error and the binomial one
 sqlite3 -csv "$DB" "SELECT mu_d, hpga_g, k, peak_disp_m FROM prediction_full WHERE campaign_id = 1" >sol.csv
@@ -72,6 +72,8 @@ sqlite3 old15.db "DROP VIEW cell_prediction;
     CAST(e.n_exceed AS REAL) / c.n AS p_exceed FROM prediction_cell c JOIN prediction_exceed e USING (cell_id)
     WHERE c.campaign_id IN (SELECT campaign_id FROM campaign WHERE status = 'complete');
   ALTER TABLE prediction_cell DROP COLUMN sd_peak_disp_m; DROP VIEW run_compare; DROP TABLE run_model;
+  DROP TABLE campaign_mu_d; ALTER TABLE prediction_cell DROP COLUMN p05_peak_disp_m;
+  ALTER TABLE prediction_cell DROP COLUMN p95_peak_disp_m; ALTER TABLE campaign DROP COLUMN mu_d_dist;
   PRAGMA user_version = 14;" || no "downgrade"
 $SL --db old15.db campaigns >/dev/null || no "migrate 14 -> 15"
 check 'python3 - sd_new.txt <<PY
@@ -118,7 +120,7 @@ sid=$(q "SELECT campaign_id FROM campaign WHERE name = 'still'")
 check '[ "$(q "SELECT count(*), max(peak_disp_m), max(slide_time_s) FROM prediction_full WHERE campaign_id = $sid")" = "12|0.0|0.0" ]'
 check '[ "$(q "SELECT count(*) FROM prediction_full WHERE campaign_id = $sid AND NOT abs(acc_at_peak_ms2 - hpga_g * 9.80665) < 1e-12")" = 0 ]'
 check '[ "$(q "SELECT mu_s FROM campaign WHERE campaign_id = $sid")" = 0.50005 ]'
-check 'grep -q "^0.5,0.000000,0.2,6,0.000000,0.500000,0.1,0.000000,0.000000,0.000000$" still.csv'
+check 'grep -q "^0.5,0.000000,0.2,6,0.000000,0.500000,0.1,0.000000,0.000000,0.000000,0.000000,0.000000$" still.csv'
 $SL --db "$DB" predict --motions s6 --mu-d 0.2 --mu-s 0.49995 --hpga 0.5 --k 0 --name moves \
     >/dev/null || no "predict mu_s < HPGA"
 check '[ "$(q "SELECT count(*) FROM prediction_full p JOIN campaign c USING (campaign_id) WHERE c.name = '\''moves'\'' AND p.peak_disp_m > 0")" = 6 ]'

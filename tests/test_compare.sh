@@ -46,7 +46,7 @@ check '[ "$(q "SELECT count(*) FROM cell_compare WHERE campaign_id = 1")" = 16 ]
 mp=$(q "SELECT printf('%.6f', avg(peak_disp_m) / 0.0254) FROM prediction_full WHERE campaign_id = 1 AND hpga_g = 0.5")
 check '[ "$(q "SELECT printf('"'"'%.6f'"'"', model_mean_peak_disp_in) FROM cell_compare WHERE hpga_g = 0.5 AND threshold_in = 1.0")" = "$mp" ]'
 $SL --db "$DB" compare --campaign small --csv >c.csv || no "compare"
-check '[ "$(head -1 c.csv)" = "hpga_g,k,n_runs,exp_mean_peak_disp_in,model_mean_peak_disp_in,threshold_in,exp_p,model_p,n_excluded,excluded,exp_mean_acc_at_peak_g,model_mean_acc_at_peak_g,n_motions,campaign_id,mu_d,se_mean_peak_disp_in,se_p" ]'
+check '[ "$(head -1 c.csv)" = "hpga_g,k,n_runs,exp_mean_peak_disp_in,model_mean_peak_disp_in,threshold_in,exp_p,model_p,n_excluded,excluded,exp_mean_acc_at_peak_g,model_mean_acc_at_peak_g,n_motions,campaign_id,mu_d,se_mean_peak_disp_in,se_p,model_p05_peak_disp_in,model_p95_peak_disp_in" ]'
 check 'grep -q "^0.5,0.000000,3,0.866667,$mp,0.1,0.666667,[0-9.]*,2,\"aborted 1, failed 1\",0.200000," c.csv'
 check '[ "$(tail -n +2 c.csv | wc -l)" = 16 ]'
 # the model's Monte-Carlo errors beside it: predict's for the same cell
@@ -265,6 +265,10 @@ PY'
         sqlite3 -csv "$D" "SELECT k, printf('%g', hpga_g), n_runs, printf('%.3f', exp_mean_peak_disp_in),
             printf('%.3f', model_mean_peak_disp_in), printf('%.3f', exp_p), printf('%.3f', model_p)
             FROM cell_compare WHERE campaign_id = $last ORDER BY k, hpga_g, threshold_in" >want.csv
+        sqlite3 -csv "$D" "SELECT DISTINCT c.k, printf('%g', c.hpga_g), printf('%.3f', p.p05_peak_disp_in),
+            printf('%.3f', p.p95_peak_disp_in) FROM cell_compare c JOIN cell_prediction p ON
+            p.campaign_id = c.campaign_id AND round(p.hpga_g, 9) = round(c.hpga_g, 9) AND round(p.k, 9) = round(c.k, 9)
+            AND round(p.mu_d, 9) = round(c.mu_d, 9) WHERE c.campaign_id = $last" >want_band.csv
         sqlite3 -csv "$D" "SELECT printf('%.3f', model_se) FROM (
             SELECT DISTINCT c.hpga_g, c.k, 'm' AS w, p.se_mean_peak_disp_in AS model_se FROM cell_compare c
               JOIN cell_prediction p ON p.campaign_id = c.campaign_id AND round(p.hpga_g, 9) = round(c.hpga_g, 9)
@@ -275,7 +279,7 @@ PY'
               JOIN cell_prediction p ON p.campaign_id = c.campaign_id AND round(p.hpga_g, 9) = round(c.hpga_g, 9)
                AND round(p.k, 9) = round(c.k, 9) AND round(p.mu_d, 9) = round(c.mu_d, 9) AND p.threshold_in = c.threshold_in
              WHERE c.campaign_id = $last)" >want_se.csv
-        check 'python3 - dom.html want.csv want_se.csv <<'"'"'P'"'"'
+        check 'python3 - dom.html want.csv want_se.csv want_band.csv <<'"'"'P'"'"'
 import csv, sys
 from html.parser import HTMLParser
 class T(HTMLParser):
@@ -299,8 +303,15 @@ t = T(); t.feed(open(sys.argv[1]).read())
 want = {}
 for k, h, n, em, mm, ep, mp in csv.reader(open(sys.argv[2])):
     want.setdefault((float(k), h), [h, n, em, mm]).extend([ep, mp])
-# (the third cell says which runs do not count, and why: not in the view)
-got = {(k, r[0]): r[:2] + r[3:] for k, rows in t.tables for r in rows if r}
+# (the third cell says which runs do not count, and why: not in the view;
+# the sixth is the band of the model, p05-p95, checked below)
+got = {(k, r[0]): r[:2] + r[3:5] + r[6:] for k, rows in t.tables for r in rows if r}
+band = {(k, r[0]): r[5] for k, rows in t.tables for r in rows if r}
+wb = {(float(k), h): (lo, hi) for k, h, lo, hi in csv.reader(open(sys.argv[4]))}
+assert len(band) == len(wb) == 20, (band, wb)
+for (k, h), (lo, hi) in wb.items():
+    g = [v for (gk, gh), v in band.items() if abs(gk - k) < 1e-12 and gh == h]
+    assert len(g) == 1 and g[0] == lo + "\u2013" + hi, (k, h, g, lo, hi)
 rows = sum(1 for k, rs in t.tables for r in rs if r)
 ok = len(t.tables) == 4 and rows == len(want) == 20 and all(
     any(abs(k - gk) < 1e-12 and h == gh and r == g for (gk, gh), g in got.items())

@@ -147,7 +147,9 @@ for h, f in means.items():
     assert f[1] == c[\"n_runs\"] and f[2] == c[\"n_excluded\"], (f, c)
     for j, col in ((3, \"exp_mean_peak_disp_in\"), (4, \"model_mean_peak_disp_in\")):
         assert abs(float(f[j]) - float(c[col])) <= 5e-5, (f, c)   # 4 decimals
-    for j, col in ((5, \"exp_mean_acc_at_peak_g\"), (6, \"model_mean_acc_at_peak_g\")):
+    lo, hi = f[5].split(\"-\")   # the band of the model, to 2 decimals
+    assert abs(float(lo) - float(c[\"model_p05_peak_disp_in\"])) <= 5e-3 and abs(float(hi) - float(c[\"model_p95_peak_disp_in\"])) <= 5e-3, (f, c)
+    for j, col in ((6, \"exp_mean_acc_at_peak_g\"), (7, \"model_mean_acc_at_peak_g\")):
         assert abs(float(f[j]) - float(c[col])) <= 5e-4, (f, c)   # 3 decimals
     pairs = ps[h][1:]
     assert len(pairs) == len(cell), (pairs, len(cell))

@@ -141,7 +141,7 @@ static void campaign(unsigned seed)
         CHECK(sl_simqke_motion(p, w, seed, i, acc + i * n, &e) == 0);
         m[i] = (struct sl_motion_ref){acc + i * n, n, o.dt_s};
     }
-    struct sl_grid g = {hpga, NH, kv, NK, mus, NMU, 0.0, 0.0};
+    struct sl_grid g = {hpga, NH, kv, NK, mus, NMU, 0.0, 0.0, NULL};
     struct sl_prediction *out = malloc(sl_grid_size(&g, NM) * sizeof *out);
     CHECK(sl_campaign_run(m, NM, &g, 2, out, &e) == 0);
     /* the same bits with one thread, and with five in the background read

@@ -159,8 +159,8 @@ check 'S campaigns --csv | head -1 | grep -qx "campaign_id,name,motion_set,n_mot
 check 'head -1 runs.csv | grep -q "^run_id,label,record_name,target_hpga_g,target_k,rep,status,frames,file,hpga_g,vpga_g,k,peak_disp_in,"'
 check 'S runs | head -1 | grep -q "target_hpga_g target_k rep status  *hpga_g  *k peak_in counts"'
 check '! S runs | grep -q k_got'
-check 'head -1 p.csv | grep -qx "hpga_g,k,mu_d,n_motions,mean_peak_disp_in,mean_acc_at_peak_g,threshold_in,p_exceed,se_mean_peak_disp_in,se_p"'
-check 'head -1 after.csv | grep -q ",n_excluded,excluded,exp_mean_acc_at_peak_g,model_mean_acc_at_peak_g,n_motions,campaign_id,mu_d,se_mean_peak_disp_in,se_p$"'
+check 'head -1 p.csv | grep -qx "hpga_g,k,mu_d,n_motions,mean_peak_disp_in,mean_acc_at_peak_g,threshold_in,p_exceed,se_mean_peak_disp_in,se_p,p05_peak_disp_in,p95_peak_disp_in"'
+check 'head -1 after.csv | grep -q ",n_excluded,excluded,exp_mean_acc_at_peak_g,model_mean_acc_at_peak_g,n_motions,campaign_id,mu_d,se_mean_peak_disp_in,se_p,model_p05_peak_disp_in,model_p95_peak_disp_in$"'
 # the sim address reads numbers as the command line does, and --hpga/--k
 # fill in what it leaves out; a disagreement is a usage error
 S record --driver "$SIM,seed=7,hpga=0.5,k=1/3" --channels "$MAP" --record-name hs --quiet ||
@@ -228,6 +228,6 @@ PY'
 # --campaign names a campaign where one is made, and chooses it where one is
 S predict --motions hs --mu-d 0.3 --hpga 0.5 --k 1/3 --campaign named >/dev/null || no "predict --campaign"
 check 'S campaigns --csv | grep -q "^2,named,hs,1,value,"'
-check 'S compare --campaign named --csv | tail -1 | grep -q ",2,0.3,[0-9.]*,[0-9.]*$"'
+check 'S compare --campaign named --csv | tail -1 | grep -q ",2,0.3,[0-9.]*,[0-9.]*,[0-9.]*,[0-9.]*$"'
 
 finish test_runs

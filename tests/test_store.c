@@ -340,7 +340,7 @@ static void reads(void)
     if (!st)
         return;
     static const double h[] = {0.2, 0.4}, k[] = {0.0, 0.5}, mu[] = {0.1, 0.3};
-    struct sl_grid g = {h, 2, k, 2, mu, 2, 0.0, 0.0};
+    struct sl_grid g = {h, 2, k, 2, mu, 2, 0.0, 0.0, NULL};
     struct sl_prediction pred[2 * 2 * 2 * 2];
     int64_t set_id, sim_id, cid, fcid, id, run[3];
     fill(st, &set_id, &sim_id, &cid, &fcid, pred, &g);
@@ -661,7 +661,7 @@ static void campaign_faults(void)
         return;
     int64_t set_id, sim_id, cid, fcid;
     static const double h[] = {0.2, 0.4}, k[] = {0.0}, mu[] = {0.1};
-    struct sl_grid g = {h, 2, k, 1, mu, 1, 0.0, 0.0};
+    struct sl_grid g = {h, 2, k, 1, mu, 1, 0.0, 0.0, NULL};
     struct sl_prediction pred[4];
     fill(st, &set_id, &sim_id, &cid, &fcid, pred, &g);
     sl_store_close(st);

@@ -16,7 +16,9 @@
 #include "store/store.h"
 
 static const char help[] =
-    "usage: shakelab predict --motions SET --mu-d M[,M...]|friction [--surface S]\n"
+    "usage: shakelab predict --motions SET --mu-d M[,M...]|friction|identified\n"
+    "                        [--surface S] [--mu-d-spread SD|tests]\n"
+    "                        [--mu-d-draw normal|empirical] [--seed N]\n"
     "                        [--mu-s M] [--hpga 0.3:1.0:0.1] [--k 0,1/4,1/3,1/2]\n"
     "                        [--thresholds 0.1,0.2,0.5,0.75,1,2,2.5,3]\n"
     "                        [--campaign NAME] [--threads N] [--high-g]\n"
@@ -34,19 +36,28 @@ static const char help[] =
     "summary; the surface as there), stored with the campaign. An HPGA above\n"
     "2.5 g needs --high-g. --slope-deg A: the floor sloped along the motion, as\n"
     "slide --slope-deg (stored with the campaign).\n"
+    "--mu-d-spread SD: mu_d as a distribution, each motion solved at its own\n"
+    "draw (normal, truncated at 0; seeded by --seed, default 1, a motion keeping\n"
+    "its draw however many motions the set has) about the one mu_d; 'tests':\n"
+    "the SD from the friction tests' scatter about their method's mean, times\n"
+    "0.7. --mu-d identified: about the median of the identified mu_d of the runs\n"
+    "that count, by default with their 1.4826 MAD as SD; --mu-d-draw empirical\n"
+    "draws the runs' values themselves. The distribution and each motion's\n"
+    "draw are kept with the campaign; a spread of 0 is the fixed campaign.\n"
     "--until-se REL: until every cell's mean peak has a relative Monte-Carlo\n"
     "error (sd / sqrt n / mean) below REL, SET (a generated one) is given more\n"
     "motions in batches of its size, from its own seed and settings, up to\n"
     "--max-motions (default 1000); it says how many it used and which cells did\n"
     "not reach REL (a cell that never slides is resolved).\n"
     "--csv: hpga_g,k,mu_d,n_motions,mean_peak_disp_in,\n"
-    "mean_acc_at_peak_g,threshold_in,p_exceed,se_mean_peak_disp_in,se_p: the\n"
-    "mean's standard error and the binomial one of p_exceed.\n";
+    "mean_acc_at_peak_g,threshold_in,p_exceed,se_mean_peak_disp_in,se_p,\n"
+    "p05_peak_disp_in,p95_peak_disp_in: the mean's standard error, the binomial\n"
+    "one of p_exceed, and the band of the motions' peaks (5 and 95 %).\n";
 
-/* --mu-d: a list, or "friction" */
+/* --mu-d: a list, or "friction", or "identified" */
 struct mu_d_arg {
     struct cli_list list;
-    int friction;
+    int friction, identified;
 };
 
 static int mu_d_of(const char *arg, void *dst, struct sl_err *e)
@@ -55,7 +66,8 @@ static int mu_d_of(const char *arg, void *dst, struct sl_err *e)
     free(m->list.v);
     m->list = (struct cli_list){0};
     m->friction = !strcmp(arg, "friction");
-    if (m->friction)
+    m->identified = !strcmp(arg, "identified");
+    if (m->friction || m->identified)
         return 0;
     return cli_list(arg, "--mu-d", &m->list.v, &m->list.n, e) ||
                    cli_list_check(m->list.v, m->list.n, &cli_mu_d, "--mu-d", e)
@@ -108,7 +120,12 @@ static int run(struct sl_store *st, const struct sl_lab_predict *req, int csv)
 int cmd_predict(const struct cli *c, int argc, char **argv)
 {
     struct cli_list hpga = {0}, k = {0}, thr = {0};
-    struct mu_d_arg mu = {{0}, 0};
+    struct mu_d_arg mu = {{0}, 0, 0};
+    const char *spread = NULL, *draw = NULL;
+    long seed = 1;
+    double *idv = NULL;
+    size_t nidv = 0;
+    char how[512] = "";
     double mu_s = 0;
     const char *set = NULL, *name = NULL, *surface = NULL;
     long threads = cli_threads_default();
@@ -131,6 +148,9 @@ int cmd_predict(const struct cli *c, int argc, char **argv)
         CLI_OPT_INT("threads", &threads, 1, 64),
         CLI_OPT("csv", CLI_FLAG, &csv),
         CLI_OPT("surface", CLI_STRING, &surface),
+        CLI_OPT("mu-d-spread", CLI_STRING, &spread),
+        CLI_OPT("mu-d-draw", CLI_STRING, &draw),
+        CLI_OPT_INT("seed", &seed, 0, 1L << 53),
         {0},
     };
     struct sl_surface_friction fe = {0};
@@ -148,8 +168,44 @@ int cmd_predict(const struct cli *c, int argc, char **argv)
         cli_usage("predict", "--motions SET is required");
         goto out;
     }
-    if (!mu.list.v && !mu.friction) {
+    if (!mu.list.v && !mu.friction && !mu.identified) {
         cli_usage("predict", "--mu-d is required");
+        goto out;
+    }
+    struct sl_mu_d_dist dist = {.draw = SL_MU_D_NORMAL, .seed = (uint64_t)seed};
+    int spread_tests = spread && !strcmp(spread, "tests");
+    if (spread && !spread_tests) {
+        char *end;
+        dist.sd = strtod(spread, &end);
+        if (end == spread || *end || !(dist.sd >= 0 && dist.sd <= 1)) {
+            cli_usage("predict",
+                      "--mu-d-spread: '%s' is not a standard deviation in [0, 1] or "
+                      "'tests'",
+                      spread);
+            goto out;
+        }
+        snprintf(how, sizeof how, "given: --mu-d-spread %g", dist.sd);
+    }
+    if (spread_tests && !mu.friction) {
+        cli_usage("predict", "--mu-d-spread tests is the friction tests' scatter: with --mu-d "
+                             "friction");
+        goto out;
+    }
+    if (draw && strcmp(draw, "normal") && strcmp(draw, "empirical")) {
+        cli_usage("predict", "--mu-d-draw is normal or empirical (got '%s')", draw);
+        goto out;
+    }
+    if (draw && !strcmp(draw, "empirical") && !mu.identified) {
+        cli_usage("predict", "--mu-d-draw empirical draws the runs' identified mu_d: with --mu-d "
+                             "identified");
+        goto out;
+    }
+    if (draw && !strcmp(draw, "empirical") && spread) {
+        cli_usage("predict", "--mu-d-draw empirical draws the runs' own values: no --mu-d-spread");
+        goto out;
+    }
+    if (spread && mu.list.n > 1) {
+        cli_usage("predict", "--mu-d-spread is about one mu_d (got %zu)", mu.list.n);
         goto out;
     }
     if (!(until_se >= 0 && until_se < 1)) {
@@ -162,11 +218,42 @@ int cmd_predict(const struct cli *c, int argc, char **argv)
         if (!(st = cli_open_store(c, "predict", SL_STORE_WRITE)))
             goto out;
         if (sl_lab_friction(st, surface, SL_PAPER_MU_D_OVER_MU_S, &fe, &e) < 0 ||
-            cli_list_copy(&fe.est.mu_d, 1, &mu.list, &e) < 0) {
+            cli_list_copy(&fe.est.mu_d, 1, &mu.list, &e) < 0 ||
+            (spread_tests && sl_lab_friction_spread(st, &fe, &dist.sd, how, sizeof how, &e) < 0)) {
             cli_fail("predict", &e);
             goto out;
         }
     }
+    if (mu.identified) {
+        rc = CLI_FAIL;
+        if (!(st = cli_open_store(c, "predict", SL_STORE_WRITE)))
+            goto out;
+        double median, mad;
+        if (sl_lab_identified_mu_d(st, surface, &idv, &nidv, &median, &mad, &e) < 0 ||
+            cli_list_copy(&median, 1, &mu.list, &e) < 0) {
+            cli_fail("predict", &e);
+            goto out;
+        }
+        dist.centre = median;
+        if (draw && !strcmp(draw, "empirical")) {
+            dist.draw = SL_MU_D_EMPIRICAL;
+            dist.values = idv;
+            dist.nvalues = nidv;
+            snprintf(how, sizeof how,
+                     "the identified mu_d of %zu runs that count, drawn as they "
+                     "are (their median %.6g the centre)",
+                     nidv, median);
+        } else if (!spread) {
+            dist.sd = mad;
+            snprintf(how, sizeof how,
+                     "the median and 1.4826 MAD of the identified mu_d of %zu "
+                     "runs that count",
+                     nidv);
+        }
+    }
+    const int has_dist = spread || mu.identified;
+    if (has_dist)
+        dist.centre = mu.list.v[0];
     /* the report's grid where none is given */
     if ((!hpga.v && cli_list_copy(sl_paper_hpga_g, sl_paper_nhpga, &hpga, &e) < 0) ||
         (!k.v && cli_list_copy(sl_paper_k, sl_paper_nk, &k, &e) < 0) ||
@@ -198,12 +285,22 @@ int cmd_predict(const struct cli *c, int argc, char **argv)
                                  .threads = (int)threads,
                                  .friction = mu.friction ? &fe : NULL,
                                  .until_se = until_se,
-                                 .max_motions = (size_t)max_motions};
+                                 .max_motions = (size_t)max_motions,
+                                 .dist = has_dist ? &dist : NULL,
+                                 .dist_source = mu.identified ? "identified"
+                                                : mu.friction ? "friction"
+                                                              : "value",
+                                 .dist_how = how};
+    if (has_dist && !csv)
+        printf("mu_d drawn per motion: %s about %.6g, sd %.6g (%s), seed %ld\n",
+               dist.draw == SL_MU_D_EMPIRICAL ? "empirical" : "normal", dist.centre, dist.sd, how,
+               seed);
     rc = run(st, &req, csv);
 out:
     sl_store_close(st);
     cli_opts_free(opts);
     free(mu.list.v);
+    free(idv);
     sl_surface_friction_free(&fe);
     return rc;
 }

@@ -33,6 +33,11 @@ struct sl_lab_predict {
      * that never slides is resolved. The campaign is then run on them all. */
     double until_se;
     size_t max_motions;
+    /* mu_d as a distribution about the grid's one mu_d (its centre), each
+     * motion solved at its own draw; where it came from and how, as
+     * store/campaigns.h keeps it. NULL: every motion at the grid's mu_d */
+    const struct sl_mu_d_dist *dist;
+    const char *dist_source, *dist_how;
 };
 /* What --until-se did: the motions the campaign ran on, those it added to
  * the set, and the cells (mu_d, HPGA, k) still above the target, with
@@ -51,5 +56,19 @@ int sl_lab_predict(struct sl_store *st, const struct sl_lab_predict *r, int64_t 
  * (surface as for sl_lab_friction). */
 int sl_lab_campaign(struct sl_store *st, const char *campaign, const char *surface, int64_t *id,
                     struct sl_err *err);
+
+/* The spread of a surface's friction tests as a spread of mu_d: scale x
+ * the pooled standard deviation of the tests about their method's mean
+ * (within pull, within tilt), with how it was found (and how far apart the
+ * methods' means are, which it leaves out) in how[len]. -1 when no method
+ * has two tests. */
+int sl_lab_friction_spread(struct sl_store *st, const struct sl_surface_friction *f, double *sd,
+                           char *how, size_t len, struct sl_err *err);
+
+/* The identified mu_d of the surface's runs that count (surface NULL: every
+ * run): their values (malloc'd), median and 1.4826 MAD. -1 when no run has
+ * one. */
+int sl_lab_identified_mu_d(struct sl_store *st, const char *surface, double **values, size_t *n,
+                           double *median, double *mad, struct sl_err *err);
 
 #endif

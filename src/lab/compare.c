@@ -256,7 +256,9 @@ static int cells(const struct sl_run_count *runs, const struct bin *bins, size_t
                                           .model_mean_acc_at_peak_g = NAN,
                                           .model_p = NAN,
                                           .model_se_mean_peak_disp_in = NAN,
-                                          .model_se_p = NAN};
+                                          .model_se_p = NAN,
+                                          .model_p05_peak_disp_in = NAN,
+                                          .model_p95_peak_disp_in = NAN};
             reasons(x, o->excluded, sizeof o->excluded);
             if (x->n) {
                 int z = 0;
@@ -278,6 +280,8 @@ static int cells(const struct sl_run_count *runs, const struct bin *bins, size_t
                 o->model_mean_acc_at_peak_g = m->mean_acc_at_peak_g;
                 o->model_se_mean_peak_disp_in = m->se_mean_peak_disp_in;
                 o->model_se_p = m->se_p;
+                o->model_p05_peak_disp_in = m->p05_peak_disp_in;
+                o->model_p95_peak_disp_in = m->p95_peak_disp_in;
             }
         }
     }

@@ -8,6 +8,7 @@
 
 #include "err.h"
 #include "paper.h"
+#include "prng.h"
 #include "solver.h"
 #include "units.h"
 
@@ -88,10 +89,11 @@ static void solve_stripe(struct sl_campaign_solve *c, size_t stripe, size_t im)
     const struct sl_motion_ref *m = &c->m[im];
     size_t ih = stripe % g->nh, iu = stripe / g->nh;
     double scale = sl_scale_to(c->stats[im].peak_abs, g->hpga_g[ih] * SL_G); /* max = HPGA */
+    double mu = g->mu_d_offset ? g->mu_d[iu] + g->mu_d_offset[im] : g->mu_d[iu];
     for (size_t ik = 0; ik < g->nk; ik++) {
         struct sl_slide_params p = {
-            .mu_s = g->mu_s > 0.0 ? g->mu_s : g->mu_d[iu],
-            .mu_d = g->mu_d[iu],
+            .mu_s = g->mu_s > 0.0 ? (g->mu_s > mu ? g->mu_s : mu) : mu,
+            .mu_d = mu,
             .k = g->k[ik],
             .g = SL_G,
             .slope_rad = g->slope_rad,
@@ -238,6 +240,12 @@ int sl_campaign_run(const struct sl_motion_ref *m, size_t nm, const struct sl_gr
     return 0;
 }
 
+static int by_value(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
 void sl_campaign_cell(const struct sl_prediction *out, size_t nm, const struct sl_grid *g,
                       size_t ic, const double *thresholds_m, size_t nthr, struct sl_cell *c)
 {
@@ -261,6 +269,25 @@ void sl_campaign_cell(const struct sl_prediction *out, size_t nm, const struct s
         ss += d * d;
     }
     c->sd_peak_disp_m = nm > 1 ? sqrt(ss / (double)(nm - 1)) : NAN; /* one motion: unknown */
+    c->p05_peak_disp_m = c->p95_peak_disp_m = NAN;
+    if (c->sorted && nm > 0) {
+        for (size_t im = 0; im < nm; im++)
+            c->sorted[im] = out[sl_grid_slot(g, im, iu, ih, ik)].peak_disp_m;
+        qsort(c->sorted, nm, sizeof *c->sorted, by_value);
+        c->p05_peak_disp_m = sl_quantile_sorted(c->sorted, nm, 0.05);
+        c->p95_peak_disp_m = sl_quantile_sorted(c->sorted, nm, 0.95);
+    }
+}
+
+double sl_quantile_sorted(const double *x, size_t n, double q)
+{
+    if (n == 0)
+        return NAN;
+    double h = (double)(n - 1) * q;
+    size_t lo = (size_t)floor(h);
+    if (lo >= n - 1)
+        return x[n - 1];
+    return x[lo] + (h - (double)lo) * (x[lo + 1] - x[lo]);
 }
 
 void sl_campaign_cells(const struct sl_prediction *out, size_t nm, const struct sl_grid *g,
@@ -268,6 +295,37 @@ void sl_campaign_cells(const struct sl_prediction *out, size_t nm, const struct 
 {
     for (size_t ic = 0; ic < g->nmu * g->nh * g->nk; ic++)
         sl_campaign_cell(out, nm, g, ic, thresholds_m, nthr, &cells[ic]);
+}
+
+int sl_mu_d_offsets(const struct sl_mu_d_dist *d, size_t nm, double *off, struct sl_err *err)
+{
+    if (!(d->centre >= 0.0 && d->centre <= SL_MU_MAX))
+        return sl_err_set(err, "the mu_d distribution's centre must be in [0, %g] (got %g)",
+                          SL_MU_MAX, d->centre);
+    if (d->draw == SL_MU_D_NORMAL && !(d->sd >= 0.0 && d->sd <= SL_MU_MAX))
+        return sl_err_set(err, "the mu_d spread must be in [0, %g] (got %g)", SL_MU_MAX, d->sd);
+    if (d->draw == SL_MU_D_EMPIRICAL && d->nvalues == 0)
+        return sl_err_set(err, "an empirical mu_d distribution needs values");
+    for (size_t im = 0; im < nm; im++) {
+        struct sl_prng r;
+        sl_prng_seed(&r, d->seed, (uint64_t)im);
+        if (d->draw == SL_MU_D_EMPIRICAL) {
+            size_t j = (size_t)(sl_prng_uniform(&r) * (double)d->nvalues);
+            off[im] = d->values[j < d->nvalues ? j : d->nvalues - 1] - d->centre;
+            continue;
+        }
+        off[im] = 0.0;
+        if (d->sd == 0.0)
+            continue;
+        for (int tries = 0; tries < 1000; tries++) { /* truncated at 0 */
+            double z = sl_prng_normal(&r);
+            if (d->centre + d->sd * z >= 0.0) {
+                off[im] = d->sd * z;
+                break;
+            }
+        }
+    }
+    return 0;
 }
 
 int sl_grid_match(double v, const double *grid, size_t n, double *out)

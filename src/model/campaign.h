@@ -10,6 +10,7 @@
 #define SL_CAMPAIGN_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 struct sl_err;
 
@@ -28,6 +29,11 @@ struct sl_grid {
     size_t nmu;
     double mu_s;      /* static friction for every mu_d; <= 0: mu_s = mu_d */
     double slope_rad; /* the floor's slope (solver.h); 0: level */
+    /* mu_d as a distribution: motion im is solved at mu_d[iu] +
+     * mu_d_offset[im] (its own draw; the caller keeps it >= 0), and mu_s at
+     * that too when mu_s <= 0, else at the larger of mu_s and it. NULL:
+     * every motion at mu_d[iu] */
+    const double *mu_d_offset;
 };
 
 struct sl_prediction {
@@ -72,6 +78,22 @@ int sl_grid_check(const struct sl_grid *g, struct sl_err *err);
 #define SL_HPGA_PLAUSIBLE_G 2.5
 int sl_grid_match(double v, const double *grid, size_t n, double *out);
 
+/* mu_d as a distribution, drawn per motion (the grid's mu_d_offset):
+ * normal about the centre with sd (a draw below 0 drawn again: the normal
+ * truncated at 0), or empirical (each motion one of values, uniformly:
+ * the offset is its distance from the centre). A motion's draw comes from
+ * its own stream of the seed, so it keeps it however many motions its set
+ * has. sd 0, or one value: every offset is 0. */
+enum sl_mu_d_draw { SL_MU_D_NORMAL, SL_MU_D_EMPIRICAL };
+struct sl_mu_d_dist {
+    enum sl_mu_d_draw draw;
+    double centre, sd;
+    const double *values; /* empirical */
+    size_t nvalues;
+    uint64_t seed;
+};
+int sl_mu_d_offsets(const struct sl_mu_d_dist *d, size_t nm, double *off, struct sl_err *err);
+
 /* Solve the whole grid with `threads` threads (>= 1); out has
  * sl_grid_size() slots. */
 int sl_campaign_run(const struct sl_motion_ref *m, size_t nm, const struct sl_grid *g, int threads,
@@ -98,7 +120,15 @@ struct sl_cell {
     double sd_peak_disp_m; /* the sample standard deviation (n - 1); NAN for one motion */
     double mean_acc_at_peak_ms2;
     size_t *n_exceed; /* one count per threshold: peak > threshold */
+    /* the 5 and 95 % quantiles of the motions' peaks (linear between order
+     * statistics: numpy's default, Hyndman & Fan's type 7), when the caller
+     * gives `sorted`, room for nm doubles; else NAN */
+    double *sorted;
+    double p05_peak_disp_m, p95_peak_disp_m;
 };
+
+/* the q-quantile (0..1) of x[0..n-1] sorted ascending, type 7 */
+double sl_quantile_sorted(const double *x, size_t n, double q);
 
 /* Cell ic = (iu * nh + ih) * nk + ik from its predictions (motions in
  * order); its n_exceed array (nthr long) is the caller's.

@@ -17,6 +17,10 @@ struct sl_cell_model {
      * campaign stored before schema 015 without its solutions), and the
      * binomial sqrt(p (1 - p) / n) of p_exceed */
     double se_mean_peak_disp_in, se_p;
+    /* the band: the 5 and 95 % quantiles of the motions' peaks (with mu_d
+     * a distribution, over the motions and their draws); NAN for a
+     * campaign stored before schema 017 */
+    double p05_peak_disp_in, p95_peak_disp_in;
 };
 
 /* experiment beside model for a cell that has runs (the cell_compare view,
@@ -32,6 +36,7 @@ struct sl_cell_compare {
     double exp_p, model_p; /* exp NAN when no run counts */
     int exp_n_exceed, model_n;
     double model_se_mean_peak_disp_in, model_se_p; /* the model's Monte-Carlo errors; NAN: none */
+    double model_p05_peak_disp_in, model_p95_peak_disp_in; /* the model's band; NAN: none */
 };
 
 /* one run measured against the model at its own achieved input (the

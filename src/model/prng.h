@@ -7,6 +7,7 @@
 #ifndef SL_PRNG_H
 #define SL_PRNG_H
 
+#include <math.h>
 #include <stdint.h>
 
 struct sl_prng {
@@ -47,6 +48,14 @@ static inline uint64_t sl_prng_next(struct sl_prng *r)
 static inline double sl_prng_uniform(struct sl_prng *r)
 {
     return (double)(sl_prng_next(r) >> 11) * 0x1.0p-53;
+}
+
+/* standard normal, by Box and Muller's transform of two uniforms (the
+ * cosine branch; the first uniform taken from (0, 1]) */
+static inline double sl_prng_normal(struct sl_prng *r)
+{
+    double u = 1.0 - sl_prng_uniform(r), w = sl_prng_uniform(r);
+    return sqrt(-2.0 * log(u)) * cos(6.283185307179586 * w);
 }
 
 #endif

@@ -148,7 +148,8 @@ static int compare_tables(FILE *o, const struct sl_cell_compare *c, size_t n)
                "and the fraction sliding beyond each threshold, "
                "the experiment's (exp) beside the model's, with the model's Monte-Carlo "
                "standard error (&plusmn;: of the mean over its motions, and binomial for "
-               "each fraction).</p>\n");
+               "each fraction) and its band: the 5 to 95 %% range of its motions' peaks (with "
+               "mu_d a distribution, over the motions and their mu_d draws).</p>\n");
     double k_at = NAN, h_at = NAN;
     char kb[32];
     for (size_t i = 0; i < n; i++) {
@@ -160,12 +161,13 @@ static int compare_tables(FILE *o, const struct sl_cell_compare *c, size_t n)
                     "<h3>k = %s</h3>\n<div class=\"wide\"><table class=\"compare\" "
                     "data-k=\"%.17g\"><tr><th "
                     "rowspan=\"2\">HPGA, g</th><th rowspan=\"2\">runs</th><th "
-                    "rowspan=\"2\">not counted</th><th colspan=\"2\">mean peak, in</th>",
+                    "rowspan=\"2\">not counted</th><th colspan=\"3\">peak, in</th>",
                     sl_report_k_label(k, kb, sizeof kb), k);
             for (size_t t = 0; t < nt; t++)
                 fprintf(o, "<th colspan=\"2\">P &gt; %g in</th>", thr[t]);
             fprintf(o, "</tr>\n<tr>");
-            for (size_t t = 0; t <= nt; t++)
+            fprintf(o, "<th>exp, mean</th><th>model, mean</th><th>model, 5-95 %%</th>");
+            for (size_t t = 0; t < nt; t++)
                 fprintf(o, "<th>exp</th><th>model</th>");
             fprintf(o, "</tr>");
             k_at = k;
@@ -181,6 +183,11 @@ static int compare_tables(FILE *o, const struct sl_cell_compare *c, size_t n)
             fputs("</td>", o);
             cell(o, c[i].exp_mean_peak_disp_in);
             cell_se(o, c[i].model_mean_peak_disp_in, c[i].model_se_mean_peak_disp_in);
+            if (isnan(c[i].model_p05_peak_disp_in) || isnan(c[i].model_p95_peak_disp_in))
+                fputs("<td>-</td>", o);
+            else
+                fprintf(o, "<td class=\"band\">%.3f&ndash;%.3f</td>", c[i].model_p05_peak_disp_in,
+                        c[i].model_p95_peak_disp_in);
             h_at = h;
         }
         cell(o, c[i].exp_p);

@@ -54,13 +54,17 @@ int sl_report_model_cells(FILE *out, const struct sl_cell_model *c, size_t n, in
 {
     if (csv) {
         fprintf(out, "hpga_g,k,mu_d,n_motions,mean_peak_disp_in,mean_acc_at_peak_g,threshold_in,"
-                     "p_exceed,se_mean_peak_disp_in,se_p\n");
+                     "p_exceed,se_mean_peak_disp_in,se_p,p05_peak_disp_in,p95_peak_disp_in\n");
         for (size_t i = 0; i < n; i++) {
             fprintf(out, "%g,%.6f,%g,%d,%.6f,%.6f,%g,%.6f,", c[i].hpga_g, c[i].k, c[i].mu_d, c[i].n,
                     c[i].mean_peak_disp_in, c[i].mean_acc_at_peak_g, c[i].threshold_in,
                     c[i].p_exceed);
             num(out, "%.6f", 0, c[i].se_mean_peak_disp_in);
-            fprintf(out, ",%.6f\n", c[i].se_p);
+            fprintf(out, ",%.6f,", c[i].se_p);
+            num(out, "%.6f", 0, c[i].p05_peak_disp_in);
+            fputc(',', out);
+            num(out, "%.6f", 0, c[i].p95_peak_disp_in);
+            fputc('\n', out);
         }
         return 0;
     }
@@ -130,7 +134,8 @@ static void compare_csv(FILE *out, int64_t campaign_id, double mu_d,
 {
     fprintf(out, "hpga_g,k,n_runs,exp_mean_peak_disp_in,model_mean_peak_disp_in,threshold_in,"
                  "exp_p,model_p,n_excluded,excluded,exp_mean_acc_at_peak_g,"
-                 "model_mean_acc_at_peak_g,n_motions,campaign_id,mu_d,se_mean_peak_disp_in,se_p\n");
+                 "model_mean_acc_at_peak_g,n_motions,campaign_id,mu_d,se_mean_peak_disp_in,se_p,"
+                 "model_p05_peak_disp_in,model_p95_peak_disp_in\n");
     for (size_t i = 0; i < n; i++) {
         const struct sl_cell_compare *x = &c[i];
         fprintf(out, "%g,%.6f,%d,", x->hpga_g, x->k, x->n_runs);
@@ -154,6 +159,10 @@ static void compare_csv(FILE *out, int64_t campaign_id, double mu_d,
         num(out, "%.6f", 0, x->model_se_mean_peak_disp_in);
         fputc(',', out);
         num(out, "%.6f", 0, x->model_se_p);
+        fputc(',', out);
+        num(out, "%.6f", 0, x->model_p05_peak_disp_in);
+        fputc(',', out);
+        num(out, "%.6f", 0, x->model_p95_peak_disp_in);
         fputc('\n', out);
     }
 }
@@ -184,10 +193,11 @@ static void compare_text(FILE *out, const struct sl_cell_compare *c, size_t n, i
     for (size_t i = 0; i < n;) {
         size_t j = k_end(c, n, i), nt = h_end(c, n, i) - i;
         fprintf(out, "\nk = %s\n", sl_report_k_label(c[i].k, kb, sizeof kb));
-        fprintf(out, "%-7s %4s %4s  %-19s  %-19s%s\n", "", "", "", "    mean peak, in",
-                "mean acc at peak, g", wide ? "" : "  not counted");
-        fprintf(out, "%-7s %4s %4s  %9s %9s  %9s %9s", "HPGA, g", "runs", "not", "exp", "model",
-                "exp", "model");
+        fprintf(out, "%-7s %4s %4s  %-32s  %-19s%s\n", "", "", "",
+                "    peak, in: means, model band", "mean acc at peak, g",
+                wide ? "" : "  not counted");
+        fprintf(out, "%-7s %4s %4s  %9s %9s %12s  %9s %9s", "HPGA, g", "runs", "not", "exp",
+                "model", "5-95 %", "exp", "model");
         if (wide)
             for (size_t t = i; t < i + nt; t++) {
                 char th[32];
@@ -201,7 +211,11 @@ static void compare_text(FILE *out, const struct sl_cell_compare *c, size_t n, i
             num(out, "%*.4f", 9, x->exp_mean_peak_disp_in);
             fputc(' ', out);
             num(out, "%*.4f", 9, x->model_mean_peak_disp_in);
-            fputs("  ", out);
+            char band[32] = "-";
+            if (!isnan(x->model_p05_peak_disp_in) && !isnan(x->model_p95_peak_disp_in))
+                snprintf(band, sizeof band, "%.2f-%.2f", x->model_p05_peak_disp_in,
+                         x->model_p95_peak_disp_in);
+            fprintf(out, " %12s  ", band);
             num(out, "%*.3f", 9, x->exp_mean_acc_at_peak_g);
             fputc(' ', out);
             num(out, "%*.3f", 9, x->model_mean_acc_at_peak_g);
@@ -215,7 +229,7 @@ static void compare_text(FILE *out, const struct sl_cell_compare *c, size_t n, i
                 if (*x->excluded)
                     fprintf(out, "  %s", x->excluded);
             } else if (*x->excluded) {
-                fprintf(out, "  %.38s", x->excluded);
+                fprintf(out, "  %.25s", x->excluded);
             }
             fputc('\n', out);
         }

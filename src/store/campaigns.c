@@ -56,6 +56,26 @@ static char *format_alloc(const char *fmt, ...)
 
 /* The friction estimate a campaign's mu_d came from, as it is kept in the
  * campaign (malloc'd). The report reads it back with json_extract. */
+static char *dist_json(const struct sl_campaign_meta *m)
+{
+    const struct sl_mu_d_dist *d = m->dist;
+    size_t nh = json_escape(NULL, 0, m->dist_how) + 1;
+    char *how = malloc(nh);
+    char *vals = d->draw == SL_MU_D_EMPIRICAL ? sl_db_json_array(d->values, d->nvalues) : NULL;
+    char *out = NULL;
+    if (how && (vals || d->draw != SL_MU_D_EMPIRICAL)) {
+        json_escape(how, nh, m->dist_how);
+        out = format_alloc("{\"source\":\"%s\",\"draw\":\"%s\",\"centre\":%.17g,\"sd\":%.17g,"
+                           "\"seed\":%llu,\"how\":\"%s\"%s%s}",
+                           m->dist_source, d->draw == SL_MU_D_EMPIRICAL ? "empirical" : "normal",
+                           d->centre, d->sd, (unsigned long long)d->seed, how,
+                           vals ? ",\"values\":" : "", vals ? vals : "");
+    }
+    free(how);
+    free(vals);
+    return out;
+}
+
 static char *friction_json(const struct sl_surface_friction *f)
 {
     size_t ns = json_escape(NULL, 0, f->surface) + 1;
@@ -99,18 +119,19 @@ static int campaign_row(struct sl_store *st, const struct sl_campaign_meta *meta
     char *hj = sl_db_json_array(g->hpga_g, g->nh), *kj = sl_db_json_array(g->k, g->nk);
     char *mj = sl_db_json_array(g->mu_d, g->nmu);
     char *fj = meta->friction ? friction_json(meta->friction) : NULL;
+    char *dj = meta->dist ? dist_json(meta) : NULL;
     sqlite3_stmt *s = NULL;
     int rc = -1;
-    if (!hj || !kj || !mj || (meta->friction && !fj)) {
+    if (!hj || !kj || !mj || (meta->friction && !fj) || (meta->dist && !dj)) {
         sl_err_set(err, "out of memory");
         goto out;
     }
     if (sl_db_prepare(st,
                       "INSERT INTO campaign (name, set_id, seed, mu_s, mu_d_source, "
                       "friction_surface_id, friction_estimate, hpga_grid_g, k_grid, mu_d_grid, "
-                      "software_version, status, slope_deg) VALUES (coalesce(?, 'campaign-' || "
-                      "(SELECT coalesce(max(campaign_id), 0) + 1 FROM campaign)), ?, ?, ?, ?, ?, "
-                      "?, ?, ?, ?, ?, 'writing', ?)",
+                      "software_version, status, slope_deg, mu_d_dist) VALUES (coalesce(?, "
+                      "'campaign-' || (SELECT coalesce(max(campaign_id), 0) + 1 FROM campaign)), "
+                      "?, ?, ?, ?, ?, ?, ?, ?, ?, ?, 'writing', ?, ?)",
                       &s, err) < 0)
         goto out;
     sl_db_bind_opt_text(s, 1, meta->name);
@@ -128,6 +149,7 @@ static int campaign_row(struct sl_store *st, const struct sl_campaign_meta *meta
     sqlite3_bind_text(s, 10, mj, -1, SQLITE_STATIC);
     sqlite3_bind_text(s, 11, meta->version, -1, SQLITE_STATIC);
     sqlite3_bind_double(s, 12, g->slope_rad * 180.0 / SL_PI);
+    sl_db_bind_opt_text(s, 13, dj);
     int r = sqlite3_step(s);
     if (r == SQLITE_CONSTRAINT && sqlite3_extended_errcode(st->db) == SQLITE_CONSTRAINT_UNIQUE)
         sl_err_set(err, "%s: a campaign named '%s' %s", st->path, meta->name ? meta->name : "?",
@@ -145,6 +167,27 @@ out:
     free(kj);
     free(mj);
     free(fj);
+    free(dj);
+    return rc;
+}
+
+/* each motion's mu_d draw */
+static int draws_save(struct sl_store *st, int64_t id, const struct sl_grid *g,
+                      const int64_t *motion_ids, size_t nm, struct sl_err *err)
+{
+    if (!g->mu_d_offset)
+        return 0;
+    sqlite3_stmt *s;
+    if (sl_db_prepare(st, "INSERT INTO campaign_mu_d VALUES (?, ?, ?)", &s, err) < 0)
+        return -1;
+    int rc = 0;
+    for (size_t i = 0; i < nm && rc == 0; i++) {
+        sqlite3_bind_int64(s, 1, id);
+        sqlite3_bind_int64(s, 2, motion_ids[i]);
+        sqlite3_bind_double(s, 3, g->mu_d[0] + g->mu_d_offset[i]);
+        rc = sl_db_step_done(st, s, err, "cannot add a motion's mu_d");
+    }
+    sqlite3_finalize(s);
     return rc;
 }
 
@@ -295,6 +338,8 @@ static int add_cell(struct writer *w, int64_t id, size_t ic, sqlite3_int64 *cell
     sqlite3_bind_double(sc, 6, w->cell.mean_peak_disp_m);
     sqlite3_bind_double(sc, 7, w->cell.mean_acc_at_peak_ms2);
     sqlite3_bind_double(sc, 8, w->cell.sd_peak_disp_m);
+    sl_db_bind_opt_double(sc, 9, w->cell.p05_peak_disp_m);
+    sl_db_bind_opt_double(sc, 10, w->cell.p95_peak_disp_m);
     if (sl_db_step_done(w->st, sc, err, "cannot add a cell") < 0)
         return -1;
     *cell_id = sqlite3_last_insert_rowid(w->st->db);
@@ -349,8 +394,8 @@ static int write_rows(struct writer *w, int64_t id, struct sl_err *err)
     if (sl_db_prepare(st, "INSERT INTO campaign_threshold VALUES (?, ?)", &w->thr, err) < 0 ||
         sl_db_prepare(st,
                       "INSERT INTO prediction_cell (campaign_id, mu_d, hpga_g, k, n, "
-                      "mean_peak_disp_m, mean_acc_at_peak_ms2, sd_peak_disp_m) "
-                      "VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
+                      "mean_peak_disp_m, mean_acc_at_peak_ms2, sd_peak_disp_m, p05_peak_disp_m, "
+                      "p95_peak_disp_m) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
                       &w->cell_row, err) < 0 ||
         sl_db_prepare(st, "INSERT INTO prediction_exceed VALUES (?, ?, ?)", &w->exceed, err) < 0 ||
         sl_db_prepare(st, many_sql, &w->many, err) < 0 ||
@@ -388,10 +433,11 @@ int sl_store_campaign_save(struct sl_store *st, const struct sl_campaign_meta *m
     size_t *counts = calloc(nthr ? nthr : 1, sizeof *counts);
     w.thr_m = calloc(nthr ? nthr : 1, sizeof *w.thr_m);
     w.cell.n_exceed = counts;
+    w.cell.sorted = malloc((nm ? nm : 1) * sizeof *w.cell.sorted);
     sqlite3_stmt *done = NULL;
     int rc = -1, held = 0, fk_off = 0;
     int64_t id = 0;
-    if (!counts || !w.thr_m) {
+    if (!counts || !w.thr_m || !w.cell.sorted) {
         sl_err_set(err, "out of memory");
         goto out;
     }
@@ -413,7 +459,7 @@ int sl_store_campaign_save(struct sl_store *st, const struct sl_campaign_meta *m
         sl_err_set(err, "%s: campaign %lld is locked by another writer", st->path, (long long)id);
         goto fail;
     }
-    if (write_rows(&w, id, err) < 0 ||
+    if (draws_save(st, id, g, motion_ids, nm, err) < 0 || write_rows(&w, id, err) < 0 ||
         sl_db_prepare(st, "UPDATE campaign SET status = 'complete' WHERE campaign_id = ?", &done,
                       err) < 0)
         goto fail;
@@ -444,6 +490,7 @@ out:
     sqlite3_finalize(w.one);
     free(counts);
     free(w.thr_m);
+    free(w.cell.sorted);
     return rc;
 }
 
@@ -674,6 +721,8 @@ static void model_row(sqlite3_stmt *s, void *out)
         .p_exceed = sqlite3_column_double(s, 7),
         .se_mean_peak_disp_in = sl_db_col_opt_double(s, 8),
         .se_p = sqlite3_column_double(s, 9),
+        .p05_peak_disp_in = sl_db_col_opt_double(s, 10),
+        .p95_peak_disp_in = sl_db_col_opt_double(s, 11),
     };
 }
 
@@ -681,12 +730,13 @@ int sl_store_cells_model(struct sl_store *st, int64_t id, struct sl_cell_model *
                          struct sl_err *err)
 {
     sqlite3_stmt *s;
-    if (sl_db_prepare(st,
-                      "SELECT mu_d, hpga_g, k, threshold_in, n, mean_peak_disp_in, "
-                      "mean_acc_at_peak_g, p_exceed, se_mean_peak_disp_in, se_p "
-                      "FROM cell_prediction WHERE campaign_id = ? "
-                      "ORDER BY mu_d, hpga_g, k, threshold_in",
-                      &s, err) < 0)
+    if (sl_db_prepare(
+            st,
+            "SELECT mu_d, hpga_g, k, threshold_in, n, mean_peak_disp_in, "
+            "mean_acc_at_peak_g, p_exceed, se_mean_peak_disp_in, se_p, "
+            "p05_peak_disp_in, p95_peak_disp_in FROM cell_prediction WHERE campaign_id = ? "
+            "ORDER BY mu_d, hpga_g, k, threshold_in",
+            &s, err) < 0)
         return -1;
     sqlite3_bind_int64(s, 1, id);
     return collect(st, s, sizeof **cells, model_row, (void **)cells, n, err);
@@ -709,6 +759,8 @@ static void compare_row(sqlite3_stmt *s, void *out)
         .model_mean_acc_at_peak_g = sl_db_col_opt_double(s, 11),
         .model_se_mean_peak_disp_in = NAN,
         .model_se_p = NAN,
+        .model_p05_peak_disp_in = NAN,
+        .model_p95_peak_disp_in = NAN,
         .has_model = 1,
     };
 }

@@ -27,6 +27,12 @@ struct sl_campaign_meta {
      * friction tests, kept with the campaign as JSON */
     const struct sl_surface_friction *friction;
     const char *version;
+    /* mu_d as a distribution (the grid's mu_d_offset, one mu_d): what it is,
+     * where it came from ("friction", "identified") and how it was found,
+     * kept as JSON with the campaign and each motion's draw beside it; NULL:
+     * none */
+    const struct sl_mu_d_dist *dist;
+    const char *dist_source, *dist_how;
 };
 
 /* Writes the campaign, every prediction and the per-cell aggregates.

@@ -162,3 +162,43 @@ int sl_store_surface_default(struct sl_store *st, char **name, struct sl_err *er
         return sl_err_set(err, "out of memory");
     return 0;
 }
+
+int sl_store_friction_values(struct sl_store *st, int64_t surface_id, enum sl_friction_method m,
+                             double **mu_s, size_t *n, struct sl_err *err)
+{
+    *mu_s = NULL;
+    *n = 0;
+    sqlite3_stmt *s;
+    if (sl_db_prepare(st,
+                      "SELECT mu_s FROM friction_test WHERE surface_id = ? AND method = ? "
+                      "ORDER BY test_id",
+                      &s, err) < 0)
+        return -1;
+    sqlite3_bind_int64(s, 1, surface_id);
+    sqlite3_bind_text(s, 2, sl_friction_method_name(m), -1, SQLITE_STATIC);
+    size_t cap = 0;
+    int rc;
+    while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
+        if (*n == cap) {
+            cap = cap ? 2 * cap : 16;
+            double *v = realloc(*mu_s, cap * sizeof *v);
+            if (!v) {
+                sqlite3_finalize(s);
+                free(*mu_s);
+                *mu_s = NULL;
+                *n = 0;
+                return sl_err_set(err, "out of memory");
+            }
+            *mu_s = v;
+        }
+        (*mu_s)[(*n)++] = sqlite3_column_double(s, 0);
+    }
+    sqlite3_finalize(s);
+    if (rc != SQLITE_DONE) {
+        free(*mu_s);
+        *mu_s = NULL;
+        *n = 0;
+        return sl_db_err(st, err, "cannot read the friction tests");
+    }
+    return 0;
+}

@@ -43,6 +43,11 @@ int sl_store_surface_friction(struct sl_store *st, const char *surface, double s
                               struct sl_surface_friction *f, struct sl_err *err);
 void sl_surface_friction_free(struct sl_surface_friction *f);
 
+/* A surface's tests' mu_s by one method, in test order (malloc'd; n 0 and
+ * NULL: none). */
+int sl_store_friction_values(struct sl_store *st, int64_t surface_id, enum sl_friction_method m,
+                             double **mu_s, size_t *n, struct sl_err *err);
+
 /* The surface to use when none is named (malloc'd): 'default' if it has
  * tests, else the one surface that has any, else 'default'. */
 int sl_store_surface_default(struct sl_store *st, char **name, struct sl_err *err);
