@@ -250,6 +250,50 @@ for r in rows:
 assert tested >= 8, tested
 print("test_compare: the demo, %d shared fits tested, %d with p < 0.05" % (tested, sum(1 for r in rows if r["source"] == "shared" and r["p_shared"] and float(r["p_shared"]) < 0.05)))
 PY'
+    # why experiment and model differ (compare --explain): each number again
+    # from the views by the sqlite3 module (run_compare, cell_prediction), the
+    # shares summing to one; and the report's section 4.2 question on the
+    # demo: the sim's true mu_d is 0.21, the friction estimate 0.2093, so the
+    # model at the runs' own input and identified mu_d is the measured peak
+    # to the sim's noise (0.002 g on every accelerometer sample, which lifts
+    # the model's peaks by 0.2-0.5 %; measured: within 1.8 % per cell where
+    # the block slides 0.1 in or more, 0.3 % over the whole table)
+    $SL --db "$D" compare --explain --campaign "$last" --csv >dx.csv || no "compare --explain"
+    $SL --db "$D" compare --explain --campaign "$last" >dx.txt || no "compare --explain, text"
+    expect 2 "--explain is a table of its own" $SL --db "$D" compare --explain --fits
+    expect 2 "--explain is a table of its own" $SL --db "$D" compare --explain --per-run
+    check 'grep -q "why experiment and model differ" dx.txt && [ "$(grep -c "^ *0\.[3-7] " dx.txt)" = 20 ]'
+    check 'python3 - "$D" "$last" <<PY
+import csv, sqlite3, sys
+c = sqlite3.connect(sys.argv[1]); cid = int(sys.argv[2])
+rows = list(csv.DictReader(open("dx.csv")))
+assert len(rows) == 20, len(rows)
+tot_e = tot_m = 0.0
+for r in rows:
+    h, k = float(r["hpga_g"]), float(r["k"])
+    runs = c.execute("SELECT peak_disp_in, model_peak_disp_in_friction, model_peak_disp_in_identified FROM run_compare WHERE hard_reason IS NULL AND flag_reason IS NULL AND abs(target_hpga_g - ?) < 1e-9 AND abs(target_k - ?) < 1e-5", (h, k)).fetchall()
+    camp = c.execute("SELECT DISTINCT mean_peak_disp_in FROM cell_prediction WHERE campaign_id = ? AND abs(hpga_g - ?) < 1e-9 AND abs(k - ?) < 1e-5", (cid, h, k)).fetchall()
+    n = len(runs)
+    e = sum(x[0] for x in runs) / n
+    mf = sum(x[1] for x in runs) / n
+    mi = sum(x[2] if x[2] is not None else x[1] for x in runs) / n
+    own = sum(1 for x in runs if x[2] is not None)
+    assert int(r["n_runs"]) == n and int(r["n_runs_own_mu_d"]) == own and len(camp) == 1, (r, n, own, camp)
+    for col, want in (("exp_mean_peak_disp_in", e), ("model_campaign_mean_peak_disp_in", camp[0][0]), ("model_input_friction_mean_peak_disp_in", mf), ("model_input_identified_mean_peak_disp_in", mi)):
+        assert abs(float(r[col]) - want) <= 1e-6 * (1 + abs(want)), (r, col, want)
+    d = e - camp[0][0]
+    if abs(d) >= 0.01:
+        si, sf, sl = float(r["share_input"]), float(r["share_friction"]), float(r["share_left"])
+        assert abs(si - (mf - camp[0][0]) / d) <= 1e-3 and abs(sf - (mi - mf) / d) <= 1e-3, r
+        assert abs(si + sf + sl - 1) <= 2e-4, r
+    else:
+        assert r["share_input"] == r["share_left"] == "", r
+    if e >= 0.1:
+        assert abs(mi - e) <= 0.03 * e, ("the model at the runs own input and mu_d", r)
+        tot_e += e; tot_m += mi
+assert abs(tot_m - tot_e) <= 0.01 * tot_e, (tot_m, tot_e)
+print("test_compare: the demo explained: model at own input and identified mu_d / measured, over the cells sliding 0.1 in or more: %.4f" % (tot_m / tot_e))
+PY'
     # the report, rendered by headless Chromium: the page, its table and plots
     R=$T/demo-runs/report.html
     check 'grep -q "the report: demo-runs/report.html" demo.txt && [ -s "$R" ]'
@@ -324,6 +368,35 @@ want_se = sorted(float(x) for x in open(sys.argv[3]).read().split())
 sys.exit(0 if ok and len(next(iter(want.values()))) == 4 + 2 * 8 and sorted(ses) == want_se else 1)
 P'
         check 'grep -q "probability of exceeding" dom.html && grep -q "relative displacement, in" dom.html'
+        # the explanation table as Chromium rendered it: compare --explain --csv to 3 decimals
+        check 'python3 - dom.html dx.csv <<'"'"'P'"'"'
+import csv, sys
+from html.parser import HTMLParser
+class T(HTMLParser):
+    def __init__(self):
+        super().__init__(); self.rows = []; self.on = False; self.cell = None
+    def handle_starttag(self, tag, a):
+        a = dict(a)
+        if tag == "table" and a.get("class") == "explain": self.on = True
+        elif tag == "tr" and self.on and "data-k" in a: self.rows.append([float(a["data-k"])])
+        elif tag == "td" and self.on and self.rows: self.cell = ""
+    def handle_data(self, d):
+        if self.cell is not None: self.cell += d
+    def handle_endtag(self, tag):
+        if tag == "td" and self.cell is not None: self.rows[-1].append(self.cell.strip()); self.cell = None
+        if tag == "table": self.on = False
+t = T(); t.feed(open(sys.argv[1]).read())
+want = list(csv.DictReader(open(sys.argv[2])))
+assert len(t.rows) == len(want) == 20, (len(t.rows), len(want))
+cols = ["exp_mean_peak_disp_in", "model_campaign_mean_peak_disp_in", "model_input_friction_mean_peak_disp_in", "model_input_identified_mean_peak_disp_in", "n_runs_own_mu_d", "share_input", "share_friction", "share_left"]
+for g, w in zip(t.rows, want):
+    assert abs(g[0] - float(w["k"])) < 1e-6 and g[1] == "%g" % float(w["hpga_g"]) and g[3] == w["n_runs"], (g, w)
+    for cell, col in zip(g[4:], cols):
+        if w[col] == "":
+            assert cell == "\u2013", (g, w, col)
+        else:
+            assert abs(float(cell) - float(w[col])) <= 5e-4 + 1e-9, (g, w, col)
+P'
         timeout 120 "$CHROME" $flags --window-size=1000,3000 --screenshot="$T/shot.png" "file://$R" >/dev/null 2>&1
         # the rendered page is not blank: count the pixels that are not white
         check 'python3 - "$T/shot.png" <<'"'"'P'"'"'

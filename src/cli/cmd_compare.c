@@ -17,6 +17,8 @@ static const char help[] =
     "                        [--thresholds 0.1,...] [--include-flagged]\n"
     "                        [--fits [--boot 1000]] [--csv] [--wide]\n"
     "       shakelab compare --per-run [--surface S] [--include-flagged] [--csv]\n"
+    "       shakelab compare --explain [--campaign C] [--surface S] [--mu-d M]\n"
+    "                        [--include-flagged] [--csv]\n"
     "\n"
     "Experiment beside model per HPGA/k cell and threshold: the runs that\n"
     "count, those that do not and why, their mean peak displacement and\n"
@@ -51,7 +53,16 @@ static const char help[] =
     "n_runs,peak_disp_in,mu_d_identified,mu_d_friction,\n"
     "model_peak_disp_in_friction,model_peak_disp_in_identified,ratio_friction,\n"
     "ratio_identified,sd_ratio_friction,sd_ratio_identified,\n"
-    "model_acc_at_peak_g_friction,acc_at_peak_g,vertical.\n";
+    "model_acc_at_peak_g_friction,acc_at_peak_g,vertical.\n"
+    "\n"
+    "--explain: why experiment and model differ, per cell: the experiment's mean\n"
+    "peak, the campaign's (its motions), the model's at the runs' own achieved\n"
+    "inputs at the friction-test mu_d, and at each run's identified mu_d, with\n"
+    "the share of the experiment-to-campaign difference each step takes away.\n"
+    "CSV: hpga_g,k,n_runs,exp_mean_peak_disp_in,model_campaign_mean_peak_disp_in,\n"
+    "model_input_friction_mean_peak_disp_in,\n"
+    "model_input_identified_mean_peak_disp_in,n_runs_own_mu_d,share_input,\n"
+    "share_friction,share_left,campaign_id,mu_d.\n";
 
 /* compare --per-run */
 static int per_run_show(struct sl_store *st, const struct sl_lab_count_rule *rule, int csv)
@@ -83,6 +94,26 @@ static int per_run_show(struct sl_store *st, const struct sl_lab_count_rule *rul
     return CLI_OK;
 }
 
+/* compare --explain */
+static int explain_show(struct sl_store *st, int64_t id, const double *mu_d,
+                        const struct sl_lab_count_rule *rule, int csv)
+{
+    struct sl_cell_explain *x;
+    size_t n, stale;
+    double mu;
+    struct sl_err e;
+    if (sl_lab_explain(st, id, mu_d, rule, &x, &n, &mu, &stale, &e) < 0)
+        return cli_fail("compare", &e);
+    sl_report_explain(stdout, id, mu, x, n, csv);
+    if (stale)
+        fprintf(stderr,
+                "shakelab: compare: %zu run%s model at the friction-test mu_d %s solved at "
+                "another mu_d than the friction tests give now: 'shakelab reduce --all'\n",
+                stale, stale == 1 ? "'s" : "s'", stale == 1 ? "was" : "were");
+    free(x);
+    return CLI_OK;
+}
+
 int cmd_compare(const struct cli *c, int argc, char **argv)
 {
     /* the surface configured, else NULL: every run, and the friction as
@@ -91,7 +122,7 @@ int cmd_compare(const struct cli *c, int argc, char **argv)
     double muv = NAN;
     struct cli_list thr = {0};
     long boot = 1000;
-    int fits = 0, csv = 0, wide = 0, include_flagged = 0, per_run = 0;
+    int fits = 0, csv = 0, wide = 0, include_flagged = 0, per_run = 0, explain = 0;
     const struct cli_opt opts[] = {
         CLI_OPT("campaign", CLI_STRING, &camp),
         CLI_OPT("surface", CLI_STRING, &surface),
@@ -103,11 +134,15 @@ int cmd_compare(const struct cli *c, int argc, char **argv)
         CLI_OPT("csv", CLI_FLAG, &csv),
         CLI_OPT("wide", CLI_FLAG, &wide),
         CLI_OPT("per-run", CLI_FLAG, &per_run),
+        CLI_OPT("explain", CLI_FLAG, &explain),
         {0},
     };
     int next, rc = cli_parse("compare", help, opts, argc, argv, 1, &next);
     if (rc == CLI_GO_ON && next != argc)
         rc = cli_usage("compare", "unexpected argument '%s'", argv[next]);
+    if (rc == CLI_GO_ON && explain && (per_run || fits || wide || thr.n))
+        rc = cli_usage("compare", "--explain is a table of its own: no --per-run, --fits, --wide "
+                                  "or --thresholds");
     if (rc == CLI_GO_ON && per_run && (camp || fits || wide || !isnan(muv) || thr.n))
         rc = cli_usage("compare", "--per-run compares each run with the model at its own input: "
                                   "no campaign, so no --campaign, --mu-d, --thresholds, --fits "
@@ -128,6 +163,10 @@ int cmd_compare(const struct cli *c, int argc, char **argv)
     const struct sl_lab_count_rule rule = {surface, include_flagged};
     if (per_run) {
         rc = per_run_show(st, &rule, csv);
+    } else if (explain) {
+        rc = sl_lab_campaign(st, camp, surface, &id, &e) < 0
+                 ? cli_fail("compare", &e)
+                 : explain_show(st, id, isnan(muv) ? NULL : &muv, &rule, csv);
     } else if (sl_lab_campaign(st, camp, surface, &id, &e) < 0 ||
                sl_lab_compare(st, id, isnan(muv) ? NULL : &muv, thr.v, thr.n, fits ? (int)boot : -1,
                               &rule, &cmp, &e) < 0) {

@@ -455,6 +455,9 @@ int sl_lab_compare_runs(struct sl_store *st, const struct sl_lab_count_rule *rul
                         struct sl_lab_per_run *out, struct sl_err *err)
 {
     memset(out, 0, sizeof *out);
+    static const struct sl_lab_count_rule every = {NULL, 0};
+    if (!rule)
+        rule = &every;
     if (sl_store_run_compare(st, rule->surface, rule->include_flagged, &out->runs, &out->nruns,
                              err) < 0)
         return -1;
@@ -488,4 +491,75 @@ void sl_lab_per_run_free(struct sl_lab_per_run *p)
     free(p->runs);
     free(p->cells);
     memset(p, 0, sizeof *p);
+}
+
+void sl_cell_explain_shares(struct sl_cell_explain *x)
+{
+    double d = x->exp_mean_peak_disp_in - x->model_campaign_in;
+    x->share_input = x->share_friction = x->share_left = NAN;
+    if (!(fabs(d) >= 0.01) || isnan(x->model_input_friction_in) ||
+        isnan(x->model_input_identified_in))
+        return;
+    x->share_input = (x->model_input_friction_in - x->model_campaign_in) / d;
+    x->share_friction = (x->model_input_identified_in - x->model_input_friction_in) / d;
+    x->share_left = (x->exp_mean_peak_disp_in - x->model_input_identified_in) / d;
+}
+
+int sl_lab_explain(struct sl_store *st, int64_t campaign_id, const double *mu_d,
+                   const struct sl_lab_count_rule *rule, struct sl_cell_explain **cells,
+                   size_t *ncells, double *mu_d_used, size_t *n_stale, struct sl_err *err)
+{
+    *cells = NULL;
+    *ncells = 0;
+    struct sl_lab_compare cmp;
+    if (sl_lab_compare(st, campaign_id, mu_d, NULL, 0, -1, rule, &cmp, err) < 0)
+        return -1;
+    struct sl_lab_per_run pr;
+    if (sl_lab_compare_runs(st, rule, &pr, err) < 0) {
+        sl_lab_compare_free(&cmp);
+        return -1;
+    }
+    *mu_d_used = cmp.mu_d;
+    *n_stale = pr.n_stale;
+    struct sl_cell_explain *x = calloc(pr.ncells ? pr.ncells : 1, sizeof *x);
+    if (!x) {
+        sl_lab_per_run_free(&pr);
+        sl_lab_compare_free(&cmp);
+        return sl_err_set(err, "out of memory");
+    }
+    for (size_t j = 0; j < pr.ncells; j++) {
+        const struct sl_cell_ratio *c = &pr.cells[j];
+        struct sl_cell_explain *e = &x[j];
+        *e = (struct sl_cell_explain){.hpga_g = c->hpga_g,
+                                      .k = c->k,
+                                      .n_runs = c->n_runs,
+                                      .exp_mean_peak_disp_in = c->exp_mean_peak_disp_in,
+                                      .model_campaign_in = NAN,
+                                      .model_input_friction_in = c->model_mean_peak_disp_in[0]};
+        for (size_t i = 0; i < cmp.ncells; i++)
+            if (cmp.cells[i].has_model && fabs(cmp.cells[i].hpga_g - c->hpga_g) < SL_GRID_EPS &&
+                fabs(cmp.cells[i].k - c->k) < SL_GRID_EPS) {
+                e->model_campaign_in = cmp.cells[i].model_mean_peak_disp_in;
+                break;
+            }
+        /* the runs' own mu_d where they have one, else the friction tests' */
+        double s = 0;
+        int m = 0;
+        for (size_t i = 0; i < pr.nruns; i++) {
+            const struct sl_run_vs_model *r = &pr.runs[i];
+            if (r->target_hpga_g != c->hpga_g || r->target_k != c->k)
+                continue;
+            int own = !isnan(r->model_peak_disp_in[1]);
+            e->n_own_mu_d += own;
+            s += own ? r->model_peak_disp_in[1] : r->model_peak_disp_in[0];
+            m++;
+        }
+        e->model_input_identified_in = m ? s / m : NAN; /* NAN with a friction model missing */
+        sl_cell_explain_shares(e);
+    }
+    *cells = x;
+    *ncells = pr.ncells;
+    sl_lab_per_run_free(&pr);
+    sl_lab_compare_free(&cmp);
+    return 0;
 }

@@ -62,11 +62,21 @@ struct sl_lab_per_run {
     size_t ncells;
     size_t n_stale, n_unsolved;
 };
+/* (rule NULL: every surface, the flagged left out) */
 int sl_lab_compare_runs(struct sl_store *st, const struct sl_lab_count_rule *rule,
                         struct sl_lab_per_run *out, struct sl_err *err);
 /* the cells of runs (ordered by k, then HPGA): the pure part of the above */
 int sl_lab_cell_ratios(const struct sl_run_vs_model *runs, size_t n, struct sl_cell_ratio **cells,
                        size_t *ncells, struct sl_err *err);
 void sl_lab_per_run_free(struct sl_lab_per_run *p);
+
+/* The explanation table (model/cells.h's sl_cell_explain) of a campaign at
+ * its mu_d (mu_d NULL: its only one), per cell that has runs, ordered by
+ * k then HPGA; *n_stale as sl_lab_compare_runs. */
+int sl_lab_explain(struct sl_store *st, int64_t campaign_id, const double *mu_d,
+                   const struct sl_lab_count_rule *rule, struct sl_cell_explain **cells,
+                   size_t *ncells, double *mu_d_used, size_t *n_stale, struct sl_err *err);
+/* the pure part: the shares from the four means */
+void sl_cell_explain_shares(struct sl_cell_explain *x);
 
 #endif

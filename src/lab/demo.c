@@ -391,6 +391,15 @@ static int comparison(struct sl_store *st, const struct sl_lab_demo *d, const ch
         return -1;
     sl_report_compare(d->out, c.campaign_id, c.mu_d, c.cells, c.ncells, 0, 0);
     sl_lab_compare_free(&c);
+    /* the report's section 4.2 question: why do they differ? */
+    struct sl_cell_explain *x;
+    size_t nx, stale;
+    double mu;
+    if (sl_lab_explain(st, *id, NULL, NULL, &x, &nx, &mu, &stale, err) < 0)
+        return -1;
+    fputc('\n', d->out);
+    sl_report_explain(d->out, *id, mu, x, nx, 0);
+    free(x);
     char *report = join(d->out_dir, "report.html");
     if (!report)
         return sl_err_set(err, "out of memory");

@@ -44,6 +44,8 @@ struct assembly {
     struct sl_plan_summary *plan_list;
     struct sl_report_plan *plans;
     size_t nplans;
+    struct sl_cell_explain *explain;
+    size_t nexplain;
 };
 
 static void assembly_free(struct assembly *a)
@@ -54,6 +56,7 @@ static void assembly_free(struct assembly *a)
     sl_plan_summaries_free(a->plan_list, a->nplans);
     sl_campaign_info_free(&a->ci);
     sl_lab_compare_free(&a->cmp);
+    free(a->explain);
     for (size_t i = 0; i < a->nfrag; i++) {
         sl_stripes_free(&a->frag[i].experiment);
         sl_stripes_free(&a->frag[i].model);
@@ -212,6 +215,11 @@ static int assemble(struct sl_store *st, int64_t id, const struct sl_lab_count_r
         return sl_err_set(err, "campaign %lld has no mu_d", (long long)id);
     if (sl_lab_compare(st, id, &a->ci.mu_d[0], NULL, 0, -1, rule, &a->cmp, err) < 0)
         return -1;
+    double mu;
+    size_t stale;
+    if (sl_lab_explain(st, id, &a->ci.mu_d[0], rule, &a->explain, &a->nexplain, &mu, &stale, err) <
+        0)
+        return -1;
     for (size_t t = 0; t < sizeof figure_thresholds_in / sizeof figure_thresholds_in[0]; t++)
         for (size_t ik = 0; ik < sl_paper_nk; ik++)
             if (fragility(st, a, sl_paper_k[ik], figure_thresholds_in[t], err) < 0)
@@ -256,6 +264,8 @@ int sl_lab_report(struct sl_store *st, int64_t campaign_id, const struct sl_lab_
             .spectrum = a.has_spectrum ? &a.spectrum : NULL,
             .plans = a.plans,
             .nplans = a.nplans,
+            .explain = a.explain,
+            .nexplain = a.nexplain,
         };
         rc = sl_report_html_write(path, &p, err);
     }

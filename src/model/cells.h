@@ -64,4 +64,21 @@ struct sl_cell_ratio {
     double exp_mean_peak_disp_in, model_mean_peak_disp_in[2]; /* over the cell's runs */
 };
 
+/* why experiment and model differ in a cell (compare --explain): the
+ * experiment's mean peak, the model's at the cell's campaign motions, the
+ * model's at the runs' own achieved inputs (friction-test mu_d), and at their
+ * own identified mu_d (a run without one, its block barely sliding, at the
+ * friction-test mu_d: n_own_mu_d say how many have one); and the share of
+ * the experiment-to-campaign difference each step takes away (input: from
+ * the campaign to the achieved inputs; friction: from the friction-test to
+ * the identified mu_d; left: what remains), NAN where the difference is
+ * within 0.01 in or a value is missing */
+struct sl_cell_explain {
+    double hpga_g, k;
+    int n_runs, n_own_mu_d;
+    double exp_mean_peak_disp_in, model_campaign_in, model_input_friction_in,
+        model_input_identified_in;
+    double share_input, share_friction, share_left;
+};
+
 #endif

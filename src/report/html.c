@@ -254,6 +254,38 @@ static int spectrum_figure(FILE *o, const struct sl_report_spectrum *s, const ch
 
 static void plan_tables(FILE *o, const struct sl_report_plan *pl, size_t n);
 
+/* why experiment and model differ: compare --explain's table */
+static void explain_table(FILE *o, const struct sl_cell_explain *x, size_t n)
+{
+    if (!n)
+        return;
+    fprintf(o, "<h2>Why experiment and model differ</h2>\n<p>Per cell, the mean peak sliding "
+               "(in) of the experiment, of the model at the campaign's motions, of the model "
+               "driven by the runs' own recorded table motion at the friction-test mu_d, and "
+               "at each run's identified mu_d (a run whose block barely slid, without one, at "
+               "the friction-test mu_d; own: how many have one); then the share of the "
+               "difference between experiment and campaign that each step takes away, and "
+               "what is left.</p>\n<div class=\"wide\"><table class=\"explain\"><tr>"
+               "<th>HPGA, g</th><th>k</th><th>runs</th><th>experiment</th><th>campaign</th>"
+               "<th>input</th><th>own mu_d</th><th>own</th><th>share: input</th>"
+               "<th>friction</th><th>left</th></tr>\n");
+    char kb[32];
+    for (size_t i = 0; i < n; i++) {
+        fprintf(o, "<tr data-k=\"%.17g\"><td>%g</td><td>%s</td><td>%d</td>", x[i].k, x[i].hpga_g,
+                sl_report_k_label(x[i].k, kb, sizeof kb), x[i].n_runs);
+        cell(o, x[i].exp_mean_peak_disp_in);
+        cell(o, x[i].model_campaign_in);
+        cell(o, x[i].model_input_friction_in);
+        cell(o, x[i].model_input_identified_in);
+        fprintf(o, "<td>%d</td>", x[i].n_own_mu_d);
+        cell(o, x[i].share_input);
+        cell(o, x[i].share_friction);
+        cell(o, x[i].share_left);
+        fputs("</tr>\n", o);
+    }
+    fputs("</table></div>\n", o);
+}
+
 static int page(FILE *o, const struct sl_report_page *p, const char *tmp, struct sl_err *err)
 {
     header(o, &p->campaign);
@@ -261,6 +293,7 @@ static int page(FILE *o, const struct sl_report_page *p, const char *tmp, struct
         friction_table(o, &p->campaign);
     if (compare_tables(o, p->cells, p->ncells) < 0)
         return sl_err_set(err, "out of memory");
+    explain_table(o, p->explain, p->nexplain);
     plan_tables(o, p->plans, p->nplans);
     /* fragility curves (Figs 3.25-3.26) */
     fprintf(o, "<h2>Fragility curves</h2>\n");

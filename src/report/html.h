@@ -77,6 +77,8 @@ struct sl_report_page {
     const struct sl_report_spectrum *spectrum; /* NULL: none */
     const struct sl_report_plan *plans;        /* the store's run plans */
     size_t nplans;
+    const struct sl_cell_explain *explain; /* why they differ, per cell (compare --explain) */
+    size_t nexplain;
 };
 
 int sl_report_html_write(const char *path, const struct sl_report_page *p, struct sl_err *err);

@@ -497,3 +497,60 @@ void sl_report_per_run(FILE *out, const struct sl_run_vs_model *r, size_t n,
         }
     }
 }
+
+void sl_report_explain(FILE *out, int64_t campaign_id, double mu_d, const struct sl_cell_explain *c,
+                       size_t n, int csv)
+{
+    char kb[32];
+    if (csv) {
+        fprintf(out, "hpga_g,k,n_runs,exp_mean_peak_disp_in,model_campaign_mean_peak_disp_in,"
+                     "model_input_friction_mean_peak_disp_in,"
+                     "model_input_identified_mean_peak_disp_in,n_runs_own_mu_d,share_input,"
+                     "share_friction,share_left,campaign_id,mu_d\n");
+        for (size_t i = 0; i < n; i++) {
+            const struct sl_cell_explain *x = &c[i];
+            fprintf(out, "%g,%.6f,%d,", x->hpga_g, x->k, x->n_runs);
+            const double v[] = {x->exp_mean_peak_disp_in, x->model_campaign_in,
+                                x->model_input_friction_in, x->model_input_identified_in};
+            for (int q = 0; q < 4; q++) {
+                num(out, "%.6f", 0, v[q]);
+                fputc(',', out);
+            }
+            fprintf(out, "%d,", x->n_own_mu_d);
+            const double s[] = {x->share_input, x->share_friction, x->share_left};
+            for (int q = 0; q < 3; q++) {
+                num(out, "%.4f", 0, s[q]);
+                fputc(',', out);
+            }
+            fprintf(out, "%lld,%.6g\n", (long long)campaign_id, mu_d);
+        }
+        return;
+    }
+    fprintf(out,
+            "campaign %lld, mu_d = %.6g: why experiment and model differ (mean peak, in)\n"
+            "  campaign: the model at the cell's campaign motions; input: at the runs' own\n"
+            "  achieved inputs, friction-test mu_d; own mu_d: at each run's identified mu_d\n"
+            "  (runs without one at the friction-test mu_d; own: how many have one). The\n"
+            "  shares of exp - campaign that each step takes away, and what is left.\n\n",
+            (long long)campaign_id, mu_d);
+    fprintf(out, "%6s %-5s %4s %8s %9s %8s %8s %4s  %7s %8s %7s\n", "hpga_g", "k", "runs", "exp",
+            "campaign", "input", "own mu_d", "own", "input", "friction", "left");
+    for (size_t i = 0; i < n; i++) {
+        const struct sl_cell_explain *x = &c[i];
+        fprintf(out, "%6g %-5s %4d ", x->hpga_g, sl_report_k_label(x->k, kb, sizeof kb), x->n_runs);
+        num(out, "%*.3f", 8, x->exp_mean_peak_disp_in);
+        fputc(' ', out);
+        num(out, "%*.3f", 9, x->model_campaign_in);
+        fputc(' ', out);
+        num(out, "%*.3f", 8, x->model_input_friction_in);
+        fputc(' ', out);
+        num(out, "%*.3f", 8, x->model_input_identified_in);
+        fprintf(out, " %4d  ", x->n_own_mu_d);
+        num(out, "%*.2f", 7, x->share_input);
+        fputc(' ', out);
+        num(out, "%*.2f", 8, x->share_friction);
+        fputc(' ', out);
+        num(out, "%*.2f", 7, x->share_left);
+        fputc('\n', out);
+    }
+}

@@ -74,4 +74,12 @@ void sl_report_fits(FILE *out, int64_t campaign_id, double mu_d, const struct sl
 void sl_report_per_run(FILE *out, const struct sl_run_vs_model *r, size_t n,
                        const struct sl_cell_ratio *c, size_t nc, int csv);
 
+/* The explanation table (compare --explain). CSV: hpga_g,k,n_runs,
+ * exp_mean_peak_disp_in,model_campaign_mean_peak_disp_in,
+ * model_input_friction_mean_peak_disp_in,
+ * model_input_identified_mean_peak_disp_in,n_runs_own_mu_d,share_input,
+ * share_friction,share_left,campaign_id,mu_d */
+void sl_report_explain(FILE *out, int64_t campaign_id, double mu_d, const struct sl_cell_explain *c,
+                       size_t n, int csv);
+
 #endif
