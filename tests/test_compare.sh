@@ -368,6 +368,18 @@ want_se = sorted(float(x) for x in open(sys.argv[3]).read().split())
 sys.exit(0 if ok and len(next(iter(want.values()))) == 4 + 2 * 8 and sorted(ses) == want_se else 1)
 P'
         check 'grep -q "probability of exceeding" dom.html && grep -q "relative displacement, in" dom.html'
+        # no id twice in the page, and every reference (url(#...), href="#...")
+        # to an id it holds: PLplot names its clip paths alike in every SVG, and
+        # a page that repeats them clips every figure's labels to the first's
+        check 'python3 - dom.html <<'"'"'P'"'"'
+import collections, re, sys
+t = open(sys.argv[1]).read()
+ids = re.findall(r"\bid=\"([^\"]+)\"", t)
+dup = [i for i, n in collections.Counter(ids).items() if n > 1]
+refs = set(re.findall(r"url\(#([^)]+)\)", t)) | set(re.findall(r"href=\"#([^\"]+)\"", t))
+assert ids and not dup, dup[:5]
+assert refs and refs <= set(ids), sorted(refs - set(ids))[:5]
+P'
         # the explanation table as Chromium rendered it: compare --explain --csv to 3 decimals
         check 'python3 - dom.html dx.csv <<'"'"'P'"'"'
 import csv, sys

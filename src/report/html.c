@@ -29,8 +29,31 @@ static void esc(FILE *o, const char *s)
             fputc(*s, o);
 }
 
-/* the SVG file inline, from its <svg ...> on */
-static int inline_svg(FILE *o, const char *path, const char *caption)
+/* an SVG's text with every id it defines and every reference to one
+ * (id="X", url(#X), href="#X") given the figure's prefix fN-, so that the
+ * page's inlined figures share no id: PLplot names its clip paths
+ * text-clipping0... in every file, and a page that repeats them sends every
+ * figure's labels to the first figure's clip */
+static void svg_ids(FILE *o, const char *svg, int n)
+{
+    static const char *const refs[] = {"id=\"", "url(#", "href=\"#"};
+    for (const char *p = svg; *p;) {
+        size_t hit = 0;
+        for (size_t r = 0; r < sizeof refs / sizeof *refs && !hit; r++)
+            if (!strncmp(p, refs[r], strlen(refs[r])))
+                hit = strlen(refs[r]);
+        if (hit) {
+            fwrite(p, 1, hit, o);
+            fprintf(o, "f%d-", n);
+            p += hit;
+        } else {
+            fputc(*p++, o);
+        }
+    }
+}
+
+/* the SVG file inline, from its <svg ...> on, as figure n */
+static int inline_svg(FILE *o, const char *path, const char *caption, int n)
 {
     FILE *f = fopen(path, "r");
     if (!f)
@@ -47,7 +70,7 @@ static int inline_svg(FILE *o, const char *path, const char *caption)
     b[got] = 0;
     char *svg = strstr(b, "<svg");
     fputs("<figure>", o);
-    fputs(svg ? svg : "", o);
+    svg_ids(o, svg ? svg : "", n);
     fprintf(o, "<figcaption>");
     esc(o, caption);
     fprintf(o, "</figcaption></figure>\n");
@@ -199,7 +222,7 @@ static int compare_tables(FILE *o, const struct sl_cell_compare *c, size_t n)
     return 0;
 }
 
-static int fragility_figure(FILE *o, const struct sl_report_fragility *f, double mu,
+static int fragility_figure(FILE *o, int n, const struct sl_report_fragility *f, double mu,
                             const char *tmp, struct sl_err *err)
 {
     const struct sl_stripes *se = &f->experiment, *sm = &f->model;
@@ -222,10 +245,10 @@ static int fragility_figure(FILE *o, const struct sl_report_fragility *f, double
     snprintf(cap, sizeof cap,
              "Fragility, %s. Experiment: %s; model: %s (maximum likelihood, Baker 2015).", title,
              we, wm);
-    return inline_svg(o, path, cap) < 0 ? sl_err_set(err, "%s: no SVG drawn", path) : 0;
+    return inline_svg(o, path, cap, n) < 0 ? sl_err_set(err, "%s: no SVG drawn", path) : 0;
 }
 
-static int history_figure(FILE *o, const struct sl_report_history *h, const char *tmp,
+static int history_figure(FILE *o, int n, const struct sl_report_history *h, const char *tmp,
                           struct sl_err *err)
 {
     char title[200], path[4200];
@@ -233,10 +256,10 @@ static int history_figure(FILE *o, const struct sl_report_history *h, const char
     snprintf(path, sizeof path, "%s/run.svg", tmp);
     if (sl_plot_history(path, title, h->t_s, h->table_g, h->block_g, h->disp_in, h->n, err) < 0)
         return -1;
-    return inline_svg(o, path, title) < 0 ? sl_err_set(err, "%s: no SVG drawn", path) : 0;
+    return inline_svg(o, path, title, n) < 0 ? sl_err_set(err, "%s: no SVG drawn", path) : 0;
 }
 
-static int spectrum_figure(FILE *o, const struct sl_report_spectrum *s, const char *set,
+static int spectrum_figure(FILE *o, int n, const struct sl_report_spectrum *s, const char *set,
                            const char *tmp, struct sl_err *err)
 {
     char path[4200], cap[512];
@@ -249,7 +272,7 @@ static int spectrum_figure(FILE *o, const struct sl_report_spectrum *s, const ch
     if (sl_plot_spectrum(path, "mean response spectrum", s->period_s, s->mean_g, s->target_g, s->n,
                          err) < 0)
         return -1;
-    return inline_svg(o, path, cap) < 0 ? sl_err_set(err, "%s: no SVG drawn", path) : 0;
+    return inline_svg(o, path, cap, n) < 0 ? sl_err_set(err, "%s: no SVG drawn", path) : 0;
 }
 
 static void plan_tables(FILE *o, const struct sl_report_plan *pl, size_t n);
@@ -298,14 +321,15 @@ static int page(FILE *o, const struct sl_report_page *p, const char *tmp, struct
     /* fragility curves (Figs 3.25-3.26) */
     fprintf(o, "<h2>Fragility curves</h2>\n");
     for (size_t i = 0; i < p->nfragility; i++)
-        if (fragility_figure(o, &p->fragility[i], p->campaign.mu_d, tmp, err) < 0)
+        if (fragility_figure(o, (int)i, &p->fragility[i], p->campaign.mu_d, tmp, err) < 0)
             return -1;
     fprintf(o, "<h2>Runs: table and block acceleration, relative displacement</h2>\n");
     for (size_t i = 0; i < p->nhistories; i++)
-        if (history_figure(o, &p->histories[i], tmp, err) < 0)
+        if (history_figure(o, (int)(p->nfragility + i), &p->histories[i], tmp, err) < 0)
             return -1;
     /* the motion set's mean spectrum against its target (Fig. 2.4) */
-    if (p->spectrum && spectrum_figure(o, p->spectrum, p->campaign.set_name, tmp, err) < 0)
+    if (p->spectrum && spectrum_figure(o, (int)(p->nfragility + p->nhistories), p->spectrum,
+                                       p->campaign.set_name, tmp, err) < 0)
         return -1;
     fprintf(o, "</body></html>\n");
     return 0;
