@@ -221,7 +221,7 @@ static void widths(void)
         char path[300];
         snprintf(path, sizeof path, "%s/width-%d.wav", dir, k);
         struct sl_err e;
-        struct sl_chanfile *f = sl_chanfile_create(path, 2, 100, w[k].kind, NULL, NULL, &e);
+        struct sl_chanfile *f = sl_chanfile_create(path, 2, 100, w[k].kind, NULL, NULL, NULL, &e);
         CHECK(f != NULL);
         if (!f)
             continue;

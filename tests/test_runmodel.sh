@@ -89,6 +89,30 @@ check '[ "$(model mu_s 1 identified)" = "$(model mu_s 1 friction)" ]'
 check '[ "$(q "SELECT abs(ratio_friction - peak_disp_in / model_peak_disp_in_friction) < 1e-12 FROM run_compare WHERE run_id = 1")" = 1 ]'
 check '[ "$(q "SELECT abs(model_peak_disp_in_friction * 0.0254 - (SELECT peak_disp_m FROM run_model WHERE run_id = 1 AND mu_source = '"'friction'"')) < 1e-15 FROM run_compare WHERE run_id = 1")" = 1 ]'
 
+# --- 1b. the run file describes itself to Python's soundfile (Debian's
+# python3-soundfile, on libsndfile, not shakelab): its comment gives each
+# channel's unit and conversion, the same as the store's channel table, and
+# with them soundfile's integer samples give the reduction's HPGA
+SFPY=python3
+$SFPY -c "import soundfile" 2>/dev/null || SFPY=/usr/bin/python3
+check '$SFPY - "$DB" <<PY
+import os, re, sqlite3, sys
+import soundfile
+c = sqlite3.connect(sys.argv[1])
+path = os.path.join(os.path.dirname(sys.argv[1]), c.execute("SELECT file_path FROM run WHERE run_id = 1").fetchone()[0])
+f = soundfile.SoundFile(path)
+conv = {m[1]: (m[2], m[3], float(m[4]), float(m[5])) for m in re.findall(r" (\d+) (\S+) \((\S+)\): (\S+) = ([-0-9.e+]+) \+ ([-0-9.e+]+) x;", f.comment)}
+assert f.comment.startswith("shakelab run file, 4 channels") and len(conv) == 4, f.comment
+for name, role, unit, scale, offset in c.execute("SELECT name, role, unit, scale, offset FROM channel WHERE run_id = 1"):
+    assert conv[name][:2] == (role, unit) and abs(conv[name][2] - offset) < 1e-12 and abs(conv[name][3] - scale) <= 1e-12 * scale, (name, conv[name])
+x = f.read(dtype="int16")[:, 0]
+g = [conv["table_h"][2] + conv["table_h"][3] * v for v in x]
+rate, pre, hpga = c.execute("SELECT rate_hz, pre_event_s, hpga_ms2 FROM run JOIN reduction USING (run_id) WHERE run_id = 1").fetchone()
+mu = sum(g[: round(pre * rate)]) / round(pre * rate)
+peak = max(abs(v - mu) for v in g)
+assert abs(peak * 9.80665 - hpga) <= 1e-9 * hpga, (peak * 9.80665, hpga)
+PY'
+
 # --- 2. runs --csv: the interface's columns, the stored values to print precision
 $SL --db "$DB" runs --csv >runs.csv 2>runs.err || no "runs --csv"
 col() { python3 -c "import csv,sys; r=list(csv.DictReader(open('runs.csv'))); print(r[$1 - 1]['$2'])"; }

@@ -156,7 +156,7 @@ static int create_file(struct sl_acq *a, const char *run_ini_in, struct sl_err *
                                .driver_input = inputs,
                                .code_lo = si->code_lo,
                                .code_hi = si->code_hi};
-    char *run_ini = sl_runmeta_append_stream(run_ini_in, &rs), *map_ini = NULL;
+    char *run_ini = sl_runmeta_append_stream(run_ini_in, &rs), *map_ini = NULL, *comment = NULL;
     struct sl_chanmap *fmap = malloc(sizeof *fmap);
     if (fmap) {
         *fmap = *o->map;
@@ -164,14 +164,17 @@ static int create_file(struct sl_acq *a, const char *run_ini_in, struct sl_err *
         for (size_t c = 0; c < fmap->n; c++)
             fmap->ch[c].input = (int)c;
         map_ini = sl_chanmap_format_alloc(fmap);
+        comment = sl_chanmap_comment(fmap, (const double(*)[4])si->phys, si->phys_origin);
         free(fmap);
     }
-    if (run_ini && map_ini)
-        a->f = sl_chanfile_create(a->path, (int)si->nchan, o->rate_hz, kind, run_ini, map_ini, err);
+    if (run_ini && map_ini && comment)
+        a->f = sl_chanfile_create(a->path, (int)si->nchan, o->rate_hz, kind, run_ini, map_ini,
+                                  comment, err);
     else
         sl_err_set(err, "out of memory");
     free(run_ini);
     free(map_ini);
+    free(comment);
     if (!a->f)
         return -1;
     a->lockfd = open(a->path, O_RDONLY | O_CLOEXEC);

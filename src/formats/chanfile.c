@@ -55,7 +55,7 @@ static int add_chunk(SNDFILE *sf, const char *id, const char *text)
 
 struct sl_chanfile *sl_chanfile_create(const char *path, int nchan, double rate_hz,
                                        enum sl_cf_kind kind, const char *run_ini,
-                                       const char *map_ini, struct sl_err *err)
+                                       const char *map_ini, const char *comment, struct sl_err *err)
 {
     static const int sub[] = {
         0, SF_FORMAT_PCM_16, SF_FORMAT_PCM_32, SF_FORMAT_FLOAT, SF_FORMAT_DOUBLE, SF_FORMAT_PCM_24};
@@ -103,6 +103,9 @@ struct sl_chanfile *sl_chanfile_create(const char *path, int nchan, double rate_
         rc = add_chunk(f->sf, "slrn", run_ini);
     if (!rc && map_ini && *map_ini)
         rc = add_chunk(f->sf, "slmp", map_ini);
+    /* in the header, with the chunks, so that a run whose recorder died has it */
+    if (!rc && comment && *comment)
+        rc = sf_set_string(f->sf, SF_STR_COMMENT, comment);
     if (rc) {
         sl_err_set(err, "%s: cannot write the metadata: %s", path, sf_error_number(rc));
         sf_close(f->sf);

@@ -32,7 +32,8 @@ struct sl_chanfile;
 /* A new file: one that exists already is refused, untouched. */
 struct sl_chanfile *sl_chanfile_create(const char *path, int nchan, double rate_hz,
                                        enum sl_cf_kind kind, const char *run_ini,
-                                       const char *map_ini, struct sl_err *err);
+                                       const char *map_ini, const char *comment,
+                                       struct sl_err *err);
 /* frames: int32_t for the integer kinds, double for the float kinds; on a
  * failure *written (if not NULL) says how many frames did reach the file */
 int sl_chanfile_write(struct sl_chanfile *f, const void *frames, size_t n, size_t *written,

@@ -460,3 +460,36 @@ char *sl_chanmap_format_alloc(const struct sl_chanmap *m)
         free(buf);
     }
 }
+
+char *sl_chanmap_comment(const struct sl_chanmap *m, const double (*phys)[4], const double *origin)
+{
+    size_t cap = 256 + m->n * 192, len = 0;
+    char *out = malloc(cap);
+    if (!out)
+        return NULL;
+    len += (size_t)snprintf(out, cap,
+                            "shakelab run file, %zu channels. Each channel's value from its "
+                            "stored sample x (an integer of the file's width, or the float "
+                            "stored):",
+                            m->n);
+    for (size_t c = 0; c < m->n && len < cap; c++) {
+        const struct sl_channel *q = &m->ch[c];
+        struct sl_si_conv k;
+        sl_si_conv_init(&k, q, phys[c], origin[c]);
+        double f = sl_unit_to_si(q->unit, 1.0); /* the unit in SI, no offset */
+        if (k.linear)
+            len += (size_t)snprintf(out + len, cap - len, " %zu %s (%s): %s = %.10g + %.10g x;", c,
+                                    q->name, sl_role_name(q->role), sl_unit_name(q->unit), k.A / f,
+                                    k.B / f);
+        else
+            len += (size_t)snprintf(out + len, cap - len,
+                                    " %zu %s (%s): %s by the calibration polynomial of the slmp "
+                                    "chunk;",
+                                    c, q->name, sl_role_name(q->role), sl_unit_name(q->unit));
+    }
+    if (len >= cap) { /* names longer than room was made for */
+        free(out);
+        return NULL;
+    }
+    return out;
+}

@@ -120,4 +120,14 @@ void sl_si_conv_apply(const struct sl_si_conv *k, const void *raw, int is_int, s
 int sl_chanmap_format(const struct sl_chanmap *m, char *buf, size_t len);
 char *sl_chanmap_format_alloc(const struct sl_chanmap *m);
 
+/* What a run file's comment says of its channels (channel file's
+ * SF_STR_COMMENT, a LIST/INFO ICMT chunk that soxi and Python's soundfile
+ * show), so that a reader without shakelab gets physical units: for file
+ * channel c (from 0) of the map, stored as x (an integer of the file's
+ * width, or the float stored), "NAME (ROLE): UNIT = a + b x" through the
+ * driver's physical polynomial phys[c] about origin[c] and the map's
+ * calibration, or where that is not linear, that it is the map's
+ * polynomial of the slmp chunk (malloc'd; NULL out of memory). */
+char *sl_chanmap_comment(const struct sl_chanmap *m, const double (*phys)[4], const double *origin);
+
 #endif

@@ -203,7 +203,8 @@ static int write_wav(const char *path, const char *tmp, const struct sl_drive_me
     if (!ini)
         return sl_err_set(err, "out of memory");
     struct sl_err e;
-    struct sl_chanfile *f = sl_chanfile_create(tmp, 6, s->rate_hz, SL_CF_DOUBLE, ini, NULL, &e);
+    struct sl_chanfile *f =
+        sl_chanfile_create(tmp, 6, s->rate_hz, SL_CF_DOUBLE, ini, NULL, NULL, &e);
     free(ini);
     if (!f)
         return sl_err_set(err, "%s: %s", path, e.msg);
