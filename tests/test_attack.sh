@@ -365,9 +365,9 @@ check 'python3 - "$NAME3" <<PY
 import html, re, sys
 page = open("h.html").read()
 texts = [html.unescape(re.sub(r"<[^>]*>", "", t)) for t in re.findall(r"<text[^>]*>(.*?)</text>", page, re.S)]
-want = "run 1: " + sys.argv[1]
-assert want in texts, [t for t in texts if t.startswith("run")]
-assert "<figcaption>run 1: &lt;b&gt;&amp;x#u&quot;q</figcaption>" in page
+want = "run 1: " + sys.argv[1] + ", HPGA "
+assert any(t.startswith(want) for t in texts), [t for t in texts if t.startswith("run")]
+assert "<figcaption>run 1: &lt;b&gt;&amp;x#u&quot;q, HPGA " in page
 PY'
 # --out a symlink: the link is replaced, the file it pointed at is untouched
 echo "keep me" >victim.txt

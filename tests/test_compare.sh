@@ -380,6 +380,36 @@ refs = set(re.findall(r"url\(#([^)]+)\)", t)) | set(re.findall(r"href=\"#([^\"]+
 assert ids and not dup, dup[:5]
 assert refs and refs <= set(ids), sorted(refs - set(ids))[:5]
 P'
+        # each run figure as rendered: its title names run, record, HPGA and k;
+        # each panel its quantity and unit; the friction level and the peak
+        # are written; and the numbers on its axes are at least three a panel
+        # and three on the time axis
+        check 'python3 - dom.html <<'"'"'P'"'"'
+import re, sys
+from html.parser import HTMLParser
+class F(HTMLParser):
+    def __init__(self):
+        super().__init__(); self.figs = []; self.svg = 0; self.txt = None
+    def handle_starttag(self, tag, a):
+        if tag == "svg": self.svg += 1; self.figs.append([])
+        elif tag == "text" and self.svg: self.txt = ""
+    def handle_data(self, d):
+        if self.txt is not None: self.txt += d
+    def handle_endtag(self, tag):
+        if tag == "text" and self.txt is not None: self.figs[-1].append(self.txt.strip()); self.txt = None
+        if tag == "svg": self.svg -= 1
+f = F(); f.feed(open(sys.argv[1]).read())
+runs = [t for t in f.figs if any(re.match(r"run \d+: .*, HPGA [0-9.]+ g, k [0-9.]+$", x) for x in t)]
+assert len(runs) == 5, [t[:3] for t in f.figs]
+for t in runs:
+    for lab in ("table acc., g", "block acc., g", "relative displacement, in", "time, s"):
+        assert lab in t, (lab, t)
+    # the strongest runs slid: the friction level is their own identified mu_d
+    assert any(re.match(r"dashed: friction \+/- mu_d g, mu_d 0\.2[01][0-9] \(identified\)$", x) for x in t), t
+    assert any(re.match(r"peak [0-9.]+ in at [0-9.]+ s$", x) for x in t), t
+    nums = [x for x in t if re.fullmatch(r"-?[0-9.]+", x)]
+    assert len(nums) >= 3 * 3 + 3, (len(nums), nums)
+P'
         # the explanation table as Chromium rendered it: compare --explain --csv to 3 decimals
         check 'python3 - dom.html dx.csv <<'"'"'P'"'"'
 import csv, sys

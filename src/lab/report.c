@@ -8,6 +8,7 @@
 #include "lab/compare.h"
 #include "lab/plan.h"
 #include "lab/runfile.h"
+#include "lab/runs.h"
 #include "model/nehrp.h"
 #include "model/paper.h"
 #include "model/spectrum.h"
@@ -121,8 +122,28 @@ static int history(struct sl_store *st, struct assembly *a, const struct sl_run_
             ab[i] = bh[i] / SL_G;
             x[i] = (lv[i] - lv[0]) / SL_M_PER_IN;
         }
+        struct sl_run_row row;
+        int found = sl_lab_run_row(st, run->run_id, &row, err);
+        if (found < 0) {
+            free(t);
+            sl_lab_series_free(&rs);
+            return -1;
+        }
+        double mu = found && !isnan(row.mu_d) ? row.mu_d : found ? row.mu_d_friction : NAN;
         a->hist[a->nhist++] =
-            (struct sl_report_history){run->run_id, run->record_name, rs.n, t, ag, ab, x};
+            (struct sl_report_history){run->run_id,
+                                       run->record_name,
+                                       rs.n,
+                                       t,
+                                       ag,
+                                       ab,
+                                       x,
+                                       found ? row.hpga_ms2 / SL_G : NAN,
+                                       found ? row.k : NAN,
+                                       mu,
+                                       found && !isnan(row.mu_d) ? "identified" : "friction tests"};
+        if (found)
+            sl_run_row_free(&row);
     } else if (th && bh && lv && rs.n > 1) {
         rc = sl_err_set(err, "out of memory");
     }

@@ -251,12 +251,20 @@ static int fragility_figure(FILE *o, int n, const struct sl_report_fragility *f,
 static int history_figure(FILE *o, int n, const struct sl_report_history *h, const char *tmp,
                           struct sl_err *err)
 {
-    char title[200], path[4200];
-    snprintf(title, sizeof title, "run %lld: %.127s", (long long)h->run_id, h->record_name);
+    char title[256], path[4200], cap[512];
+    int w = snprintf(title, sizeof title, "run %lld: %.127s", (long long)h->run_id, h->record_name);
+    if (!isnan(h->hpga_g) && w > 0 && (size_t)w < sizeof title)
+        snprintf(title + w, sizeof title - (size_t)w, ", HPGA %.2f g, k %.2f", h->hpga_g, h->k);
     snprintf(path, sizeof path, "%s/run.svg", tmp);
-    if (sl_plot_history(path, title, h->t_s, h->table_g, h->block_g, h->disp_in, h->n, err) < 0)
+    const struct sl_plot_history ph = {title,      h->t_s, h->table_g, h->block_g,
+                                       h->disp_in, h->n,   h->mu_d,    h->mu_d_what};
+    if (sl_plot_history(path, &ph, err) < 0)
         return -1;
-    return inline_svg(o, path, title, n) < 0 ? sl_err_set(err, "%s: no SVG drawn", path) : 0;
+    snprintf(cap, sizeof cap,
+             "%s. The table's and the block's horizontal acceleration and the LVDT's relative "
+             "displacement on one time axis%s; the dot marks the peak.",
+             title, isnan(h->mu_d) ? "" : ", the friction level dashed");
+    return inline_svg(o, path, cap, n) < 0 ? sl_err_set(err, "%s: no SVG drawn", path) : 0;
 }
 
 static int spectrum_figure(FILE *o, int n, const struct sl_report_spectrum *s, const char *set,

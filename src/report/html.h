@@ -46,6 +46,9 @@ struct sl_report_history {
     const char *record_name;
     size_t n;
     const double *t_s, *table_g, *block_g, *disp_in;
+    double hpga_g, k;      /* achieved (the reduction's); NAN: not reduced */
+    double mu_d;           /* the friction level drawn; NAN: none */
+    const char *mu_d_what; /* whose mu_d: "identified", "friction tests" */
 };
 
 /* the motion set's mean spectrum and its target */

@@ -205,41 +205,96 @@ static void minmax(const double *v, size_t n, double *lo, double *hi)
     *hi += pad;
 }
 
-int sl_plot_history(const char *path, const char *title, const double *t, const double *ag,
-                    const double *ab, const double *x, size_t n, struct sl_err *err)
+/* the largest 1, 2 or 5 x 10^k step that puts at least three ticks in
+ * [lo, hi] */
+static double tick_step(double lo, double hi)
 {
+    double step = pow(10.0, ceil(log10(hi - lo)));
+    static const double f[] = {0.5, 0.4, 0.5}; /* 1 -> 0.5 -> 0.2 -> 0.1 ... */
+    for (int i = 0; i < 60; i++) {
+        if (floor(hi / step) - ceil(lo / step) + 1 >= 3)
+            return step;
+        step *= f[i % 3];
+    }
+    return step;
+}
+
+int sl_plot_history(const char *path, const struct sl_plot_history *h, struct sl_err *err)
+{
+    size_t n = h->n;
     if (n < 2)
         return sl_err_set(err, "a history needs 2 samples");
     if (open_svg(path, 3, err) < 0)
         return -1;
+    plssub(1, 1);
+    pladv(0);
     PLFLT *pt = malloc(n * sizeof *pt), *py = malloc(n * sizeof *py);
-    if (!pt || !py) {
+    char *title = literal(h->title);
+    if (!pt || !py || !title) {
         free(pt);
         free(py);
+        free(title);
         plend1();
         return sl_err_set(err, "out of memory");
     }
-    const double *ys[3] = {ag, ab, x};
-    static const char *const lab[3] = {"table acceleration, g", "block acceleration, g",
+    const double *ys[3] = {h->table_g, h->block_g, h->disp_in};
+    static const char *const lab[3] = {"table acc., g", "block acc., g",
                                        "relative displacement, in"};
+    /* the panels' bottoms and tops, on one left edge and one time axis */
+    static const double y0[3] = {0.705, 0.41, 0.115}, y1[3] = {0.92, 0.625, 0.33};
+    plschr(0, 0.75);
     for (size_t i = 0; i < n; i++)
-        pt[i] = t[i];
+        pt[i] = h->t[i];
     for (int p = 0; p < 3; p++) {
         double lo, hi;
         minmax(ys[p], n, &lo, &hi);
-        plcol0(1);
-        plenv(t[0], t[n - 1], lo, hi, 0, 0);
-        if (labels(p == 2 ? "time, s" : "", lab[p], p == 0 ? title : "", err) < 0) {
-            plend1();
-            return -1;
+        if (p == 1 && isfinite(h->mu_d)) { /* room for the friction level */
+            lo = fmin(lo, -1.1 * h->mu_d);
+            hi = fmax(hi, 1.1 * h->mu_d);
         }
+        plcol0(1);
+        plvpor(0.12, 0.96, y0[p], y1[p]);
+        plwind(h->t[0], h->t[n - 1], lo, hi);
+        plbox(p == 2 ? "bcnst" : "bcst", 0.0, 0, "bcnstv", tick_step(lo, hi), 0);
+        plmtex("l", 4.5, 0.5, 0.5, lab[p]);
+        if (p == 0)
+            plmtex("t", 2.0, 0.5, 0.5, title);
+        if (p == 2)
+            plmtex("b", 3.2, 0.5, 0.5, "time, s");
         for (size_t i = 0; i < n; i++)
             py[i] = isfinite(ys[p][i]) ? ys[p][i] : 0;
         plcol0(p == 0 ? 5 : (p == 1 ? 2 : 3));
         plline((PLINT)n, pt, py);
+        if (p == 1 && isfinite(h->mu_d)) {
+            PLFLT lx[2] = {h->t[0], h->t[n - 1]}, ly[2];
+            plcol0(1);
+            pllsty(2);
+            for (int s = -1; s <= 1; s += 2) {
+                ly[0] = ly[1] = s * h->mu_d;
+                plline(2, lx, ly);
+            }
+            pllsty(1);
+            char txt[96];
+            snprintf(txt, sizeof txt, "dashed: friction +/- mu_d g, mu_d %.3f (%s)", h->mu_d,
+                     h->mu_d_what ? h->mu_d_what : "");
+            plmtex("t", 0.6, 1.0, 1.0, txt);
+        }
+        if (p == 2) {
+            size_t at = 0;
+            for (size_t i = 1; i < n; i++)
+                if (fabs(py[i]) > fabs(py[at]))
+                    at = i;
+            PLFLT px = pt[at], pk = py[at];
+            plcol0(1);
+            plpoin(1, &px, &pk, 9);
+            char txt[96];
+            snprintf(txt, sizeof txt, "peak %.2f in at %.1f s", fabs(pk), px);
+            plmtex("t", 0.6, 1.0, 1.0, txt);
+        }
     }
     free(pt);
     free(py);
+    free(title);
     plend1();
     return 0;
 }
