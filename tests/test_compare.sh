@@ -380,6 +380,15 @@ refs = set(re.findall(r"url\(#([^)]+)\)", t)) | set(re.findall(r"href=\"#([^\"]+
 assert ids and not dup, dup[:5]
 assert refs and refs <= set(ids), sorted(refs - set(ids))[:5]
 P'
+        # at a reader's 1280 px: no horizontal scroll and nothing on the console
+        # (a copy of the page with a probe at its end, its layout whole by then
+        # (the SVGs are inline), that writes the widths into the DOM)
+        python3 -c "import sys; s = open(sys.argv[1]).read(); open(sys.argv[2], 'w').write(s.replace('</body>', '<script>document.body.setAttribute(\"data-scroll-width\", document.documentElement.scrollWidth); document.body.setAttribute(\"data-inner-width\", window.innerWidth);</script></body>'))" "$R" "$T/probe.html"
+        timeout 120 "$CHROME" $flags --window-size=1280,900 --enable-logging=stderr --v=0 --dump-dom "file://$T/probe.html" >probe-dom.html 2>probe.err
+        widths=$(grep -o "data-scroll-width=\"[0-9]*\" data-inner-width=\"[0-9]*\"" probe-dom.html | tr -dc "0-9 ")
+        echo "test_compare: the report at 1280 px: scroll width, window width: $widths"
+        check 'echo "$widths" | awk "NF == 2 && \$1 <= \$2 && \$2 == 1280 { ok = 1 } END { exit !ok }"'
+        check '! grep -q "CONSOLE" probe.err'
         # each run figure as rendered: its title names run, record, HPGA and k;
         # each panel its quantity and unit; the friction level and the peak
         # are written; and the numbers on its axes are at least three a panel
