@@ -586,19 +586,19 @@ int sl_normal_check(const double *acc, size_t n, double dt, double scale, double
     return 0;
 }
 
+/* Table 1.1 at one instant: floor acceleration a, normal force nf */
+static inline int motion_at(double a, double nf, double mu_s, double b_over_h)
+{
+    return (nf < 0.0 ? SL_MOTION_JUMP : 0) | (fabs(a) > mu_s * nf ? SL_MOTION_SLIDE : 0) |
+           (fabs(a) > b_over_h * nf ? SL_MOTION_ROCK : 0);
+}
+
 int sl_motion_type_xy(const double *acc_h, const double *acc_v, size_t n, double scale, double mu_s,
                       double g, double b_over_h)
 {
     int m = 0;
-    for (size_t i = 0; i < n; i++) {
-        double a = scale * acc_h[i], nf = g + fabs(scale) * acc_v[i];
-        if (nf < 0.0)
-            m |= SL_MOTION_JUMP;
-        if (fabs(a) > mu_s * nf)
-            m |= SL_MOTION_SLIDE;
-        if (fabs(a) > b_over_h * nf)
-            m |= SL_MOTION_ROCK;
-    }
+    for (size_t i = 0; i < n; i++)
+        m |= motion_at(scale * acc_h[i], g + fabs(scale) * acc_v[i], mu_s, b_over_h);
     return m;
 }
 
@@ -607,13 +607,8 @@ int sl_motion_type(const double *acc, size_t n, double scale, double mu_s, doubl
 {
     int m = 0;
     for (size_t i = 0; i < n; i++) {
-        double a = scale * acc[i], nf = g + k * a;
-        if (nf < 0.0)
-            m |= SL_MOTION_JUMP;
-        if (fabs(a) > mu_s * nf)
-            m |= SL_MOTION_SLIDE;
-        if (fabs(a) > b_over_h * nf)
-            m |= SL_MOTION_ROCK;
+        double a = scale * acc[i];
+        m |= motion_at(a, g + k * a, mu_s, b_over_h);
     }
     return m;
 }
