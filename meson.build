@@ -89,7 +89,7 @@ reduce_dep = declare_dependency(link_with: reduce_lib, dependencies: [formats_de
 # and its figures (PLplot), rendered from plain data; no store inside
 report_lib = static_library('sl_report', 'src/report/plot.c', 'src/report/tables.c',
   'src/report/text.c',
-  'src/report/html.c', include_directories: inc,
+  'src/report/html.c', 'src/report/page.c', 'src/report/quicklook.c', include_directories: inc,
   dependencies: [model_dep, plplot_dep])
 report_dep = declare_dependency(link_with: report_lib, dependencies: [model_dep, plplot_dep])
 
@@ -105,7 +105,7 @@ store_dep = declare_dependency(link_with: store_lib, dependencies: [formats_dep,
 # lab/ — what a lab does with the parts: a run from driver to store, runs
 # reduced again and recovered, motion sets, campaigns, the demo
 lab_lib = static_library('sl_lab', 'src/lab/runfile.c', 'src/lab/record.c', 'src/lab/runs.c',
-  'src/lab/motions.c', 'src/lab/campaign.c', 'src/lab/compare.c', 'src/lab/report.c',
+  'src/lab/motions.c', 'src/lab/campaign.c', 'src/lab/compare.c', 'src/lab/report.c', 'src/lab/quicklook.c',
   'src/lab/demo.c', 'src/lab/slide.c', 'src/lab/runmodel.c', 'src/lab/replay.c', 'src/lab/spectrum.c',
   'src/lab/drive.c', 'src/lab/plan.c', 'src/lab/drivefiles.c', 'src/lab/play.c',
   include_directories: inc, dependencies: [acq_dep, reduce_dep, store_dep, report_dep])

@@ -42,6 +42,9 @@ test('mudist', find_program('test_mudist.sh'), args: [shakelab], env: test_env, 
 # the model at each run's achieved input: sox and slide as the oracle
 test('runmodel', find_program('test_runmodel.sh'), args: [shakelab], env: test_env, suite: 'daq',
   timeout: 300)
+# a run's quick look: beside the file, against the store, the SVG check, Chromium
+test('quicklook', find_program('test_quicklook.sh'), args: [shakelab], env: test_env, suite: 'daq',
+  timeout: 300)
 # triggered recording: the same data, the trigger frame, the lengths, a stop
 # before the trigger
 test('trigger', find_program('test_trigger.sh'), args: [shakelab], env: test_env, suite: 'daq',

@@ -127,12 +127,12 @@ $SL --db A.db record --quiet --driver "$SIM,seed=1" --channels "$MAP" --out shar
 $SL --db B.db record --quiet --driver "$SIM,seed=2,noise=0.01" --channels "$MAP" --out shared || no "B records"
 fa=$(sqlite3 A.db "SELECT file_path FROM run WHERE run_id = 1")
 fb=$(sqlite3 B.db "SELECT file_path FROM run WHERE run_id = 1")
-check '[ -s "$fa" ] && [ -s "$fb" ] && [ "$fa" != "$fb" ] && [ "$(ls shared | wc -l)" = 2 ]'
+check '[ -s "$fa" ] && [ -s "$fb" ] && [ "$fa" != "$fb" ] && [ "$(ls shared/*.wav | wc -l)" = 2 ] && [ "$(ls shared/*.html | wc -l)" = 2 ]'
 check '[ "$(sqlite3 A.db "SELECT sha256 FROM run")" = "$(sha256sum <"$fa" | cut -d" " -f1)" ]'
 # a store made again after rm: a new identity, a new name
 rm A.db
 $SL --db A.db record --quiet --driver "$SIM,seed=3" --channels "$MAP" --out shared || no "A again"
-check '[ "$(ls shared | wc -l)" = 3 ]'
+check '[ "$(ls shared/*.wav | wc -l)" = 3 ] && [ "$(ls shared/*.html | wc -l)" = 3 ]'
 fa=$(sqlite3 A.db "SELECT file_path FROM run WHERE run_id = 1")
 check '$SL --db A.db reduce 1 >/dev/null'
 # another store's file put in the run's place, or the file changed, is refused

@@ -3,6 +3,7 @@
 # on a small store, and the whole demo against the report's Table 3.1.
 # usage: test_compare.sh SHAKELAB   (env SHAKELAB_SOURCE, SHAKELAB_SHARED)
 SL=$(realpath "$1")
+SRC=${SHAKELAB_SOURCE:?}
 . "$(dirname "$0")/lib.sh"
 DB=$T/s.db
 q() { sqlite3 -batch -noheader "$DB" "$1"; }
@@ -297,11 +298,38 @@ PY'
     # the report, rendered by headless Chromium: the page, its table and plots
     R=$T/demo-runs/report.html
     check 'grep -q "the report: demo-runs/report.html" demo.txt && [ -s "$R" ]'
+    # every figure as a reader reads it (svgcheck.py): labels, ticks, no overlaps
+    python3 "$SRC/tests/svgcheck.py" "$R" >svg.txt 2>svg.err
+    check '[ ! -s svg.err ] && [ "$(grep -c " 0 faults" svg.txt)" = 8 ]'
+    cat svg.txt
+    # every run listed, each linked to its quick look beside its file
+    check 'python3 - "$R" "$D" <<'"'"'P'"'"'
+import os, sqlite3, sys
+from html.parser import HTMLParser
+class L(HTMLParser):
+    def __init__(self):
+        super().__init__(); self.rows = {}; self.run = None
+    def handle_starttag(self, tag, a):
+        a = dict(a)
+        if tag == "tr" and "data-run" in a: self.run = int(a["data-run"]); self.rows[self.run] = None
+        elif tag == "a" and self.run is not None: self.rows[self.run] = a["href"]
+    def handle_endtag(self, tag):
+        if tag == "tr": self.run = None
+l = L(); l.feed(open(sys.argv[1]).read())
+c = sqlite3.connect(sys.argv[2])
+want = {r: os.path.realpath(os.path.join(os.path.dirname(sys.argv[2]), p[:-4] + ".html")) for r, p in c.execute("SELECT run_id, file_path FROM run")}
+assert sorted(l.rows) == sorted(want) and len(want) >= 200, (len(l.rows), len(want))
+for r, href in l.rows.items():
+    got = os.path.realpath(os.path.join(os.path.dirname(sys.argv[1]), href))
+    assert got == want[r] and os.path.getsize(got) > 0, (r, href, want[r])
+P'
     CHROME=$(command -v chromium || command -v chromium-browser || true)
     if [ -n "$CHROME" ]; then
         flags="--headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking --disable-component-update --disable-sync --user-data-dir=$T/chrome"
         timeout 120 "$CHROME" $flags --dump-dom "file://$R" >dom.html 2>/dev/null
-        check '[ "$(grep -o "<svg" dom.html | wc -l)" -ge 14 ]'      # 8 fragility, 5 runs, 1 spectrum
+        check '[ "$(grep -o "<svg" dom.html | wc -l)" -eq 8 ]'      # 2 fragility, 5 runs, 1 spectrum
+        # the model fit's band shaded in each of the 8 panels, and its legend's box twice
+        check '[ "$(grep -oi "fill=\"#C8D6F0\"" dom.html | wc -l)" -eq 10 ]'
         # the comparison's tables, read back from the rendered page, against the
         # cell_compare view read by the sqlite3 shell: a table per k, a row per
         # HPGA (runs, those not counted, mean peaks, then exp and model P for
@@ -418,6 +446,18 @@ for t in runs:
     assert any(re.match(r"peak [0-9.]+ in at [0-9.]+ s$", x) for x in t), t
     nums = [x for x in t if re.fullmatch(r"-?[0-9.]+", x)]
     assert len(nums) >= 3 * 3 + 3, (len(nums), nums)
+# the fragility figures as small multiples: one per threshold (1 and 2 in),
+# a panel per k of the report grid side by side, the y axis labelled once,
+# the x axis once across them, and one legend naming all five marks
+frag = [t for t in f.figs if any(re.match(r"sliding beyond [12] in, mu_d = 0\.[0-9]{4}$", x) for x in t)]
+assert len(frag) == 2, [t[:3] for t in f.figs]
+for t in frag:
+    assert [x for x in t if x.startswith("k = ")] == ["k = 0", "k = 1/4", "k = 1/3", "k = 1/2"], t
+    assert t.count("probability of exceeding") == 1 and t.count("horizontal peak ground acceleration, g") == 1, t
+    for lab in ("runs, 90 % interval", "runs: lognormal fit", "model: motions", "model: lognormal fit", "model fit, 90 % band"):
+        assert t.count(lab) == 1, (lab, t)
+    nums = [x for x in t if re.fullmatch(r"[0-9.]+", x)]
+    assert len(nums) >= 4 * 5 + 6, (len(nums), nums)
 P'
         # the explanation table as Chromium rendered it: compare --explain --csv to 3 decimals
         check 'python3 - dom.html dx.csv <<'"'"'P'"'"'

@@ -201,7 +201,7 @@ check '[ "$nf" -gt 80 ] && [ "$nf" -lt 200 ] && [ "$(q "SELECT frames FROM run W
 # --- SIGKILL at random instants: nothing that reached the file is lost
 FULLSIM="sim:motion=$MOT,hpga=0.5,k=0.25,mu_d=0.2,post=30,noise=0.001,seed=9,adc_bits=16"
 $SL --db "$DB" record --driver "$FULLSIM" --channels map.ini --quiet --out full || no "full"
-full=full/$(ls full)
+full=$(ls full/*.wav)
 for i in 1 2 3 4; do
     $SL --db "$DB" record --driver "$FULLSIM" --channels map.ini --speed 4 --quiet --out kill & pid=$!
     sleep "$(awk -v s=$RANDOM 'BEGIN { printf "%.2f", 0.4 + (s % 1800) / 1000 }')"

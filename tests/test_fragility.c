@@ -150,9 +150,84 @@ static void lr_test(void)
     CHECK(t.a.status == SL_FIT_SEPARATED && isnan(t.lr) && isnan(t.p));
 }
 
+/* The fitted curve's bootstrap band against the delta method, which no
+ * resampling enters: with P = Phi(a + b ln x), the Fisher information of
+ * the stripes is I = sum n_j phi(eta_j)^2 / (P_j (1 - P_j)) [1 l_j; l_j
+ * l_j^2], so eta(x) has variance v' I^-1 v (v = [1, ln x]) and P(x) a 90 %
+ * band of half-width 1.645 phi(eta) sqrt(var). At 1,000 trials a stripe the
+ * bootstrap is in its asymptotic regime: the widths agree to 10 % (1,000
+ * resamples put about 4 % of noise on a 5th percentile). An 80 % band is
+ * 22 % narrower: far outside. Separated data has no band. */
+static void band_test(void)
+{
+    enum { M = 8, B = 1000, NAT = 5 };
+    double x[M], at[NAT] = {0.4, 0.5, 0.6, 0.7, 0.8}, lo[NAT], hi[NAT];
+    int n[M], z[M];
+    for (int j = 0; j < M; j++) {
+        x[j] = 0.2 + 0.1 * j;
+        n[j] = 1000;
+        z[j] = (int)lround(n[j] * 0.5 * erfc(-log(x[j] / 0.6) / (0.4 * sqrt(2.0))));
+    }
+    struct sl_fragility f;
+    struct sl_err e;
+    CHECK(sl_fragility_fit_band(x, n, z, M, B, 9, &f, at, NAT, lo, hi, &e) == 0);
+    CHECK(f.status == SL_FIT_OK);
+    double a = -log(f.theta) / f.beta, b = 1 / f.beta, i11 = 0, i12 = 0, i22 = 0;
+    for (int j = 0; j < M; j++) {
+        double l = log(x[j]), eta = a + b * l, P = 0.5 * erfc(-eta / sqrt(2.0));
+        double w = n[j] * exp(-eta * eta) / (2 * M_PI) / (P * (1 - P));
+        i11 += w;
+        i12 += w * l;
+        i22 += w * l * l;
+    }
+    double det = i11 * i22 - i12 * i12, worst = 0;
+    for (int i = 0; i < NAT; i++) {
+        double l = log(at[i]), eta = a + b * l;
+        double var = (i22 - 2 * l * i12 + l * l * i11) / det;
+        double half = 1.6448536269514722 * exp(-0.5 * eta * eta) / sqrt(2 * M_PI) * sqrt(var);
+        double P = 0.5 * erfc(-eta / sqrt(2.0));
+        CHECK(lo[i] < P && P < hi[i]);
+        CHECK_REL(hi[i] - lo[i], 2 * half, 0.10);
+        worst = fmax(worst, fabs((hi[i] - lo[i]) / (2 * half) - 1));
+    }
+    printf("the fit's bootstrap band against the delta method, 1,000 trials a stripe: widths "
+           "within %.1f %%\n",
+           100 * worst);
+    int sep[M] = {0, 0, 0, 0, 1000, 1000, 1000, 1000};
+    CHECK(sl_fragility_fit_band(x, n, sep, M, 50, 9, &f, at, NAT, lo, hi, &e) == 0);
+    CHECK(f.status == SL_FIT_SEPARATED && isnan(lo[0]) && isnan(hi[NAT - 1]));
+}
+
+/* The Wilson interval against its definition: the p for which the score
+ * statistic (z/n - p)^2 / (p (1 - p) / n) equals 1.6449^2, the two roots
+ * of that quadratic in p (written here from the definition, not from the
+ * centre-and-half-width form the code uses). Both ends to 1e-12; the 95 %
+ * interval (z 1.96) is 20 % wider, far outside. At 0 of n the lower end is
+ * 0, at n of n the upper is 1. */
+static void wilson_test(void)
+{
+    static const int zn[][2] = {{3, 10}, {0, 10}, {10, 10}, {81, 263}, {1, 2}, {17, 40}};
+    for (size_t i = 0; i < sizeof zn / sizeof zn[0]; i++) {
+        int z = zn[i][0], n = zn[i][1];
+        double c2 = 1.6448536269514722 * 1.6448536269514722, ph = (double)z / n;
+        /* (1 + c2/n) p^2 - (2 ph + c2/n) p + ph^2 = 0 */
+        double A = 1 + c2 / n, B = -(2 * ph + c2 / n), C = ph * ph;
+        double disc = sqrt(B * B - 4 * A * C);
+        double r0 = (-B - disc) / (2 * A), r1 = (-B + disc) / (2 * A), lo, hi;
+        sl_wilson90(z, n, &lo, &hi);
+        CHECK_ABS(lo, fmax(0, r0), 1e-12);
+        CHECK_ABS(hi, fmin(1, r1), 1e-12);
+    }
+    double lo, hi;
+    sl_wilson90(0, 0, &lo, &hi);
+    CHECK(lo == 0 && hi == 1);
+}
+
 int main(void)
 {
     lr_test();
+    band_test();
+    wilson_test();
     /* Baker 2015: IM 0.2 ... 1.0, 40 records each, 0 0 0 4 6 13 12 16 exceed:
      * theta = 1.0761, beta = 0.4292, -ln L = 10.7977. 5e-5: half a unit of
      * the published fourth decimal. */

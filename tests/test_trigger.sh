@@ -86,7 +86,7 @@ check '[ "$(rawsum "$(file)")" = "$(rawsum "$TR")" ]'
 n=$(last)
 expect 1 "the source ended before the trigger (falling:table_h<-0.6g) fired: nothing was recorded" \
     rec --driver "$SIM" --trigger 'falling:table_h<-0.6g'
-check '[ "$(last)" = "$n" ] && [ "$(ls runs | wc -l)" = 3 ]'
+check '[ "$(last)" = "$n" ] && [ "$(ls runs/*.wav | wc -l)" = 3 ]'
 # a level in another unit of the channel's dimension: 0.4903325 m/s2 = 0.05 g
 rec --driver "$SIM" --trigger 'table_h>0.4903325m/s2' --pre-trigger 1.5 || no "m/s2 level"
 check '[ "$(rawsum "$(file)")" = "$(rawsum "$TR")" ]'
@@ -137,7 +137,7 @@ check '[ "$(q "SELECT status FROM run WHERE run_id = $(last)")" = complete ]'
 
 # --- nothing before the trigger: SIGINT while armed leaves no run, no file
 n=$(last)
-nf=$(ls runs | wc -l)
+nf=$(ls runs/*.wav | wc -l)
 # (shakelab itself in the background: a shell function there would be a
 # subshell, and the signal its)
 $SL --db "$DB" record --quiet --out runs --channels "$MAP" --hpga 0.5 --k 1/4 \
@@ -145,7 +145,7 @@ $SL --db "$DB" record --quiet --out runs --channels "$MAP" --hpga 0.5 --k 1/4 \
     2>armed.err & pid=$!
 sleep 1; kill -INT $pid; wait $pid; rc=$?
 check '[ $rc = 1 ] && grep -q "stopped before the trigger (table_h>0.05g) fired: nothing was recorded" armed.err'
-check '[ "$(last)" = "$n" ] && [ "$(ls runs | wc -l)" = "$nf" ]'
+check '[ "$(last)" = "$n" ] && [ "$(ls runs/*.wav | wc -l)" = "$nf" ]'
 
 # --- live status while armed: on a terminal (script(1)), the trigger
 # channel's level against the trigger, then the run's own line (at 4 times
@@ -154,7 +154,7 @@ script -qec "stty cols 200; $SL --db $DB record --driver '$SIM' --channels $MAP 
     /dev/null >tty.txt 2>&1
 check 'grep -q "armed | table_h .* g, trigger table_h>0.05g" tty.txt && grep -q "frames | table_h" tty.txt'
 n=$(last)
-nf=$(ls runs | wc -l)
+nf=$(ls runs/*.wav | wc -l)
 
 # --- SIGKILL after the trigger: the file holds the frames kept before it and
 # every one written since, the untriggered run's frames from 1.5 s before
@@ -174,7 +174,7 @@ KN=$(sox --i -s "$K")
 check '[ "$KN" -ge 150 ] && [ "$(q "SELECT status, frames FROM run WHERE run_id = $id")" = "aborted|$KN" ]'
 check '[ "$(sox "$U" -t raw - | tail -c $((TN * 8)) | head -c $((KN * 8)) | sha256sum | cut -d" " -f1)" = "$(rawsum "$K")" ]'
 n=$(last)
-nf=$(ls runs | wc -l)
+nf=$(ls runs/*.wav | wc -l)
 
 # --- refused, naming what is wrong
 expect 2 "at least 1 s" rec --driver "$SIM" --trigger 'table_h>0.05g' --pre-trigger 0.5
@@ -187,6 +187,6 @@ expect 2 "'<' goes with falling:CH<LEVEL" rec --driver "$SIM" --trigger 'table_h
 expect 1 "sim: no digital line (give line=S in the sim address)" rec --driver "$SIM" --trigger dio:0/0
 expect 1 "has no digital lines" $SL --db "$DB" record --quiet --out runs --channels "$MAP" \
     --driver "replay:$TR" --trigger dio:0/0
-check '[ "$(last)" = "$n" ] && [ "$(ls runs | wc -l)" = "$nf" ]'
+check '[ "$(last)" = "$n" ] && [ "$(ls runs/*.wav | wc -l)" = "$nf" ]'
 
 finish test_trigger

@@ -28,6 +28,7 @@ static const char help[] =
     "                       [--speed max|realtime|FACTOR] [--record-name NAME]\n"
     "                       [--hpga G] [--k K] [--rep N] [--surface S]\n"
     "                       [--label TEXT] [--out-dir DIR] [--high-g] [--quiet]\n"
+    "                       [--no-quicklook]\n"
     "                       [--trigger manual|CH>LEVEL|rising:CH>LEVEL|\n"
     "                                  falling:CH<LEVEL|dio:SUBDEV/LINE|ext:LINE]\n"
     "                       [--pre-trigger S] [--post-trigger S]\n"
@@ -41,7 +42,9 @@ static const char help[] =
     "configured out_dir, else runs/; see 'shakelab config';\n"
     "ID names the store) with the run's metadata inside the file, logs it in the\n"
     "store, and ends with a summary: achieved HPGA and k, peak and residual, mu_d\n"
-    "identified, each flag, and whether the run counts in compare. --channels is\n"
+    "identified, each flag, and whether the run counts in compare. Beside the\n"
+    "file it writes the run's quick look, run-NNNNNN-ID.html (--no-quicklook:\n"
+    "none; 'shakelab runs show RUN --html FILE' writes one later). --channels is\n"
     "required except when replaying a shakelab file, which is read through the\n"
     "map stored inside it. URIs: comedi:/dev/comedi0[,cal=FILE] (FILE: a soft\n"
     "calibration, as comedi_soft_calibrate writes), replay:FILE,\n"
@@ -89,7 +92,7 @@ struct record_args {
     double rate_hz, duration_s, hpga_g, k;
     double pre_s, post_s, quiet_s;
     long rep;
-    int quiet, high_g;
+    int quiet, high_g, no_quicklook;
 };
 
 /* "max" | "realtime" | a factor; the default: real time for hardware */
@@ -223,7 +226,15 @@ static int report(struct sl_store *st, const struct record_args *a,
                res->sha256);
         if (res->logged)
             summary(st, res->run_id);
+        if (res->quicklook_written) {
+            const char *qb = strrchr(res->quicklook_path, '/');
+            printf("  quick look %s/%s (%.0f ms)\n", a->out, qb ? qb + 1 : res->quicklook_path,
+                   res->quicklook_ms);
+        }
     }
+    if (res->quicklook_path && !res->quicklook_written)
+        fprintf(stderr, "shakelab: record: run %lld: no quick look: %s\n", (long long)res->run_id,
+                res->quicklook_err.msg);
     if (a->play && res->play_started) {
         const struct sl_play_report *p = &res->play;
         if (!a->quiet)
@@ -439,6 +450,7 @@ int cmd_record(const struct cli *c, int argc, char **argv)
         CLI_OPT("surface", CLI_STRING, &a.surface),
         CLI_OPT("high-g", CLI_FLAG, &a.high_g),
         CLI_OPT("quiet", CLI_FLAG, &a.quiet),
+        CLI_OPT("no-quicklook", CLI_FLAG, &a.no_quicklook),
         CLI_OPT("trigger", CLI_STRING, &a.trigger),
         CLI_OPT("pre-trigger", CLI_DOUBLE, &a.pre_s),
         CLI_OPT("post-trigger", CLI_DOUBLE, &a.post_s),
@@ -531,7 +543,8 @@ int cmd_record(const struct cli *c, int argc, char **argv)
                               .source_store = src.store,
                               .source_sha256 = src.shakelab ? src.sha256 : NULL,
                               .trigger = &trig,
-                              .plan_run_id = plan_run_id};
+                              .plan_run_id = plan_run_id,
+                              .quicklook = !a.no_quicklook};
     struct sl_lab_play_opts play;
     if (a.play) {
         if ((rc = cli_play_opts("record", r.uri, a.play, a.volts_per_g, a.volts_per_m, a.ao,

@@ -6,6 +6,7 @@
 
 #include "cli.h"
 #include "targets.h"
+#include "lab/quicklook.h"
 #include "lab/runfile.h"
 #include "lab/runs.h"
 #include "model/err.h"
@@ -17,7 +18,7 @@
 
 static const char runs_help[] =
     "usage: shakelab runs [--csv] [--wide]\n"
-    "       shakelab runs show RUN [--csv]\n"
+    "       shakelab runs show RUN [--csv | --html FILE]\n"
     "       shakelab runs set RUN [--label T] [--record-name N] [--hpga G] [--k K]\n"
     "                            [--rep N] [--surface S] [--marker-left-in X]\n"
     "                            [--marker-right-in Y] [--clear-markers] [--high-g]\n"
@@ -51,7 +52,10 @@ static const char runs_help[] =
     "plan_run_id the planned run it is an attempt at).\n"
     "'runs show' gives a run's metadata, channel map, reduction and processing,\n"
     "flags, markers and edits; with --csv its time series (time_s, then each\n"
-    "channel: accelerometers in g, the LVDT in in, others in their SI unit).\n"
+    "channel: accelerometers in g, the LVDT in in, others in their SI unit);\n"
+    "with --html FILE its quick look (the page record writes beside each run\n"
+    "file: the reduction, each flag and what it means, every channel and its\n"
+    "pre-event noise, the model at the run's achieved input over the LVDT).\n"
     "'runs set' corrects a run; a change to its targets or markers reduces it\n"
     "again. Markers are the permanent marks read on the floor after the run (in):\n"
     "their mean is compared with the LVDT's residual displacement, and a\n"
@@ -419,8 +423,12 @@ static int show_csv(struct sl_store *st, long id)
 static int show(const struct cli *c, int argc, char **argv)
 {
     int csv = 0;
-    const struct cli_opt opts[] = {CLI_OPT("csv", CLI_FLAG, &csv), {0}};
+    const char *html = NULL;
+    const struct cli_opt opts[] = {
+        CLI_OPT("csv", CLI_FLAG, &csv), CLI_OPT("html", CLI_STRING, &html), {0}};
     int next, rc = cli_parse("runs show", runs_help, opts, argc, argv, 1, &next);
+    if (rc == CLI_GO_ON && csv && html)
+        rc = cli_usage("runs show", "--csv and --html are two answers: give one");
     long id = 0;
     if (rc == CLI_GO_ON)
         rc = run_id_of("runs show", argc, argv, next, &id);
@@ -440,7 +448,14 @@ static int show(const struct cli *c, int argc, char **argv)
         rc = no_run("runs show", st, id);
     else if (csv)
         rc = show_csv(st, id);
-    else if (sl_store_run_edits(st, id, &ed, &ned, &e) < 0)
+    else if (html) {
+        if (sl_lab_quicklook(st, id, html, &e) < 0)
+            rc = cli_fail("runs show", &e);
+        else {
+            printf("the quick look of run %ld: %s\n", id, html);
+            rc = CLI_OK;
+        }
+    } else if (sl_store_run_edits(st, id, &ed, &ned, &e) < 0)
         rc = cli_fail("runs show", &e);
     else {
         show_text(&r, ed, ned);

@@ -252,7 +252,8 @@ static int experiment(struct sl_store *st, const struct sl_lab_demo *d,
                               .target_k = k,
                               .rep = rep,
                               .stop = d->stop,
-                              .plan_run_id = plan_run_id};
+                              .plan_run_id = plan_run_id,
+                              .quicklook = 1};
     struct sl_lab_recorded res;
     int rc = sl_lab_record(st, &r, &res, err);
     if (rc == 0 && res.acq.failed)
@@ -263,6 +264,8 @@ static int experiment(struct sl_store *st, const struct sl_lab_demo *d,
         *err = res.log_err, rc = -1;
     else if (rc == 0 && !res.reduced)
         *err = res.reduce_err, rc = -1;
+    else if (rc == 0 && !res.quicklook_written)
+        *err = res.quicklook_err, rc = -1;
     sl_lab_recorded_free(&res);
     free(uri);
     return rc;

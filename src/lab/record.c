@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "drivers/driver.h"
@@ -15,6 +16,7 @@
 #include "formats/hash.h"
 #include "formats/runmeta.h"
 #include "lab/drive.h"
+#include "lab/quicklook.h"
 #include "lab/runs.h"
 #include "model/campaign.h"
 #include "model/paper.h"
@@ -174,6 +176,23 @@ static void log_end(struct sl_store *st, const struct sl_reduce_opts *ro, struct
             sl_lab_run_model(sr->r, sr->rate_hz, &sr->fric, &red, &res->reduce_err) == 0 &&
             sl_lab_reduction_save(st, res->run_id, ro, &red, &res->reduce_err) == 0;
     }
+}
+
+/* the run's quick look beside its file, and how long it took */
+static void quicklook(struct sl_store *st, struct sl_lab_recorded *res)
+{
+    struct timespec a, b;
+    clock_gettime(CLOCK_MONOTONIC, &a);
+    res->quicklook_path = sl_lab_quicklook_path(res->path);
+    if (!res->quicklook_path) {
+        sl_err_set(&res->quicklook_err, "out of memory");
+        return;
+    }
+    res->quicklook_written =
+        sl_lab_quicklook(st, res->run_id, res->quicklook_path, &res->quicklook_err) == 0;
+    clock_gettime(CLOCK_MONOTONIC, &b);
+    res->quicklook_ms =
+        1e3 * (double)(b.tv_sec - a.tv_sec) + 1e-6 * (double)(b.tv_nsec - a.tv_nsec);
 }
 
 /* the drive played with the run: started with the acquisition, fed on a
@@ -366,6 +385,8 @@ int sl_lab_record(struct sl_store *st, const struct sl_lab_record *r, struct sl_
     log_end(st, &ro, &sr, &t, res);
     sl_reducer_free(sr.r);
     free(drive);
+    if (r->quicklook && res->logged && res->acq.frames >= 2)
+        quicklook(st, res);
     return 0;
 }
 
@@ -373,4 +394,6 @@ void sl_lab_recorded_free(struct sl_lab_recorded *res)
 {
     free(res->path);
     res->path = NULL;
+    free(res->quicklook_path);
+    res->quicklook_path = NULL;
 }

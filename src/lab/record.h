@@ -48,6 +48,7 @@ struct sl_lab_record {
      * moment the acquisition starts (lab/drivefiles.h; NULL: none); without
      * a duration the run lasts the drive and 1 s more */
     const struct sl_lab_play_opts *play;
+    int quicklook; /* write the run's quick look beside its file (lab/quicklook.h) */
 };
 
 struct sl_lab_recorded {
@@ -70,6 +71,12 @@ struct sl_lab_recorded {
     int play_started, played;
     struct sl_play_report play;
     struct sl_err play_err;
+    /* the quick look asked for: where (malloc'd), written, else why not,
+     * and how long it took */
+    char *quicklook_path;
+    int quicklook_written;
+    struct sl_err quicklook_err;
+    double quicklook_ms;
 };
 
 /* 0 once the run's file exists (res says how the run went); -1 when nothing

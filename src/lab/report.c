@@ -1,12 +1,16 @@
 /* report.c — a campaign's report, assembled (see report.h). */
 #include "report.h"
 
+#include <limits.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "lab/compare.h"
 #include "lab/plan.h"
+#include "lab/quicklook.h"
 #include "lab/runfile.h"
 #include "lab/runs.h"
 #include "model/nehrp.h"
@@ -47,6 +51,9 @@ struct assembly {
     size_t nplans;
     struct sl_cell_explain *explain;
     size_t nexplain;
+    struct sl_run_row *rows; /* every run, and those of the surface listed */
+    size_t nrows, nlisted;
+    struct sl_report_run *listed;
 };
 
 static void assembly_free(struct assembly *a)
@@ -58,6 +65,10 @@ static void assembly_free(struct assembly *a)
     sl_campaign_info_free(&a->ci);
     sl_lab_compare_free(&a->cmp);
     free(a->explain);
+    for (size_t i = 0; i < a->nlisted; i++)
+        free((char *)a->listed[i].quicklook_href);
+    free(a->listed);
+    sl_run_rows_free(a->rows, a->nrows);
     for (size_t i = 0; i < a->nfrag; i++) {
         sl_stripes_free(&a->frag[i].experiment);
         sl_stripes_free(&a->frag[i].model);
@@ -89,8 +100,16 @@ static int fragility(struct sl_store *st, struct assembly *a, double k, double t
     if (se->m && sl_fragility_fit_boot(se->hpga_g, se->n, se->n_exceed, se->m, FIGURE_BOOT,
                                        SL_FIT_SEED_EXPERIMENT, &f->fit_experiment, err) < 0)
         return -1;
-    if (sm->m && sl_fragility_fit_boot(sm->hpga_g, sm->n, sm->n_exceed, sm->m, FIGURE_BOOT,
-                                       SL_FIT_SEED_MODEL, &f->fit_model, err) < 0)
+    /* the band where the figure draws: to the last level and a little beyond */
+    double x1 = 0.8;
+    for (size_t i = 0; i < sm->m; i++)
+        x1 = fmax(x1, sm->hpga_g[i] + 0.05);
+    f->nband = sm->m ? SL_REPORT_BAND : 0;
+    for (size_t i = 0; i < f->nband; i++)
+        f->band_x[i] = 0.01 + (x1 - 0.01) * (double)i / (SL_REPORT_BAND - 1);
+    if (sm->m && sl_fragility_fit_band(sm->hpga_g, sm->n, sm->n_exceed, sm->m, FIGURE_BOOT,
+                                       SL_FIT_SEED_MODEL, &f->fit_model, f->band_x, f->nband,
+                                       f->band_lo, f->band_hi, err) < 0)
         return -1;
     return 0;
 }
@@ -224,6 +243,71 @@ static int plans(struct sl_store *st, struct assembly *a, struct sl_err *err)
     return 0;
 }
 
+/* file (absolute) as a path relative to the folder dir (absolute): "../"
+ * for each of dir's components below the folders they share (malloc'd) */
+static char *relative(const char *dir, const char *file)
+{
+    size_t common = 0, i = 0; /* where the shared folders end: a '/' */
+    for (; dir[i] && dir[i] == file[i]; i++)
+        if (dir[i] == '/')
+            common = i;
+    if (!dir[i] && file[i] == '/')
+        common = i;
+    size_t up = 0;
+    for (const char *c = dir + common; *c; c++)
+        up += *c == '/' && c[1];
+    const char *rest = file + common + 1;
+    char *out = malloc(3 * up + strlen(rest) + 1);
+    if (!out)
+        return NULL;
+    char *w = out;
+    for (size_t k = 0; k < up; k++, w += 3)
+        memcpy(w, "../", 3);
+    strcpy(w, rest);
+    return out;
+}
+
+/* every run of the surface (all without one), its quick look linked where
+ * one is beside its file */
+static int runs(struct sl_store *st, const struct sl_lab_count_rule *rule, const char *path,
+                struct assembly *a, struct sl_err *err)
+{
+    if (sl_store_runs_list(st, &a->rows, &a->nrows, err) < 0)
+        return -1;
+    if (!(a->listed = calloc(a->nrows ? a->nrows : 1, sizeof *a->listed)))
+        return sl_err_set(err, "out of memory");
+    /* the page's folder, absolute */
+    char dir[PATH_MAX], *slash = strrchr(path, '/'), here[PATH_MAX];
+    snprintf(here, sizeof here, "%.*s", slash ? (int)(slash - path) : 1, slash ? path : ".");
+    if (!*here)
+        snprintf(here, sizeof here, "/");
+    int have_dir = realpath(here, dir) != NULL;
+    for (size_t i = 0; i < a->nrows; i++) {
+        const struct sl_run_row *r = &a->rows[i];
+        if (rule && rule->surface && strcmp(rule->surface, r->surface))
+            continue;
+        struct sl_report_run *o = &a->listed[a->nlisted++];
+        const char *why = *r->hard_reason                 ? r->hard_reason
+                          : rule && rule->include_flagged ? ""
+                                                          : r->flag_reason;
+        *o = (struct sl_report_run){r->run_id,   r->record_name,
+                                    r->status,   r->flags,
+                                    why,         r->target_hpga_g,
+                                    r->target_k, r->hpga_ms2 / SL_G,
+                                    r->k,        r->peak_disp_m / SL_M_PER_IN,
+                                    NULL};
+        if (!*r->file_path || !have_dir)
+            continue;
+        char *ql = sl_lab_quicklook_path(r->file_path), *at = ql ? sl_store_resolve(st, ql) : NULL;
+        char abs[PATH_MAX];
+        if (at && access(at, R_OK) == 0 && realpath(at, abs))
+            o->quicklook_href = relative(dir, abs);
+        free(ql);
+        free(at);
+    }
+    return 0;
+}
+
 static int assemble(struct sl_store *st, int64_t id, const struct sl_lab_count_rule *rule,
                     struct assembly *a, struct sl_err *err)
 {
@@ -250,7 +334,7 @@ static int assemble(struct sl_store *st, int64_t id, const struct sl_lab_count_r
     for (size_t r = 0; r < a->nruns; r++)
         if (history(st, a, &a->runs[r], err) < 0)
             return -1;
-    return spectrum(st, a, err) < 0 ? -1 : plans(st, a, err);
+    return spectrum(st, a, err) < 0 || plans(st, a, err) < 0 ? -1 : 0;
 }
 
 int sl_lab_report(struct sl_store *st, int64_t campaign_id, const struct sl_lab_count_rule *rule,
@@ -259,6 +343,8 @@ int sl_lab_report(struct sl_store *st, int64_t campaign_id, const struct sl_lab_
     struct assembly a;
     memset(&a, 0, sizeof a);
     int rc = assemble(st, campaign_id, rule, &a, err);
+    if (rc == 0)
+        rc = runs(st, rule, path, &a, err);
     if (rc == 0) {
         const struct sl_campaign_info *ci = &a.ci;
         struct sl_report_page p = {
@@ -287,6 +373,8 @@ int sl_lab_report(struct sl_store *st, int64_t campaign_id, const struct sl_lab_
             .nplans = a.nplans,
             .explain = a.explain,
             .nexplain = a.nexplain,
+            .runs = a.listed,
+            .nruns = a.nlisted,
         };
         rc = sl_report_html_write(path, &p, err);
     }

@@ -12,6 +12,7 @@
 #include "formats/chanfile.h"
 #include "formats/hash.h"
 #include "lab/drive.h"
+#include "lab/quicklook.h"
 #include "lab/runfile.h"
 #include "lab/runmodel.h"
 #include "model/paper.h"
@@ -218,6 +219,10 @@ static int reduce_ids(struct sl_store *st, const int64_t *ids, size_t n,
             struct reduce_job *j = &jobs[i];
             if (j->rc == 0 && sl_lab_reduction_save(st, j->run_id, o, &j->red, &j->err) < 0)
                 j->rc = -1;
+            struct sl_err qe;
+            if (j->rc == 0 && sl_lab_quicklook_refresh(st, j->run_id, j->ri.file_path, &qe) < 0 &&
+                failed)
+                failed(user, j->run_id, qe.msg); /* reduced: its stale page removed */
             if (j->rc < 0) {
                 if (failed)
                     failed(user, j->run_id, j->err.msg);
@@ -246,6 +251,8 @@ int sl_lab_reduce(struct sl_store *st, int64_t run_id, const struct sl_reduce_op
     int rc = j->rc == 0 ? sl_lab_reduction_save(st, run_id, o, &j->red, err) : -1;
     if (j->rc < 0)
         sl_err_set(err, "%s", j->err.msg);
+    if (rc == 0 && sl_lab_quicklook_refresh(st, run_id, j->ri.file_path, err) < 0)
+        rc = -1; /* reduced, but its stale quick look removed: err says so */
     sl_run_info_free(&j->ri);
     free(j);
     return rc;

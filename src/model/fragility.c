@@ -156,26 +156,20 @@ static double quantile(double *v, int n, double q)
     return i + 1 < n ? v[i] + fr * (v[i + 1] - v[i]) : v[i];
 }
 
-int sl_fragility_fit_boot(const double *x, const int *n, const int *z, size_t m, int B,
-                          uint64_t seed, struct sl_fragility *f, struct sl_err *err)
+/* B resamples of the stripes (each binomial at z/n, drawn from the stream
+ * (seed, 0xF4A6) stripe by stripe, trial by trial), each refitted: the
+ * finite fits' theta and beta in th and be, *got of them */
+static int resample_fits(const double *x, const int *n, const int *z, size_t m, int B,
+                         uint64_t seed, double *th, double *be, int *got, struct sl_err *err)
 {
-    if (sl_fragility_fit(x, n, z, m, f, err) < 0)
-        return -1;
-    if (f->status != SL_FIT_OK || B < 10)
-        return 0;
-    double *th = malloc((size_t)B * sizeof *th), *be = malloc((size_t)B * sizeof *be);
-    int *zb = malloc(m * sizeof *zb);
-    if (!th || !be || !zb) {
-        free(th);
-        free(be);
-        free(zb);
+    int *zb = malloc((m ? m : 1) * sizeof *zb);
+    if (!zb)
         return sl_err_set(err, "out of memory");
-    }
     struct sl_prng r;
     sl_prng_seed(&r, seed, 0xF4A6);
-    int got = 0;
+    *got = 0;
     for (int b = 0; b < B; b++) {
-        for (size_t j = 0; j < m; j++) { /* each stripe resampled binomially */
+        for (size_t j = 0; j < m; j++) {
             double p = n[j] ? (double)z[j] / n[j] : 0;
             int c = 0;
             for (int t = 0; t < n[j]; t++)
@@ -184,12 +178,37 @@ int sl_fragility_fit_boot(const double *x, const int *n, const int *z, size_t m,
         }
         struct sl_fragility fb;
         if (sl_fragility_fit(x, n, zb, m, &fb, NULL) == 0 && fb.status == SL_FIT_OK) {
-            th[got] = fb.theta;
-            be[got] = fb.beta;
-            got++;
+            th[*got] = fb.theta;
+            be[*got] = fb.beta;
+            (*got)++;
         }
     }
-    if (got >= 10) {
+    free(zb);
+    return 0;
+}
+
+int sl_fragility_fit_band(const double *x, const int *n, const int *z, size_t m, int B,
+                          uint64_t seed, struct sl_fragility *f, const double *at, size_t nat,
+                          double *lo, double *hi, struct sl_err *err)
+{
+    for (size_t i = 0; i < nat; i++)
+        lo[i] = hi[i] = NAN;
+    if (sl_fragility_fit(x, n, z, m, f, err) < 0)
+        return -1;
+    if (f->status != SL_FIT_OK || B < 10)
+        return 0;
+    double *th = malloc((size_t)B * sizeof *th), *be = malloc((size_t)B * sizeof *be);
+    double *p = malloc((size_t)B * sizeof *p);
+    int got = 0;
+    int rc = th && be && p ? resample_fits(x, n, z, m, B, seed, th, be, &got, err)
+                           : sl_err_set(err, "out of memory");
+    if (rc == 0 && got >= 10) {
+        for (size_t i = 0; i < nat; i++) { /* each point's curve values, then its quantiles */
+            for (int b = 0; b < got; b++)
+                p[b] = at[i] > 0 ? Phi(log(at[i] / th[b]) / be[b]) : 0;
+            lo[i] = quantile(p, got, 0.05);
+            hi[i] = quantile(p, got, 0.95);
+        }
         f->theta_lo = quantile(th, got, 0.05);
         f->theta_hi = quantile(th, got, 0.95);
         f->beta_lo = quantile(be, got, 0.05);
@@ -197,8 +216,28 @@ int sl_fragility_fit_boot(const double *x, const int *n, const int *z, size_t m,
     }
     free(th);
     free(be);
-    free(zb);
-    return 0;
+    free(p);
+    return rc;
+}
+
+int sl_fragility_fit_boot(const double *x, const int *n, const int *z, size_t m, int B,
+                          uint64_t seed, struct sl_fragility *f, struct sl_err *err)
+{
+    return sl_fragility_fit_band(x, n, z, m, B, seed, f, NULL, 0, NULL, NULL, err);
+}
+
+void sl_wilson90(int z, int n, double *lo, double *hi)
+{
+    if (n <= 0) {
+        *lo = 0;
+        *hi = 1;
+        return;
+    }
+    double zc = 1.6448536269514722, p = (double)z / n, d = 1 + zc * zc / n;
+    double c = (p + zc * zc / (2.0 * n)) / d;
+    double h = zc * sqrt(p * (1 - p) / n + zc * zc / (4.0 * n * n)) / d;
+    *lo = fmax(0, c - h);
+    *hi = fmin(1, c + h);
 }
 
 int sl_fragility_lr_test(const double *xa, const int *na, const int *za, size_t ma,

@@ -50,6 +50,18 @@ int sl_fragility_fit(const double *x, const int *n, const int *z, size_t m, stru
 /* fit, then B bootstrap fits with the seed; 5th and 95th percentiles */
 int sl_fragility_fit_boot(const double *x, const int *n, const int *z, size_t m, int B,
                           uint64_t seed, struct sl_fragility *f, struct sl_err *err);
+/* the same, and the fitted curve's pointwise 90 % band over those
+ * resamples: at each at[i] (x's units) the 5th and 95th percentiles of the
+ * resampled fits' P(exceed | at[i]) in lo[i], hi[i] (NAN where the fit or
+ * too few resamples are not finite) */
+int sl_fragility_fit_band(const double *x, const int *n, const int *z, size_t m, int B,
+                          uint64_t seed, struct sl_fragility *f, const double *at, size_t nat,
+                          double *lo, double *hi, struct sl_err *err);
+
+/* the 90 % Wilson score interval of z exceedances in n trials (Wilson
+ * 1927): the p whose score test at z_0.95 = 1.6449 accepts z / n; n 0:
+ * [0, 1] */
+void sl_wilson90(int z, int n, double *lo, double *hi);
 
 /* Do two sets of stripes (experiment and model) share one lognormal
  * fragility? The likelihood-ratio test of one fit to both pooled against a

@@ -1,89 +1,22 @@
 /* html.c — the report's page (see html.h). */
 #include "html.h"
 
-#include <errno.h>
-#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include "model/err.h"
+#include "report/page.h"
 #include "report/plot.h"
 #include "report/tables.h"
-
-static void esc(FILE *o, const char *s)
-{
-    for (; s && *s; s++)
-        if (*s == '<')
-            fputs("&lt;", o);
-        else if (*s == '>')
-            fputs("&gt;", o);
-        else if (*s == '&')
-            fputs("&amp;", o);
-        else if (*s == '"')
-            fputs("&quot;", o);
-        else
-            fputc(*s, o);
-}
-
-/* an SVG's text with every id it defines and every reference to one
- * (id="X", url(#X), href="#X") given the figure's prefix fN-, so that the
- * page's inlined figures share no id: PLplot names its clip paths
- * text-clipping0... in every file, and a page that repeats them sends every
- * figure's labels to the first figure's clip */
-static void svg_ids(FILE *o, const char *svg, int n)
-{
-    static const char *const refs[] = {"id=\"", "url(#", "href=\"#"};
-    for (const char *p = svg; *p;) {
-        size_t hit = 0;
-        for (size_t r = 0; r < sizeof refs / sizeof *refs && !hit; r++)
-            if (!strncmp(p, refs[r], strlen(refs[r])))
-                hit = strlen(refs[r]);
-        if (hit) {
-            fwrite(p, 1, hit, o);
-            fprintf(o, "f%d-", n);
-            p += hit;
-        } else {
-            fputc(*p++, o);
-        }
-    }
-}
-
-/* the SVG file inline, from its <svg ...> on, as figure n */
-static int inline_svg(FILE *o, const char *path, const char *caption, int n)
-{
-    FILE *f = fopen(path, "r");
-    if (!f)
-        return -1;
-    fseek(f, 0, SEEK_END);
-    long len = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *b = len >= 0 ? malloc((size_t)len + 1) : NULL;
-    size_t got = b ? fread(b, 1, (size_t)len, f) : 0;
-    fclose(f);
-    unlink(path);
-    if (!b)
-        return -1;
-    b[got] = 0;
-    char *svg = strstr(b, "<svg");
-    fputs("<figure>", o);
-    svg_ids(o, svg ? svg : "", n);
-    fprintf(o, "<figcaption>");
-    esc(o, caption);
-    fprintf(o, "</figcaption></figure>\n");
-    free(b);
-    return svg ? 0 : -1;
-}
 
 static void header(FILE *o, const struct sl_report_campaign *c)
 {
     fprintf(o,
             "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
             "<title>shakelab report: campaign %lld</title><style>body{font-family:sans-"
-            "serif;max-width:900px;margin:2em auto;color:#111}table{border-collapse:"
+            "serif;max-width:1200px;margin:2em auto;color:#111}table{border-collapse:"
             "collapse;font-size:11px}td,th{border:1px solid #bbb;padding:2px 4px;text-align:"
             "right}.se{color:#666;font-size:9px}.wide{overflow-x:auto}figure{margin:1em "
             "0}svg{max-width:100%%;height:auto}</style></head><body>\n",
@@ -92,11 +25,11 @@ static void header(FILE *o, const struct sl_report_campaign *c)
             "<h1>Sliding of unrestrained equipment: experiment and model</h1>\n<p>Campaign "
             "%lld (",
             (long long)c->id);
-    esc(o, c->name);
+    sl_page_esc(o, c->name);
     fprintf(o, "), motion set ");
-    esc(o, c->set_name);
+    sl_page_esc(o, c->set_name);
     fprintf(o, ", mu_d %.4f from ", c->mu_d);
-    esc(o, c->mu_d_source);
+    sl_page_esc(o, c->mu_d_source);
     fprintf(o, ", grid HPGA ");
     for (size_t i = 0; i < c->nh; i++)
         fprintf(o, "%s%g", i ? ", " : "", c->hpga_g[i]);
@@ -104,7 +37,7 @@ static void header(FILE *o, const struct sl_report_campaign *c)
     for (size_t i = 0; i < c->nk; i++)
         fprintf(o, "%s%.4g", i ? ", " : "", c->k[i]);
     fprintf(o, "; shakelab ");
-    esc(o, c->software_version);
+    sl_page_esc(o, c->software_version);
     fprintf(o, ".</p>\n");
 }
 
@@ -113,7 +46,7 @@ static void friction_table(FILE *o, const struct sl_report_campaign *c)
 {
     const struct sl_friction_estimate *f = &c->friction;
     fprintf(o, "<h2>Friction estimate</h2>\n<p>Surface ");
-    esc(o, c->friction_surface);
+    sl_page_esc(o, c->friction_surface);
     fprintf(o, ".</p><table id=\"friction\"><tr><th>test</th><th>n</th><th>mu_s</th></tr>\n");
     static const char *const m[SL_FRICTION_METHODS] = {"pulling (F/N)", "tilting (tan theta)"};
     for (int i = 0; i < SL_FRICTION_METHODS; i++)
@@ -124,7 +57,7 @@ static void friction_table(FILE *o, const struct sl_report_campaign *c)
             "<tr><td>mean of the methods</td><td></td><td>%.4f</td></tr></table>\n<p>mu_d = "
             "%.4g mu_s = %.4f (the scale from ",
             f->mu_s, f->scale, f->mu_d);
-    esc(o, c->scale_source);
+    sl_page_esc(o, c->scale_source);
     fprintf(o, ").</p>\n");
 }
 
@@ -201,7 +134,7 @@ static int compare_tables(FILE *o, const struct sl_cell_compare *c, size_t n)
                     c[i].n_runs);
             if (c[i].n_excluded) {
                 fprintf(o, "%d: ", c[i].n_excluded);
-                esc(o, c[i].excluded);
+                sl_page_esc(o, c[i].excluded);
             }
             fputs("</td>", o);
             cell(o, c[i].exp_mean_peak_disp_in);
@@ -222,30 +155,58 @@ static int compare_tables(FILE *o, const struct sl_cell_compare *c, size_t n)
     return 0;
 }
 
-static int fragility_figure(FILE *o, int n, const struct sl_report_fragility *f, double mu,
-                            const char *tmp, struct sl_err *err)
+/* the panels f[0..n) at one threshold, a panel per k, as one figure */
+static int fragility_figure(FILE *o, int fig, const struct sl_report_fragility *f, size_t n,
+                            double mu, const char *tmp, struct sl_err *err)
 {
-    const struct sl_stripes *se = &f->experiment, *sm = &f->model;
-    if (!se->m && !sm->m)
+    enum { MAX = 8 };
+    struct sl_plot_stripes pe[MAX], pm[MAX];
+    struct sl_plot_fragility_panel p[MAX];
+    char lab[MAX][48], kb[32], title[160], path[4200], cap[1600], we[128], wm[128];
+    size_t np = 0, w = 0;
+    w +=
+        (size_t)snprintf(cap, sizeof cap, "Fragility beyond %g in, a panel per k", f->threshold_in);
+    for (size_t i = 0; i < n && np < MAX; i++) {
+        const struct sl_stripes *se = &f[i].experiment, *sm = &f[i].model;
+        if (!se->m && !sm->m)
+            continue;
+        pe[np] = (struct sl_plot_stripes){se->hpga_g, se->n, se->n_exceed, se->m};
+        pm[np] = (struct sl_plot_stripes){sm->hpga_g, sm->n, sm->n_exceed, sm->m};
+        snprintf(lab[np], sizeof lab[np], "k = %s", sl_report_k_label(f[i].k, kb, sizeof kb));
+        p[np] = (struct sl_plot_fragility_panel){
+            lab[np],
+            se->m ? &pe[np] : NULL,
+            sm->m ? &pm[np] : NULL,
+            se->m ? &f[i].fit_experiment : NULL,
+            sm->m ? &f[i].fit_model : NULL,
+            f[i].band_x,
+            f[i].band_lo,
+            f[i].band_hi,
+            f[i].nband,
+        };
+        snprintf(we, sizeof we, "no runs");
+        snprintf(wm, sizeof wm, "no predictions");
+        if (se->m)
+            sl_report_fit_words(&f[i].fit_experiment, we, sizeof we);
+        if (sm->m)
+            sl_report_fit_words(&f[i].fit_model, wm, sizeof wm);
+        if (w < sizeof cap)
+            w += (size_t)snprintf(cap + w, sizeof cap - w, "; %s: experiment %s, model %s", lab[np],
+                                  we, wm);
+        np++;
+    }
+    if (!np)
         return 0;
-    struct sl_plot_stripes pe = {se->hpga_g, se->n, se->n_exceed, se->m},
-                           pm = {sm->hpga_g, sm->n, sm->n_exceed, sm->m};
-    char kb[32], title[160], path[4200], cap[400];
-    snprintf(title, sizeof title, "threshold %g in, k = %s, mu_d = %.4f", f->threshold_in,
-             sl_report_k_label(f->k, kb, sizeof kb), mu);
+    if (w < sizeof cap)
+        snprintf(cap + w, sizeof cap - w,
+                 " (maximum likelihood, Baker 2015). Shaded: the model fit's 90 %% band, a "
+                 "bootstrap over the campaign's motions (with their mu_d draws where mu_d is a "
+                 "distribution).");
+    snprintf(title, sizeof title, "sliding beyond %g in, mu_d = %.4f", f->threshold_in, mu);
     snprintf(path, sizeof path, "%s/frag.svg", tmp);
-    if (sl_plot_fragility(path, title, se->m ? &pe : NULL, se->m ? &f->fit_experiment : NULL,
-                          sm->m ? &pm : NULL, sm->m ? &f->fit_model : NULL, err) < 0)
+    if (sl_plot_fragility(path, title, p, np, err) < 0)
         return -1;
-    char we[128] = "no runs", wm[128] = "no predictions";
-    if (se->m)
-        sl_report_fit_words(&f->fit_experiment, we, sizeof we);
-    if (sm->m)
-        sl_report_fit_words(&f->fit_model, wm, sizeof wm);
-    snprintf(cap, sizeof cap,
-             "Fragility, %s. Experiment: %s; model: %s (maximum likelihood, Baker 2015).", title,
-             we, wm);
-    return inline_svg(o, path, cap, n) < 0 ? sl_err_set(err, "%s: no SVG drawn", path) : 0;
+    return sl_page_svg(o, path, cap, fig) < 0 ? sl_err_set(err, "%s: no SVG drawn", path) : 0;
 }
 
 static int history_figure(FILE *o, int n, const struct sl_report_history *h, const char *tmp,
@@ -264,7 +225,7 @@ static int history_figure(FILE *o, int n, const struct sl_report_history *h, con
              "%s. The table's and the block's horizontal acceleration and the LVDT's relative "
              "displacement on one time axis%s; the dot marks the peak.",
              title, isnan(h->mu_d) ? "" : ", the friction level dashed");
-    return inline_svg(o, path, cap, n) < 0 ? sl_err_set(err, "%s: no SVG drawn", path) : 0;
+    return sl_page_svg(o, path, cap, n) < 0 ? sl_err_set(err, "%s: no SVG drawn", path) : 0;
 }
 
 static int spectrum_figure(FILE *o, int n, const struct sl_report_spectrum *s, const char *set,
@@ -280,7 +241,7 @@ static int spectrum_figure(FILE *o, int n, const struct sl_report_spectrum *s, c
     if (sl_plot_spectrum(path, "mean response spectrum", s->period_s, s->mean_g, s->target_g, s->n,
                          err) < 0)
         return -1;
-    return inline_svg(o, path, cap, n) < 0 ? sl_err_set(err, "%s: no SVG drawn", path) : 0;
+    return sl_page_svg(o, path, cap, n) < 0 ? sl_err_set(err, "%s: no SVG drawn", path) : 0;
 }
 
 static void plan_tables(FILE *o, const struct sl_report_plan *pl, size_t n);
@@ -317,6 +278,50 @@ static void explain_table(FILE *o, const struct sl_cell_explain *x, size_t n)
     fputs("</table></div>\n", o);
 }
 
+/* every run with its flags, each linked to its quick look */
+static void runs_table(FILE *o, const struct sl_report_run *r, size_t n)
+{
+    if (!n)
+        return;
+    fprintf(o, "<h2>Every run</h2>\n<p>Each run of the comparison's surface with its targets, "
+               "what was achieved, whether it counts (and why not) and its flags; the run's "
+               "number opens its quick look, written beside its file when it was recorded "
+               "(or by <code>shakelab runs show RUN --html FILE</code>).</p>\n<div "
+               "class=\"wide\"><table class=\"runs\"><tr><th>run</th><th>record</th>"
+               "<th>status</th><th>target HPGA, g</th><th>target k</th><th>HPGA, g</th>"
+               "<th>k</th><th>peak, in</th><th>counts</th><th>flags</th></tr>\n");
+    char kb[32];
+    for (size_t i = 0; i < n; i++) {
+        fprintf(o, "<tr data-run=\"%lld\"><td>", (long long)r[i].run_id);
+        if (r[i].quicklook_href) {
+            fputs("<a href=\"", o);
+            sl_page_esc(o, r[i].quicklook_href);
+            fprintf(o, "\">%lld</a>", (long long)r[i].run_id);
+        } else {
+            fprintf(o, "%lld", (long long)r[i].run_id);
+        }
+        fputs("</td><td style=\"text-align:left\">", o);
+        sl_page_esc(o, r[i].record_name);
+        fputs("</td><td>", o);
+        sl_page_esc(o, r[i].status);
+        fputs("</td>", o);
+        cell(o, r[i].target_hpga_g);
+        if (isnan(r[i].target_k))
+            fputs("<td>&ndash;</td>", o);
+        else
+            fprintf(o, "<td>%s</td>", sl_report_k_label(r[i].target_k, kb, sizeof kb));
+        cell(o, r[i].hpga_g);
+        cell(o, r[i].k);
+        cell(o, r[i].peak_disp_in);
+        fputs("<td>", o);
+        sl_page_esc(o, *r[i].why_not ? r[i].why_not : "yes");
+        fputs("</td><td style=\"text-align:left\">", o);
+        sl_page_esc(o, r[i].flags);
+        fputs("</td></tr>\n", o);
+    }
+    fputs("</table></div>\n", o);
+}
+
 static int page(FILE *o, const struct sl_report_page *p, const char *tmp, struct sl_err *err)
 {
     header(o, &p->campaign);
@@ -328,17 +333,22 @@ static int page(FILE *o, const struct sl_report_page *p, const char *tmp, struct
     plan_tables(o, p->plans, p->nplans);
     /* fragility curves (Figs 3.25-3.26) */
     fprintf(o, "<h2>Fragility curves</h2>\n");
-    for (size_t i = 0; i < p->nfragility; i++)
-        if (fragility_figure(o, (int)i, &p->fragility[i], p->campaign.mu_d, tmp, err) < 0)
+    int fig = 0;
+    for (size_t i = 0, j; i < p->nfragility; i = j) { /* a figure per threshold */
+        for (j = i + 1;
+             j < p->nfragility && p->fragility[j].threshold_in == p->fragility[i].threshold_in; j++)
+            ;
+        if (fragility_figure(o, fig++, &p->fragility[i], j - i, p->campaign.mu_d, tmp, err) < 0)
             return -1;
+    }
     fprintf(o, "<h2>Runs: table and block acceleration, relative displacement</h2>\n");
     for (size_t i = 0; i < p->nhistories; i++)
-        if (history_figure(o, (int)(p->nfragility + i), &p->histories[i], tmp, err) < 0)
+        if (history_figure(o, fig++, &p->histories[i], tmp, err) < 0)
             return -1;
     /* the motion set's mean spectrum against its target (Fig. 2.4) */
-    if (p->spectrum && spectrum_figure(o, (int)(p->nfragility + p->nhistories), p->spectrum,
-                                       p->campaign.set_name, tmp, err) < 0)
+    if (p->spectrum && spectrum_figure(o, fig, p->spectrum, p->campaign.set_name, tmp, err) < 0)
         return -1;
+    runs_table(o, p->runs, p->nruns);
     fprintf(o, "</body></html>\n");
     return 0;
 }
@@ -353,7 +363,7 @@ static void plan_tables(FILE *o, const struct sl_report_plan *pl, size_t n)
     for (size_t i = 0; i < n; i++) {
         size_t tot[5] = {0};
         fprintf(o, "<h3>Plan ");
-        esc(o, pl[i].name);
+        sl_page_esc(o, pl[i].name);
         fprintf(o, "</h3>\n<table class=\"plan\"><tr><th>HPGA (g)</th><th>k</th><th>planned</th>"
                    "<th>recorded</th><th>accepted</th><th>flagged</th><th>to repeat</th></tr>\n");
         for (size_t c = 0; c < pl[i].ncells; c++) {
@@ -375,53 +385,12 @@ static void plan_tables(FILE *o, const struct sl_report_plan *pl, size_t n)
     }
 }
 
-/* a temporary file beside path, with the permissions a new file gets */
-static FILE *temp_beside(const char *path, char **tmp_path)
+static int page_body(FILE *o, const void *ctx, const char *tmp, struct sl_err *err)
 {
-    size_t len = strlen(path);
-    char *t = malloc(len + 16);
-    if (!t)
-        return NULL;
-    snprintf(t, len + 16, "%s.XXXXXX", path);
-    int fd = mkstemp(t);
-    if (fd < 0) {
-        free(t);
-        return NULL;
-    }
-    mode_t mask = umask(0);
-    umask(mask);
-    fchmod(fd, 0666 & ~mask);
-    FILE *f = fdopen(fd, "w");
-    if (!f) {
-        close(fd);
-        unlink(t);
-        free(t);
-        return NULL;
-    }
-    *tmp_path = t;
-    return f;
+    return page(o, ctx, tmp, err);
 }
 
 int sl_report_html_write(const char *path, const struct sl_report_page *p, struct sl_err *err)
 {
-    char tmp[] = "/tmp/shakelab-report-XXXXXX";
-    if (!mkdtemp(tmp))
-        return sl_err_set(err, "cannot make a temporary folder: %s", strerror(errno));
-    char *part = NULL;
-    FILE *o = temp_beside(path, &part);
-    if (!o) {
-        int e = errno;
-        rmdir(tmp);
-        return sl_err_set(err, "%s: cannot write: %s", path, strerror(e));
-    }
-    int rc = page(o, p, tmp, err);
-    if (fclose(o) != 0 && rc == 0)
-        rc = sl_err_set(err, "%s: write failed: %s", path, strerror(errno));
-    rmdir(tmp);
-    if (rc == 0 && rename(part, path) != 0)
-        rc = sl_err_set(err, "%s: cannot write: %s", path, strerror(errno));
-    if (rc < 0)
-        unlink(part);
-    free(part);
-    return rc;
+    return sl_page_write(path, page_body, p, err);
 }

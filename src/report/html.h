@@ -32,12 +32,17 @@ struct sl_report_campaign {
     struct sl_friction_estimate friction;
 };
 
-/* a fragility figure at one k and threshold: the experiment's stripes with
+enum { SL_REPORT_BAND = 60 };
+
+/* a fragility panel at one k and threshold: the experiment's stripes with
  * their fit, the model's with theirs (m = 0: none) */
 struct sl_report_fragility {
     double k, threshold_in;
     struct sl_stripes experiment, model;
     struct sl_fragility fit_experiment, fit_model;
+    /* the model fit's pointwise 90 % bootstrap band at band_x (g) */
+    double band_x[SL_REPORT_BAND], band_lo[SL_REPORT_BAND], band_hi[SL_REPORT_BAND];
+    size_t nband;
 };
 
 /* a run's time histories */
@@ -69,6 +74,15 @@ struct sl_report_plan {
     size_t ncells;
 };
 
+/* a run as the report lists it, in report units (NAN: not known), with
+ * its quick look's address relative to the page (NULL: none written) */
+struct sl_report_run {
+    int64_t run_id;
+    const char *record_name, *status, *flags, *why_not; /* why_not "": it counts */
+    double target_hpga_g, target_k, hpga_g, k, peak_disp_in;
+    const char *quicklook_href;
+};
+
 struct sl_report_page {
     struct sl_report_campaign campaign;
     const struct sl_cell_compare *cells; /* ordered by k, HPGA, threshold */
@@ -82,6 +96,8 @@ struct sl_report_page {
     size_t nplans;
     const struct sl_cell_explain *explain; /* why they differ, per cell (compare --explain) */
     size_t nexplain;
+    const struct sl_report_run *runs; /* every run of the surface, in run order */
+    size_t nruns;
 };
 
 int sl_report_html_write(const char *path, const struct sl_report_page *p, struct sl_err *err);

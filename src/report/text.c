@@ -67,6 +67,9 @@ const char *sl_flag_meaning(const char *flag, char *buf, size_t len)
                                 "somewhere over 0.1-2 s: the table did not play its drive"},
         {"below_noise", "%s's peak is less than three times its pre-event noise peak: it "
                         "measured noise"},
+        {"model_jump", "the measured vertical lifts the block off the floor at some instant "
+                       "(g + vertical < 0): the sliding model does not hold there, and the "
+                       "run has no model"},
     };
     const char *colon = strchr(flag, ':');
     size_t n = colon ? (size_t)(colon - flag) : strlen(flag);

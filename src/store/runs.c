@@ -451,7 +451,9 @@ static int rows_of(struct sl_store *st, int64_t only, struct sl_run_row **rows, 
             "r.plan_run_id), '') , mf.mu_s, mf.mu_d, mf.peak_disp_m, mf.acc_at_peak_ms2, "
             "mf.residual_disp_m, mf.slide_time_s, mi.mu_s, mi.mu_d, mi.peak_disp_m, "
             "mi.acc_at_peak_ms2, mi.residual_disp_m, mi.slide_time_s, "
-            "coalesce(mf.vertical, mi.vertical, '') FROM run r "
+            "coalesce(mf.vertical, mi.vertical, ''), coalesce(mf.offset_h_ms2, mi.offset_h_ms2), "
+            "coalesce(mf.offset_v_ms2, mi.offset_v_ms2), d.pre_event_s, d.noise_peak_table_h, "
+            "d.noise_peak_table_v, d.noise_peak_block_h, d.noise_peak_lvdt FROM run r "
             "LEFT JOIN reduction d USING (run_id) JOIN run_count c USING (run_id) "
             "LEFT JOIN run_model mf ON mf.run_id = r.run_id AND mf.mu_source = 'friction' "
             "LEFT JOIN run_model mi ON mi.run_id = r.run_id AND mi.mu_source = 'identified' "
@@ -525,6 +527,11 @@ static int rows_of(struct sl_store *st, int64_t only, struct sl_run_row **rows, 
             .plan_run_id = sqlite3_column_int64(s, 53),
             .plan = sl_db_col_strdup(s, 54, &oom),
             .mu_d_friction = NAN,
+            .model_offset_h_ms2 = sl_db_col_opt_double(s, 68),
+            .model_offset_v_ms2 = sl_db_col_opt_double(s, 69),
+            .pre_event_s = sl_db_col_opt_double(s, 70),
+            .noise_peak = {sl_db_col_opt_double(s, 71), sl_db_col_opt_double(s, 72),
+                           sl_db_col_opt_double(s, 73), sl_db_col_opt_double(s, 74)},
         };
         for (int m = 0; m < SL_MODEL_SOURCES; m++) {
             double v[6];

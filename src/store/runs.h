@@ -135,6 +135,8 @@ struct sl_run_row {
     double mu_d_scatter, hpga_deviation, k_deviation, peak_disp_time_s, slide_time_s;
     double marker_left_m, marker_right_m; /* NAN: none */
     double noise_rms[4], k_peaks;         /* reduction.h's SL_NOISE_*, SI */
+    double noise_peak[4];                 /* the largest pre-event excursion, SI */
+    double pre_event_s;                   /* the pre-event window the reduction took; NAN */
     double spectrum_ratio[3];             /* mean, min, max; NAN: input not known */
     char *spectrum_input;                 /* what the table was compared with; "" when nothing */
     /* when its first frame was taken and what started it; "", -1, NAN:
@@ -152,6 +154,7 @@ struct sl_run_row {
      * tests give now (lab/runs.h finds it) */
     struct sl_reduction_model model[SL_MODEL_SOURCES];
     char model_vertical[12];
+    double model_offset_h_ms2, model_offset_v_ms2; /* taken off the table's channels; NAN */
     int model_stale;
     char hard_reason[24], flag_reason[24];
 };
