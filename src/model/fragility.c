@@ -27,16 +27,26 @@ static double phi(double t)
     return exp(-0.5 * t * t) / sqrt(2.0 * SL_PI);
 }
 
-/* -ln L for P = Phi(a + b u) */
-static double nll(const double *u, const int *n, const int *z, size_t m, double a, double b)
+/* the log of the binomial coefficients, sum ln C(n_j, z_j): -ln L's part
+ * that no parameter moves, found once a fit */
+static double log_binomials(const int *n, const int *z, size_t m)
 {
-    double s = 0;
+    double c = 0;
+    for (size_t j = 0; j < m; j++)
+        c += lgamma(n[j] + 1.0) - lgamma(z[j] + 1.0) - lgamma(n[j] - z[j] + 1.0);
+    return c;
+}
+
+/* -ln L for P = Phi(a + b u), given the log binomials c */
+static double nll(const double *u, const int *n, const int *z, size_t m, double c, double a,
+                  double b)
+{
+    double s = -c;
     for (size_t j = 0; j < m; j++) {
         double eta = a + b * u[j];
         /* log Phi and log(1 - Phi) without cancellation */
         double lp = log(fmax(Phi(eta), 1e-300)), lq = log(fmax(Phi(-eta), 1e-300));
-        s -= lgamma(n[j] + 1.0) - lgamma(z[j] + 1.0) - lgamma(n[j] - z[j] + 1.0) + z[j] * lp +
-             (n[j] - z[j]) * lq;
+        s -= z[j] * lp + (n[j] - z[j]) * lq;
     }
     return s;
 }
@@ -99,7 +109,7 @@ int sl_fragility_fit(const double *x, const int *n, const int *z, size_t m, stru
     double su = 0;
     for (size_t j = 0; j < m; j++)
         su += n[j] * u[j];
-    double b = 2.0, a = -b * su / tot, L = nll(u, n, z, m, a, b);
+    double c = log_binomials(n, z, m), b = 2.0, a = -b * su / tot, L = nll(u, n, z, m, c, a, b);
     for (int it = 0; it < 200; it++) {
         /* Fisher scoring for the probit: information and score */
         double I00 = 0, I01 = 0, I11 = 0, g0 = 0, g1 = 0;
@@ -121,17 +131,25 @@ int sl_fragility_fit(const double *x, const int *n, const int *z, size_t m, stru
             break;
         double da = (I11 * g0 - I01 * g1) / det, db = (I00 * g1 - I01 * g0) / det;
         double step = 1.0, Ln;
-        do { /* step-halving keeps the likelihood rising */
-            Ln = nll(u, n, z, m, a + step * da, b + step * db);
+        for (;;) { /* step-halving keeps the likelihood rising */
+            Ln = nll(u, n, z, m, c, a + step * da, b + step * db);
+            if ((Ln <= L && b + step * db > 0) || step <= 1e-12)
+                break;
             step *= 0.5;
-        } while ((!(Ln <= L) || !(b + 2 * step * db > 0)) && step > 1e-12);
-        a += 2 * step * da;
-        b += 2 * step * db;
+        }
+        /* no step lowers -ln L: the maximum, to what -ln L's rounding
+         * tells apart (the score there is rounding, about 1e-9) */
+        if (!(Ln <= L) || !(b + step * db > 0))
+            break;
+        a += step * da;
+        b += step * db;
         double dL = L - Ln;
         L = Ln;
-        if (fabs(da) + fabs(db) < 1e-13 * (1 + fabs(a) + fabs(b)) || dL < 1e-15 * (1 + L))
-            if (fabs(da) + fabs(db) < 1e-9)
-                break;
+        /* converged: a step too small to move -ln L, or -ln L still and a
+         * step near the score's rounding (1e-9 of a and b) */
+        double size = fabs(da) + fabs(db), scale = 1 + fabs(a) + fabs(b);
+        if (size < 1e-13 * scale || (dL < 1e-15 * (1 + L) && size < 1e-8 * scale))
+            break;
     }
     if (!(b > 0) || !isfinite(a))
         return sl_err_set(err, "fragility: the fit did not converge");
