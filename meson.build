@@ -16,6 +16,7 @@ inih_dep = dependency('inih')
 nettle_dep = dependency('nettle')
 plplot_dep = dependency('plplot')
 soxr_dep = dependency('soxr')
+hdf5_dep = dependency('hdf5', language: 'c')
 
 inc = include_directories('.', 'src')
 
@@ -59,9 +60,10 @@ formats_lib = static_library('sl_formats',
   'src/formats/record.c', 'src/formats/chanmap.c', 'src/formats/chanfile.c',
   'src/formats/hash.c', 'src/formats/runmeta.c', 'src/formats/ini.c', 'src/formats/escape.c',
   'src/formats/config.c', 'src/formats/csv.c', 'src/formats/table.c', 'src/formats/drivefile.c',
-  include_directories: inc, dependencies: [model_dep, inih_dep, sndfile_dep, nettle_dep])
+  'src/formats/json.c', 'src/formats/hdf5.c',
+  include_directories: inc, dependencies: [model_dep, inih_dep, sndfile_dep, nettle_dep, hdf5_dep])
 formats_dep = declare_dependency(link_with: formats_lib,
-  dependencies: [model_dep, inih_dep, sndfile_dep, nettle_dep])
+  dependencies: [model_dep, inih_dep, sndfile_dep, nettle_dep, hdf5_dep])
 
 # drivers/ — one file per driver and the static table; comedi when found
 driver_src = ['drivers/drivers.c', 'drivers/sim.c', 'drivers/replay.c']
@@ -105,7 +107,7 @@ store_dep = declare_dependency(link_with: store_lib, dependencies: [formats_dep,
 # lab/ — what a lab does with the parts: a run from driver to store, runs
 # reduced again and recovered, motion sets, campaigns, the demo
 lab_lib = static_library('sl_lab', 'src/lab/runfile.c', 'src/lab/record.c', 'src/lab/runs.c',
-  'src/lab/motions.c', 'src/lab/campaign.c', 'src/lab/compare.c', 'src/lab/report.c', 'src/lab/quicklook.c',
+  'src/lab/motions.c', 'src/lab/campaign.c', 'src/lab/compare.c', 'src/lab/report.c', 'src/lab/quicklook.c', 'src/lab/export.c',
   'src/lab/demo.c', 'src/lab/slide.c', 'src/lab/runmodel.c', 'src/lab/replay.c', 'src/lab/spectrum.c',
   'src/lab/drive.c', 'src/lab/plan.c', 'src/lab/drivefiles.c', 'src/lab/play.c',
   include_directories: inc, dependencies: [acq_dep, reduce_dep, store_dep, report_dep])
@@ -116,7 +118,7 @@ shakelab = executable('shakelab',
   'src/cli/main.c', 'src/cli/args.c', 'src/cli/cmd_motion.c', 'src/cli/cmd_slide.c',
   'src/cli/cmd_predict.c', 'src/cli/cmd_demo.c', 'src/cli/cmd_record.c', 'src/cli/cmd_runs.c',
   'src/cli/cmd_reduce.c', 'src/cli/cmd_friction.c', 'src/cli/cmd_compare.c',
-  'src/cli/cmd_report.c', 'src/cli/cmd_config.c', 'src/cli/targets.c',
+  'src/cli/cmd_report.c', 'src/cli/cmd_export.c', 'src/cli/cmd_config.c', 'src/cli/targets.c',
   'src/cli/cmd_campaigns.c', 'src/cli/cmd_plan.c', 'src/cli/cmd_spectrum.c',
   'src/cli/cmd_drive.c',
   include_directories: inc,
@@ -141,6 +143,7 @@ subdir('bench')
 summary({
   'sqlite3': sqlite_dep.version(),
   'sndfile': sndfile_dep.version(),
+  'hdf5': hdf5_dep.version(),
   'comedi driver': comedi_dep.found(),
   'bash completions': bash_completions_dir,
 }, section: 'shakelab')

@@ -45,6 +45,9 @@ test('runmodel', find_program('test_runmodel.sh'), args: [shakelab], env: test_e
 # a run's quick look: beside the file, against the store, the SVG check, Chromium
 test('quicklook', find_program('test_quicklook.sh'), args: [shakelab], env: test_env, suite: 'daq',
   timeout: 300)
+# export as CSV and JSON, DesignSafe's layout and HDF5, read back by csv, json, soundfile, h5dump, h5py
+test('export', find_program('test_export.sh'), args: [shakelab], env: test_env, suite: 'cli',
+  timeout: 300)
 # triggered recording: the same data, the trigger frame, the lengths, a stop
 # before the trigger
 test('trigger', find_program('test_trigger.sh'), args: [shakelab], env: test_env, suite: 'daq',

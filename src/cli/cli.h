@@ -187,6 +187,7 @@ int cmd_reduce(const struct cli *c, int argc, char **argv);
 int cmd_friction(const struct cli *c, int argc, char **argv);
 int cmd_compare(const struct cli *c, int argc, char **argv);
 int cmd_report(const struct cli *c, int argc, char **argv);
+int cmd_export(const struct cli *c, int argc, char **argv);
 int cmd_campaigns(const struct cli *c, int argc, char **argv);
 int cmd_plan(const struct cli *c, int argc, char **argv);
 int cmd_drive(const struct cli *c, int argc, char **argv);

@@ -6,6 +6,7 @@
 
 #include "cli.h"
 #include "targets.h"
+#include "lab/export.h"
 #include "lab/quicklook.h"
 #include "lab/runfile.h"
 #include "lab/runs.h"
@@ -390,34 +391,10 @@ static int show_csv(struct sl_store *st, long id)
     struct sl_err e;
     if (sl_lab_series_load(st, id, &rs, &e) < 0)
         return cli_fail("runs show", &e);
-    double div[SL_MAX_CHANNELS];
-    printf("time_s");
-    for (size_t c = 0; c < rs.nchan; c++) {
-        const struct sl_channel *ch = &rs.map->ch[c];
-        const char *u = "V";
-        div[c] = 1.0;
-        if (sl_role_is_accel(ch->role) || ch->unit == SL_UNIT_G || ch->unit == SL_UNIT_MS2) {
-            u = "g";
-            div[c] = SL_G;
-        } else if (ch->role == SL_ROLE_LVDT || ch->unit == SL_UNIT_IN || ch->unit == SL_UNIT_MM ||
-                   ch->unit == SL_UNIT_M) {
-            u = "in";
-            div[c] = SL_M_PER_IN;
-        }
-        putchar(',');
-        char name[96];
-        snprintf(name, sizeof name, "%s_%s", ch->name, u);
-        sl_csv_text(stdout, name);
-    }
-    putchar('\n');
-    for (size_t i = 0; i < rs.n; i++) {
-        printf("%.6f", (double)i / rs.rate_hz);
-        for (size_t c = 0; c < rs.nchan; c++)
-            printf(",%.9g", rs.ch[c].x[i] / div[c]);
-        putchar('\n');
-    }
+    int rc = sl_lab_series_csv(stdout, &rs) < 0 ? cli_error("runs show", "cannot write the CSV")
+                                                : CLI_OK;
     sl_lab_series_free(&rs);
-    return CLI_OK;
+    return rc;
 }
 
 static int show(const struct cli *c, int argc, char **argv)

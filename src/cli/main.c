@@ -31,6 +31,7 @@ static const char usage[] =
     "  drive     drive files for a plan's runs, checked against the table\n"
     "  compare   experiment beside model per HPGA/k cell, and fragility fits\n"
     "  report    one HTML page: tables, fragility curves, runs, spectra\n"
+    "  export    every run as CSV and JSON, for DesignSafe, or as one HDF5 file\n"
     "  demo      the report's analytical campaign into a store, with its tables\n"
     "  config    the settings in effect (store, surface, run folder), and why\n"
     "  help      this text, or a command's: shakelab help COMMAND [SUBCOMMAND]\n"
@@ -90,6 +91,7 @@ static const struct command commands[] = {
     {"drive", cmd_drive, drive_subs, 0},
     {"compare", cmd_compare, NULL, 0},
     {"report", cmd_report, NULL, 0},
+    {"export", cmd_export, NULL, 0},
     {"demo", cmd_demo, NULL, 0},
     {"config", cmd_config, NULL, 0},
     {"help", NULL, NULL, 0}, /* main's own */

@@ -478,3 +478,92 @@ void sl_store_close(struct sl_store *st)
     free(st->path);
     free(st);
 }
+
+void sl_store_table_free(struct sl_store_table *t)
+{
+    for (size_t c = 0; c < t->ncol; c++) {
+        free(t->col ? t->col[c] : NULL);
+        free(t->type ? t->type[c] : NULL);
+    }
+    for (size_t i = 0; t->cell && i < t->nrow * t->ncol; i++)
+        free(t->cell[i]);
+    free(t->col);
+    free(t->type);
+    free(t->cell);
+    memset(t, 0, sizeof *t);
+}
+
+static char *cell_text(sqlite3_stmt *s, int c, int *oom)
+{
+    char buf[40], *v = NULL;
+    switch (sqlite3_column_type(s, c)) {
+    case SQLITE_NULL:
+        return NULL;
+    case SQLITE_FLOAT:
+        snprintf(buf, sizeof buf, "%.17g", sqlite3_column_double(s, c));
+        v = strdup(buf);
+        break;
+    case SQLITE_INTEGER:
+        snprintf(buf, sizeof buf, "%lld", (long long)sqlite3_column_int64(s, c));
+        v = strdup(buf);
+        break;
+    default:
+        v = strdup((const char *)sqlite3_column_text(s, c));
+    }
+    *oom |= !v;
+    return v;
+}
+
+int sl_store_table_read(struct sl_store *st, const char *name, struct sl_store_table *t,
+                        struct sl_err *err)
+{
+    memset(t, 0, sizeof *t);
+    sqlite3_stmt *s;
+    if (sl_db_prepare(st,
+                      "SELECT count(*) FROM sqlite_schema WHERE type IN ('table', 'view') AND "
+                      "name = ?",
+                      &s, err) < 0)
+        return -1;
+    sqlite3_bind_text(s, 1, name, -1, SQLITE_STATIC);
+    int known = sqlite3_step(s) == SQLITE_ROW && sqlite3_column_int(s, 0) == 1;
+    sqlite3_finalize(s);
+    if (!known)
+        return sl_err_set(err, "%s: no table or view %s", sl_store_path(st), name);
+    char sql[160];
+    snprintf(sql, sizeof sql, "SELECT * FROM \"%s\" ORDER BY 1", name); /* a name it holds */
+    if (sl_db_prepare(st, sql, &s, err) < 0)
+        return -1;
+    int oom = 0, rc;
+    t->ncol = (size_t)sqlite3_column_count(s);
+    t->col = calloc(t->ncol ? t->ncol : 1, sizeof *t->col);
+    t->type = calloc(t->ncol ? t->ncol : 1, sizeof *t->type);
+    oom = !t->col || !t->type;
+    for (size_t c = 0; !oom && c < t->ncol; c++) {
+        const char *d = sqlite3_column_decltype(s, (int)c);
+        t->col[c] = strdup(sqlite3_column_name(s, (int)c));
+        t->type[c] = strdup(d ? d : "");
+        oom |= !t->col[c] || !t->type[c];
+    }
+    size_t cap = 0;
+    while (!oom && (rc = sqlite3_step(s)) == SQLITE_ROW) {
+        if ((t->nrow + 1) * t->ncol > cap) {
+            size_t ncap = cap ? 2 * cap : 256 * (t->ncol ? t->ncol : 1);
+            char **nc = realloc(t->cell, ncap * sizeof *nc);
+            if (!nc) {
+                oom = 1;
+                break;
+            }
+            t->cell = nc;
+            cap = ncap;
+        }
+        for (size_t c = 0; c < t->ncol; c++)
+            t->cell[t->nrow * t->ncol + c] = cell_text(s, (int)c, &oom);
+        t->nrow++;
+    }
+    sqlite3_finalize(s);
+    if (oom || rc != SQLITE_DONE) {
+        sl_store_table_free(t);
+        return oom ? sl_err_set(err, "out of memory") : sl_db_err(st, err, "cannot read the table");
+    }
+    return 0;
+}

@@ -18,6 +18,8 @@
 #ifndef SL_STORE_H
 #define SL_STORE_H
 
+#include <stddef.h>
+
 struct sl_err;
 struct sl_store;
 
@@ -56,5 +58,19 @@ int sl_store_begin(struct sl_store *st, struct sl_err *err);
 int sl_store_in_transaction(struct sl_store *st);
 int sl_store_commit(struct sl_store *st, struct sl_err *err);
 void sl_store_rollback(struct sl_store *st);
+
+/* A table or view of the store whole, for an export: its columns' names
+ * and declared types ("" where a view's column has none), and each row's
+ * values as text (a REAL to 17 significant digits, so it reads back to the
+ * same double; NULL for a NULL), rows in their first column's order. name
+ * must be one of the store's tables or views. */
+struct sl_store_table {
+    size_t ncol, nrow;
+    char **col, **type;
+    char **cell; /* nrow x ncol */
+};
+int sl_store_table_read(struct sl_store *st, const char *name, struct sl_store_table *t,
+                        struct sl_err *err);
+void sl_store_table_free(struct sl_store_table *t);
 
 #endif
