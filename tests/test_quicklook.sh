@@ -158,6 +158,19 @@ expect 1 "nowhere/x.html: cannot write" $SL --db "$DB" runs show 1 --html nowher
 check '[ ! -e nowhere ]'
 expect 2 "--csv and --html" $SL --db "$DB" runs show 1 --csv --html y.html
 check '[ ! -e y.html ]'
+# PLplot without its svg device (a lab machine without libplplot's drivers):
+# it would ask on the terminal for another device, and then exit; the run is
+# recorded whole, the quick look is said to be missing and why, nothing is
+# left half-written, and the report fails saying the same
+PLPLOT_DRV_DIR=$T/nowhere $SL --db "$DB" record --quiet --record-name tones --hpga 0.5 --k 1/3 --rep 4 \
+    --channels map.ini --out runs --driver "$SIM,seed=10" </dev/null >nodev.txt 2>nodev.err
+rc=$?
+check '[ $rc = 0 ] && grep -q "run 4: no quick look: PLplot has no svg device" nodev.err'
+f4=$(q "SELECT file_path FROM run WHERE run_id = 4")
+check '[ -s "$f4" ] && [ ! -e "${f4%.wav}.html" ] && [ -z "$(ls runs | grep -v "\.html$" | grep -v "\.wav$")" ]'
+check '[ "$(q "SELECT status FROM run WHERE run_id = 4")" = complete ] && [ -n "$(q "SELECT hpga_ms2 FROM reduction WHERE run_id = 4")" ]'
+PLPLOT_DRV_DIR=$T/nowhere expect 1 "PLplot has no svg device" $SL --db "$DB" runs show 4 --html nodev.html
+check '[ -z "$(ls | grep "^nodev.html")" ]'
 # a run whose file is gone: named, no page
 mv "$f" gone.wav
 expect 1 "$f" $SL --db "$DB" runs show 1 --html z.html

@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """Write a gzip'd newc initramfs: busybox, the shakelab binary with the
-shared libraries it links (as ldd lists them), the comedi modules, extra
-files, and an /init script. usage: vm_initramfs.py OUT SHAKELAB BUSYBOX
+shared libraries it links (as ldd lists them), PLplot's svg device and
+data, the comedi modules, extra files, and an /init script. usage: vm_initramfs.py OUT SHAKELAB BUSYBOX
 INIT KO... [-- SRC=DST ...]"""
-import gzip, os, stat, subprocess, sys
+import glob, gzip, os, stat, subprocess, sys
 
 def entries(pairs):
     seen_dirs = set()
@@ -47,6 +47,12 @@ def main():
         path = f[2] if len(f) >= 3 and f[1] == '=>' else f[0]
         if path.startswith('/') and os.path.exists(path):
             pairs.append((os.path.realpath(path), path))
+    # PLplot's svg device is a module it loads at run time (the quick look
+    # record writes after each run draws through it), and its fonts and
+    # palettes: both where libplplot looks for them
+    for pattern in ('/usr/lib/*/plplot*/drivers/svg.*', '/usr/share/plplot*/*.fnt',
+                    '/usr/share/plplot*/*.pal'):
+        pairs += [(f, f) for f in glob.glob(pattern)]
     pairs += [(s, d) for s, d in extra]
     blob = b''
     for ino, (name, data, mode) in enumerate(entries(pairs), 1):

@@ -11,9 +11,26 @@
 #include "model/err.h"
 #include "model/fragility.h"
 
+/* PLplot loads its devices as modules at run time: without the svg one it
+ * would ask on the terminal for another, so its absence is an error here */
+static int have_svg(void)
+{
+    enum { MAX = 128 };
+    const char *menu_a[MAX], *dev_a[MAX], **menu = menu_a, **dev = dev_a;
+    int n = MAX;
+    plgDevs(&menu, &dev, &n);
+    for (int i = 0; i < n && i < MAX; i++)
+        if (dev[i] && !strcmp(dev[i], "svg"))
+            return 1;
+    return 0;
+}
+
 /* A new PLplot stream writing SVG to path, white page, w x h */
 static int open_svg(const char *path, int w, int h, struct sl_err *err)
 {
+    if (!have_svg())
+        return sl_err_set(err, "PLplot has no svg device (its drivers folder, or the one "
+                               "PLPLOT_DRV_DIR names, lacks svg.so): no figure drawn");
     FILE *f = fopen(path, "w");
     if (!f)
         return sl_err_set(err, "%s: cannot write the plot: %s", path, strerror(errno));
