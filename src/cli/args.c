@@ -42,6 +42,17 @@ int cli_error(const char *cmd, const char *fmt, ...)
     return CLI_FAIL;
 }
 
+void cli_stale_models(const char *cmd, size_t n, int left_out)
+{
+    if (n)
+        fprintf(stderr,
+                "shakelab: %s: %zu run%s model at the friction-test mu_d %s solved at another "
+                "mu_d than the friction tests give now%s: 'shakelab reduce --all' solves %s "
+                "again\n",
+                cmd, n, n == 1 ? "'s" : "s'", n == 1 ? "was" : "were",
+                left_out ? ", and left out" : "", n == 1 ? "it" : "them");
+}
+
 /* Damerau-Levenshtein distance (the optimal string alignment form: each
  * letter edited at most once), or SIZE_MAX for names longer than any a
  * command has */

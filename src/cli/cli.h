@@ -67,6 +67,9 @@ const char *cli_surface_configured(const struct cli *c);
 enum { CLI_OK = 0, CLI_FAIL = 1, CLI_USAGE = 2 };
 
 int cli_fail(const char *cmd, const struct sl_err *e);
+/* on stderr: n runs' model at the friction-test mu_d is of an older
+ * friction estimate (left_out: and the command left them out) */
+void cli_stale_models(const char *cmd, size_t n, int left_out);
 #if defined(__GNUC__)
 __attribute__((format(printf, 2, 3)))
 #endif

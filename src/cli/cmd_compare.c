@@ -77,13 +77,7 @@ static int per_run_show(struct sl_store *st, const struct sl_lab_count_rule *rul
         return cli_fail("compare", &e);
     }
     sl_report_per_run(stdout, p.runs, p.nruns, p.cells, p.ncells, csv);
-    if (p.n_stale)
-        fprintf(stderr,
-                "shakelab: compare: %zu run%s model at the friction-test mu_d %s solved at "
-                "another mu_d than the friction tests give now, and left out: 'shakelab "
-                "reduce --all' solves %s again\n",
-                p.n_stale, p.n_stale == 1 ? "'s" : "s'", p.n_stale == 1 ? "was" : "were",
-                p.n_stale == 1 ? "it" : "them");
+    cli_stale_models("compare", p.n_stale, 1);
     if (p.n_unsolved)
         fprintf(stderr,
                 "shakelab: compare: %zu run%s no model at %s input (reduced before shakelab "
@@ -105,11 +99,7 @@ static int explain_show(struct sl_store *st, int64_t id, const double *mu_d,
     if (sl_lab_explain(st, id, mu_d, rule, &x, &n, &mu, &stale, &e) < 0)
         return cli_fail("compare", &e);
     sl_report_explain(stdout, id, mu, x, n, csv);
-    if (stale)
-        fprintf(stderr,
-                "shakelab: compare: %zu run%s model at the friction-test mu_d %s solved at "
-                "another mu_d than the friction tests give now: 'shakelab reduce --all'\n",
-                stale, stale == 1 ? "'s" : "s'", stale == 1 ? "was" : "were");
+    cli_stale_models("compare", stale, 0);
     free(x);
     return CLI_OK;
 }

@@ -621,12 +621,7 @@ int cmd_runs(const struct cli *c, int argc, char **argv)
     size_t stale = 0;
     for (size_t i = 0; i < n; i++)
         stale += rows[i].model_stale;
-    if (stale)
-        fprintf(stderr,
-                "shakelab: runs: %zu run%s model at the friction-test mu_d %s solved at another "
-                "mu_d than the friction tests give now: 'shakelab reduce' solves %s again\n",
-                stale, stale == 1 ? "'s" : "s'", stale == 1 ? "was" : "were",
-                stale == 1 ? "it" : "them");
+    cli_stale_models("runs", stale, 0);
     sl_run_rows_free(rows, n);
     return CLI_OK;
 }
