@@ -60,7 +60,7 @@ formats_lib = static_library('sl_formats',
   'src/formats/record.c', 'src/formats/chanmap.c', 'src/formats/chanfile.c',
   'src/formats/hash.c', 'src/formats/runmeta.c', 'src/formats/ini.c', 'src/formats/escape.c',
   'src/formats/config.c', 'src/formats/csv.c', 'src/formats/table.c', 'src/formats/drivefile.c',
-  'src/formats/json.c', 'src/formats/hdf5.c',
+  'src/formats/json.c', 'src/formats/hdf5.c', 'src/formats/path.c',
   include_directories: inc, dependencies: [model_dep, inih_dep, sndfile_dep, nettle_dep, hdf5_dep])
 formats_dep = declare_dependency(link_with: formats_lib,
   dependencies: [model_dep, inih_dep, sndfile_dep, nettle_dep, hdf5_dep])

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "formats/chanmap.h"
+#include "formats/path.h"
 #include "formats/record.h"
 #include "lab/campaign.h"
 #include "lab/compare.h"
@@ -170,22 +171,13 @@ static void records_free(struct demo_records *r)
         free(r->path[i]);
 }
 
-static char *join(const char *dir, const char *file)
-{
-    size_t len = strlen(dir) + strlen(file) + 2;
-    char *p = malloc(len);
-    if (p)
-        snprintf(p, len, "%s/%s", dir, file);
-    return p;
-}
-
 static int choose_records(struct sl_store *st, const struct sl_lab_demo *d, const char *set,
                           struct demo_records *r, struct sl_err *err)
 {
     memset(r, 0, sizeof *r);
     int have = 1;
     for (int i = 0; i < RECORDS; i++) {
-        if (!(r->path[i] = join(d->records_dir, records[i].file)))
+        if (!(r->path[i] = sl_path_join(d->records_dir, records[i].file)))
             return sl_err_set(err, "out of memory");
         have &= access(r->path[i], R_OK) == 0;
         r->name[i] = records[i].name;
@@ -206,7 +198,7 @@ static int choose_records(struct sl_store *st, const struct sl_lab_demo *d, cons
         char file[32];
         snprintf(file, sizeof file, "%s.txt", generated[i]);
         free(r->path[i]);
-        if (!(r->path[i] = join(d->out_dir, file)))
+        if (!(r->path[i] = sl_path_join(d->out_dir, file)))
             rc = sl_err_set(err, "out of memory");
         else
             rc = sl_record_write(r->path[i], ml.m[i].name, ml.m[i].source, NULL, ml.m[i].dt_s,
@@ -403,7 +395,7 @@ static int comparison(struct sl_store *st, const struct sl_lab_demo *d, const ch
     fputc('\n', d->out);
     sl_report_explain(d->out, *id, mu, x, nx, 0);
     free(x);
-    char *report = join(d->out_dir, "report.html");
+    char *report = sl_path_join(d->out_dir, "report.html");
     if (!report)
         return sl_err_set(err, "out of memory");
     int rc = sl_lab_report(st, *id, NULL, report, err);

@@ -15,6 +15,7 @@
 #include "formats/chanmap.h"
 #include "formats/hdf5.h"
 #include "formats/json.h"
+#include "formats/path.h"
 #include "lab/campaign.h"
 #include "lab/compare.h"
 #include "lab/quicklook.h"
@@ -154,18 +155,9 @@ static int stage_commit(struct stage *s, struct sl_err *err)
 
 /* --- files */
 
-static char *path_of(const char *dir, const char *name)
-{
-    size_t len = strlen(dir) + strlen(name) + 2;
-    char *p = malloc(len);
-    if (p)
-        snprintf(p, len, "%s/%s", dir, name);
-    return p;
-}
-
 static int make_dir(const char *dir, const char *name, char **out, struct sl_err *err)
 {
-    if (!(*out = path_of(dir, name)))
+    if (!(*out = sl_path_join(dir, name)))
         return sl_err_set(err, "out of memory");
     if (mkdir(*out, 0777) != 0 && errno != EEXIST)
         return sl_err_set(err, "%s: cannot make the folder: %s", *out, strerror(errno));
@@ -180,7 +172,7 @@ struct out {
 static int out_open(struct out *o, const char *dir, const char *name, struct sl_err *err)
 {
     o->f = NULL;
-    if (!(o->path = path_of(dir, name)))
+    if (!(o->path = sl_path_join(dir, name)))
         return sl_err_set(err, "out of memory");
     if (!(o->f = fopen(o->path, "w")))
         return sl_err_set(err, "%s: cannot write: %s", o->path, strerror(errno));
@@ -474,10 +466,6 @@ static int export_index(const struct run_set *rs, const char *dir, const char *f
 /* --- designsafe: the store's tables and views as CSV, and what each
  * column is */
 
-struct dict {
-    struct out o;
-};
-
 /* a column's unit, by the store's naming: the suffix says it */
 static const char *unit_of(const char *col)
 {
@@ -499,22 +487,22 @@ static const char *unit_of(const char *col)
     return "";
 }
 
-static void dict_row(struct dict *d, const char *file, const char *col, const char *type,
+static void dict_row(struct out *d, const char *file, const char *col, const char *type,
                      const char *unit, const char *what)
 {
     const char *v[5] = {file, col, type, unit, what};
     for (int i = 0; i < 5; i++) {
         if (i)
-            fputc(',', d->o.f);
-        sl_csv_text(d->o.f, v[i]);
+            fputc(',', d->f);
+        sl_csv_text(d->f, v[i]);
     }
-    fputc('\n', d->o.f);
+    fputc('\n', d->f);
 }
 
 /* a table or view of the store as name.csv in dir, and its columns in the
  * dictionary */
 static int table_csv(struct sl_store *st, const char *name, const char *dir, const char *rel,
-                     const char *what, struct dict *d, struct sl_export_summary *sum,
+                     const char *what, struct out *d, struct sl_export_summary *sum,
                      struct sl_err *err)
 {
     struct sl_store_table t;
@@ -553,7 +541,7 @@ static int table_csv(struct sl_store *st, const char *name, const char *dir, con
 }
 
 /* the sidecar's and the run CSV's fields, for the dictionary */
-static void dict_runs(struct dict *d)
+static void dict_runs(struct out *d)
 {
     static const char *const f[][4] = {
         {"time_s", "REAL", "s", "time from the run file's first frame"},
@@ -626,11 +614,11 @@ static int designsafe(struct sl_store *st, const struct run_set *rs, const char 
     int rc = 0;
     for (int i = 0; rc == 0 && i < 5; i++)
         rc = make_dir(dir, sub[i], &d[i], err);
-    struct dict dict = {0};
+    struct out dict = {0};
     if (rc == 0)
-        rc = out_open(&dict.o, dir, "data_dictionary.csv", err);
+        rc = out_open(&dict, dir, "data_dictionary.csv", err);
     if (rc == 0) {
-        fputs("file,column,type,unit,description\n", dict.o.f);
+        fputs("file,column,type,unit,description\n", dict.f);
         rc = readme(dir, sum, err);
     }
     static const struct {
@@ -667,7 +655,7 @@ static int designsafe(struct sl_store *st, const struct run_set *rs, const char 
      * writes it; where none can be chosen, export.json says why */
     int64_t id = 0;
     struct sl_err why;
-    char *rep = rc == 0 ? path_of(d[4], "report.html") : NULL;
+    char *rep = rc == 0 ? sl_path_join(d[4], "report.html") : NULL;
     int has = rc == 0 && sl_lab_campaign(st, NULL, NULL, &id, &why) == 0;
     if (rc == 0 && has) {
         rc = rep ? sl_lab_report(st, id, NULL, rep, err) : sl_err_set(err, "out of memory");
@@ -676,7 +664,7 @@ static int designsafe(struct sl_store *st, const struct run_set *rs, const char 
     free(rep);
     if (rc == 0)
         rc = export_index(rs, dir, "shakelab export designsafe 1", has ? NULL : why.msg, sum, err);
-    if (out_close(&dict.o, sum, err) < 0)
+    if (out_close(&dict, sum, err) < 0)
         rc = -1;
     for (int i = 0; i < 5; i++)
         free(d[i]);

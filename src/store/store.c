@@ -7,6 +7,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "formats/path.h"
 #include "model/err.h"
 #include "store/db.h"
 #include "store/migrations.h"
@@ -450,10 +451,7 @@ char *sl_store_resolve(const struct sl_store *st, const char *stored)
     char *dir = sl_db_dir(st);
     if (!dir)
         return NULL;
-    size_t len = strlen(dir) + strlen(stored) + 2;
-    char *p = malloc(len);
-    if (p)
-        snprintf(p, len, "%s/%s", dir, stored);
+    char *p = sl_path_join(dir, stored);
     free(dir);
     /* a run logged before paths were kept relative to the store: relative
      * to the folder its recorder ran in, most often the store's */
